@@ -1,0 +1,73 @@
+cmake_minimum_required(VERSION 3.20)
+project(fleetform VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(FLEETFORM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FLEETFORM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(FLEETFORM_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
+
+add_library(fleetform_warnings INTERFACE)
+target_compile_options(fleetform_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(FLEETFORM_SANITIZE)
+  target_compile_options(fleetform_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                      -fno-sanitize-recover=undefined)
+  target_link_options(fleetform_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+# One static library per stage of the data flow (DESIGN.md section 1); each is built from
+# every source in src/<area>/ so that adding a component is adding a file pair.
+function(fleetform_area area)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${area}/*.cpp)
+  if(NOT sources)  # header-only so far
+    add_library(fleetform_${area} INTERFACE)
+    target_include_directories(fleetform_${area} INTERFACE ${PROJECT_SOURCE_DIR}/include)
+    target_link_libraries(fleetform_${area} INTERFACE Eigen3::Eigen ${ARG_DEPS})
+    return()
+  endif()
+  add_library(fleetform_${area} STATIC ${sources})
+  target_include_directories(fleetform_${area} PUBLIC ${PROJECT_SOURCE_DIR}/include
+                                                PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(fleetform_${area} PUBLIC Eigen3::Eigen ${ARG_DEPS} PRIVATE fleetform_warnings)
+endfunction()
+
+fleetform_area(common)
+fleetform_area(model DEPS fleetform_common)
+fleetform_area(reference DEPS fleetform_common)
+fleetform_area(control DEPS fleetform_model fleetform_reference)
+fleetform_area(formation DEPS fleetform_common)
+fleetform_area(slam DEPS fleetform_common)
+fleetform_area(scenario DEPS fleetform_reference fleetform_model fleetform_control fleetform_formation fleetform_slam yaml-cpp)
+fleetform_area(io DEPS fleetform_common nlohmann_json::nlohmann_json fmt::fmt)
+fleetform_area(plot DEPS fleetform_common nlohmann_json::nlohmann_json yaml-cpp fmt::fmt PkgConfig::PLPLOT)
+fleetform_area(sim DEPS fleetform_scenario fleetform_io fleetform_plot nlohmann_json::nlohmann_json fmt::fmt)
+
+add_library(fleetform INTERFACE)
+target_link_libraries(fleetform INTERFACE fleetform_sim)
+
+add_executable(fleetform_cli apps/fleetform/main.cpp)
+set_target_properties(fleetform_cli PROPERTIES OUTPUT_NAME fleetform RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(fleetform_cli PRIVATE fleetform CLI11::CLI11 fmt::fmt fleetform_warnings)
+
+if(FLEETFORM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FLEETFORM_BUILD_BENCHMARKS AND NOT FLEETFORM_SANITIZE)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,9 @@
+find_package(benchmark REQUIRED)
+# Each benchmarks/bench_<area>.cpp becomes its own executable fleetform_bench_<area>.
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src ${bench_sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(fleetform_${name} ${src})
+  target_link_libraries(fleetform_${name} PRIVATE fleetform benchmark::benchmark_main fleetform_warnings)
+  target_compile_definitions(fleetform_${name} PRIVATE FLEETFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

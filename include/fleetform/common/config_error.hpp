@@ -1,0 +1,20 @@
+#pragma once
+// Validation problems found in a configuration struct. `key` is the key path relative to the
+// struct being validated (e.g. "mass", "friction.viscous"); the scenario loader prefixes it with
+// the struct's own location and turns it into "file:line:column: key: message".
+#include <string>
+#include <vector>
+
+namespace fleetform {
+
+struct ConfigError {
+  std::string key;
+  std::string message;
+};
+
+using ConfigErrors = std::vector<ConfigError>;
+
+/// Appends `prefix.` to the key of every error appended after `first` (used by nested validate()).
+void prefix_errors(ConfigErrors& errors, std::size_t first, const std::string& prefix);
+
+}  // namespace fleetform

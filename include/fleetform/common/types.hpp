@@ -1,0 +1,17 @@
+#pragma once
+// Fixed-size Eigen aliases used across fleetform (DESIGN.md section 7: fixed-size types for 2x2/3x3).
+#include <Eigen/Dense>
+
+namespace fleetform {
+
+using Vec2 = Eigen::Vector2d;
+using Vec3 = Eigen::Vector3d;
+using Mat2 = Eigen::Matrix2d;
+using Mat3 = Eigen::Matrix3d;
+
+inline constexpr double kPi = 3.14159265358979323846;
+
+/// Wraps an angle to (-pi, pi].
+double wrap_angle(double angle_rad);
+
+}  // namespace fleetform

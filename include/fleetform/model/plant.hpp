@@ -1,0 +1,83 @@
+#pragma once
+// The true robot: reduced Euler-Lagrange dynamics in body velocities (DESIGN.md section 2).
+//   m v' - m b w^2            = (tau_R + tau_L)/r - F(v) - tau_d,v
+//   (I + m b^2) w' + m b v w  = R (tau_R - tau_L)/r - F(w) - tau_d,w
+//   x' = v cos(theta), y' = v sin(theta), theta' = w
+#include "fleetform/common/types.hpp"
+#include "fleetform/model/robot_params.hpp"
+
+namespace fleetform::model {
+
+/// Axle-centre pose and body velocities.
+struct RobotState {
+  double x = 0.0;      // m
+  double y = 0.0;      // m
+  double theta = 0.0;  // rad
+  double v = 0.0;      // m/s, forward speed of the axle centre
+  double omega = 0.0;  // rad/s
+};
+
+/// Time derivative of RobotState, same layout.
+struct StateDerivative {
+  double x = 0.0, y = 0.0, theta = 0.0, v = 0.0, omega = 0.0;
+};
+
+/// Phases of the seeded sinusoidal disturbance of one robot.
+struct DisturbancePhases {
+  double forward_rad = 0.0;
+  double rotation_rad = 0.0;
+};
+
+/// Mass and inertia in effect at time t (payload step included).
+struct MassProperties {
+  double mass = 0.0;
+  double inertia_com = 0.0;
+};
+MassProperties mass_properties(const RobotParams& params, double t_s);
+
+/// Friction force/torque of one channel: viscous * s + coulomb * tanh(s / smoothing).
+double friction(const FrictionParams& friction, double speed);
+
+/// Disturbance (forward N, rotation N m) at time t.
+Vec2 disturbance(const DisturbanceParams& params, const DisturbancePhases& phases, double t_s);
+
+/// Wheel torques clipped to +-max_wheel_torque each.
+Vec2 saturate_torques(const Vec2& wheel_torques, double max_wheel_torque);
+
+/// Input matrix of the reduced dynamics, B_bar = (1/r) [[1, 1], [R, -R]]: body force/torque
+/// from wheel torques (tau_R, tau_L).
+Mat2 input_matrix(double wheel_radius, double half_track);
+/// B_bar^-1 = (r/2) [[1, 1/R], [1, -1/R]].
+Mat2 input_matrix_inverse(double wheel_radius, double half_track);
+
+/// Control point P = (x + d cos(theta), y + d sin(theta)).
+Vec2 control_point(const RobotState& state, double lookahead);
+/// J(theta) with P' = J (v, w)^T: [[cos, -d sin], [sin, d cos]] (top block of the paper's S(q), eq. 5).
+Mat2 point_jacobian(double theta, double lookahead);
+/// J^-1 = [[cos, sin], [-sin/d, cos/d]].
+Mat2 point_jacobian_inverse(double theta, double lookahead);
+/// dJ^-1/dtheta, for the analytic derivative of commands built on J^-1.
+Mat2 point_jacobian_inverse_dtheta(double theta, double lookahead);
+/// P' = J(theta) (v, w).
+Vec2 control_point_velocity(const RobotState& state, double lookahead);
+
+/// Reduced inertia M_bar = diag(m, I + m b^2) at time t.
+Mat2 reduced_inertia(const RobotParams& params, double t_s);
+/// Velocity-dependent (Coriolis/centripetal) term V_bar(v) v = (-m b w^2, m b v w).
+Vec2 coriolis_force(const RobotParams& params, double t_s, double v, double omega);
+
+/// Right-hand side of the plant for wheel torques that are already saturated.
+StateDerivative plant_derivative(const RobotParams& params, const DisturbancePhases& phases,
+                                 const RobotState& state, const Vec2& wheel_torques, double t_s);
+
+/// One classical RK4 step of length dt_s with the torques held constant.
+RobotState rk4_step(const RobotParams& params, const DisturbancePhases& phases,
+                    const RobotState& state, const Vec2& wheel_torques, double t_s, double dt_s);
+
+/// Kinetic energy 1/2 m v^2 + 1/2 (I + m b^2) w^2 (conserved without torque and friction).
+double kinetic_energy(const RobotParams& params, const RobotState& state, double t_s);
+
+/// True if every component of the state is finite.
+bool is_finite(const RobotState& state);
+
+}  // namespace fleetform::model

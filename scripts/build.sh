@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Configures and builds fleetform into build/ (Release) or, with --sanitize, build-asan/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+jobs=$(nproc 2>/dev/null || echo 2)
+if [ "${1:-}" = "--sanitize" ]; then
+  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLEETFORM_SANITIZE=ON >/dev/null
+  cmake --build build-asan -j "$jobs"
+else
+  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build build -j "$jobs"
+fi

@@ -1,0 +1,43 @@
+#include <cmath>
+
+#include "fleetform/common/config_error.hpp"
+#include "fleetform/common/rng.hpp"
+#include "fleetform/common/types.hpp"
+
+namespace fleetform {
+
+double wrap_angle(double angle_rad) {
+  double wrapped = std::remainder(angle_rad, 2.0 * kPi);  // in [-pi, pi]
+  if (wrapped <= -kPi) wrapped += 2.0 * kPi;
+  return wrapped;
+}
+
+void prefix_errors(ConfigErrors& errors, std::size_t first, const std::string& prefix) {
+  for (std::size_t i = first; i < errors.size(); ++i) {
+    errors[i].key = errors[i].key.empty() ? prefix : prefix + "." + errors[i].key;
+  }
+}
+
+double Rng::normal() {
+  if (has_cached_normal_) {
+    has_cached_normal_ = false;
+    return cached_normal_;
+  }
+  double u1 = uniform();
+  while (u1 <= 0.0) u1 = uniform();
+  const double u2 = uniform();
+  const double radius = std::sqrt(-2.0 * std::log(u1));
+  cached_normal_ = radius * std::sin(2.0 * kPi * u2);
+  has_cached_normal_ = true;
+  return radius * std::cos(2.0 * kPi * u2);
+}
+
+std::uint64_t Rng::derive_seed(std::uint64_t seed, std::uint64_t stream) {
+  // splitmix64 of (seed, stream): well-mixed, independent streams from one user seed.
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (stream + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+}  // namespace fleetform

@@ -1,0 +1,27 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per area, so a broken area does not hide the others' results.
+function(fleetform_area_tests area)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(fleetform_tests_${area} ${sources})
+  target_link_libraries(fleetform_tests_${area} PRIVATE fleetform_${area} ${ARGN} GTest::gtest_main fleetform_warnings)
+  target_include_directories(fleetform_tests_${area} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(fleetform_tests_${area} PRIVATE
+    FLEETFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLEETFORM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(fleetform_tests_${area} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${area})
+endfunction()
+
+fleetform_area_tests(common)
+fleetform_area_tests(model)
+fleetform_area_tests(reference)
+fleetform_area_tests(control)
+fleetform_area_tests(formation)
+fleetform_area_tests(slam)
+fleetform_area_tests(scenario)
+fleetform_area_tests(io)
+fleetform_area_tests(plot)
+fleetform_area_tests(sim fleetform)
