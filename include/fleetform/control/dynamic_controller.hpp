@@ -18,23 +18,24 @@
 namespace fleetform::control {
 
 struct DynamicControllerConfig {
-  std::string type = "nn_velocity";  // kinematic | pd | computed_torque | nn_velocity | nn_point | open_loop
-  Vec2 k4{100.0, 50.0};              // velocity-error gains of pd / nn_velocity (N s/m, N m s/rad)
+  std::string type =
+      "nn_velocity";     // kinematic | pd | computed_torque | nn_velocity | nn_point | open_loop
+  Vec2 k4{100.0, 50.0};  // velocity-error gains of pd / nn_velocity (N s/m, N m s/rad)
   Vec2 k4_computed_torque{10.0, 10.0};  // 1/s, computed_torque's K4'
-  double lambda = 2.0;               // 1/s, nn_point filtered-error gain (r_f = e' + Lambda e)
-  double kv = 50.0;                  // N s/m, nn_point gain on r_f
-  Vec2 open_loop_torques{0.0, 0.0};  // N m (tau_R, tau_L) for open_loop
-  NeuralNetConfig network;           // shared by nn_velocity and nn_point
+  double lambda = 2.0;                  // 1/s, nn_point filtered-error gain (r_f = e' + Lambda e)
+  double kv = 50.0;                     // N s/m, nn_point gain on r_f
+  Vec2 open_loop_torques{0.0, 0.0};     // N m (tau_R, tau_L) for open_loop
+  NeuralNetConfig network;              // shared by nn_velocity and nn_point
   void validate(ConfigErrors& errors) const;
 };
 
 /// Everything a dynamic controller may use at one control tick.
 struct ControlInput {
   double t_s = 0.0;
-  double dt_s = 0.01;                 // control period (for the Euler update of the NN weights)
-  model::RobotState state;            // the robot's own estimate (pose) and encoder velocities
-  KinematicCommand command;           // v_c and v_c'
-  Reference reference;                // p_d and derivatives (nn_point works on P directly)
+  double dt_s = 0.01;        // control period (for the Euler update of the NN weights)
+  model::RobotState state;   // the robot's own estimate (pose) and encoder velocities
+  KinematicCommand command;  // v_c and v_c'
+  Reference reference;       // p_d and derivatives (nn_point works on P directly)
 };
 
 struct ControlOutput {
@@ -62,9 +63,8 @@ class DynamicController {
   virtual std::array<double, 2> weight_norms() const { return {0.0, 0.0}; }
 };
 
-using ControllerFactory =
-    std::function<std::unique_ptr<DynamicController>(const DynamicControllerConfig&,
-                                                     const ControllerModel&, std::uint64_t seed)>;
+using ControllerFactory = std::function<std::unique_ptr<DynamicController>(
+    const DynamicControllerConfig&, const ControllerModel&, std::uint64_t seed)>;
 
 /// The one registry of dynamic controllers: adding one is a file pair plus one line here.
 const std::vector<std::pair<std::string, ControllerFactory>>& controller_registry();

@@ -4,22 +4,21 @@
 //   W' = F sigma s^T - F sigma' V^T x s^T - kappa F ||s|| W
 //   V' = G x (sigma'^T W s)^T - kappa G ||s|| V
 // Weights are updated with an explicit Euler step of the control period.
-#include <cstdint>
-
 #include <Eigen/Core>
+#include <cstdint>
 
 #include "fleetform/common/config_error.hpp"
 
 namespace fleetform::control {
 
 struct NeuralNetConfig {
-  int hidden = 10;                // hidden units (plus one bias unit)
-  double f_gain = 200.0;          // F = f_gain * I, output-layer learning rate
-  double g_gain = 10.0;           // G = g_gain * I, hidden-layer learning rate
-  double kappa = 0.01;            // e-modification gain
-  double kz = 0.0;                // robust-term gain K_Z (gamma = -K_Z (||Z||_F + Z_B) s)
-  double zb = 10.0;               // bound Z_B on the ideal weights
-  double initial_v_range = 1.0;   // V_0 ~ U(-range, range), seeded; W_0 = 0
+  int hidden = 10;               // hidden units (plus one bias unit)
+  double f_gain = 200.0;         // F = f_gain * I, output-layer learning rate
+  double g_gain = 10.0;          // G = g_gain * I, hidden-layer learning rate
+  double kappa = 0.01;           // e-modification gain
+  double kz = 0.0;               // robust-term gain K_Z (gamma = -K_Z (||Z||_F + Z_B) s)
+  double zb = 10.0;              // bound Z_B on the ideal weights
+  double initial_v_range = 1.0;  // V_0 ~ U(-range, range), seeded; W_0 = 0
   void validate(ConfigErrors& errors) const;
 };
 
@@ -31,9 +30,16 @@ class TwoLayerNet {
   /// f_hat for input x (size inputs, no bias). Caches sigma for the following update().
   const Eigen::VectorXd& evaluate(const Eigen::VectorXd& x);
   /// Tuning law step with error signal s (size outputs), using the x and sigma of evaluate().
+  /// Call evaluate() once before every update() (the update reuses its cached intermediates).
   void update(const Eigen::VectorXd& s, double dt_s);
-  /// Robust term gamma = -K_Z (||Z||_F + Z_B) s, Z = diag(W, V).
+  /// Robust term gamma = -K_Z (||Z||_F + Z_B) s, Z = diag(W, V). Allocates (tests, tools).
   Eigen::VectorXd robust_term(const Eigen::VectorXd& s) const;
+  /// K_Z (||Z||_F + Z_B), so that gamma = -robust_gain() * s without allocating (hot path).
+  double robust_gain() const;
+
+  int inputs() const { return static_cast<int>(v_.rows()) - 1; }
+  int hidden() const { return static_cast<int>(v_.cols()); }
+  int outputs() const { return static_cast<int>(w_.cols()); }
 
   const Eigen::MatrixXd& w() const { return w_; }  // (hidden+1) x outputs
   const Eigen::MatrixXd& v() const { return v_; }  // (inputs+1) x hidden
@@ -43,7 +49,10 @@ class TwoLayerNet {
  private:
   NeuralNetConfig config_;
   Eigen::MatrixXd w_, v_;
-  Eigen::VectorXd x_aug_, sigma_aug_, output_, hidden_grad_, w_s_;
+  // Preallocated work vectors (no allocation in evaluate/update): augmented input [1; x],
+  // augmented hidden output [1; sigma], f_hat, diag(sigma') (then sigma'^T W s), W s,
+  // hidden pre-activation V^T x, and the output-layer regressor sigma - sigma' V^T x.
+  Eigen::VectorXd x_aug_, sigma_aug_, output_, hidden_grad_, w_s_, hidden_pre_, w_grad_;
 };
 
 }  // namespace fleetform::control

@@ -1,0 +1,102 @@
+#include "fleetform/control/neural_net.hpp"
+
+#include <cmath>
+
+#include "fleetform/common/rng.hpp"
+
+namespace fleetform::control {
+namespace {
+void require(ConfigErrors& errors, bool ok, const char* key, const char* message) {
+  if (!ok) errors.push_back({key, message});
+}
+}  // namespace
+
+void NeuralNetConfig::validate(ConfigErrors& errors) const {
+  require(errors, hidden >= 1, "hidden", "must be >= 1 hidden unit");
+  require(errors, std::isfinite(f_gain) && f_gain > 0.0, "f_gain",
+          "must be > 0 (output-layer learning rate F)");
+  // DESIGN.md section 3: with explicit Euler updates at a 10 ms control period the network
+  // degrades above F ~ 1,000-5,000 and diverges near 20,000 (the effective rate is ~F ||sigma||^2).
+  require(errors, !(std::isfinite(f_gain) && f_gain > 5000.0), "f_gain",
+          "must be <= 5000: the Euler-discretised tuning law degrades above F ~ 1000-5000 and "
+          "diverges near 20000 at a 10 ms control period");
+  require(errors, std::isfinite(g_gain) && g_gain > 0.0, "g_gain",
+          "must be > 0 (hidden-layer learning rate G)");
+  require(errors, std::isfinite(kappa) && kappa >= 0.0, "kappa", "must be >= 0 (e-modification)");
+  require(errors, std::isfinite(kz) && kz >= 0.0, "kz", "must be >= 0 (robust-term gain K_Z)");
+  require(errors, std::isfinite(zb) && zb >= 0.0, "zb", "must be >= 0 (ideal-weight bound Z_B)");
+  require(errors, std::isfinite(initial_v_range) && initial_v_range >= 0.0, "initial_v_range",
+          "must be >= 0");
+}
+
+TwoLayerNet::TwoLayerNet(const NeuralNetConfig& config, int inputs, int outputs, std::uint64_t seed)
+    : config_(config),
+      w_(Eigen::MatrixXd::Zero(config.hidden + 1, outputs)),
+      v_(inputs + 1, config.hidden),
+      x_aug_(Eigen::VectorXd::Zero(inputs + 1)),
+      sigma_aug_(Eigen::VectorXd::Zero(config.hidden + 1)),
+      output_(Eigen::VectorXd::Zero(outputs)),
+      hidden_grad_(Eigen::VectorXd::Zero(config.hidden)),
+      w_s_(Eigen::VectorXd::Zero(config.hidden + 1)),
+      hidden_pre_(Eigen::VectorXd::Zero(config.hidden)),
+      w_grad_(Eigen::VectorXd::Zero(config.hidden + 1)) {
+  // W_0 = 0 (the controller starts as its PD part); V_0 ~ U(-range, range) seeded, column-major,
+  // so that the hidden units differ (Lewis et al. 1998 section 4).
+  Rng rng(seed);
+  for (Eigen::Index col = 0; col < v_.cols(); ++col) {
+    for (Eigen::Index row = 0; row < v_.rows(); ++row) {
+      v_(row, col) = rng.uniform(-config.initial_v_range, config.initial_v_range);
+    }
+  }
+  x_aug_(0) = 1.0;
+  sigma_aug_(0) = 1.0;
+}
+
+const Eigen::VectorXd& TwoLayerNet::evaluate(const Eigen::VectorXd& x) {
+  x_aug_(0) = 1.0;  // bias unit of the input layer
+  x_aug_.tail(x_aug_.size() - 1) = x;
+  hidden_pre_.noalias() = v_.transpose() * x_aug_;  // V^T x
+  for (Eigen::Index i = 0; i < hidden_pre_.size(); ++i) {
+    const double sig = 1.0 / (1.0 + std::exp(-hidden_pre_(i)));
+    sigma_aug_(i + 1) = sig;
+    hidden_grad_(i) = sig * (1.0 - sig);  // diagonal of sigma'
+  }
+  sigma_aug_(0) = 1.0;  // bias unit of the hidden layer
+  output_.noalias() = w_.transpose() * sigma_aug_;
+  return output_;
+}
+
+void TwoLayerNet::update(const Eigen::VectorXd& s, double dt_s) {
+  // Lewis, Jagannathan & Yesildirek 1998 (two-layer tuning with e-modification), Euler step:
+  //   W' = F sigma s^T - F sigma' V^T x s^T - kappa F ||s|| W
+  //   V' = G x (sigma'^T W s)^T - kappa G ||s|| V
+  // sigma' is (hidden+1) x hidden with a zero first row (the bias unit has no input). Both laws
+  // use the weights of evaluate(), so W s is formed before W changes.
+  const double s_norm = s.norm();
+  w_s_.noalias() = w_ * s;
+  // w_grad_ = sigma - sigma' V^T x (bias entry: 1 - 0).
+  w_grad_(0) = 1.0;
+  for (Eigen::Index i = 0; i < hidden_pre_.size(); ++i) {
+    w_grad_(i + 1) = sigma_aug_(i + 1) - hidden_grad_(i) * hidden_pre_(i);
+    hidden_grad_(i) *= w_s_(i + 1);  // now sigma'^T W s
+  }
+  const double f = config_.f_gain * dt_s;
+  const double g = config_.g_gain * dt_s;
+  w_ *= 1.0 - config_.kappa * f * s_norm;
+  w_.noalias() += f * w_grad_ * s.transpose();
+  v_ *= 1.0 - config_.kappa * g * s_norm;
+  v_.noalias() += g * x_aug_ * hidden_grad_.transpose();
+  // hidden_grad_ is rebuilt by the next evaluate().
+}
+
+double TwoLayerNet::robust_gain() const {
+  // ||Z||_F with Z = diag(W, V): the off-diagonal blocks are zero.
+  const double z_norm = std::sqrt(w_.squaredNorm() + v_.squaredNorm());
+  return config_.kz * (z_norm + config_.zb);
+}
+
+Eigen::VectorXd TwoLayerNet::robust_term(const Eigen::VectorXd& s) const {
+  return -robust_gain() * s;
+}
+
+}  // namespace fleetform::control
