@@ -1,0 +1,30 @@
+#pragma once
+// Chi-square distribution helpers for filter consistency checks (DESIGN.md section 5): the
+// average NEES of a d-dimensional state over N Monte Carlo runs satisfies N * mean ~ chi2(d N),
+// so its two-sided 95 % band is [chi2_quantile(0.025, dN) / N, chi2_quantile(0.975, dN) / N].
+
+namespace fleetform::slam {
+
+/// Regularised lower incomplete gamma P(a, x) = gamma(a, x) / Gamma(a), a > 0, x >= 0 (series
+/// for x < a + 1, Lentz continued fraction for Q = 1 - P otherwise; ~1e-14 accurate).
+double regularized_gamma_p(double a, double x);
+
+/// Chi-square CDF with `dof` degrees of freedom: P(dof/2, x/2).
+double chi2_cdf(double x, double dof);
+
+/// Chi-square quantile: x with chi2_cdf(x, dof) = p, for p in (0, 1). Wilson-Hilferty start,
+/// refined by safeguarded Newton steps on chi2_cdf (relative accuracy ~1e-12).
+double chi2_quantile(double p, double dof);
+
+/// Standard normal quantile (Acklam's rational approximation, |relative error| < 1.2e-9).
+double normal_quantile(double p);
+
+struct NeesBand {
+  double lower = 0.0;
+  double upper = 0.0;
+};
+/// Two-sided `confidence` band of the NEES averaged over `runs` independent runs of a
+/// `dof`-dimensional estimate: [chi2_q((1-c)/2, dof runs), chi2_q((1+c)/2, dof runs)] / runs.
+NeesBand average_nees_band(int dof, int runs, double confidence = 0.95);
+
+}  // namespace fleetform::slam

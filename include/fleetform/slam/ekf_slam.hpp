@@ -1,0 +1,88 @@
+#pragma once
+// EKF-SLAM of the leader (DESIGN.md section 5). State [x, y, theta, m1x, m1y, m2x, ...]; the mean
+// and the full covariance are preallocated for `max_landmarks` at construction, and predict() /
+// update() do not allocate.
+//
+// Cost: predict() is O(n) (only the robot block and the robot-map cross-covariance change);
+// every observation costs O(n) to associate and O(n^2) to fuse (H touches 5 columns, the Joseph
+// form is applied as rank-2 corrections, never as dense n x n products).
+#include <span>
+#include <vector>
+
+#include "fleetform/common/types.hpp"
+#include "fleetform/slam/sensors.hpp"
+#include "fleetform/slam/slam_config.hpp"
+
+namespace fleetform::slam {
+
+/// What one call of EkfSlam::update did with its observations.
+struct UpdateStats {
+  int updated = 0;    // fused into an existing landmark
+  int created = 0;    // initialised a new landmark
+  int discarded = 0;  // ambiguous (gate_chi2 < d^2 <= new_landmark_chi2), or degenerate range
+  int dropped = 0;    // would have been new, but the map is full (max_landmarks)
+};
+
+class EkfSlam {
+ public:
+  /// `config` must be valid (SlamConfig::validate). The initial pose covariance is
+  /// diag(initial_position_std^2, initial_position_std^2, initial_heading_std^2).
+  EkfSlam(const SlamConfig& config, double half_track_m, const Vec3& initial_pose);
+
+  /// Propagates the pose with the odometry reading over dt (motion_model, the exact arc). The
+  /// process noise is the wheel noise of the reading, diag((odometry_noise u_i)^2 +
+  /// odometry_noise_floor^2) for the measured rim speeds u_R,L, mapped through
+  /// d pose/d(v, omega) * d(v, omega)/d(u_R, u_L) -- the same model measure_odometry() draws from,
+  /// so call predict() once per odometry reading.
+  void predict(const OdometryReading& odometry, double dt_s);
+
+  /// Fuses one scan, observation by observation in the given order. Association: `known` uses
+  /// true_id; `nearest` takes the mapped landmark of smallest Mahalanobis distance d^2 (each map
+  /// entry at most once per scan), updates it if d^2 <= gate_chi2, creates a new landmark if
+  /// d^2 > new_landmark_chi2 (or the map is empty), and otherwise discards the observation.
+  UpdateStats update(std::span<const LandmarkObservation> observations);
+
+  Vec3 pose() const { return mean_.head<3>(); }
+  Mat3 pose_covariance() const { return cov_.topLeftCorner<3, 3>(); }
+  int landmark_count() const { return count_; }
+  int capacity() const { return capacity_; }
+  Vec2 landmark(int index) const { return mean_.segment<2>(3 + 2 * index); }
+  Mat2 landmark_covariance(int index) const {
+    return cov_.block<2, 2>(3 + 2 * index, 3 + 2 * index);
+  }
+  /// For evaluation only: the true id of the observation that created map entry `index`.
+  int landmark_true_id(int index) const { return true_ids_[static_cast<std::size_t>(index)]; }
+
+  /// Active part of the state (3 + 2 landmark_count()) and of its covariance.
+  int state_size() const { return 3 + 2 * count_; }
+  Eigen::Ref<const Eigen::VectorXd> mean() const { return mean_.head(state_size()); }
+  Eigen::Ref<const Eigen::MatrixXd> covariance() const {
+    return cov_.topLeftCorner(state_size(), state_size());
+  }
+  const SlamConfig& config() const { return config_; }
+
+ private:
+  /// d^2 of the innovation of observation z against map entry `index`.
+  double mahalanobis(const Vec2& z, int index) const;
+  /// EKF update of map entry `index` with observation z (Joseph form, O(n^2)).
+  void fuse(const Vec2& z, int index);
+  /// Appends a landmark initialised from z with the inverse-measurement Jacobians.
+  void add_landmark(const Vec2& z, int true_id);
+
+  SlamConfig config_;
+  double half_track_m_;
+  Mat2 meas_cov_;  // R = diag(range_noise^2, bearing_noise^2)
+  bool nearest_;
+  int capacity_;
+  int count_ = 0;
+  Eigen::VectorXd mean_;
+  Eigen::MatrixXd cov_;
+  std::vector<int> true_ids_;
+  std::vector<int> used_in_scan_;  // scan stamp per map entry (nearest: one use per scan)
+  int scan_ = 0;
+  Eigen::Matrix<double, Eigen::Dynamic, 2> work_w_;  // P H^T
+  Eigen::Matrix<double, Eigen::Dynamic, 2> work_k_;  // gain
+  Eigen::Matrix<double, Eigen::Dynamic, 2> work_c_;  // P H^T - K S / 2
+};
+
+}  // namespace fleetform::slam

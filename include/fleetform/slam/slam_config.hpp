@@ -1,0 +1,50 @@
+#pragma once
+// Configuration of the leader's EKF-SLAM (DESIGN.md section 5) and of its two sensors. Field names
+// are the scenario YAML keys under `leader.slam` (and `leader.slam.sensor`).
+#include <string>
+
+#include "fleetform/common/config_error.hpp"
+
+namespace fleetform::slam {
+
+/// Range-bearing landmark sensor (a 2-D lidar with landmark extraction). Landmarks closer than
+/// `range` and within +-fov_deg/2 of the heading are seen, each with independent Gaussian noise.
+struct RangeBearingSensorConfig {
+  double range = 6.0;              // m, maximum sensing range
+  double fov_deg = 360.0;          // deg, field of view centred on the heading, (0, 360]
+  double range_noise = 0.05;       // m, std of the range
+  double bearing_noise_deg = 1.0;  // deg, std of the bearing
+  double rate = 10.0;              // Hz, scans per second (the simulation loop schedules scans)
+
+  void validate(ConfigErrors& errors) const;
+};
+
+struct SlamConfig {
+  bool enabled = false;
+  /// "known": the sensor reports true landmark ids; "nearest": ids unknown, Mahalanobis nearest
+  /// neighbour with a chi-square gate.
+  std::string association = "known";
+  RangeBearingSensorConfig sensor;
+  /// Relative std of each wheel's measured speed: u_meas = u (1 + odometry_noise N(0,1)).
+  double odometry_noise = 0.05;
+  /// Absolute std floor of each wheel's rim speed (m/s), added in quadrature, so that a standing
+  /// robot (u = 0) is not modelled as perfectly certain of standing still.
+  double odometry_noise_floor = 1e-3;
+  /// Mahalanobis gate (2 dof): an observation whose nearest landmark has d^2 <= gate_chi2 updates
+  /// it. Default chi2_2(0.99) = 9.21.
+  double gate_chi2 = 9.21;
+  /// d^2 to every mapped landmark above this -> a new landmark. Observations with
+  /// gate_chi2 < d^2 <= new_landmark_chi2 are ambiguous and discarded (no duplicates of one
+  /// physical landmark). Default 25 (a correct association exceeds it with p = e^-12.5 ~ 4e-6).
+  double new_landmark_chi2 = 25.0;
+  /// Std of the initial pose estimate; 0 = the map frame is the start pose, known exactly.
+  double initial_position_std = 0.0;     // m, for x and y
+  double initial_heading_std_deg = 0.0;  // deg
+  /// Capacity of the map: the state and covariance are preallocated for this many landmarks;
+  /// further new landmarks are dropped (counted in UpdateStats::dropped).
+  int max_landmarks = 200;
+
+  void validate(ConfigErrors& errors) const;
+};
+
+}  // namespace fleetform::slam

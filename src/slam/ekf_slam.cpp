@@ -1,0 +1,205 @@
+#include "fleetform/slam/ekf_slam.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "fleetform/slam/models.hpp"
+
+namespace fleetform::slam {
+namespace {
+constexpr double kDegToRad = kPi / 180.0;
+// Ranges below this (m) make the bearing Jacobian singular; such observations are discarded.
+constexpr double kMinRange = 1e-6;
+}  // namespace
+
+EkfSlam::EkfSlam(const SlamConfig& config, double half_track_m, const Vec3& initial_pose)
+    : config_(config),
+      half_track_m_(half_track_m),
+      nearest_(config.association == "nearest"),
+      capacity_(config.max_landmarks) {
+  const double bearing_std = config.sensor.bearing_noise_deg * kDegToRad;
+  meas_cov_ << config.sensor.range_noise * config.sensor.range_noise, 0.0, 0.0,
+      bearing_std * bearing_std;
+  const int n_max = 3 + 2 * capacity_;
+  mean_ = Eigen::VectorXd::Zero(n_max);
+  cov_ = Eigen::MatrixXd::Zero(n_max, n_max);
+  mean_.head<3>() = initial_pose;
+  mean_(2) = wrap_angle(mean_(2));
+  const double sp = config.initial_position_std;
+  const double sh = config.initial_heading_std_deg * kDegToRad;
+  cov_(0, 0) = sp * sp;
+  cov_(1, 1) = sp * sp;
+  cov_(2, 2) = sh * sh;
+  true_ids_.assign(static_cast<std::size_t>(capacity_), -1);
+  used_in_scan_.assign(static_cast<std::size_t>(capacity_), -1);
+  work_w_.resize(n_max, 2);
+  work_k_.resize(n_max, 2);
+  work_c_.resize(n_max, 2);
+}
+
+void EkfSlam::predict(const OdometryReading& odometry, double dt_s) {
+  Mat3 F;     // J_pose_pose
+  Mat32 Gvw;  // J_pose_(v,omega)
+  const Vec3 next = motion_model(mean_.head<3>(), odometry.v, odometry.omega, dt_s, &F, &Gvw);
+  mean_.head<3>() = next;
+  mean_(2) = wrap_angle(mean_(2));
+
+  // Wheel noise of this reading (the model of measure_odometry), evaluated at the measured rim
+  // speeds, mapped to the pose: Q = G Sigma_u G^T with G = J_pose_vw * J_vw_u.
+  const double u_right = odometry.v + half_track_m_ * odometry.omega;
+  const double u_left = odometry.v - half_track_m_ * odometry.omega;
+  const double rel = config_.odometry_noise;
+  const double floor_sq = config_.odometry_noise_floor * config_.odometry_noise_floor;
+  const Vec2 wheel_var(rel * rel * u_right * u_right + floor_sq,
+                       rel * rel * u_left * u_left + floor_sq);
+  const Mat32 G = Gvw * body_from_wheel_jacobian(half_track_m_);
+  const Mat3 Q = G * wheel_var.asDiagonal() * G.transpose();
+
+  // P_rr <- F P_rr F^T + Q. P_rm <- F P_rm, P_mr = P_rm^T; P_mm untouched (O(n)).
+  const Mat3 P_rr = cov_.topLeftCorner<3, 3>();
+  Mat3 P_rr_next = F * P_rr * F.transpose() + Q;
+  cov_.topLeftCorner<3, 3>() = 0.5 * (P_rr_next + P_rr_next.transpose());
+  const int m = 2 * count_;
+  if (m > 0) {
+    // F = [[1, 0, a], [0, 1, b], [0, 0, 1]]: rows x and y of P_rm gain a and b times row theta.
+    const double a = F(0, 2);
+    const double b = F(1, 2);
+    auto rows = cov_.block(0, 3, 3, m);
+    rows.row(0) += a * rows.row(2);
+    rows.row(1) += b * rows.row(2);
+    cov_.block(3, 0, m, 3) = rows.transpose();
+  }
+}
+
+double EkfSlam::mahalanobis(const Vec2& z, int index) const {
+  const int L = 3 + 2 * index;
+  Mat23 H_r;
+  Mat2 H_m;
+  const Vec2 z_hat = range_bearing(mean_.head<3>(), mean_.segment<2>(L), &H_r, &H_m);
+  if (z_hat(0) < kMinRange) return std::numeric_limits<double>::infinity();
+  // S = H P H^T + R over the 5 columns H touches.
+  const Mat3 P_rr = cov_.topLeftCorner<3, 3>();
+  const Mat32 P_rl = cov_.block<3, 2>(0, L);
+  const Mat2 P_ll = cov_.block<2, 2>(L, L);
+  const Mat2 cross = H_r * P_rl * H_m.transpose();
+  const Mat2 S = H_r * P_rr * H_r.transpose() + cross + cross.transpose() +
+                 H_m * P_ll * H_m.transpose() + meas_cov_;
+  Vec2 nu = z - z_hat;
+  nu(1) = wrap_angle(nu(1));
+  return nu.dot(S.ldlt().solve(nu));
+}
+
+void EkfSlam::fuse(const Vec2& z, int index) {
+  const int n = state_size();
+  const int L = 3 + 2 * index;
+  Mat23 H_r;
+  Mat2 H_m;
+  const Vec2 z_hat = range_bearing(mean_.head<3>(), mean_.segment<2>(L), &H_r, &H_m);
+
+  // W = P H^T (n x 2), from the 5 columns H touches: O(n).
+  auto W = work_w_.topRows(n);
+  W.noalias() = cov_.block(0, 0, n, 3) * H_r.transpose();
+  W.noalias() += cov_.block(0, L, n, 2) * H_m.transpose();
+  Mat2 S = H_r * W.topRows<3>() + H_m * W.middleRows<2>(L) + meas_cov_;
+  S = 0.5 * (S + S.transpose());
+  const Mat2 S_inv = S.inverse();
+
+  auto K = work_k_.topRows(n);
+  K.noalias() = W * S_inv;
+  Vec2 nu = z - z_hat;
+  nu(1) = wrap_angle(nu(1));  // bearing innovation wrapped
+  mean_.head(n).noalias() += K * nu;
+  mean_(2) = wrap_angle(mean_(2));
+
+  // Joseph form (I - KH) P (I - KH)^T + K R K^T expanded with HP = W^T:
+  //   P - K W^T - W K^T + K S K^T = P - (K C^T + C K^T),  C = W - K S / 2,
+  // two n x 2 by 2 x n products: O(n^2), symmetric by construction; symmetrised below anyway.
+  auto C = work_c_.topRows(n);
+  C.noalias() = W;
+  C.noalias() -= 0.5 * (K * S);
+  auto P = cov_.topLeftCorner(n, n);
+  P.noalias() -= K * C.transpose();
+  P.noalias() -= C * K.transpose();
+  for (int j = 0; j < n; ++j) {
+    for (int i = j + 1; i < n; ++i) {
+      const double avg = 0.5 * (P(i, j) + P(j, i));
+      P(i, j) = avg;
+      P(j, i) = avg;
+    }
+  }
+}
+
+void EkfSlam::add_landmark(const Vec2& z, int true_id) {
+  const int n = state_size();
+  const int L = n;
+  Mat23 G_p;
+  Mat2 G_z;
+  mean_.segment<2>(L) = landmark_from_range_bearing(mean_.head<3>(), z, &G_p, &G_z);
+  // P_Lx = G_p P_rx for every existing column (robot and map); P_LL = G_p P_rr G_p^T + G_z R G_z^T.
+  cov_.block(L, 0, 2, n).noalias() = G_p * cov_.block(0, 0, 3, n);
+  cov_.block(0, L, n, 2) = cov_.block(L, 0, 2, n).transpose();
+  const Mat2 P_ll =
+      G_p * cov_.topLeftCorner<3, 3>() * G_p.transpose() + G_z * meas_cov_ * G_z.transpose();
+  cov_.block<2, 2>(L, L) = 0.5 * (P_ll + P_ll.transpose());
+  true_ids_[static_cast<std::size_t>(count_)] = true_id;
+  used_in_scan_[static_cast<std::size_t>(count_)] = scan_;
+  ++count_;
+}
+
+UpdateStats EkfSlam::update(std::span<const LandmarkObservation> observations) {
+  UpdateStats stats;
+  ++scan_;
+  for (const LandmarkObservation& obs : observations) {
+    const Vec2 z(obs.range_m, obs.bearing_rad);
+    if (!(obs.range_m > kMinRange)) {
+      ++stats.discarded;
+      continue;
+    }
+    int match = -1;
+    bool create = false;
+    if (!nearest_) {
+      for (int i = 0; i < count_; ++i) {
+        if (true_ids_[static_cast<std::size_t>(i)] == obs.true_id) {
+          match = i;
+          break;
+        }
+      }
+      create = match < 0;
+    } else {
+      double best = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < count_; ++i) {
+        if (used_in_scan_[static_cast<std::size_t>(i)] == scan_) continue;
+        const double d2 = mahalanobis(z, i);
+        if (d2 < best) {
+          best = d2;
+          match = i;
+        }
+      }
+      if (best > config_.gate_chi2) {
+        create = best > config_.new_landmark_chi2;
+        match = -1;
+      }
+    }
+    if (match >= 0) {
+      if ((mean_.segment<2>(3 + 2 * match) - mean_.head<2>()).norm() < kMinRange) {
+        ++stats.discarded;
+        continue;
+      }
+      fuse(z, match);
+      used_in_scan_[static_cast<std::size_t>(match)] = scan_;
+      ++stats.updated;
+    } else if (create) {
+      if (count_ >= capacity_) {
+        ++stats.dropped;
+      } else {
+        add_landmark(z, obs.true_id);
+        ++stats.created;
+      }
+    } else {
+      ++stats.discarded;
+    }
+  }
+  return stats;
+}
+
+}  // namespace fleetform::slam

@@ -1,0 +1,44 @@
+#include "fleetform/slam/slam_config.hpp"
+
+#include <cmath>
+
+namespace fleetform::slam {
+namespace {
+void require(ConfigErrors& errors, bool ok, const char* key, const char* message) {
+  if (!ok) errors.push_back({key, message});
+}
+}  // namespace
+
+void RangeBearingSensorConfig::validate(ConfigErrors& errors) const {
+  require(errors, std::isfinite(range) && range > 0.0, "range", "must be > 0 m");
+  require(errors, std::isfinite(fov_deg) && fov_deg > 0.0 && fov_deg <= 360.0, "fov_deg",
+          "must be in (0, 360] degrees");
+  require(errors, std::isfinite(range_noise) && range_noise > 0.0, "range_noise",
+          "must be > 0 m (the EKF needs a positive-definite measurement noise)");
+  require(errors, std::isfinite(bearing_noise_deg) && bearing_noise_deg > 0.0, "bearing_noise_deg",
+          "must be > 0 degrees (the EKF needs a positive-definite measurement noise)");
+  require(errors, std::isfinite(rate) && rate > 0.0, "rate", "must be > 0 Hz");
+}
+
+void SlamConfig::validate(ConfigErrors& errors) const {
+  require(errors, association == "known" || association == "nearest", "association",
+          "must be 'known' or 'nearest'");
+  const std::size_t first = errors.size();
+  sensor.validate(errors);
+  prefix_errors(errors, first, "sensor");
+  require(errors, std::isfinite(odometry_noise) && odometry_noise >= 0.0 && odometry_noise < 1.0,
+          "odometry_noise", "must be in [0, 1) (relative std of each wheel's speed)");
+  require(errors, std::isfinite(odometry_noise_floor) && odometry_noise_floor >= 0.0,
+          "odometry_noise_floor", "must be >= 0 m/s");
+  require(errors, std::isfinite(gate_chi2) && gate_chi2 > 0.0, "gate_chi2", "must be > 0");
+  require(errors, std::isfinite(new_landmark_chi2) && new_landmark_chi2 >= gate_chi2,
+          "new_landmark_chi2", "must be >= gate_chi2");
+  require(errors, std::isfinite(initial_position_std) && initial_position_std >= 0.0,
+          "initial_position_std", "must be >= 0 m");
+  require(errors, std::isfinite(initial_heading_std_deg) && initial_heading_std_deg >= 0.0,
+          "initial_heading_std_deg", "must be >= 0 degrees");
+  require(errors, max_landmarks >= 0 && max_landmarks <= 1000, "max_landmarks",
+          "must be in [0, 1000] (the covariance is preallocated for all of them)");
+}
+
+}  // namespace fleetform::slam
