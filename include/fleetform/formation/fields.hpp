@@ -1,0 +1,138 @@
+#pragma once
+// Potential fields of the followers (DESIGN.md section 4, paper eqs. 14-25 with corrected
+// gradients), evaluated on control points in (x, y) only. Every field u is minus the gradient of
+// the potential V given next to it, so tests can check u = -grad V by finite differences.
+//
+//   attraction  V = 1/2 K_c (R_ci - rho)^2              u = -K_c (R_ci - rho) (p_i - p_c)/R_ci
+//   pair        V = 1/2 K_a (L - R_ij)^2, R_ij <= L     u =  K_a (L - R_ij) (p_i - p_j)/R_ij
+//   leader      V = 1/2 K_l (f rho - R_ci)^2, R_ci < f rho
+//   obstacle    V = 1/2 K_o (r_o + delta - R)^2 inside the safety shell of a circle
+//   body        V = 1/2 K_b (D_ij - A_ij)^2, A_ij < D_ij = r_i + r_j + body_margin, on AXLE
+//               centres a_i (not control points); its velocity is applied to the control point.
+//               Why this is sound: under the look-ahead law the axle moves along its heading h with
+//               speed h.u, so a push u = k (a_i - a_j) changes |a_i - a_j| at the rate
+//               k (h.e)^2 |a_i - a_j| >= 0 -- the body distance never decreases because of it.
+//
+// Coincident points (R < kCoincident_m) have no gradient direction; a deterministic tie-break
+// direction derived from the robots' ids is used instead (opposite for the two robots of a pair),
+// so robots started at one point separate with finite, non-zero, non-NaN velocities.
+#include <cstdint>
+#include <span>
+
+#include "fleetform/common/rng.hpp"
+#include "fleetform/common/types.hpp"
+#include "fleetform/formation/formation_config.hpp"
+#include "fleetform/formation/neighbor_grid.hpp"
+
+namespace fleetform::formation {
+
+inline constexpr double kCoincident_m = 1e-9;
+
+struct CircleObstacle {
+  Vec2 center = Vec2::Zero();
+  double radius_m = 0.0;
+};
+
+// ---- Elementary kernels (one term each) --------------------------------------------------------
+
+/// Ring spring V = 1/2 k (|p - c| - rho)^2 and u = -grad_p V. `tie` (unit) is used when p ~ c.
+double ring_potential(const Vec2& p, const Vec2& c, double rho, double k);
+Vec2 ring_field(const Vec2& p, const Vec2& c, double rho, double k, const Vec2& tie);
+
+/// Shell repulsion V = 1/2 k (r0 - |p - c|)^2 for |p - c| < r0, else 0; u = -grad_p V points away
+/// from c. Pair repulsion (r0 = L), leader (r0 = f rho), obstacles (r0 = radius + delta) and body
+/// protection (r0 = D_ij) are all this kernel.
+double shell_potential(const Vec2& p, const Vec2& c, double r0, double k);
+Vec2 shell_field(const Vec2& p, const Vec2& c, double r0, double k, const Vec2& tie);
+
+/// Slot spring V = 1/2 k |p - s|^2, u = -k (p - s) (slot-assignment mode).
+double slot_potential(const Vec2& p, const Vec2& s, double k);
+Vec2 slot_field(const Vec2& p, const Vec2& s, double k);
+
+/// Deterministic unit tie-break directions: for robot `id` alone (centre, obstacle `salt`), and
+/// for the pair (i, j): pair_tie(i, j) == -pair_tie(j, i).
+Vec2 self_tie(int id, std::uint64_t salt);
+Vec2 pair_tie(int i, int j);
+
+/// v scaled down to norm max_speed if longer (the "sat" of DESIGN.md section 4).
+Vec2 saturate(const Vec2& v, double max_speed);
+
+/// Slot k of n at p_c + rho (cos(phi + 2 pi k/n), sin(phi + 2 pi k/n)).
+Vec2 slot_position(const Vec2& centre, double rho, double orientation_rad, int n, int k);
+
+// ---- The follower field ------------------------------------------------------------------------
+
+/// Everything the field of a follower needs besides the follower itself. All robots of the world
+/// share one id space (indices into control_points / axles); the grid must have been built on
+/// `control_points`. All spans are caller-owned and only read.
+struct FieldContext {
+  const FormationConfig* config = nullptr;
+  double target_radius_m = 0.0;          // rho = target_radius(config->spacing, group_size)
+  int group_size = 0;                    // n, used for slot positions
+  Vec2 centre = Vec2::Zero();            // p_c, the formation centre (leader's control point)
+  Vec2 centre_velocity = Vec2::Zero();   // dp_c/dt, feed-forward
+  std::span<const Vec2> control_points;  // all robots, by id (what `grid` was built on)
+  std::span<const Vec2> axles;           // axle centres, by id
+  /// Body radius by id; 0 = no body (a virtual leader). Empty: every robot has body_radius_m.
+  std::span<const double> body_radii_m;
+  double body_radius_m = 0.55;
+  /// 1 if the robot takes part in pair repulsion (followers of any group), 0 if not (leaders:
+  /// the centre has its own leader term). Empty: every robot takes part.
+  std::span<const std::uint8_t> pair_repulsive;
+  const NeighborGrid* grid = nullptr;
+  std::span<const CircleObstacle> obstacles;
+  /// Largest look-ahead d of any robot: bodies closer than D_ij are found by querying control
+  /// points within |q - a_self| + d_max + D_max of the evaluation point q, whatever S_r is
+  /// (contact is always sensed; S_r limits only the formation's pair repulsion).
+  double max_lookahead_m = 0.8;
+};
+
+/// The field terms of one follower, each in m/s.
+struct FieldTerms {
+  Vec2 attraction = Vec2::Zero();
+  Vec2 repulsion = Vec2::Zero();
+  Vec2 leader = Vec2::Zero();
+  Vec2 obstacle = Vec2::Zero();
+  Vec2 body = Vec2::Zero();
+  Vec2 sum() const { return attraction + repulsion + leader + obstacle + body; }
+};
+
+/// Field of follower `self_id` evaluated at the point q (its control point in `direct` mode, its
+/// virtual point in `virtual_point` mode), with its axle centre `axle` for the body term.
+/// Neighbours: robots j != self_id whose true control point is within S_r of q (pair repulsion,
+/// only those with R_ij <= L contribute) and any robot whose body is within protection distance.
+/// slot < 0: ring attraction (paper eq. 19); slot >= 0: attraction to that slot (fixed
+/// orientation mode). With config->sensing_noise > 0 and noise != nullptr, every relative
+/// position measurement (neighbours, centre) gets independent N(0, sigma^2 I) noise.
+FieldTerms follower_field(const FieldContext& ctx, int self_id, const Vec2& q, const Vec2& axle,
+                          int slot = -1, Rng* noise = nullptr);
+
+/// Desired point velocity dp_d = sat(dp_c + sum of the field terms, max_speed).
+Vec2 desired_point_velocity(const FieldContext& ctx, int self_id, const Vec2& q, const Vec2& axle,
+                            int slot = -1, Rng* noise = nullptr);
+
+/// The same for a whole group: out[k] is the desired velocity of follower follower_ids[k],
+/// evaluated at eval_points[k] (empty span: at its own control point = `direct` mode) with slot
+/// slots[k] (empty span: ring attraction). `out` must have follower_ids.size() elements.
+/// No allocation.
+void desired_point_velocities(const FieldContext& ctx, std::span<const int> follower_ids,
+                              std::span<const Vec2> eval_points, std::span<const int> slots,
+                              std::span<Vec2> out, Rng* noise = nullptr);
+
+/// Potential whose negative gradient w.r.t. q is attraction + repulsion + leader + obstacle of
+/// follower_field (noise-free). Used by the finite-difference tests.
+double follower_potential(const FieldContext& ctx, int self_id, const Vec2& q, int slot = -1);
+/// Body-protection potential as a function of the follower's axle centre: -grad_axle of it is
+/// the `body` term (when q = the follower's control point, or its neighbour set covers the bodies).
+double body_potential(const FieldContext& ctx, int self_id, const Vec2& q, const Vec2& axle);
+
+// ---- Slot assignment (fixed_orientation mode) --------------------------------------------------
+
+/// Assigns slots 0..n-1 (n = points.size()) to points: both are ordered by angle around the
+/// centre and the cyclic shift with the least sum of squared distances is chosen, so the
+/// assignment keeps the robots' angular order (no crossing paths). O(n^2) -- call once at start.
+/// out[k] = slot of points[k].
+void assign_slots(std::span<const Vec2> points, const Vec2& centre, double rho,
+                  double orientation_rad, std::span<int> out);
+
+}  // namespace fleetform::formation

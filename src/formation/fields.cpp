@@ -1,0 +1,268 @@
+#include "fleetform/formation/fields.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <numeric>
+#include <vector>
+
+namespace fleetform::formation {
+
+namespace {
+
+std::uint64_t splitmix64(std::uint64_t z) {
+  z += 0x9E3779B97F4A7C15ULL;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+Vec2 unit_from_hash(std::uint64_t h) {
+  const double angle = 2.0 * kPi * static_cast<double>(h >> 11) * 0x1.0p-53;
+  return {std::cos(angle), std::sin(angle)};
+}
+
+double body_radius_of(const FieldContext& ctx, int id) {
+  return ctx.body_radii_m.empty() ? ctx.body_radius_m
+                                  : ctx.body_radii_m[static_cast<std::size_t>(id)];
+}
+
+bool pair_repulsive(const FieldContext& ctx, int id) {
+  return ctx.pair_repulsive.empty() || ctx.pair_repulsive[static_cast<std::size_t>(id)] != 0;
+}
+
+// Query radius around q that covers both the sensing range and every body that could be within
+// protection distance of this follower's body (see FieldContext::max_lookahead_m).
+double query_radius(const FieldContext& ctx, const Vec2& q, const Vec2& axle, double own_radius) {
+  const FormationConfig& cfg = *ctx.config;
+  const double reach =
+      (q - axle).norm() + ctx.max_lookahead_m + own_radius + ctx.body_radius_m + cfg.body_margin;
+  return std::max(cfg.sensing_range, own_radius > 0.0 ? reach : 0.0);
+}
+
+Vec2 attraction_target_field(const FieldContext& ctx, int self_id, const Vec2& q,
+                             const Vec2& centre, int slot) {
+  const FormationConfig& cfg = *ctx.config;
+  if (slot >= 0) {
+    const Vec2 s =
+        slot_position(centre, ctx.target_radius_m, cfg.orientation, ctx.group_size, slot);
+    return slot_field(q, s, cfg.attraction_gain);
+  }
+  return ring_field(q, centre, ctx.target_radius_m, cfg.attraction_gain, self_tie(self_id, 0));
+}
+
+double attraction_target_potential(const FieldContext& ctx, const Vec2& q, int slot) {
+  const FormationConfig& cfg = *ctx.config;
+  if (slot >= 0) {
+    const Vec2 s =
+        slot_position(ctx.centre, ctx.target_radius_m, cfg.orientation, ctx.group_size, slot);
+    return slot_potential(q, s, cfg.attraction_gain);
+  }
+  return ring_potential(q, ctx.centre, ctx.target_radius_m, cfg.attraction_gain);
+}
+
+}  // namespace
+
+double ring_potential(const Vec2& p, const Vec2& c, double rho, double k) {
+  const double e = (p - c).norm() - rho;
+  return 0.5 * k * e * e;  // paper eq. 14
+}
+
+Vec2 ring_field(const Vec2& p, const Vec2& c, double rho, double k, const Vec2& tie) {
+  const Vec2 d = p - c;
+  const double r = d.norm();
+  if (r < kCoincident_m) return k * rho * tie;  // limit of eq. 19 along the tie direction
+  return -k * (r - rho) / r * d;                // paper eq. 19 in (x, y)
+}
+
+double shell_potential(const Vec2& p, const Vec2& c, double r0, double k) {
+  const double r = (p - c).norm();
+  if (r >= r0) return 0.0;
+  const double e = r0 - r;
+  return 0.5 * k * e * e;  // paper eq. 21
+}
+
+Vec2 shell_field(const Vec2& p, const Vec2& c, double r0, double k, const Vec2& tie) {
+  const Vec2 d = p - c;
+  const double r = d.norm();
+  if (r >= r0) return Vec2::Zero();
+  if (r < kCoincident_m) return k * r0 * tie;
+  // Corrected eq. 25: one term, pointing away from c ((p - c) . u > 0).
+  return k * (r0 - r) / r * d;
+}
+
+double slot_potential(const Vec2& p, const Vec2& s, double k) {
+  return 0.5 * k * (p - s).squaredNorm();
+}
+
+Vec2 slot_field(const Vec2& p, const Vec2& s, double k) {
+  return -k * (p - s);
+}
+
+Vec2 self_tie(int id, std::uint64_t salt) {
+  return unit_from_hash(splitmix64(static_cast<std::uint64_t>(static_cast<std::uint32_t>(id)) *
+                                       0xD1B54A32D192ED03ULL ^
+                                   splitmix64(salt)));
+}
+
+Vec2 pair_tie(int i, int j) {
+  const auto lo = static_cast<std::uint64_t>(static_cast<std::uint32_t>(std::min(i, j)));
+  const auto hi = static_cast<std::uint64_t>(static_cast<std::uint32_t>(std::max(i, j)));
+  const Vec2 dir = unit_from_hash(splitmix64((lo << 32) ^ hi ^ 0xA5A5A5A5ULL));
+  return i <= j ? dir : Vec2(-dir);
+}
+
+Vec2 saturate(const Vec2& v, double max_speed) {
+  const double speed = v.norm();
+  if (speed <= max_speed || !(speed > 0.0)) return v;
+  return v * (max_speed / speed);
+}
+
+Vec2 slot_position(const Vec2& centre, double rho, double orientation_rad, int n, int k) {
+  const double angle = orientation_rad + 2.0 * kPi * k / std::max(n, 1);
+  return centre + rho * Vec2(std::cos(angle), std::sin(angle));
+}
+
+FieldTerms follower_field(const FieldContext& ctx, int self_id, const Vec2& q, const Vec2& axle,
+                          int slot, Rng* noise) {
+  assert(ctx.config != nullptr && ctx.grid != nullptr);
+  const FormationConfig& cfg = *ctx.config;
+  const double sigma = cfg.sensing_noise;
+  const bool noisy = noise != nullptr && sigma > 0.0;
+  auto measurement_noise = [&]() -> Vec2 {
+    if (!noisy) return Vec2::Zero();
+    const double nx = noise->normal(0.0, sigma);
+    const double ny = noise->normal(0.0, sigma);
+    return {nx, ny};
+  };
+
+  FieldTerms terms;
+  // Centre: measured relative to q like any neighbour (the leader is sensed).
+  const Vec2 centre = ctx.centre + measurement_noise();
+  terms.attraction = attraction_target_field(ctx, self_id, q, centre, slot);
+  terms.leader = shell_field(q, centre, cfg.leader_safety_fraction * ctx.target_radius_m,
+                             cfg.leader_repulsion_gain, self_tie(self_id, 0));
+
+  const double own_radius = body_radius_of(ctx, self_id);
+  // Obstacles are known circles (map), not measured: control point kept delta off the surface,
+  // and the body disc kept body_margin off it.
+  for (std::size_t k = 0; k < ctx.obstacles.size(); ++k) {
+    const CircleObstacle& o = ctx.obstacles[k];
+    terms.obstacle += shell_field(q, o.center, o.radius_m + cfg.obstacle_safety_distance,
+                                  cfg.obstacle_repulsion_gain, self_tie(self_id, k + 1));
+    if (own_radius > 0.0) {
+      terms.body += shell_field(axle, o.center, o.radius_m + own_radius + cfg.body_margin,
+                                cfg.body_repulsion_gain, self_tie(self_id, k + 1));
+    }
+  }
+
+  const double sensing2 = cfg.sensing_range * cfg.sensing_range;
+  const double spacing = cfg.spacing;
+  ctx.grid->for_each_within(q, query_radius(ctx, q, axle, own_radius), [&](int j, const Vec2& pj) {
+    if (j == self_id) return;
+    const Vec2 n = measurement_noise();  // one measurement of robot j's position
+    if (pair_repulsive(ctx, j) && (pj - q).squaredNorm() <= sensing2) {
+      terms.repulsion += shell_field(q, pj + n, spacing, cfg.repulsion_gain, pair_tie(self_id, j));
+    }
+    const double rj = body_radius_of(ctx, j);
+    if (own_radius > 0.0 && rj > 0.0) {
+      const Vec2 aj = ctx.axles[static_cast<std::size_t>(j)] + n;
+      terms.body += shell_field(axle, aj, own_radius + rj + cfg.body_margin,
+                                cfg.body_repulsion_gain, pair_tie(self_id, j));
+    }
+  });
+  return terms;
+}
+
+Vec2 desired_point_velocity(const FieldContext& ctx, int self_id, const Vec2& q, const Vec2& axle,
+                            int slot, Rng* noise) {
+  const FieldTerms terms = follower_field(ctx, self_id, q, axle, slot, noise);
+  return saturate(ctx.centre_velocity + terms.sum(), ctx.config->max_speed);
+}
+
+void desired_point_velocities(const FieldContext& ctx, std::span<const int> follower_ids,
+                              std::span<const Vec2> eval_points, std::span<const int> slots,
+                              std::span<Vec2> out, Rng* noise) {
+  assert(out.size() == follower_ids.size());
+  assert(eval_points.empty() || eval_points.size() == follower_ids.size());
+  assert(slots.empty() || slots.size() == follower_ids.size());
+  for (std::size_t k = 0; k < follower_ids.size(); ++k) {
+    const int id = follower_ids[k];
+    const auto i = static_cast<std::size_t>(id);
+    const Vec2& q = eval_points.empty() ? ctx.control_points[i] : eval_points[k];
+    const int slot = slots.empty() ? -1 : slots[k];
+    out[k] = desired_point_velocity(ctx, id, q, ctx.axles[i], slot, noise);
+  }
+}
+
+double follower_potential(const FieldContext& ctx, int self_id, const Vec2& q, int slot) {
+  const FormationConfig& cfg = *ctx.config;
+  double v = attraction_target_potential(ctx, q, slot);
+  v += shell_potential(q, ctx.centre, cfg.leader_safety_fraction * ctx.target_radius_m,
+                       cfg.leader_repulsion_gain);
+  for (const CircleObstacle& o : ctx.obstacles) {
+    v += shell_potential(q, o.center, o.radius_m + cfg.obstacle_safety_distance,
+                         cfg.obstacle_repulsion_gain);
+  }
+  const double sensing2 = cfg.sensing_range * cfg.sensing_range;
+  ctx.grid->for_each_within(q, cfg.sensing_range, [&](int j, const Vec2& pj) {
+    if (j == self_id || !pair_repulsive(ctx, j) || (pj - q).squaredNorm() > sensing2) return;
+    v += shell_potential(q, pj, cfg.spacing, cfg.repulsion_gain);
+  });
+  return v;
+}
+
+double body_potential(const FieldContext& ctx, int self_id, const Vec2& q, const Vec2& axle) {
+  const FormationConfig& cfg = *ctx.config;
+  const double own_radius = body_radius_of(ctx, self_id);
+  if (own_radius <= 0.0) return 0.0;
+  double v = 0.0;
+  for (const CircleObstacle& o : ctx.obstacles) {
+    v += shell_potential(axle, o.center, o.radius_m + own_radius + cfg.body_margin,
+                         cfg.body_repulsion_gain);
+  }
+  ctx.grid->for_each_within(q, query_radius(ctx, q, axle, own_radius), [&](int j, const Vec2&) {
+    const double rj = body_radius_of(ctx, j);
+    if (j == self_id || rj <= 0.0) return;
+    v += shell_potential(axle, ctx.axles[static_cast<std::size_t>(j)],
+                         own_radius + rj + cfg.body_margin, cfg.body_repulsion_gain);
+  });
+  return v;
+}
+
+void assign_slots(std::span<const Vec2> points, const Vec2& centre, double rho,
+                  double orientation_rad, std::span<int> out) {
+  const std::size_t n = points.size();
+  assert(out.size() == n);
+  if (n == 0) return;
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::vector<double> angle(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 d = points[k] - centre;
+    angle[k] = wrap_angle(std::atan2(d.y(), d.x()) - orientation_rad);
+  }
+  // Stable: ties (e.g. coincident starts) keep index order, so the result is deterministic.
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return angle[a] < angle[b]; });
+  const int count = static_cast<int>(n);
+  double best_cost = 0.0;
+  std::size_t best_shift = 0;
+  for (std::size_t shift = 0; shift < n; ++shift) {
+    double cost = 0.0;
+    for (std::size_t m = 0; m < n; ++m) {
+      const int slot = static_cast<int>((m + shift) % n);
+      cost += (points[order[m]] - slot_position(centre, rho, orientation_rad, count, slot))
+                  .squaredNorm();
+    }
+    if (shift == 0 || cost < best_cost) {
+      best_cost = cost;
+      best_shift = shift;
+    }
+  }
+  for (std::size_t m = 0; m < n; ++m) {
+    out[order[m]] = static_cast<int>((m + best_shift) % n);
+  }
+}
+
+}  // namespace fleetform::formation
