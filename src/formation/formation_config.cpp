@@ -145,7 +145,9 @@ void validate_geometry(const FormationConfig& config, int followers, double body
   }
   // Followers are only neighbours of each other when there are at least two of them.
   const double follower_gap = 2.0 * body_radius_m + margin;
-  if (followers >= 2 && spacing < follower_gap) {
+  // A small tolerance admits spacings exactly at the bound (1.2 vs 2*0.55 + 0.1 in floating point).
+  constexpr double kTolerance = 1e-9;
+  if (followers >= 2 && spacing < follower_gap - kTolerance) {
     errors.push_back(
         {"spacing",
          format("spacing L = {} m cannot fit the robots: two neighbouring followers' bodies "
@@ -158,7 +160,7 @@ void validate_geometry(const FormationConfig& config, int followers, double body
   if (leader_body_radius_m > 0.0) {
     const double rho = target_radius(spacing, followers);
     const double leader_gap = body_radius_m + leader_body_radius_m + margin;
-    if (rho < leader_gap) {
+    if (rho < leader_gap - kTolerance) {
       errors.push_back(
           {"spacing",
            format("spacing L = {} m with {} followers gives a target radius rho = {} m "
