@@ -1,0 +1,146 @@
+// Control-area throughput: one control step = kinematic law + dynamic controller + 10 RK4 physics
+// sub-steps (1 ms physics, 10 ms control) for one robot tracking a 3 m circle at 0.5 m/s under
+// friction and a disturbance; and the plant RK4 step alone.
+// items_per_second = control steps (resp. RK4 steps) per wall-second.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <string>
+
+#include "fleetform/control/dynamic_controller.hpp"
+#include "fleetform/control/kinematic_law.hpp"
+#include "fleetform/model/plant.hpp"
+
+namespace {
+using namespace fleetform;
+
+constexpr double kPhysicsDt = 0.001;
+constexpr int kSubsteps = 10;
+
+reference::Reference circle(double t) {
+  const double radius = 3.0, w = 0.5 / radius, c = std::cos(w * t), s = std::sin(w * t);
+  reference::Reference r;
+  r.point = radius * Vec2(c, s);
+  r.point_velocity = radius * w * Vec2(-s, c);
+  r.point_acceleration = -radius * w * w * Vec2(c, s);
+  r.point_jerk = radius * w * w * w * Vec2(s, -c);
+  return r;
+}
+
+model::RobotParams plant_params() {
+  model::RobotParams p;
+  p.friction = {2.0, 1.0, 0.01};
+  p.disturbance = {1.0, 0.5};
+  return p;
+}
+
+// The ideal `kinematic` robot: pose advanced exactly along the arc with (v, w) held.
+model::RobotState arc_step(model::RobotState s, double dt) {
+  if (std::abs(s.omega) < 1e-12) {
+    s.x += s.v * std::cos(s.theta) * dt;
+    s.y += s.v * std::sin(s.theta) * dt;
+    return s;
+  }
+  const double theta1 = s.theta + s.omega * dt, k = s.v / s.omega;
+  s.x += k * (std::sin(theta1) - std::sin(s.theta));
+  s.y -= k * (std::cos(theta1) - std::cos(s.theta));
+  s.theta = theta1;
+  return s;
+}
+
+void BM_ControlStep(benchmark::State& bench, const std::string& type, const std::string& law) {
+  const model::RobotParams plant = plant_params();
+  const model::DisturbancePhases phases{0.0, 1.0};
+  control::KinematicLawConfig law_config;
+  law_config.type = law;
+  control::DynamicControllerConfig config;
+  config.type = type;
+  control::ControllerModel model;
+  model.nominal = plant;
+  auto controller = control::make_controller(config, model, 1);
+  model::RobotState state{3.0, -0.8, kPi / 2.0, 0.0, 0.0};
+  double t = 0.0;
+  for (auto _ : bench) {
+    control::ControlInput in;
+    in.t_s = t;
+    in.dt_s = kSubsteps * kPhysicsDt;
+    in.state = state;
+    in.reference = circle(t);
+    in.command = control::kinematic_command(law_config, plant.lookahead, state, in.reference);
+    const control::ControlOutput out = controller->compute(in);
+    if (out.sets_velocity) {
+      state.v = out.velocity.x();
+      state.omega = out.velocity.y();
+      for (int i = 0; i < kSubsteps; ++i) state = arc_step(state, kPhysicsDt);
+    } else {
+      const Vec2 tau = model::saturate_torques(out.wheel_torques, plant.max_wheel_torque);
+      for (int i = 0; i < kSubsteps; ++i) {
+        state = model::rk4_step(plant, phases, state, tau, t + i * kPhysicsDt, kPhysicsDt);
+      }
+    }
+    t += kSubsteps * kPhysicsDt;
+    benchmark::DoNotOptimize(state);
+  }
+  bench.SetItemsProcessed(bench.iterations());
+}
+
+BENCHMARK_CAPTURE(BM_ControlStep, kinematic, std::string("kinematic"), std::string("lookahead"));
+BENCHMARK_CAPTURE(BM_ControlStep, pd, std::string("pd"), std::string("lookahead"));
+BENCHMARK_CAPTURE(BM_ControlStep, computed_torque, std::string("computed_torque"),
+                  std::string("lookahead"));
+BENCHMARK_CAPTURE(BM_ControlStep, nn_velocity, std::string("nn_velocity"),
+                  std::string("lookahead"));
+BENCHMARK_CAPTURE(BM_ControlStep, nn_point, std::string("nn_point"), std::string("lookahead"));
+BENCHMARK_CAPTURE(BM_ControlStep, open_loop, std::string("open_loop"), std::string("lookahead"));
+BENCHMARK_CAPTURE(BM_ControlStep, backstepping_pd, std::string("pd"), std::string("backstepping"));
+BENCHMARK_CAPTURE(BM_ControlStep, backstepping_nn_velocity, std::string("nn_velocity"),
+                  std::string("backstepping"));
+
+// The controller alone (no physics), to separate its cost from the plant's.
+void BM_ControllerOnly(benchmark::State& bench, const std::string& type) {
+  control::DynamicControllerConfig config;
+  config.type = type;
+  control::ControllerModel model;
+  auto controller = control::make_controller(config, model, 1);
+  control::ControlInput in;
+  in.state = model::RobotState{3.0, -0.8, 1.5, 0.4, 0.1};
+  in.reference = circle(0.3);
+  in.command = control::kinematic_command({}, 0.8, in.state, in.reference);
+  for (auto _ : bench) {
+    benchmark::DoNotOptimize(controller->compute(in));
+  }
+  bench.SetItemsProcessed(bench.iterations());
+}
+BENCHMARK_CAPTURE(BM_ControllerOnly, pd, std::string("pd"));
+BENCHMARK_CAPTURE(BM_ControllerOnly, nn_velocity, std::string("nn_velocity"));
+BENCHMARK_CAPTURE(BM_ControllerOnly, nn_point, std::string("nn_point"));
+
+void BM_KinematicLaw(benchmark::State& bench, const std::string& law) {
+  control::KinematicLawConfig config;
+  config.type = law;
+  const model::RobotState state{3.0, -0.8, 1.5, 0.4, 0.1};
+  const reference::Reference ref = circle(0.3);
+  for (auto _ : bench) {
+    benchmark::DoNotOptimize(control::kinematic_command(config, 0.8, state, ref));
+  }
+  bench.SetItemsProcessed(bench.iterations());
+}
+BENCHMARK_CAPTURE(BM_KinematicLaw, lookahead, std::string("lookahead"));
+BENCHMARK_CAPTURE(BM_KinematicLaw, backstepping, std::string("backstepping"));
+
+void BM_PlantRk4Step(benchmark::State& bench) {
+  const model::RobotParams plant = plant_params();
+  const model::DisturbancePhases phases{0.0, 1.0};
+  model::RobotState state{3.0, -0.8, kPi / 2.0, 0.1, 0.05};
+  const Vec2 tau(0.3, 0.2);
+  double t = 0.0;
+  for (auto _ : bench) {
+    state = model::rk4_step(plant, phases, state, tau, t, kPhysicsDt);
+    t += kPhysicsDt;
+    benchmark::DoNotOptimize(state);
+  }
+  bench.SetItemsProcessed(bench.iterations());
+}
+BENCHMARK(BM_PlantRk4Step);
+
+}  // namespace
