@@ -29,6 +29,10 @@ struct FormationSample {
 /// once it has grown to n). n = 1: no spacing (error 0); n = 2: the one pair; n >= 3: the n pairs
 /// of consecutive followers in angle around the centre.
 struct FormationMeasure {
+  FormationMeasure() = default;
+  FormationMeasure(double target_radius, double spacing, double tolerance = 0.05)
+      : target_radius_m(target_radius), spacing_m(spacing), tolerance_fraction(tolerance) {}
+
   double target_radius_m = 0.0;
   double spacing_m = 0.0;
   double tolerance_fraction = 0.05;  // DESIGN.md section 6: 5 %
