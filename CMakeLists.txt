@@ -53,6 +53,15 @@ fleetform_area(control DEPS fleetform_model fleetform_reference)
 fleetform_area(formation DEPS fleetform_common)
 fleetform_area(slam DEPS fleetform_common)
 fleetform_area(scenario DEPS fleetform_reference fleetform_model fleetform_control fleetform_formation fleetform_slam yaml-cpp)
+file(GLOB builtin_scenario_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.yaml)
+set(builtin_scenarios_cpp ${PROJECT_BINARY_DIR}/generated/builtin_scenarios.cpp)
+add_custom_command(
+  OUTPUT ${builtin_scenarios_cpp}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${builtin_scenarios_cpp} -DSCENARIO_DIR=${PROJECT_SOURCE_DIR}/scenarios
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_scenarios.cmake
+  DEPENDS ${builtin_scenario_files} ${PROJECT_SOURCE_DIR}/cmake/embed_scenarios.cmake
+  COMMENT "Embedding built-in scenarios")
+target_sources(fleetform_scenario PRIVATE ${builtin_scenarios_cpp})
 fleetform_area(io DEPS fleetform_common nlohmann_json::nlohmann_json fmt::fmt)
 fleetform_area(plot DEPS fleetform_common nlohmann_json::nlohmann_json yaml-cpp fmt::fmt PkgConfig::PLPLOT)
 fleetform_area(sim DEPS fleetform_scenario fleetform_io fleetform_plot nlohmann_json::nlohmann_json fmt::fmt)

@@ -1,0 +1,142 @@
+#pragma once
+// A scenario: everything one run needs, as plain data (DESIGN.md section 6). Loaded from YAML by
+// load_scenario(), which resolves defaults and per-robot overrides and validates every field.
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "fleetform/common/config_error.hpp"
+#include "fleetform/common/types.hpp"
+#include "fleetform/control/dynamic_controller.hpp"
+#include "fleetform/control/kinematic_law.hpp"
+#include "fleetform/formation/formation_config.hpp"
+#include "fleetform/model/robot_params.hpp"
+#include "fleetform/reference/path.hpp"
+#include "fleetform/slam/slam_config.hpp"
+
+namespace fleetform::scenario {
+
+struct TimeSteps {
+  double physics = 0.001;  // s, RK4 step of the true plant
+  double control = 0.01;   // s, control period (torques held in between)
+  double log = 0.05;       // s, period of the rows in the CSV files
+  void validate(ConfigErrors& errors) const;
+};
+
+/// Cascade settings of one robot: kinematic law + dynamic controller (DESIGN.md section 3).
+struct ControlConfig {
+  control::KinematicLawConfig kinematic;
+  control::DynamicControllerConfig dynamic;
+  /// What `computed_torque` believes about the dynamics: starts as the robot's true parameters;
+  /// keys given here override them (e.g. `nominal: {mass: 15}` is a 50 % mass error).
+  model::RobotParams nominal;
+};
+
+/// One physical robot as the scenario describes it, with defaults and overrides resolved.
+struct RobotSpec {
+  std::string name;
+  Vec3 start = Vec3::Zero();  // x, y, theta of the axle centre
+  model::RobotParams params;
+  ControlConfig control;
+  std::optional<reference::PathConfig> path;  // standalone robots and the leader; followers: none
+};
+
+struct LeaderSpec {
+  std::string type = "robot";  // robot | virtual
+  RobotSpec robot;             // for `virtual`, only start and path are used
+  slam::SlamConfig slam;
+};
+
+struct Obstacle {
+  Vec2 center = Vec2::Zero();
+  double radius = 0.5;
+};
+
+struct LandmarkField {  // seeded generation of landmarks in a rectangle (added to `landmarks`)
+  int count = 0;
+  Vec2 min_corner = Vec2::Zero();
+  Vec2 max_corner = Vec2::Zero();
+  double min_separation = 1.0;
+};
+
+struct World {
+  std::vector<Vec2> landmarks;
+  LandmarkField generate_landmarks;
+  std::vector<Obstacle> obstacles;
+};
+
+/// Copies of the whole formation (leader, its path and followers) laid out on a grid: a fleet of
+/// several formations ("formations of formations"), e.g. 250 squads of 4 = 1,000 followers.
+struct Squads {
+  int count = 1;
+  int columns = 1;
+  Vec2 offset = Vec2(12.0, 12.0);  // m between neighbouring copies (x: along a row, y: across)
+};
+
+struct OutputOptions {
+  bool plots = true;
+  bool replay = true;
+  bool robots_csv = true;
+};
+
+struct Scenario {
+  std::string name = "unnamed";
+  std::string description;
+  double duration = 60.0;  // s
+  std::uint64_t seed = 1;
+  TimeSteps dt;
+  model::RobotParams robot;  // defaults for every robot
+  ControlConfig control;     // defaults for every robot
+  std::optional<LeaderSpec> leader;
+  std::vector<RobotSpec> followers;
+  formation::FormationConfig formation;
+  std::vector<RobotSpec> robots;  // standalone robots (no formation), each with its own path
+  Squads squads;
+  World world;
+  OutputOptions output;
+};
+
+/// A problem found while loading, with its place in the file.
+struct Diagnostic {
+  std::string file;
+  int line = 0;    // 1-based; 0 when unknown
+  int column = 0;  // 1-based
+  std::string key; // full key path, e.g. "followers[2].mass"
+  std::string message;
+  std::string to_string() const;  // "file:line:column: key: message"
+};
+
+/// Thrown by load_scenario with every problem found in one pass.
+class ScenarioError : public std::runtime_error {
+ public:
+  explicit ScenarioError(std::vector<Diagnostic> diagnostics);
+  const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
+
+ private:
+  std::vector<Diagnostic> diagnostics_;
+};
+
+/// Parses, resolves and validates YAML text. `file` names the source in messages.
+/// Returns the scenario, or throws ScenarioError listing every problem.
+Scenario parse_scenario(const std::string& yaml_text, const std::string& file);
+/// Reads a file, or a built-in scenario when `name_or_path` names one and no such file exists.
+Scenario load_scenario(const std::string& name_or_path);
+/// Like parse_scenario but returns the diagnostics instead of throwing (empty = valid).
+std::vector<Diagnostic> check_scenario(const std::string& yaml_text, const std::string& file);
+
+/// The fully resolved scenario as YAML (every default filled in); parse_scenario of it gives back
+/// the same scenario.
+std::string to_yaml(const Scenario& scenario);
+
+struct BuiltinScenario {
+  std::string name;
+  std::string description;
+  std::string yaml;
+};
+const std::vector<BuiltinScenario>& builtin_scenarios();
+const BuiltinScenario* find_builtin(const std::string& name);
+inline constexpr const char* kDefaultScenario = "paper-fig6";
+
+}  // namespace fleetform::scenario

@@ -1,0 +1,433 @@
+// Scenario loading: YAML -> resolved, validated Scenario, with every problem reported at its line
+// and column in one pass (DESIGN.md section 6).
+#include "fleetform/scenario/scenario.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "fields.hpp"
+#include "fleetform/model/plant.hpp"
+#include "yaml_archive.hpp"
+
+namespace fleetform::scenario {
+
+std::string Diagnostic::to_string() const {
+  std::ostringstream out;
+  out << file;
+  if (line > 0) out << ":" << line << ":" << column;
+  out << ": ";
+  if (!key.empty()) out << key << ": ";
+  out << message;
+  return out.str();
+}
+
+namespace {
+std::string join_messages(const std::vector<Diagnostic>& diagnostics) {
+  std::string text;
+  for (const Diagnostic& d : diagnostics) {
+    if (!text.empty()) text += "\n";
+    text += d.to_string();
+  }
+  return text;
+}
+}  // namespace
+
+ScenarioError::ScenarioError(std::vector<Diagnostic> diagnostics)
+    : std::runtime_error(join_messages(diagnostics)), diagnostics_(std::move(diagnostics)) {}
+
+void TimeSteps::validate(ConfigErrors& errors) const {
+  auto positive = [&](double value, const char* key) {
+    if (!(std::isfinite(value) && value > 0.0)) errors.push_back({key, "must be > 0 s"});
+  };
+  positive(physics, "physics");
+  positive(control, "control");
+  positive(log, "log");
+  if (physics > 0 && control > 0) {
+    const double ratio = control / physics;
+    if (control < physics) {
+      errors.push_back({"control", "dt.control must be >= dt.physics"});
+    } else if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
+      errors.push_back({"control", "dt.control must be an integer multiple of dt.physics"});
+    }
+  }
+  if (control > 0 && log > 0) {
+    const double ratio = log / control;
+    if (log < control) {
+      errors.push_back({"log", "dt.log must be >= dt.control"});
+    } else if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
+      errors.push_back({"log", "dt.log must be an integer multiple of dt.control"});
+    }
+  }
+}
+
+namespace {
+
+/// Reports validate() errors of a struct read from `node` at the place of each key.
+/// `already` holds (key, message) pairs reported for the defaults this struct inherited; such
+/// errors are not repeated for every robot that inherits them.
+template <class T>
+void report_validation(const T& value, const YAML::Node& node, const std::string& key_path,
+                       DiagnosticSink& sink, const ConfigErrors* already = nullptr) {
+  ConfigErrors errors;
+  value.validate(errors);
+  for (const ConfigError& e : errors) {
+    bool inherited = false;
+    if (already) {
+      for (const ConfigError& a : *already) {
+        if (a.key == e.key && a.message == e.message) inherited = true;
+      }
+    }
+    const YAML::Mark mark = node.IsDefined() ? locate(node, e.key) : YAML::Mark();
+    const bool key_in_node = node.IsDefined() && node.IsMap() && mark.pos != node.Mark().pos;
+    if (inherited && !key_in_node) continue;
+    sink.report(mark, key_path.empty() ? e.key : key_path + "." + e.key, e.message);
+  }
+}
+
+struct Defaults {
+  model::RobotParams robot;
+  ConfigErrors robot_errors;
+  ControlConfig control;
+  YAML::Node nominal_node;  // control.nominal at the top level (overrides of the true params)
+};
+
+/// The value of `key` in `map`, or an undefined node. (yaml-cpp returns an invalid "zombie" node
+/// for a missing key, on which Type() and Mark() throw; an undefined node is safe to query.)
+YAML::Node child_of(const YAML::Node& map, const char* key) {
+  if (!map.IsDefined() || !map.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  const YAML::Node& const_map = map;
+  const YAML::Node child = const_map[key];
+  if (!child.IsDefined()) return YAML::Node(YAML::NodeType::Undefined);
+  return child;
+}
+
+/// Applies `control: {kinematic, dynamic, nominal}` of an entry (or of the defaults) onto config.
+void read_control(const YAML::Node& node, const std::string& path, DiagnosticSink& sink,
+                  ControlConfig& config, const model::RobotParams& true_params,
+                  const YAML::Node& default_nominal) {
+  config.nominal = true_params;
+  if (default_nominal.IsDefined() && default_nominal.IsMap()) {
+    DiagnosticSink silent(sink.file());  // reported once, where the defaults are read
+    YamlReader nominal(default_nominal, "", silent);
+    fields(nominal, config.nominal);
+  }
+  if (!node.IsDefined() || node.IsNull()) return;
+  YamlReader reader(node, path, sink);
+  if (!reader.ok()) return;
+  reader("kinematic", config.kinematic);
+  reader("dynamic", config.dynamic);
+  reader.skip("nominal");
+  const YAML::Node nominal_node = child_of(node, "nominal");
+  if (nominal_node.IsDefined() && !nominal_node.IsNull()) {
+    reader.read_into(nominal_node, reader.join("nominal"), config.nominal);
+  }
+  reader.finish();
+}
+
+/// Reads the keys common to every robot entry (leader, followers, robots) from `reader`:
+/// name, start, path, control and any robot parameter overriding the defaults.
+RobotSpec read_robot_entry(YamlReader& reader, const Defaults& defaults, bool with_path) {
+  RobotSpec spec;
+  spec.params = defaults.robot;
+  spec.control = defaults.control;
+  reader("name", spec.name);
+  reader("start", spec.start);
+  if (with_path) {
+    reader("path", spec.path);
+  }
+  fields(reader, spec.params);
+  reader.skip("control");
+  if (!reader.ok()) return spec;
+  report_validation(spec.params, reader.node(), reader.key_path(), reader.sink(),
+                    &defaults.robot_errors);
+  const YAML::Node control_node = child_of(reader.node(), "control");
+  read_control(control_node, reader.join("control"), reader.sink(), spec.control, spec.params,
+               defaults.nominal_node);
+  if (control_node.IsDefined() && control_node.IsMap()) {
+    const YAML::Node kin = child_of(control_node, "kinematic");
+    if (kin.IsDefined()) report_validation(spec.control.kinematic, kin, reader.join("control.kinematic"), reader.sink());
+    const YAML::Node dyn = child_of(control_node, "dynamic");
+    if (dyn.IsDefined()) report_validation(spec.control.dynamic, dyn, reader.join("control.dynamic"), reader.sink());
+  }
+  if (spec.path) {
+    const YAML::Node path_node = child_of(reader.node(), "path");
+    // `path: {waypoints: [...], speed: ...}` without a type means a waypoint path (DESIGN.md
+    // section 6 writes it so); a hold without a centre holds the robot's start control point.
+    if (!child_of(path_node, "type").IsDefined() && !spec.path->waypoints.empty()) {
+      spec.path->type = "waypoints";
+    }
+    if (spec.path->type == "hold" && !child_of(path_node, "center").IsDefined()) {
+      model::RobotState start{spec.start.x(), spec.start.y(), spec.start.z(), 0.0, 0.0};
+      spec.path->center = model::control_point(start, spec.params.lookahead);
+    }
+    report_validation(*spec.path, path_node, reader.join("path"), reader.sink());
+  }
+  return spec;
+}
+
+void check(bool ok, const YAML::Node& node, const std::string& key, const std::string& message,
+           DiagnosticSink& sink) {
+  if (!ok) sink.report(node.IsDefined() ? node.Mark() : YAML::Mark(), key, message);
+}
+
+Scenario parse_checked(const std::string& yaml_text, DiagnosticSink& sink) {
+  Scenario sc;
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    sink.report(e.mark, "", "YAML syntax error: " + e.msg);
+    return sc;
+  }
+  if (root.IsNull()) {
+    sink.report(YAML::Mark(), "", "the scenario is empty");
+    return sc;
+  }
+  YamlReader top(root, "", sink);
+  if (!top.ok()) return sc;
+
+  top("name", sc.name);
+  top("description", sc.description);
+  top("duration", sc.duration);
+  top("seed", sc.seed);
+  top("dt", sc.dt);
+  report_validation(sc.dt, child_of(root, "dt"), "dt", sink);
+  check(std::isfinite(sc.duration) && sc.duration > 0.0, child_of(root, "duration"), "duration",
+        "must be > 0 s", sink);
+
+  Defaults defaults;
+  top("robot", defaults.robot);
+  {
+    defaults.robot.validate(defaults.robot_errors);
+    report_validation(defaults.robot, child_of(root, "robot"), "robot", sink);
+  }
+  top.skip("control");
+  const YAML::Node control_node = child_of(root, "control");
+  defaults.nominal_node = child_of(control_node, "nominal");
+  {
+    // Defaults: kinematic/dynamic read here once; the nominal overrides are applied per robot.
+    read_control(control_node, "control", sink, defaults.control, defaults.robot, YAML::Node());
+    report_validation(defaults.control.kinematic, child_of(control_node, "kinematic"),
+                      "control.kinematic", sink);
+    report_validation(defaults.control.dynamic, child_of(control_node, "dynamic"),
+                      "control.dynamic", sink);
+  }
+  sc.robot = defaults.robot;
+  sc.control = defaults.control;
+
+  top.skip("leader");
+  const YAML::Node leader_node = child_of(root, "leader");
+  if (leader_node.IsDefined() && !leader_node.IsNull()) {
+    YamlReader reader(leader_node, "leader", sink);
+    LeaderSpec leader;
+    reader("type", leader.type);
+    reader("slam", leader.slam);
+    leader.robot = read_robot_entry(reader, defaults, /*with_path=*/true);
+    reader.finish();
+    if (leader.robot.name.empty()) leader.robot.name = "leader";
+    check(leader.type == "robot" || leader.type == "virtual", child_of(leader_node, "type"),
+          "leader.type", "must be 'robot' or 'virtual', got '" + leader.type + "'", sink);
+    report_validation(leader.slam, child_of(leader_node, "slam"), "leader.slam", sink);
+    check(!(leader.type == "virtual" && leader.slam.enabled), child_of(leader_node, "slam"),
+          "leader.slam.enabled", "a virtual leader has no body and cannot run SLAM", sink);
+    sc.leader = std::move(leader);
+  }
+
+  auto read_entries = [&](const char* key, std::vector<RobotSpec>& out, bool with_path,
+                          const char* prefix) {
+    top.skip(key);
+    const YAML::Node list = child_of(root, key);
+    if (!list.IsDefined() || list.IsNull()) return;
+    if (!list.IsSequence()) {
+      sink.report(list.Mark(), key, "expected a list of robot entries");
+      return;
+    }
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string path = std::string(key) + "[" + std::to_string(i) + "]";
+      YamlReader reader(list[i], path, sink);
+      RobotSpec spec = read_robot_entry(reader, defaults, with_path);
+      reader.finish();
+      if (spec.name.empty()) spec.name = prefix + std::to_string(i + 1);
+      out.push_back(std::move(spec));
+    }
+  };
+  read_entries("followers", sc.followers, /*with_path=*/false, "follower");
+  read_entries("robots", sc.robots, /*with_path=*/true, "robot");
+
+  top("formation", sc.formation);
+  report_validation(sc.formation, child_of(root, "formation"), "formation", sink);
+  top("squads", sc.squads);
+  top.skip("world");
+  const YAML::Node world_node = child_of(root, "world");
+  if (world_node.IsDefined() && !world_node.IsNull()) {
+    YamlReader world(world_node, "world", sink);
+    world("landmarks", sc.world.landmarks);
+    world("generate_landmarks", sc.world.generate_landmarks);
+    world.skip("obstacles");
+    const YAML::Node obstacles = child_of(world_node, "obstacles");
+    if (obstacles.IsDefined() && !obstacles.IsNull()) {
+      if (!obstacles.IsSequence()) {
+        sink.report(obstacles.Mark(), "world.obstacles", "expected a list of {center, radius}");
+      } else {
+        for (std::size_t i = 0; i < obstacles.size(); ++i) {
+          Obstacle o;
+          const std::string path = "world.obstacles[" + std::to_string(i) + "]";
+          world.read_into(obstacles[i], path, o);
+          check(std::isfinite(o.radius) && o.radius > 0.0, child_of(obstacles[i], "radius"),
+                path + ".radius", "must be > 0 m", sink);
+          sc.world.obstacles.push_back(o);
+        }
+      }
+    }
+    world.finish();
+    const LandmarkField& g = sc.world.generate_landmarks;
+    const YAML::Node gen = child_of(world_node, "generate_landmarks");
+    check(g.count >= 0, child_of(gen, "count"), "world.generate_landmarks.count", "must be >= 0",
+          sink);
+    if (g.count > 0) {
+      check((g.max_corner.array() > g.min_corner.array()).all(), gen,
+            "world.generate_landmarks", "max_corner must exceed min_corner in x and y", sink);
+      check(g.min_separation >= 0.0, child_of(gen, "min_separation"),
+            "world.generate_landmarks.min_separation", "must be >= 0 m", sink);
+    }
+  }
+  top("output", sc.output);
+
+  // Cross-field checks.
+  const YAML::Node squads_node = child_of(root, "squads");
+  check(sc.squads.count >= 1, child_of(squads_node, "count"), "squads.count", "must be >= 1",
+        sink);
+  check(sc.squads.columns >= 1, child_of(squads_node, "columns"), "squads.columns",
+        "must be >= 1", sink);
+  if (!sc.followers.empty()) {
+    check(sc.leader.has_value(), child_of(root, "followers"), "followers",
+          "followers need a leader (add a `leader:` section; `type: virtual` for a point)", sink);
+    ConfigErrors geometry;
+    const bool leader_has_body = sc.leader && sc.leader->type == "robot";
+    formation::validate_geometry(sc.formation, static_cast<int>(sc.followers.size()),
+                                 sc.robot.body_radius, sc.robot.lookahead,
+                                 leader_has_body ? sc.leader->robot.params.body_radius : 0.0,
+                                 geometry);
+    for (const ConfigError& e : geometry) {
+      const YAML::Node fnode = child_of(root, "formation");
+      sink.report(fnode.IsDefined() ? locate(fnode, e.key) : root.Mark(), "formation." + e.key,
+                  e.message);
+    }
+  }
+  if (sc.leader && sc.leader->slam.enabled) {
+    check(!sc.world.landmarks.empty() || sc.world.generate_landmarks.count > 0,
+          child_of(leader_node, "slam"), "leader.slam.enabled",
+          "SLAM needs landmarks: give world.landmarks or world.generate_landmarks", sink);
+    const int total = static_cast<int>(sc.world.landmarks.size()) + sc.world.generate_landmarks.count;
+    check(total <= sc.leader->slam.max_landmarks, child_of(leader_node, "slam"),
+          "leader.slam.max_landmarks",
+          "is smaller than the number of landmarks in the world (" + std::to_string(total) + ")",
+          sink);
+  }
+  if (sc.squads.count > 1) {
+    check(sc.leader.has_value(), squads_node, "squads", "squads copy a formation: it needs a leader",
+          sink);
+  }
+  top.finish();
+  return sc;
+}
+
+}  // namespace
+
+Scenario parse_scenario(const std::string& yaml_text, const std::string& file) {
+  DiagnosticSink sink(file);
+  Scenario sc = parse_checked(yaml_text, sink);
+  if (!sink.diagnostics().empty()) throw ScenarioError(sink.diagnostics());
+  return sc;
+}
+
+std::vector<Diagnostic> check_scenario(const std::string& yaml_text, const std::string& file) {
+  DiagnosticSink sink(file);
+  parse_checked(yaml_text, sink);
+  return sink.diagnostics();
+}
+
+Scenario load_scenario(const std::string& name_or_path) {
+  std::ifstream in(name_or_path, std::ios::binary);
+  if (in) {
+    std::ostringstream text;
+    text << in.rdbuf();
+    return parse_scenario(text.str(), name_or_path);
+  }
+  if (const BuiltinScenario* builtin = find_builtin(name_or_path)) {
+    return parse_scenario(builtin->yaml, "builtin:" + builtin->name);
+  }
+  Diagnostic d;
+  d.file = name_or_path;
+  d.message = std::filesystem::exists(name_or_path)
+                  ? "cannot read the file"
+                  : "no such file and no built-in scenario of that name (see `fleetform list`)";
+  throw ScenarioError({d});
+}
+
+namespace {
+void write_robot_entry(YamlWriter& w, const RobotSpec& spec, bool with_path) {
+  YAML::Emitter& out = w.emitter();
+  w("name", spec.name);
+  w("start", spec.start);
+  if (with_path && spec.path) w("path", *spec.path);
+  model::RobotParams params = spec.params;
+  fields(w, params);
+  out << YAML::Key << "control" << YAML::Value << YAML::BeginMap;
+  w("kinematic", spec.control.kinematic);
+  w("dynamic", spec.control.dynamic);
+  w("nominal", spec.control.nominal);
+  out << YAML::EndMap;
+}
+}  // namespace
+
+std::string to_yaml(const Scenario& sc) {
+  YAML::Emitter out;
+  YamlWriter w(out);
+  out << YAML::BeginMap;
+  w("name", sc.name);
+  w("description", sc.description);
+  w("duration", sc.duration);
+  w("seed", sc.seed);
+  w("dt", sc.dt);
+  w("robot", sc.robot);
+  out << YAML::Key << "control" << YAML::Value << YAML::BeginMap;
+  w("kinematic", sc.control.kinematic);
+  w("dynamic", sc.control.dynamic);
+  out << YAML::EndMap;
+  if (sc.leader) {
+    out << YAML::Key << "leader" << YAML::Value << YAML::BeginMap;
+    w("type", sc.leader->type);
+    write_robot_entry(w, sc.leader->robot, true);
+    w("slam", sc.leader->slam);
+    out << YAML::EndMap;
+  }
+  auto entries = [&](const char* key, const std::vector<RobotSpec>& list, bool with_path) {
+    if (list.empty()) return;
+    out << YAML::Key << key << YAML::Value << YAML::BeginSeq;
+    for (const RobotSpec& spec : list) {
+      out << YAML::BeginMap;
+      write_robot_entry(w, spec, with_path);
+      out << YAML::EndMap;
+    }
+    out << YAML::EndSeq;
+  };
+  entries("followers", sc.followers, false);
+  entries("robots", sc.robots, true);
+  w("formation", sc.formation);
+  w("squads", sc.squads);
+  out << YAML::Key << "world" << YAML::Value << YAML::BeginMap;
+  w("landmarks", sc.world.landmarks);
+  w("generate_landmarks", sc.world.generate_landmarks);
+  out << YAML::Key << "obstacles" << YAML::Value << YAML::BeginSeq;
+  for (const Obstacle& o : sc.world.obstacles) w.write(o);
+  out << YAML::EndSeq << YAML::EndMap;
+  w("output", sc.output);
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace fleetform::scenario

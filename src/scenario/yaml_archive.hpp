@@ -1,0 +1,157 @@
+#pragma once
+// The two archives that one field list per struct drives (Drake-style): YamlReader reads a YAML
+// map onto a struct, setting only the keys present (so a robot entry overrides the defaults), and
+// reporting wrong types and unknown keys with their line and column; YamlWriter emits every field.
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "fleetform/common/types.hpp"
+#include "fleetform/formation/formation_config.hpp"
+#include "fleetform/scenario/scenario.hpp"
+
+namespace fleetform::scenario {
+
+/// Collects diagnostics of one file.
+class DiagnosticSink {
+ public:
+  explicit DiagnosticSink(std::string file) : file_(std::move(file)) {}
+  void report(const YAML::Mark& mark, const std::string& key, const std::string& message);
+  const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
+  std::vector<Diagnostic>& diagnostics() { return diagnostics_; }
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+  std::vector<Diagnostic> diagnostics_;
+};
+
+class YamlReader;
+
+// Scalar and small-vector readers; each reports a type error and leaves `out` unchanged on failure.
+void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& sink, double& out);
+void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& sink, int& out);
+void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& sink, bool& out);
+void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& sink,
+                std::uint64_t& out);
+void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& sink,
+                std::string& out);
+void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& sink, Vec2& out);
+void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& sink, Vec3& out);
+void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& sink,
+                std::vector<Vec2>& out);
+
+void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& sink,
+                formation::ReferenceMode& out);
+
+template <class T>
+concept HasFields = requires(YamlReader& reader, T& value) { fields(reader, value); };
+
+/// Reads the keys of one YAML map. Several field lists may read from the same map (a robot entry
+/// holds entry keys and robot keys); finish() then reports the keys none of them knew.
+class YamlReader {
+ public:
+  YamlReader(const YAML::Node& map, std::string key_path, DiagnosticSink& sink);
+
+  /// True if the node is a map (otherwise an error was reported and nothing is read).
+  bool ok() const { return ok_; }
+  const YAML::Node& node() const { return node_; }
+  const std::string& key_path() const { return key_path_; }
+  DiagnosticSink& sink() { return sink_; }
+
+  template <class T>
+  void operator()(const char* key, T& value) {
+    known_.insert(key);
+    if (!ok_) return;
+    const YAML::Node& map = node_;  // const: a non-const operator[] would insert the key
+    const YAML::Node child = map[key];
+    if (!child.IsDefined() || child.IsNull()) return;
+    read_into(child, join(key), value);
+  }
+
+  /// Marks a key as known without reading it (handled elsewhere).
+  void skip(const char* key) { known_.insert(key); }
+  /// Reports every key of the map that no field list read, with a suggestion when one is close.
+  void finish();
+
+  std::string join(const std::string& key) const {
+    return key_path_.empty() ? key : key_path_ + "." + key;
+  }
+
+  template <class T>
+  void read_into(const YAML::Node& child, const std::string& path, T& value) {
+    if constexpr (HasFields<T>) {
+      YamlReader sub(child, path, sink_);
+      if (!sub.ok()) return;
+      fields(sub, value);
+      sub.finish();
+    } else {
+      read_value(child, path, sink_, value);
+    }
+  }
+  template <class T>
+  void read_into(const YAML::Node& child, const std::string& path, std::optional<T>& value) {
+    if (!value) value.emplace();
+    read_into(child, path, *value);
+  }
+
+ private:
+  YAML::Node node_;
+  std::string key_path_;
+  DiagnosticSink& sink_;
+  std::set<std::string> known_;
+  bool ok_ = true;
+};
+
+/// Emits every field of a struct.
+class YamlWriter {
+ public:
+  explicit YamlWriter(YAML::Emitter& out) : out_(out) {}
+  template <class T>
+  void operator()(const char* key, const T& value) {
+    out_ << YAML::Key << key << YAML::Value;
+    write(value);
+  }
+  void skip(const char*) {}
+
+  void write(double value);
+  void write(int value) { out_ << value; }
+  void write(bool value) { out_ << value; }
+  void write(std::uint64_t value) { out_ << value; }
+  void write(const std::string& value) { out_ << value; }
+  void write(const Vec2& value);
+  void write(const Vec3& value);
+  void write(const std::vector<Vec2>& value);
+  void write(formation::ReferenceMode value) { out_ << std::string(formation::to_string(value)); }
+  template <class T>
+  void write(const std::optional<T>& value) {
+    if (value) {
+      write(*value);
+    } else {
+      out_ << YAML::Null;
+    }
+  }
+  template <class T>
+    requires HasFields<T>
+  void write(const T& value) {
+    out_ << YAML::BeginMap;
+    fields(*this, const_cast<T&>(value));  // field lists take T&; the writer only reads
+    out_ << YAML::EndMap;
+  }
+  YAML::Emitter& emitter() { return out_; }
+
+ private:
+  YAML::Emitter& out_;
+};
+
+/// Shortest text that reads back as the same double.
+std::string format_double(double value);
+
+/// Where a (possibly dotted) key of a validate() error sits under `map`; falls back to the map.
+YAML::Mark locate(const YAML::Node& map, const std::string& dotted_key);
+
+}  // namespace fleetform::scenario

@@ -1,0 +1,65 @@
+#pragma once
+// The runtime fleet: one RobotRuntime per robot (physical or virtual), built from a Scenario with
+// the squads expanded, and the groups (one leader and its followers) of the formations.
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fleetform/common/rng.hpp"
+#include "fleetform/control/dynamic_controller.hpp"
+#include "fleetform/control/kinematic_law.hpp"
+#include "fleetform/model/plant.hpp"
+#include "fleetform/reference/path.hpp"
+#include "fleetform/scenario/scenario.hpp"
+
+namespace fleetform::sim {
+
+enum class Role { robot, leader, virtual_leader, follower };
+const char* role_name(Role role);
+
+struct RobotRuntime {
+  std::string name;
+  Role role = Role::robot;
+  int group = -1;
+  model::RobotParams params;
+  model::DisturbancePhases phases;
+  model::RobotState state;     // truth
+  model::RobotState estimate;  // what the robot's controller believes (SLAM leader: EKF pose)
+  control::KinematicLawConfig kinematic;
+  std::string controller_type;
+  std::unique_ptr<control::DynamicController> controller;
+  std::optional<reference::Path> path;
+  reference::Reference reference;  // desired motion of P at the current tick
+  Vec2 torques = Vec2::Zero();     // applied (saturated) wheel torques
+  bool ideal_kinematic = false;    // `kinematic` controller: v = v_c instantly
+  Vec2 velocity_command = Vec2::Zero();
+  bool saturated = false;
+  // Followers: reference generation state (DESIGN.md section 4).
+  Vec2 virtual_point = Vec2::Zero();
+  Vec2 previous_desired_velocity = Vec2::Zero();
+  Vec2 filtered_acceleration = Vec2::Zero();
+  bool reference_started = false;
+  int slot = -1;
+
+  bool has_body() const { return role != Role::virtual_leader; }
+};
+
+struct Group {
+  int leader = -1;
+  std::vector<int> followers;
+  double target_radius_m = 0.0;
+};
+
+struct Fleet {
+  std::vector<RobotRuntime> robots;
+  std::vector<Group> groups;
+};
+
+/// Builds the fleet; controllers are seeded from the scenario seed and the robot index.
+Fleet build_fleet(const scenario::Scenario& scenario);
+
+/// The state a virtual leader shows at time t: its point on the path, heading of its velocity.
+void update_virtual_leader(RobotRuntime& leader, double t_s);
+
+}  // namespace fleetform::sim
