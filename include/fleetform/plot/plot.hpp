@@ -1,0 +1,49 @@
+#pragma once
+// Figures (PLplot, cairo drivers) and the offline HTML replay of a run folder.
+//
+// Both read only the run folder (docs/outputs.md + metrics.json, DESIGN.md section 6) and never
+// the simulator's memory, so `fleetform plot DIR` can redraw any saved run.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "fleetform/plot/run_data.hpp"
+
+namespace fleetform::plot {
+
+struct PlotOptions {
+  bool png = true;
+  bool svg = true;
+  int width_px = 1200;      // page width; heights follow each figure's aspect
+  double font_scale = 1.0;  // multiplies the default (paper-column-readable) character height
+  /// Fleets with more robots than this are coloured by group and drawn with thin lines.
+  int many_robots = 20;
+  /// Upper bound on the points drawn per figure (paths and time series are decimated to fit).
+  int max_points = 400000;
+};
+
+/// Writes run_dir/plots/<figure>.png and .svg for map, formation_errors, tracking_error, torques,
+/// nn_weights, slam_error and slam_nees (a figure whose input file is missing is skipped).
+/// Returns the names of the figures written. Throws std::runtime_error on malformed input.
+std::vector<std::string> render_figures(const std::filesystem::path& run_dir,
+                                        const PlotOptions& options = {});
+
+/// Writes run_dir/replay.html: a self-contained (offline, file://) canvas replay of the run.
+void write_replay(const std::filesystem::path& run_dir);
+
+/// The world window [x_min, x_max] x [y_min, y_max] (metres) of the map figure: it covers every
+/// robot path with its bodies, obstacles, landmarks (true and estimated, with 95 % ellipses) and
+/// the SLAM estimate, with a margin; exposed so tests can check the figure shows all the data.
+struct MapWindow {
+  double x_min = 0.0, x_max = 1.0, y_min = 0.0, y_max = 1.0;
+};
+MapWindow compute_map_window(const RunData& run);
+
+/// Semi-axes (a >= b) and the angle (rad, of the a axis) of the 95 % confidence ellipse of a 2-D
+/// Gaussian with covariance [[cxx, cxy], [cxy, cyy]]: axes sqrt(5.991 lambda_i) (chi^2_2 95 %).
+struct Ellipse {
+  double a = 0.0, b = 0.0, angle_rad = 0.0;
+};
+Ellipse confidence_ellipse_95(double cxx, double cxy, double cyy);
+
+}  // namespace fleetform::plot

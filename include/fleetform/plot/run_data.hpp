@@ -1,0 +1,102 @@
+#pragma once
+// The contents of a run folder (docs/outputs.md), read back for plotting and replay.
+//
+// Only the run folder's files are read: robots.csv and fleet.csv are required; scenario.yaml
+// (world geometry) and metrics.json are read when present; formation.csv, nn.csv, slam.csv and
+// landmarks.csv are optional (a missing file means the matching figure or layer is skipped).
+// A malformed file throws std::runtime_error naming the file and the line.
+#include <cstddef>
+#include <filesystem>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace fleetform::plot {
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// One row of fleet.csv.
+struct RobotInfo {
+  int index = 0;
+  std::string name;
+  std::string role;  // leader | virtual_leader | follower | robot
+  int group = -1;
+  double body_radius_m = 0.0;
+  double lookahead_m = 0.0;
+  std::string controller;
+
+  bool is_virtual() const { return role == "virtual_leader"; }
+  bool is_leader() const { return role == "leader" || role == "virtual_leader"; }
+};
+
+/// robots.csv as a dense tick x robot table: value(k, i) is robot i at tick k, NaN where the file
+/// has no row for that pair.
+struct RobotSeries {
+  std::size_t n_robots = 0;
+  std::vector<double> t;  // one entry per log tick
+  std::vector<double> x, y, theta, px, py, pdx, pdy, tau_r, tau_l;
+
+  std::size_t ticks() const { return t.size(); }
+  std::size_t at(std::size_t tick, std::size_t robot) const { return tick * n_robots + robot; }
+};
+
+/// formation.csv, one entry per log tick.
+struct FormationSeries {
+  std::vector<double> t, radius_error_rms_m, radius_error_max_m, spacing_error_max_m,
+      min_robot_distance_m, in_formation;
+};
+
+/// nn.csv, kept as rows (one per NN-controlled robot per tick).
+struct NnSeries {
+  std::vector<double> t, w_norm, v_norm;
+  std::vector<int> robot;
+};
+
+/// slam.csv, one entry per log tick.
+struct SlamSeries {
+  std::vector<double> t, x, y, theta, x_est, y_est, theta_est, cov_xx, cov_xy, cov_xtheta, cov_yy,
+      cov_ytheta, cov_thetatheta, nees, landmarks_mapped;
+};
+
+/// One row of landmarks.csv (id -1: mapped landmark with no true match; NaN: not present).
+struct LandmarkRow {
+  int id = -1;
+  double x_true = kNaN, y_true = kNaN, x_est = kNaN, y_est = kNaN;
+  double cov_xx = kNaN, cov_xy = kNaN, cov_yy = kNaN;
+};
+
+struct Obstacle {
+  double x = 0.0, y = 0.0, radius_m = 0.0;
+};
+
+/// World geometry from scenario.yaml (docs/outputs.md, last paragraph).
+struct WorldGeometry {
+  std::vector<Obstacle> obstacles;
+  std::vector<std::pair<double, double>> landmarks;
+  double sensing_range_m = kNaN;
+  double spacing_m = kNaN;
+  double body_radius_m = kNaN;
+};
+
+struct RunData {
+  std::filesystem::path dir;
+  std::string name;  // scenario name (metrics.json "scenario", else the folder name)
+  std::vector<RobotInfo> fleet;
+  RobotSeries robots;
+  std::optional<FormationSeries> formation;
+  std::optional<NnSeries> nn;
+  std::optional<SlamSeries> slam;
+  std::optional<std::vector<LandmarkRow>> landmarks;
+  WorldGeometry world;
+  nlohmann::json metrics = nlohmann::json::object();  // empty when metrics.json is missing
+};
+
+/// Reads a run folder. Throws std::runtime_error("<file>:<line>: <problem>") on malformed input.
+RunData load_run(const std::filesystem::path& run_dir);
+
+/// The metric at a JSON pointer such as "/formation/target_radius_m", or NaN if absent/null.
+double metric_or_nan(const RunData& run, const std::string& json_pointer);
+
+}  // namespace fleetform::plot

@@ -1,0 +1,208 @@
+// replay.html: one self-contained page (inline CSS + JS + the run as JSON) that plays the run back
+// on a <canvas>. It works from file:// with no network. Large fleets stay responsive because the
+// run is decimated in time (at most kMaxFrames frames, fewer for big fleets) and poses are stored
+// as delta-encoded integers in mm / mrad.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+
+#include "fleetform/plot/plot.hpp"
+#include "plot/figure_kit.hpp"
+#include "plot/replay_template.hpp"
+
+namespace fleetform::plot {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr std::size_t kMaxFrames = 600;
+constexpr std::size_t kRobotFrameBudget = 300000;  // robots x frames kept in the file
+
+double round_to(double v, double step) {
+  return std::isfinite(v) ? std::round(v / step) * step : v;
+}
+
+json finite_or_null(double v, double step) {
+  return std::isfinite(v) ? json(round_to(v, step)) : json(nullptr);
+}
+
+std::string hex_color(int index) {
+  int r = 0, g = 0, b = 0;
+  detail::color_rgb(index, r, g, b);
+  return fmt::format("#{:02x}{:02x}{:02x}", r, g, b);
+}
+
+/// Delta-encodes a series as integers of `unit` (1e-3: mm / mrad); missing values repeat the
+/// previous (or first) finite value so the decoder needs no NaN handling.
+void append_delta(json& out, const std::vector<double>& v, double scale) {
+  long long prev = 0;
+  double last = 0.0;
+  for (double x : v)
+    if (std::isfinite(x)) {
+      last = x;
+      break;
+    }
+  for (double x : v) {
+    if (std::isfinite(x)) last = x;
+    const long long q = std::llround(last * scale);
+    out.push_back(q - prev);
+    prev = q;
+  }
+}
+
+}  // namespace
+
+void write_replay(const fs::path& run_dir) {
+  const RunData run = load_run(run_dir);
+  const RobotSeries& rs = run.robots;
+  const std::size_t n = run.fleet.size();
+  const std::size_t max_frames =
+      std::clamp<std::size_t>(kRobotFrameBudget / std::max<std::size_t>(n, 1), 60, kMaxFrames);
+  const std::vector<std::size_t> frames = detail::stride_indices(rs.ticks(), max_frames);
+
+  json d;
+  d["name"] = run.name;
+  d["t"] = json::array();
+  for (std::size_t k : frames) d["t"].push_back(round_to(rs.t[k], 1e-3));
+
+  const bool many = n > 20;
+  json robots = json::array();
+  json pose = json::array();
+  int k_color = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const RobotInfo& r = run.fleet[i];
+    // Look-ahead along the heading, measured from the data (0 for a virtual leader whose control
+    // point is its position), so the page can place control points without storing them.
+    double d_m = 0.0;
+    for (std::size_t k = 0; k < rs.ticks(); ++k) {
+      const std::size_t c = rs.at(k, i);
+      if (std::isfinite(rs.px[c]) && std::isfinite(rs.x[c]) && std::isfinite(rs.theta[c])) {
+        d_m = (rs.px[c] - rs.x[c]) * std::cos(rs.theta[c]) +
+              (rs.py[c] - rs.y[c]) * std::sin(rs.theta[c]);
+        break;
+      }
+    }
+    int color = 0;
+    if (many)
+      color =
+          r.group < 0 ? detail::palette(7) : detail::palette(r.group * 3 + (r.is_leader() ? 1 : 0));
+    else
+      color = r.is_virtual() ? detail::kForeground : detail::palette(k_color++);
+    double radius = r.body_radius_m;
+    if (!(radius > 0))
+      radius = std::isfinite(run.world.body_radius_m) ? run.world.body_radius_m : 0.3;
+    robots.push_back({{"name", r.name},
+                      {"role", r.role},
+                      {"group", r.group},
+                      {"r", r.is_virtual() ? 0.0 : round_to(radius, 1e-3)},
+                      {"d", round_to(d_m, 1e-3)},
+                      {"color", hex_color(color)}});
+    std::vector<double> x(frames.size()), y(frames.size()), th(frames.size());
+    for (std::size_t j = 0; j < frames.size(); ++j) {
+      const std::size_t c = rs.at(frames[j], i);
+      x[j] = rs.x[c];
+      y[j] = rs.y[c];
+      th[j] = rs.theta[c];
+    }
+    json p = {{"x", json::array()}, {"y", json::array()}, {"th", json::array()}};
+    append_delta(p["x"], x, 1e3);
+    append_delta(p["y"], y, 1e3);
+    append_delta(p["th"], th, 1e3);
+    pose.push_back(std::move(p));
+  }
+  d["robots"] = std::move(robots);
+  d["pose"] = std::move(pose);
+
+  // Nearest earlier row of a time-indexed file for each frame.
+  auto rows_for_frames = [&](const std::vector<double>& t) {
+    std::vector<std::size_t> out;
+    std::size_t r = 0;
+    for (std::size_t k : frames) {
+      while (r + 1 < t.size() && t[r + 1] <= rs.t[k] + 1e-9) ++r;
+      out.push_back(r);
+    }
+    return out;
+  };
+  if (run.formation && !run.formation->t.empty()) {
+    const FormationSeries& f = *run.formation;
+    json rows = json::array();
+    for (std::size_t r : rows_for_frames(f.t))
+      rows.push_back({finite_or_null(f.radius_error_rms_m[r], 1e-5),
+                      finite_or_null(f.radius_error_max_m[r], 1e-5),
+                      finite_or_null(f.spacing_error_max_m[r], 1e-5),
+                      finite_or_null(f.min_robot_distance_m[r], 1e-4),
+                      finite_or_null(f.in_formation[r], 1)});
+    d["formation"] = std::move(rows);
+  }
+  if (run.slam && !run.slam->t.empty()) {
+    const SlamSeries& s = *run.slam;
+    json rows = json::array();
+    for (std::size_t r : rows_for_frames(s.t)) {
+      const Ellipse e = confidence_ellipse_95(s.cov_xx[r], s.cov_xy[r], s.cov_yy[r]);
+      rows.push_back({finite_or_null(s.x_est[r], 1e-3), finite_or_null(s.y_est[r], 1e-3),
+                      finite_or_null(s.theta_est[r], 1e-3), finite_or_null(e.a, 1e-3),
+                      finite_or_null(e.b, 1e-3), finite_or_null(e.angle_rad, 1e-3),
+                      finite_or_null(s.nees[r], 1e-3), finite_or_null(s.landmarks_mapped[r], 1)});
+    }
+    d["slam"] = std::move(rows);
+  }
+  json lm_true = json::array(), lm_est = json::array();
+  for (const auto& [x, y] : run.world.landmarks)
+    lm_true.push_back({round_to(x, 1e-3), round_to(y, 1e-3)});
+  if (run.landmarks)
+    for (const LandmarkRow& l : *run.landmarks) {
+      if (run.world.landmarks.empty() && std::isfinite(l.x_true))
+        lm_true.push_back({round_to(l.x_true, 1e-3), round_to(l.y_true, 1e-3)});
+      if (!std::isfinite(l.x_est) || !std::isfinite(l.y_est)) continue;
+      const Ellipse e = confidence_ellipse_95(l.cov_xx, l.cov_xy, l.cov_yy);
+      lm_est.push_back({round_to(l.x_est, 1e-3), round_to(l.y_est, 1e-3), finite_or_null(e.a, 1e-3),
+                        finite_or_null(e.b, 1e-3), finite_or_null(e.angle_rad, 1e-3), l.id});
+    }
+  d["landmarks_true"] = std::move(lm_true);
+  d["landmarks_est"] = std::move(lm_est);
+  json obstacles = json::array();
+  for (const Obstacle& o : run.world.obstacles)
+    obstacles.push_back({round_to(o.x, 1e-3), round_to(o.y, 1e-3), round_to(o.radius_m, 1e-3)});
+  d["obstacles"] = std::move(obstacles);
+  d["sensing_range"] = finite_or_null(run.world.sensing_range_m, 1e-3);
+  const MapWindow w = compute_map_window(run);
+  d["window"] = {w.x_min, w.x_max, w.y_min, w.y_max};
+  d["metrics"] = run.metrics;
+
+  std::string data = d.dump();
+  // The JSON sits inside a <script> element: "</" must not end it early.
+  std::string safe;
+  safe.reserve(data.size() + 16);
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    if (data[i] == '<' && i + 1 < data.size() && data[i + 1] == '/') {
+      safe += "<\\/";
+      ++i;
+    } else {
+      safe += data[i];
+    }
+  }
+  std::string html(detail::kReplayTemplate);
+  const std::string marker = "@@FLEETFORM_DATA@@";
+  const std::size_t at = html.find(marker);
+  if (at == std::string::npos) throw std::logic_error("replay template has no data marker");
+  html.replace(at, marker.size(), safe);
+  const std::string title_marker = "@@FLEETFORM_TITLE@@";
+  if (const std::size_t tt = html.find(title_marker); tt != std::string::npos) {
+    std::string name;
+    for (char c : run.name) name += (c == '<' || c == '>' || c == '&') ? '_' : c;
+    html.replace(tt, title_marker.size(), name);
+  }
+  const fs::path out = run_dir / "replay.html";
+  std::ofstream f(out, std::ios::binary);
+  if (!f) throw std::runtime_error(fmt::format("{}: cannot write", out.string()));
+  f << html;
+  if (!f) throw std::runtime_error(fmt::format("{}: write failed", out.string()));
+}
+
+}  // namespace fleetform::plot

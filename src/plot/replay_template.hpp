@@ -1,0 +1,262 @@
+#pragma once
+// The page of replay.html. "@@FLEETFORM_DATA@@" is replaced by the run's JSON and
+// "@@FLEETFORM_TITLE@@" by its name. No external URL: the page works offline from file://.
+//
+// Test hooks: window.fleetformReplay = {ready, frames, frame, draws, errors, setFrame(k), play(),
+// pause(), robotPixels()}; document.title ends with "[ready]" after the first draw. With the URL
+// hash "#selftest" the page plays the whole run fast, then writes a JSON report into
+// <pre id="ff-selftest"> and sets the title to "fleetform-selftest:done"; "#frame=last" or
+// "#frame=N" shows one frame, paused.
+namespace fleetform::plot::detail {
+
+inline constexpr const char* kReplayTemplate = R"HTML(<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8">
+<meta name="viewport" content="width=device-width, initial-scale=1">
+<title>fleetform replay: @@FLEETFORM_TITLE@@</title>
+<style>
+html,body{margin:0;height:100%;font:13px/1.35 system-ui,-apple-system,"Segoe UI",Roboto,"DejaVu Sans",sans-serif;color:#222;background:#f4f4f4}
+#app{display:flex;height:100%}
+#view{flex:1;position:relative;min-width:200px;background:#fff}
+#cv{position:absolute;left:0;top:0;width:100%;height:100%;cursor:grab}
+#side{width:300px;overflow:auto;padding:10px 12px;box-sizing:border-box;border-left:1px solid #ccc;background:#fafafa}
+h1{font-size:15px;margin:0 0 8px}
+.row{display:flex;gap:6px;align-items:center;margin:6px 0;flex-wrap:wrap}
+button{min-width:64px;padding:3px 8px}
+input[type=range]{width:100%}
+table{border-collapse:collapse;width:100%;font-variant-numeric:tabular-nums}
+table{table-layout:fixed}
+td{padding:1px 4px;border-bottom:1px solid #eee;vertical-align:top;overflow-wrap:anywhere}
+td:first-child{width:62%}
+td:last-child{text-align:right}
+#ff-errors{color:#b00;white-space:pre-wrap}
+#ff-selftest{display:none}
+@media (max-width:700px){#app{flex-direction:column}#side{width:100%;height:45%}}
+</style></head><body>
+<div id="app">
+<div id="view"><canvas id="cv"></canvas></div>
+<div id="side">
+<h1 id="ff-name"></h1>
+<div class="row"><button id="play">Play</button>
+<label>speed <select id="speed"><option>0.25</option><option>0.5</option><option selected>1</option><option>2</option><option>5</option><option>10</option><option>50</option></select></label>
+<label><input type="checkbox" id="loop"> loop</label></div>
+<input type="range" id="slider" min="0" max="0" value="0">
+<div class="row"><b id="time">t = 0 s</b><span id="fr"></span></div>
+<div class="row"><label><input type="checkbox" id="trails" checked> trails</label>
+<select id="traillen"><option value="40">short</option><option value="150" selected>medium</option><option value="1e9">full</option></select>
+<label><input type="checkbox" id="poly" checked> formation</label>
+<label><input type="checkbox" id="sense"> sensing ranges</label>
+<label><input type="checkbox" id="slamck" checked> SLAM</label></div>
+<div class="row" style="color:#666">wheel: zoom, drag: pan, double-click: reset</div>
+<h1>Now</h1><table id="now"></table>
+<h1>Run metrics</h1><table id="metrics"></table>
+<div id="ff-errors"></div>
+<pre id="ff-selftest"></pre>
+</div></div>
+<script type="application/json" id="ff-data">@@FLEETFORM_DATA@@</script>
+<script>
+"use strict";
+(function(){
+const FF = window.fleetformReplay = {ready:false, frames:0, frame:0, draws:0, errors:[], playing:false};
+function report(msg){ FF.errors.push(String(msg)); const e=document.getElementById('ff-errors'); if(e) e.textContent=FF.errors.join('\n'); }
+window.addEventListener('error', ev => report((ev.message||'error')+' (line '+(ev.lineno||'?')+')'));
+window.addEventListener('unhandledrejection', ev => report('unhandled rejection: '+ev.reason));
+const cerr = console.error.bind(console);
+console.error = function(){ report(Array.from(arguments).join(' ')); cerr.apply(null, arguments); };
+
+const D = JSON.parse(document.getElementById('ff-data').textContent);
+const NF = D.t.length, NR = D.robots.length;
+FF.frames = NF; FF.robots = NR;
+// Poses: delta-encoded integers of mm / mrad per robot.
+const X = new Float64Array(NF*NR), Y = new Float64Array(NF*NR), TH = new Float64Array(NF*NR);
+for (let i = 0; i < NR; i++) {
+  const p = D.pose[i]; let ax = 0, ay = 0, at = 0;
+  for (let f = 0; f < NF; f++) { ax += p.x[f]; ay += p.y[f]; at += p.th[f];
+    X[f*NR+i] = ax/1000; Y[f*NR+i] = ay/1000; TH[f*NR+i] = at/1000; }
+}
+// Formation groups: followers and the leader of each group.
+const groups = new Map();
+D.robots.forEach((r, i) => { if (r.group < 0) return;
+  if (!groups.has(r.group)) groups.set(r.group, {leader:-1, followers:[]});
+  const g = groups.get(r.group);
+  if (r.role === 'leader' || r.role === 'virtual_leader') g.leader = i; else g.followers.push(i); });
+const many = NR > 20;
+const colors = D.robots.map(r => r.color);
+const rgb = colors.map(c => [parseInt(c.substr(1,2),16), parseInt(c.substr(3,2),16), parseInt(c.substr(5,2),16)]);
+
+const $ = id => document.getElementById(id);
+const cv = $('cv'), ctx = cv.getContext('2d');
+$('ff-name').textContent = 'fleetform replay: ' + D.name;
+const slider = $('slider'); slider.max = String(Math.max(NF-1, 0));
+
+// View: world window fitted with equal aspect, then user zoom/pan.
+let zoom = 1, panX = 0, panY = 0, scale = 1, ox = 0, oy = 0, dpr = 1;
+function layout(){
+  const v = $('view'); dpr = window.devicePixelRatio || 1;
+  cv.width = Math.max(1, Math.round(v.clientWidth*dpr)); cv.height = Math.max(1, Math.round(v.clientHeight*dpr));
+  const w = D.window, W = cv.width, H = cv.height;
+  scale = Math.min(W/(w[1]-w[0]), H/(w[3]-w[2])) * zoom;
+  ox = W/2 - scale*(w[0]+w[1])/2 + panX*dpr; oy = H/2 + scale*(w[2]+w[3])/2 + panY*dpr;
+}
+const sx = x => ox + scale*x, sy = y => oy - scale*y;
+
+let frame = 0, simT = NF ? D.t[0] : 0, speed = 1, lastNow = null;
+const opt = {trails:true, trailLen:150, poly:true, sense:false, slam:true};
+
+function niceStep(span){ const raw = span/8, p = Math.pow(10, Math.floor(Math.log10(raw))), m = raw/p; return (m < 2 ? 2 : m < 5 ? 5 : 10)*p; }
+function drawGrid(){
+  const x0 = (0-ox)/scale, x1 = (cv.width-ox)/scale, y1 = (oy-0)/scale, y0 = (oy-cv.height)/scale;
+  let st = niceStep(Math.max(x1-x0, y1-y0)); if (!(st > 0)) return;
+  ctx.strokeStyle = '#ececec'; ctx.lineWidth = 1; ctx.beginPath();
+  for (let x = Math.ceil(x0/st)*st; x <= x1; x += st) { ctx.moveTo(sx(x), 0); ctx.lineTo(sx(x), cv.height); }
+  for (let y = Math.ceil(y0/st)*st; y <= y1; y += st) { ctx.moveTo(0, sy(y)); ctx.lineTo(cv.width, sy(y)); }
+  ctx.stroke();
+  ctx.fillStyle = '#888'; ctx.font = (11*dpr)+'px sans-serif';
+  for (let x = Math.ceil(x0/st)*st; x <= x1; x += st) ctx.fillText(+x.toFixed(3)+' m', sx(x)+2*dpr, cv.height-4*dpr);
+  for (let y = Math.ceil(y0/st)*st; y <= y1; y += st) ctx.fillText(+y.toFixed(3)+' m', 2*dpr, sy(y)-2*dpr);
+}
+function ellipse(x, y, a, b, ang){ if (a == null || b == null) return; ctx.beginPath();
+  ctx.ellipse(sx(x), sy(y), Math.max(a*scale, 0.5), Math.max(b*scale, 0.5), -(ang||0), 0, 2*Math.PI); ctx.stroke(); }
+function cross(x, y, h, diag){ const X0 = sx(x), Y0 = sy(y); ctx.beginPath();
+  if (diag) { ctx.moveTo(X0-h, Y0-h); ctx.lineTo(X0+h, Y0+h); ctx.moveTo(X0-h, Y0+h); ctx.lineTo(X0+h, Y0-h); }
+  else { ctx.moveTo(X0-h, Y0); ctx.lineTo(X0+h, Y0); ctx.moveTo(X0, Y0-h); ctx.lineTo(X0, Y0+h); }
+  ctx.stroke(); }
+function ctrl(f, i){ const k = f*NR+i, d = D.robots[i].d; return [X[k] + d*Math.cos(TH[k]), Y[k] + d*Math.sin(TH[k])]; }
+
+function draw(){
+  layout();
+  const f = frame;
+  ctx.setTransform(1,0,0,1,0,0); ctx.fillStyle = '#fff'; ctx.fillRect(0, 0, cv.width, cv.height);
+  drawGrid();
+  for (const o of D.obstacles) { ctx.beginPath(); ctx.arc(sx(o[0]), sy(o[1]), o[2]*scale, 0, 2*Math.PI);
+    ctx.fillStyle = '#bebebe'; ctx.fill(); ctx.strokeStyle = '#6e6e6e'; ctx.lineWidth = dpr; ctx.stroke(); }
+  ctx.strokeStyle = '#282828'; ctx.lineWidth = 1.5*dpr;
+  for (const l of D.landmarks_true) cross(l[0], l[1], 5*dpr, false);
+  if (opt.slam) { ctx.strokeStyle = '#c80078'; ctx.lineWidth = dpr;
+    for (const l of D.landmarks_est) { cross(l[0], l[1], 4*dpr, true); ellipse(l[0], l[1], l[2], l[3], l[4]); } }
+  if (NF === 0) return;
+  if (opt.sense && D.sensing_range) { ctx.strokeStyle = 'rgba(0,0,0,0.15)'; ctx.lineWidth = dpr;
+    for (let i = 0; i < NR; i++) { const p = ctrl(f, i); ctx.beginPath(); ctx.arc(sx(p[0]), sy(p[1]), D.sensing_range*scale, 0, 2*Math.PI); ctx.stroke(); } }
+  if (opt.trails) {
+    const f0 = Math.max(0, f - opt.trailLen); ctx.lineWidth = (many ? 1 : 1.6)*dpr; ctx.lineJoin = 'round';
+    for (let i = 0; i < NR; i++) { ctx.strokeStyle = colors[i]; ctx.beginPath();
+      for (let g = f0; g <= f; g++) { const k = g*NR+i; if (g === f0) ctx.moveTo(sx(X[k]), sy(Y[k])); else ctx.lineTo(sx(X[k]), sy(Y[k])); }
+      ctx.stroke(); }
+  }
+  if (opt.poly) { ctx.strokeStyle = '#464646'; ctx.lineWidth = 1.3*dpr; ctx.setLineDash([6*dpr, 4*dpr]);
+    for (const g of groups.values()) { if (g.followers.length < 2) continue;
+      let c; if (g.leader >= 0) c = ctrl(f, g.leader); else { c = [0,0]; for (const i of g.followers) { const p = ctrl(f, i); c[0] += p[0]/g.followers.length; c[1] += p[1]/g.followers.length; } }
+      const pts = g.followers.map(i => ctrl(f, i)).sort((a, b) => Math.atan2(a[1]-c[1], a[0]-c[0]) - Math.atan2(b[1]-c[1], b[0]-c[0]));
+      ctx.beginPath(); pts.forEach((p, j) => j ? ctx.lineTo(sx(p[0]), sy(p[1])) : ctx.moveTo(sx(p[0]), sy(p[1])));
+      if (pts.length > 2) ctx.closePath(); ctx.stroke(); }
+    ctx.setLineDash([]); }
+  // Bodies: opaque discs in the robot's colour (the self-test counts these pixels) + heading.
+  for (let i = 0; i < NR; i++) {
+    const k = f*NR+i, r = D.robots[i], X0 = sx(X[k]), Y0 = sy(Y[k]), c = Math.cos(TH[k]), s = Math.sin(TH[k]);
+    if (r.role === 'virtual_leader') { const h = 7*dpr; ctx.fillStyle = '#000'; ctx.beginPath();
+      ctx.moveTo(X0+h, Y0); ctx.lineTo(X0, Y0-h); ctx.lineTo(X0-h, Y0); ctx.lineTo(X0, Y0+h); ctx.closePath(); ctx.fill(); continue; }
+    const R = Math.max(r.r*scale, 2*dpr);
+    ctx.beginPath(); ctx.arc(X0, Y0, R, 0, 2*Math.PI); ctx.fillStyle = colors[i]; ctx.fill();
+    if (!many || R > 4*dpr) { ctx.strokeStyle = 'rgba(0,0,0,0.7)'; ctx.lineWidth = dpr; ctx.stroke();
+      ctx.strokeStyle = '#fff'; ctx.lineWidth = Math.max(1.5*dpr, R*0.12); ctx.beginPath(); ctx.moveTo(X0, Y0); ctx.lineTo(X0 + R*c, Y0 - R*s); ctx.stroke(); }
+  }
+  if (opt.slam && D.slam) { const s = D.slam[f];
+    if (s && s[0] != null) { ctx.strokeStyle = '#c80078'; ctx.lineWidth = 1.5*dpr; cross(s[0], s[1], 6*dpr, true); ellipse(s[0], s[1], s[3], s[4], s[5]);
+      ctx.beginPath(); ctx.moveTo(sx(s[0]), sy(s[1])); ctx.lineTo(sx(s[0]) + 14*dpr*Math.cos(s[2]), sy(s[1]) - 14*dpr*Math.sin(s[2])); ctx.stroke(); } }
+  ctx.fillStyle = '#000'; ctx.font = 'bold '+(14*dpr)+'px sans-serif'; ctx.fillText('t = '+D.t[f].toFixed(2)+' s', 10*dpr, 20*dpr);
+  FF.draws++; FF.frame = f;
+  if (!FF.ready) { FF.ready = true; document.title = 'fleetform replay: ' + D.name + ' [ready]'; }
+}
+
+function fmtv(v, unit, dig){ return v == null ? '–' : (typeof v === 'number' ? v.toFixed(dig === undefined ? 4 : dig) : String(v)) + (unit ? ' '+unit : ''); }
+function updatePanel(){
+  $('time').textContent = 't = ' + (NF ? D.t[frame].toFixed(2) : '0') + ' s';
+  $('fr').textContent = 'frame ' + (frame+1) + ' / ' + NF;
+  slider.value = String(frame);
+  const rows = [];
+  if (D.formation) { const r = D.formation[frame];
+    rows.push(['radius error rms', fmtv(r[0], 'm')], ['radius error max', fmtv(r[1], 'm')], ['spacing error max', fmtv(r[2], 'm')],
+              ['min robot distance', fmtv(r[3], 'm', 3)], ['in formation', r[4] == null ? '–' : (r[4] ? 'yes' : 'no')]); }
+  if (D.slam) { const s = D.slam[frame]; rows.push(['pose NEES', fmtv(s[6], '', 2)], ['landmarks mapped', fmtv(s[7], '', 0)]); }
+  $('now').innerHTML = '';
+  for (const [k, v] of rows) { const tr = document.createElement('tr'); tr.innerHTML = '<td></td><td></td>';
+    tr.children[0].textContent = k; tr.children[1].textContent = v; $('now').appendChild(tr); }
+}
+function metricsTable(){
+  const out = [];
+  (function walk(o, pre){ for (const k of Object.keys(o||{})) { const v = o[k];
+    if (v && typeof v === 'object' && !Array.isArray(v)) walk(v, pre + k + '.'); else out.push([pre + k, v]); } })(D.metrics, '');
+  for (const [k, v] of out) { const tr = document.createElement('tr'); tr.innerHTML = '<td></td><td></td>';
+    tr.children[0].textContent = k; tr.children[1].textContent = (typeof v === 'number') ? String(+v.toPrecision(6)) : JSON.stringify(v);
+    $('metrics').appendChild(tr); }
+}
+function frameAt(t){ let lo = 0, hi = NF-1; while (lo < hi) { const m = (lo+hi+1) >> 1; if (D.t[m] <= t + 1e-9) lo = m; else hi = m-1; } return lo; }
+function setFrame(k){ frame = Math.max(0, Math.min(NF-1, k|0)); simT = NF ? D.t[frame] : 0; draw(); updatePanel(); }
+function play(){ if (NF && frame >= NF-1) setFrame(0); FF.playing = true; lastNow = null; $('play').textContent = 'Pause'; }
+function pause(){ FF.playing = false; $('play').textContent = 'Play'; }
+FF.setFrame = setFrame; FF.play = play; FF.pause = pause;
+FF.robotPixels = function(){
+  // Pixels exactly of a robot body colour, and the area the bodies should cover (for tests).
+  const img = ctx.getImageData(0, 0, cv.width, cv.height).data, want = new Set();
+  D.robots.forEach((r, i) => { if (r.role !== 'virtual_leader') want.add((rgb[i][0]<<16)|(rgb[i][1]<<8)|rgb[i][2]); });
+  let n = 0; for (let p = 0; p < img.length; p += 4) if (want.has((img[p]<<16)|(img[p+1]<<8)|img[p+2])) n++;
+  let area = 0; D.robots.forEach(r => { if (r.role !== 'virtual_leader') { const R = Math.max(r.r*scale, 2*dpr); area += Math.PI*R*R; } });
+  return {pixels:n, expected:Math.round(area), width:cv.width, height:cv.height};
+};
+
+function step(now){
+  if (FF.playing && NF) {
+    if (lastNow !== null) simT += Math.max(0, now - lastNow)/1000*speed;
+    lastNow = now;
+    let f = frameAt(simT);
+    if (f >= NF-1) { f = NF-1; if ($('loop').checked) { simT = D.t[0]; f = 0; } else pause(); }
+    if (f !== frame) { frame = f; draw(); updatePanel(); }
+  }
+}
+// requestAnimationFrame drives playback; a timer takes over when frames are not being produced
+// (background tab, headless virtual time) so playback still advances.
+let lastRaf = -1e9;
+function rafTick(){ const n = performance.now(); lastRaf = n; step(n); requestAnimationFrame(rafTick); }
+requestAnimationFrame(rafTick);
+setInterval(() => { const n = performance.now(); if (n - lastRaf > 100) step(n); }, 40);
+$('play').onclick = () => FF.playing ? pause() : play();
+$('speed').onchange = e => { speed = parseFloat(e.target.value); };
+slider.oninput = e => { setFrame(parseInt(e.target.value, 10)); };
+$('trails').onchange = e => { opt.trails = e.target.checked; draw(); };
+$('traillen').onchange = e => { opt.trailLen = parseFloat(e.target.value); draw(); };
+$('poly').onchange = e => { opt.poly = e.target.checked; draw(); };
+$('sense').onchange = e => { opt.sense = e.target.checked; draw(); };
+$('slamck').onchange = e => { opt.slam = e.target.checked; draw(); };
+cv.addEventListener('wheel', e => { e.preventDefault(); const k = e.deltaY < 0 ? 1.2 : 1/1.2;
+  const r = cv.getBoundingClientRect(), mx = e.clientX - r.left - r.width/2, my = e.clientY - r.top - r.height/2;
+  panX = mx - (mx - panX)*k; panY = my - (my - panY)*k; zoom *= k; draw(); }, {passive:false});
+let drag = null;
+cv.addEventListener('mousedown', e => { drag = [e.clientX - panX, e.clientY - panY]; });
+window.addEventListener('mousemove', e => { if (drag) { panX = e.clientX - drag[0]; panY = e.clientY - drag[1]; draw(); } });
+window.addEventListener('mouseup', () => { drag = null; });
+cv.addEventListener('dblclick', () => { zoom = 1; panX = panY = 0; draw(); });
+window.addEventListener('resize', draw);
+document.addEventListener('keydown', e => { if (e.key === ' ') { e.preventDefault(); FF.playing ? pause() : play(); }
+  else if (e.key === 'ArrowRight') setFrame(frame+1); else if (e.key === 'ArrowLeft') setFrame(frame-1); });
+
+metricsTable();
+setFrame(0);
+const hash = location.hash || '';
+const fm = /frame=(last|\d+)/.exec(hash);
+if (fm) { setFrame(fm[1] === 'last' ? NF-1 : parseInt(fm[1], 10)); }
+else if (/selftest/.test(hash)) {
+  // Plays the whole run in about one second of page time, then reports.
+  const start = performance.now(), f0 = frame;
+  speed = NF > 1 ? (D.t[NF-1] - D.t[0]) / 1.0 : 1; play();
+  const done = () => { const px = FF.robotPixels();
+    $('ff-selftest').textContent = JSON.stringify({errors:FF.errors, frames:NF, startFrame:f0, frame:frame, draws:FF.draws,
+      ready:FF.ready, robotPixels:px.pixels, expectedRobotPixels:px.expected, canvas:[px.width, px.height], elapsedMs:Math.round(performance.now()-start)});
+    document.title = 'fleetform-selftest:done'; };
+  const wait = () => { if ((!FF.playing && frame === NF-1) || performance.now() - start > 5000) done(); else setTimeout(wait, 50); };
+  setTimeout(wait, 50);
+} else if (NF > 1) { play(); }
+})();
+</script>
+</body></html>
+)HTML";
+
+}  // namespace fleetform::plot::detail

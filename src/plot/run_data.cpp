@@ -1,0 +1,231 @@
+#include "fleetform/plot/run_data.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+#include "plot/csv.hpp"
+
+namespace fleetform::plot {
+
+namespace fs = std::filesystem;
+using detail::CsvTable;
+
+namespace {
+
+std::vector<RobotInfo> load_fleet(const fs::path& file) {
+  CsvTable csv(file,
+               {"robot", "name", "role", "group", "body_radius_m", "lookahead_m", "controller"});
+  const auto index = csv.integers("robot");
+  const auto name = csv.strings("name");
+  const auto role = csv.strings("role");
+  const auto group = csv.integers("group");
+  const auto body = csv.numbers("body_radius_m");
+  const auto look = csv.numbers("lookahead_m");
+  const auto ctrl = csv.strings("controller");
+  std::vector<RobotInfo> fleet(csv.rows());
+  for (std::size_t r = 0; r < csv.rows(); ++r) {
+    // docs/outputs.md: the robot index is the 0-based position in the fleet, the same everywhere.
+    if (index[r] != static_cast<int>(r))
+      throw std::runtime_error(
+          fmt::format("{}: robot index {} where {} was expected", csv.where(r), index[r], r));
+    if (role[r] != "leader" && role[r] != "virtual_leader" && role[r] != "follower" &&
+        role[r] != "robot")
+      throw std::runtime_error(fmt::format("{}: unknown role '{}'", csv.where(r), role[r]));
+    fleet[r] = RobotInfo{index[r], name[r], role[r], group[r], body[r], look[r], ctrl[r]};
+  }
+  if (fleet.empty()) throw std::runtime_error(fmt::format("{}:2: no robots", csv.file_name()));
+  return fleet;
+}
+
+RobotSeries load_robots(const fs::path& file, std::size_t n_robots) {
+  CsvTable csv(file, {"t", "robot", "x", "y", "theta", "px", "py", "pdx", "pdy", "tau_r", "tau_l"});
+  const auto t = csv.numbers("t");
+  const auto robot = csv.integers("robot");
+  RobotSeries s;
+  s.n_robots = n_robots;
+  // Ticks: rows are grouped by time; a new tick starts whenever t changes.
+  std::vector<std::size_t> tick_of_row(csv.rows());
+  for (std::size_t r = 0; r < csv.rows(); ++r) {
+    if (!std::isfinite(t[r]))
+      throw std::runtime_error(fmt::format("{}: time '{}' is not finite", csv.where(r), t[r]));
+    if (s.t.empty() || t[r] != s.t.back()) {
+      if (!s.t.empty() && t[r] < s.t.back())
+        throw std::runtime_error(fmt::format("{}: time {} goes backwards (previous {})",
+                                             csv.where(r), t[r], s.t.back()));
+      s.t.push_back(t[r]);
+    }
+    if (robot[r] < 0 || static_cast<std::size_t>(robot[r]) >= n_robots)
+      throw std::runtime_error(fmt::format("{}: robot {} is not in fleet.csv ({} robots)",
+                                           csv.where(r), robot[r], n_robots));
+    tick_of_row[r] = s.t.size() - 1;
+  }
+  const std::size_t cells = s.t.size() * n_robots;
+  auto fill = [&](std::vector<double>& dst, const char* col) {
+    const auto v = csv.numbers(col);
+    dst.assign(cells, kNaN);
+    for (std::size_t r = 0; r < v.size(); ++r)
+      dst[s.at(tick_of_row[r], static_cast<std::size_t>(robot[r]))] = v[r];
+  };
+  fill(s.x, "x");
+  fill(s.y, "y");
+  fill(s.theta, "theta");
+  fill(s.px, "px");
+  fill(s.py, "py");
+  fill(s.pdx, "pdx");
+  fill(s.pdy, "pdy");
+  fill(s.tau_r, "tau_r");
+  fill(s.tau_l, "tau_l");
+  return s;
+}
+
+FormationSeries load_formation(const fs::path& file) {
+  CsvTable csv(file, {"t", "radius_error_rms_m", "radius_error_max_m", "spacing_error_max_m",
+                      "min_robot_distance_m", "in_formation"});
+  return FormationSeries{csv.numbers("t"),
+                         csv.numbers("radius_error_rms_m"),
+                         csv.numbers("radius_error_max_m"),
+                         csv.numbers("spacing_error_max_m"),
+                         csv.numbers("min_robot_distance_m"),
+                         csv.numbers("in_formation")};
+}
+
+NnSeries load_nn(const fs::path& file, std::size_t n_robots) {
+  CsvTable csv(file, {"t", "robot", "w_norm", "v_norm"});
+  NnSeries s{csv.numbers("t"), csv.numbers("w_norm"), csv.numbers("v_norm"), csv.integers("robot")};
+  for (std::size_t r = 0; r < s.robot.size(); ++r)
+    if (s.robot[r] < 0 || static_cast<std::size_t>(s.robot[r]) >= n_robots)
+      throw std::runtime_error(fmt::format("{}: robot {} is not in fleet.csv ({} robots)",
+                                           csv.where(r), s.robot[r], n_robots));
+  return s;
+}
+
+SlamSeries load_slam(const fs::path& file) {
+  CsvTable csv(
+      file, {"t", "x", "y", "theta", "x_est", "y_est", "theta_est", "cov_xx", "cov_xy",
+             "cov_xtheta", "cov_yy", "cov_ytheta", "cov_thetatheta", "nees", "landmarks_mapped"});
+  return SlamSeries{csv.numbers("t"),
+                    csv.numbers("x"),
+                    csv.numbers("y"),
+                    csv.numbers("theta"),
+                    csv.numbers("x_est"),
+                    csv.numbers("y_est"),
+                    csv.numbers("theta_est"),
+                    csv.numbers("cov_xx"),
+                    csv.numbers("cov_xy"),
+                    csv.numbers("cov_xtheta"),
+                    csv.numbers("cov_yy"),
+                    csv.numbers("cov_ytheta"),
+                    csv.numbers("cov_thetatheta"),
+                    csv.numbers("nees"),
+                    csv.numbers("landmarks_mapped")};
+}
+
+std::vector<LandmarkRow> load_landmarks(const fs::path& file) {
+  CsvTable csv(file, {"id", "x_true", "y_true", "x_est", "y_est", "cov_xx", "cov_xy", "cov_yy"});
+  const auto id = csv.integers("id");
+  const auto xt = csv.numbers("x_true"), yt = csv.numbers("y_true");
+  const auto xe = csv.numbers("x_est"), ye = csv.numbers("y_est");
+  const auto cxx = csv.numbers("cov_xx"), cxy = csv.numbers("cov_xy"), cyy = csv.numbers("cov_yy");
+  std::vector<LandmarkRow> out(csv.rows());
+  for (std::size_t r = 0; r < csv.rows(); ++r)
+    out[r] = LandmarkRow{id[r], xt[r], yt[r], xe[r], ye[r], cxx[r], cxy[r], cyy[r]};
+  return out;
+}
+
+// Reads a YAML node as a double, or NaN; malformed values name scenario.yaml and the line.
+double yaml_number(const YAML::Node& n, const char* key) {
+  if (!n || n.IsNull()) return kNaN;
+  try {
+    return n.as<double>();
+  } catch (const YAML::Exception&) {
+    throw std::runtime_error(
+        fmt::format("scenario.yaml:{}: '{}' is not a number", n.Mark().line + 1, key));
+  }
+}
+
+std::pair<double, double> yaml_point(const YAML::Node& n, const char* key) {
+  if (!n.IsSequence() || n.size() < 2)
+    throw std::runtime_error(
+        fmt::format("scenario.yaml:{}: '{}' must be a list [x, y]", n.Mark().line + 1, key));
+  return {yaml_number(n[0], key), yaml_number(n[1], key)};
+}
+
+WorldGeometry load_world(const fs::path& file) {
+  WorldGeometry w;
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file.string());
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(fmt::format("scenario.yaml:{}: {}", e.mark.line + 1, e.msg));
+  }
+  if (!root.IsMap()) return w;
+  if (const YAML::Node world = root["world"]; world && world.IsMap()) {
+    if (const YAML::Node obs = world["obstacles"]; obs && obs.IsSequence())
+      for (const auto& o : obs) {
+        auto c = yaml_point(o["center"], "world.obstacles.center");
+        w.obstacles.push_back(
+            {c.first, c.second, yaml_number(o["radius"], "world.obstacles.radius")});
+      }
+    if (const YAML::Node lm = world["landmarks"]; lm && lm.IsSequence())
+      for (const auto& l : lm) w.landmarks.push_back(yaml_point(l, "world.landmarks"));
+  }
+  if (const YAML::Node f = root["formation"]; f && f.IsMap()) {
+    w.sensing_range_m = yaml_number(f["sensing_range"], "formation.sensing_range");
+    w.spacing_m = yaml_number(f["spacing"], "formation.spacing");
+  }
+  if (const YAML::Node r = root["robot"]; r && r.IsMap())
+    w.body_radius_m = yaml_number(r["body_radius"], "robot.body_radius");
+  return w;
+}
+
+}  // namespace
+
+RunData load_run(const fs::path& run_dir) {
+  if (!fs::is_directory(run_dir))
+    throw std::runtime_error(
+        fmt::format("{}: not a run folder (no such directory)", run_dir.string()));
+  RunData run;
+  run.dir = run_dir;
+  run.fleet = load_fleet(run_dir / "fleet.csv");
+  run.robots = load_robots(run_dir / "robots.csv", run.fleet.size());
+  const std::size_t n = run.fleet.size();
+  if (fs::exists(run_dir / "formation.csv"))
+    run.formation = load_formation(run_dir / "formation.csv");
+  if (fs::exists(run_dir / "nn.csv")) run.nn = load_nn(run_dir / "nn.csv", n);
+  if (fs::exists(run_dir / "slam.csv")) run.slam = load_slam(run_dir / "slam.csv");
+  if (fs::exists(run_dir / "landmarks.csv"))
+    run.landmarks = load_landmarks(run_dir / "landmarks.csv");
+  if (fs::exists(run_dir / "scenario.yaml")) run.world = load_world(run_dir / "scenario.yaml");
+  if (fs::exists(run_dir / "metrics.json")) {
+    std::ifstream in(run_dir / "metrics.json");
+    try {
+      run.metrics = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::parse_error& e) {
+      // nlohmann reports a byte offset; turn it into a line for the message.
+      std::ifstream again(run_dir / "metrics.json");
+      std::string text((std::istreambuf_iterator<char>(again)), std::istreambuf_iterator<char>());
+      std::size_t line = 1;
+      for (std::size_t i = 0; i < std::min(e.byte, text.size()); ++i) line += text[i] == '\n';
+      throw std::runtime_error(fmt::format("metrics.json:{}: {}", line, e.what()));
+    }
+  }
+  run.name = run_dir.filename().string();
+  if (run.name.empty()) run.name = run_dir.parent_path().filename().string();
+  if (run.metrics.is_object() && run.metrics.contains("scenario") &&
+      run.metrics["scenario"].is_string())
+    run.name = run.metrics["scenario"].get<std::string>();
+  return run;
+}
+
+double metric_or_nan(const RunData& run, const std::string& json_pointer) {
+  const nlohmann::json::json_pointer p(json_pointer);
+  if (!run.metrics.contains(p)) return kNaN;
+  const auto& v = run.metrics.at(p);
+  return v.is_number() ? v.get<double>() : kNaN;
+}
+
+}  // namespace fleetform::plot
