@@ -40,6 +40,14 @@ double query_radius(const FieldContext& ctx, const Vec2& q, const Vec2& axle, do
   return std::max(cfg.sensing_range, own_radius > 0.0 ? reach : 0.0);
 }
 
+void add_contact(FieldTerms& terms, const Vec2& own, const Vec2& other, const Vec2& tie) {
+  if (terms.contacts >= kMaxBodyContacts) return;
+  const Vec2 d = own - other;
+  const double r = d.norm();
+  terms.contact_normals[static_cast<std::size_t>(terms.contacts++)] =
+      r < kCoincident_m ? tie : Vec2(d / r);
+}
+
 Vec2 attraction_target_field(const FieldContext& ctx, int self_id, const Vec2& q,
                              const Vec2& centre, int slot) {
   const FormationConfig& cfg = *ctx.config;
@@ -151,8 +159,12 @@ FieldTerms follower_field(const FieldContext& ctx, int self_id, const Vec2& q, c
     terms.obstacle += shell_field(q, o.center, o.radius_m + cfg.obstacle_safety_distance,
                                   cfg.obstacle_repulsion_gain, self_tie(self_id, k + 1));
     if (own_radius > 0.0) {
-      terms.body += shell_field(axle, o.center, o.radius_m + own_radius + cfg.body_margin,
-                                cfg.body_repulsion_gain, self_tie(self_id, k + 1));
+      const double reach = o.radius_m + own_radius + cfg.body_margin;
+      if ((axle - o.center).squaredNorm() < reach * reach) {
+        terms.body +=
+            shell_field(axle, o.center, reach, cfg.body_repulsion_gain, self_tie(self_id, k + 1));
+        add_contact(terms, axle, o.center, self_tie(self_id, k + 1));
+      }
     }
   }
 
@@ -167,8 +179,11 @@ FieldTerms follower_field(const FieldContext& ctx, int self_id, const Vec2& q, c
     const double rj = body_radius_of(ctx, j);
     if (own_radius > 0.0 && rj > 0.0) {
       const Vec2 aj = ctx.axles[static_cast<std::size_t>(j)] + n;
-      terms.body += shell_field(axle, aj, own_radius + rj + cfg.body_margin,
-                                cfg.body_repulsion_gain, pair_tie(self_id, j));
+      const double reach = own_radius + rj + cfg.body_margin;
+      if ((axle - aj).squaredNorm() < reach * reach) {
+        terms.body += shell_field(axle, aj, reach, cfg.body_repulsion_gain, pair_tie(self_id, j));
+        add_contact(terms, axle, aj, pair_tie(self_id, j));
+      }
     }
   });
   return terms;
@@ -177,7 +192,19 @@ FieldTerms follower_field(const FieldContext& ctx, int self_id, const Vec2& q, c
 Vec2 desired_point_velocity(const FieldContext& ctx, int self_id, const Vec2& q, const Vec2& axle,
                             int slot, Rng* noise) {
   const FieldTerms terms = follower_field(ctx, self_id, q, axle, slot, noise);
-  return saturate(ctx.centre_velocity + terms.sum(), ctx.config->max_speed);
+  Vec2 u = ctx.centre_velocity + terms.attraction + terms.repulsion + terms.leader + terms.obstacle;
+  const Vec2 forward = ctx.control_points[static_cast<std::size_t>(self_id)] - axle;
+  const double d = forward.norm();
+  for (int k = 0; k < terms.contacts; ++k) {
+    const Vec2& e = terms.contact_normals[static_cast<std::size_t>(k)];
+    if (d > kCoincident_m) {
+      const Vec2 h = forward / d;
+      if (e.dot(h) * h.dot(u) < 0.0) u -= h.dot(u) * h;  // axle would approach: only turn
+    } else if (e.dot(u) < 0.0) {
+      u -= e.dot(u) * e;  // holonomic point: drop the approaching component
+    }
+  }
+  return saturate(u + terms.body, ctx.config->max_speed);
 }
 
 void desired_point_velocities(const FieldContext& ctx, std::span<const int> follower_ids,

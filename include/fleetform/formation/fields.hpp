@@ -16,6 +16,7 @@
 // Coincident points (R < kCoincident_m) have no gradient direction; a deterministic tie-break
 // direction derived from the robots' ids is used instead (opposite for the two robots of a pair),
 // so robots started at one point separate with finite, non-zero, non-NaN velocities.
+#include <array>
 #include <cstdint>
 #include <span>
 
@@ -87,6 +88,8 @@ struct FieldContext {
   double max_lookahead_m = 0.8;
 };
 
+inline constexpr int kMaxBodyContacts = 8;
+
 /// The field terms of one follower, each in m/s.
 struct FieldTerms {
   Vec2 attraction = Vec2::Zero();
@@ -94,6 +97,11 @@ struct FieldTerms {
   Vec2 leader = Vec2::Zero();
   Vec2 obstacle = Vec2::Zero();
   Vec2 body = Vec2::Zero();
+  /// Unit normals (pointing away from the other body/obstacle) of the body contacts inside the
+  /// protection distance, for the safety filter of desired_point_velocity (first
+  /// kMaxBodyContacts found; more cannot be stored without allocation).
+  std::array<Vec2, kMaxBodyContacts> contact_normals;
+  int contacts = 0;
   Vec2 sum() const { return attraction + repulsion + leader + obstacle + body; }
 };
 
@@ -107,7 +115,15 @@ struct FieldTerms {
 FieldTerms follower_field(const FieldContext& ctx, int self_id, const Vec2& q, const Vec2& axle,
                           int slot = -1, Rng* noise = nullptr);
 
-/// Desired point velocity dp_d = sat(dp_c + sum of the field terms, max_speed).
+/// Desired point velocity dp_d = sat(f(dp_c + attraction + repulsion + leader + obstacle) + body,
+/// max_speed), where f is a body safety filter: the linear body spring alone can be overpowered by
+/// a far-away attraction (observed: holonomic points squeezed to 1.099 m with 1.1 m bodies), so
+/// for each contact normal e inside the protection distance the part of the velocity that would
+/// move the axle towards the other body is removed. The axle moves as a_dot = h h^T u under the
+/// look-ahead law (h = heading, from control point minus axle), so if e.(h h^T u) < 0 the
+/// along-heading part (h.u) h is removed (the robot only turns); for a holonomic point
+/// (control point == axle) the component along -e is removed. The body term is then added (it
+/// never approaches: see the header comment) and the sum saturated (scaling keeps signs).
 Vec2 desired_point_velocity(const FieldContext& ctx, int self_id, const Vec2& q, const Vec2& axle,
                             int slot = -1, Rng* noise = nullptr);
 
