@@ -24,8 +24,9 @@ struct DynamicControllerConfig {
   Vec2 k4_computed_torque{10.0, 10.0};  // 1/s, computed_torque's K4'
   double lambda = 2.0;                  // 1/s, nn_point filtered-error gain (r_f = e' + Lambda e)
   double kv = 50.0;                     // N s/m, nn_point gain on r_f
-  Vec2 open_loop_torques{0.0, 0.0};     // N m (tau_R, tau_L) for open_loop
+  Vec2 open_loop_torques{0.0, 0.0};     // N m (tau_R, tau_L) for open_loop (YAML key "torques")
   NeuralNetConfig network;              // shared by nn_velocity and nn_point
+  /// Error keys: type, k4, k4_computed_torque, lambda, kv, torques, network.<key>.
   void validate(ConfigErrors& errors) const;
 };
 
@@ -72,7 +73,8 @@ const std::vector<std::pair<std::string, ControllerFactory>>& controller_registr
 /// Names of all registered controllers, in registry order.
 std::vector<std::string> controller_names();
 
-/// Builds the controller named config.type; throws std::invalid_argument for an unknown name.
+/// Builds the controller named config.type; throws std::invalid_argument for an unknown name or
+/// for a configuration that fails validate() (the message names the first offending key).
 std::unique_ptr<DynamicController> make_controller(const DynamicControllerConfig& config,
                                                    const ControllerModel& model,
                                                    std::uint64_t seed);
