@@ -3,8 +3,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <numeric>
 #include <stdexcept>
@@ -316,7 +319,7 @@ void figure_map(Page& page, const Style& st) {
     }
   } else {
     std::map<int, int> seen;
-    for (std::size_t i = 0; i < n && seen.size() < 8; ++i) {
+    for (std::size_t i = 0; i < n && seen.size() < 4; ++i) {
       const RobotInfo& r = run.fleet[i];
       if (r.is_leader() || seen.count(r.group)) continue;
       seen[r.group] = st.color[i];
@@ -737,6 +740,38 @@ void figure_slam_nees(Page& page, const Style& st) {
               0.04);
 }
 
+/// cairo names SVG groups "surface<N>" with a process-wide counter; renumbering them in order of
+/// appearance makes the file depend on its content only (same run -> same bytes).
+void renumber_svg_surfaces(const fs::path& file) {
+  std::string text;
+  {
+    std::ifstream in(file, std::ios::binary);
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  std::map<std::string, std::string> ids;
+  std::string out;
+  out.reserve(text.size());
+  const std::string key = "surface";
+  std::size_t pos = 0;
+  while (true) {
+    const std::size_t at = text.find(key, pos);
+    if (at == std::string::npos) break;
+    std::size_t end = at + key.size();
+    while (end < text.size() && std::isdigit(static_cast<unsigned char>(text[end]))) ++end;
+    out.append(text, pos, end - pos);
+    if (end > at + key.size()) {
+      const std::string digits = text.substr(at + key.size(), end - at - key.size());
+      auto [it, fresh] = ids.emplace(digits, std::to_string(ids.size() + 1));
+      out.resize(out.size() - digits.size());
+      out += it->second;
+    }
+    pos = end;
+  }
+  out.append(text, pos, std::string::npos);
+  std::ofstream o(file, std::ios::binary | std::ios::trunc);
+  o << out;
+}
+
 }  // namespace
 
 Ellipse confidence_ellipse_95(double cxx, double cxy, double cyy) {
@@ -853,8 +888,12 @@ std::vector<std::string> render_figures(const fs::path& run_dir, const PlotOptio
       f.draw(page, st);
     }
     if (options.svg) {
-      Page page(out / (std::string(f.name) + ".svg"), "svgcairo", w, h, options.font_scale);
-      f.draw(page, st);
+      const fs::path file = out / (std::string(f.name) + ".svg");
+      {
+        Page page(file, "svgcairo", w, h, options.font_scale);
+        f.draw(page, st);
+      }
+      renumber_svg_surfaces(file);
     }
     written.emplace_back(f.name);
   }

@@ -17,8 +17,8 @@ using detail::CsvTable;
 namespace {
 
 std::vector<RobotInfo> load_fleet(const fs::path& file) {
-  CsvTable csv(file,
-               {"robot", "name", "role", "group", "body_radius_m", "lookahead_m", "controller"});
+  CsvTable csv(file, {"robot", "group", "body_radius_m", "lookahead_m"},
+               {"name", "role", "controller"});
   const auto index = csv.integers("robot");
   const auto name = csv.strings("name");
   const auto role = csv.strings("role");
@@ -43,7 +43,7 @@ std::vector<RobotInfo> load_fleet(const fs::path& file) {
 
 RobotSeries load_robots(const fs::path& file, std::size_t n_robots) {
   CsvTable csv(file, {"t", "robot", "x", "y", "theta", "px", "py", "pdx", "pdy", "tau_r", "tau_l"});
-  const auto t = csv.numbers("t");
+  const auto& t = csv.numbers("t");
   const auto robot = csv.integers("robot");
   RobotSeries s;
   s.n_robots = n_robots;
@@ -65,7 +65,7 @@ RobotSeries load_robots(const fs::path& file, std::size_t n_robots) {
   }
   const std::size_t cells = s.t.size() * n_robots;
   auto fill = [&](std::vector<double>& dst, const char* col) {
-    const auto v = csv.numbers(col);
+    const auto& v = csv.numbers(col);
     dst.assign(cells, kNaN);
     for (std::size_t r = 0; r < v.size(); ++r)
       dst[s.at(tick_of_row[r], static_cast<std::size_t>(robot[r]))] = v[r];

@@ -1,10 +1,15 @@
+// Figures: valid PNG/SVG, drawn content follows the data, optional files, errors, determinism.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
 
 #include "fleetform/plot/plot.hpp"
+#include "plot/png_decode.hpp"
 #include "plot/synthetic_run.hpp"
 
 namespace fs = std::filesystem;
@@ -16,16 +21,222 @@ fs::path temp_dir(const std::string& name) {
   return fs::temp_directory_path() / ("fleetform_plot_test_" + name);
 }
 
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::uint32_t be32(const std::string& s, std::size_t at) {
+  return (std::uint32_t(std::uint8_t(s[at])) << 24) |
+         (std::uint32_t(std::uint8_t(s[at + 1])) << 16) |
+         (std::uint32_t(std::uint8_t(s[at + 2])) << 8) | std::uint32_t(std::uint8_t(s[at + 3]));
+}
+
+const std::vector<std::string> kAll = {"map",      "formation_errors", "tracking_error",
+                                       "torques",  "nn_weights",       "slam_error",
+                                       "slam_nees"};
+
+// Replaces 1-based line `line` of a file.
+void replace_line(const fs::path& p, int line, const std::string& text) {
+  std::istringstream in(slurp(p));
+  std::string out, l;
+  for (int k = 1; std::getline(in, l); ++k) out += (k == line ? text : l) + "\n";
+  test::write_file(p, out);
+}
+
+std::string error_of(const fs::path& dir) {
+  try {
+    render_figures(dir);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
 }  // namespace
 
-TEST(Figures, DevRender) {
-  const fs::path dir = temp_dir("dev");
+TEST(Figures, WritesValidPngAndSvgForEveryFigure) {
+  const fs::path dir = temp_dir("valid");
   test::write_synthetic_run(dir, {});
-  auto names = render_figures(dir);
-  EXPECT_EQ(names.size(), 7u);
+  PlotOptions opt;
+  opt.width_px = 900;
+  const auto names = render_figures(dir, opt);
+  EXPECT_EQ(names, kAll);
+  for (const auto& name : kAll) {
+    const std::string png = slurp(dir / "plots" / (name + ".png"));
+    ASSERT_GT(png.size(), 1000u) << name;
+    EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << name;
+    EXPECT_EQ(png.substr(12, 4), "IHDR") << name;
+    EXPECT_EQ(be32(png, 16), 900u) << name;  // width as asked
+    EXPECT_GT(be32(png, 20), 300u) << name;
+    EXPECT_LT(be32(png, 20), 1000u) << name;
+    const std::string svg = slurp(dir / "plots" / (name + ".svg"));
+    EXPECT_TRUE(svg.rfind("<?xml", 0) == 0 || svg.rfind("<svg", 0) == 0) << name;
+    EXPECT_NE(svg.find("<svg"), std::string::npos) << name;
+    EXPECT_NE(svg.find("</svg>"), std::string::npos) << name;
+    EXPECT_NE(svg.find("<path"), std::string::npos) << name;
+  }
 }
-TEST(Replay, DevWrite) {
-  const fs::path dir = temp_dir("dev");
-  write_replay(dir);
-  EXPECT_TRUE(fs::exists(dir / "replay.html"));
+
+TEST(Figures, MapWindowCoversEveryTrajectoryLandmarkAndObstacle) {
+  const fs::path dir = temp_dir("window");
+  test::SyntheticRun c;
+  c.followers = 5;
+  test::write_synthetic_run(dir, c);
+  const RunData run = load_run(dir);
+  const MapWindow w = compute_map_window(run);
+  const RobotSeries& rs = run.robots;
+  ASSERT_EQ(rs.n_robots, 6u);
+  ASSERT_EQ(rs.ticks(), 201u);
+  for (std::size_t k = 0; k < rs.ticks(); ++k)
+    for (std::size_t i = 0; i < rs.n_robots; ++i) {
+      const double x = rs.x[rs.at(k, i)], y = rs.y[rs.at(k, i)];
+      const double r = run.fleet[i].body_radius_m;
+      EXPECT_LE(w.x_min, x - r);
+      EXPECT_GE(w.x_max, x + r);
+      EXPECT_LE(w.y_min, y - r);
+      EXPECT_GE(w.y_max, y + r);
+    }
+  ASSERT_EQ(run.world.landmarks.size(), 6u);
+  for (const auto& [x, y] : run.world.landmarks) {
+    EXPECT_TRUE(x > w.x_min && x < w.x_max && y > w.y_min && y < w.y_max);
+  }
+  ASSERT_TRUE(run.landmarks.has_value());
+  for (const LandmarkRow& l : *run.landmarks) {
+    if (!std::isfinite(l.x_est)) continue;
+    const Ellipse e = confidence_ellipse_95(l.cov_xx, l.cov_xy, l.cov_yy);
+    EXPECT_LT(w.x_min, l.x_est - e.a * 0.99 * std::fabs(std::cos(e.angle_rad)));
+    EXPECT_GT(w.y_max, l.y_est);
+  }
+  ASSERT_EQ(run.world.obstacles.size(), 2u);
+  for (const Obstacle& o : run.world.obstacles) {
+    EXPECT_LE(w.x_min, o.x - o.radius_m);
+    EXPECT_GE(w.x_max, o.x + o.radius_m);
+    EXPECT_LE(w.y_min, o.y - o.radius_m);
+    EXPECT_GE(w.y_max, o.y + o.radius_m);
+  }
+  // ... and is not absurdly larger than the data (margin ~4 %).
+  EXPECT_LT(w.x_max - w.x_min, 1.3 * (25.0 + 2.0));
+}
+
+TEST(Figures, ConfidenceEllipseMatchesChiSquare2) {
+  const Ellipse axis = confidence_ellipse_95(4.0, 0.0, 1.0);
+  EXPECT_NEAR(axis.a, std::sqrt(5.991 * 4.0), 1e-12);
+  EXPECT_NEAR(axis.b, std::sqrt(5.991 * 1.0), 1e-12);
+  EXPECT_NEAR(axis.angle_rad, 0.0, 1e-12);
+  // R diag(9, 1) R^T with R a rotation by 30 deg.
+  const double a = 30.0 * 3.141592653589793 / 180.0, c = std::cos(a), s = std::sin(a);
+  const Ellipse rot = confidence_ellipse_95(9 * c * c + s * s, (9 - 1) * c * s, 9 * s * s + c * c);
+  EXPECT_NEAR(rot.a, std::sqrt(5.991 * 9.0), 1e-9);
+  EXPECT_NEAR(rot.b, std::sqrt(5.991 * 1.0), 1e-9);
+  EXPECT_NEAR(rot.angle_rad, a, 1e-9);
+  EXPECT_TRUE(std::isnan(confidence_ellipse_95(NAN, 0, 1).a));
+}
+
+TEST(Figures, MapPngShowsLeaderColourAndBackground) {
+  const fs::path dir = temp_dir("pixels");
+  test::write_synthetic_run(dir, {});
+  render_figures(dir);
+  std::string why;
+  const auto img = test::decode_png(dir / "plots" / "map.png", why);
+  ASSERT_TRUE(img.ok) << why;
+  EXPECT_EQ(img.width, 1200);
+  // The leader is palette colour 0 (31, 119, 180): its path (thick) and filled heading triangle.
+  const long leader = img.count(31, 119, 180, 8);
+  const long white = img.count(255, 255, 255, 0);
+  EXPECT_GT(leader, 300);
+  EXPECT_GT(white, img.width * img.height / 3);  // mostly background, not a smeared image
+  // The obstacle fill colour is drawn (two obstacles of radius 0.7 and 0.5 m).
+  EXPECT_GT(img.count(190, 190, 190, 2), 500);
+}
+
+TEST(Figures, MissingOptionalFilesSkipTheirFigures) {
+  const fs::path dir = temp_dir("optional");
+  test::SyntheticRun c;
+  c.slam = c.landmarks = c.nn = c.formation = false;
+  test::write_synthetic_run(dir, c);
+  const auto names = render_figures(dir);
+  EXPECT_EQ(names, (std::vector<std::string>{"map", "tracking_error", "torques"}));
+  for (const char* skipped : {"formation_errors", "nn_weights", "slam_error", "slam_nees"}) {
+    EXPECT_FALSE(fs::exists(dir / "plots" / (std::string(skipped) + ".png"))) << skipped;
+    EXPECT_FALSE(fs::exists(dir / "plots" / (std::string(skipped) + ".svg"))) << skipped;
+  }
+  // Without metrics.json and scenario.yaml the figures still draw (no bands, no world layer).
+  fs::remove(dir / "metrics.json");
+  fs::remove(dir / "scenario.yaml");
+  EXPECT_EQ(render_figures(dir).size(), 3u);
+}
+
+TEST(Figures, PngOnlyOrSvgOnly) {
+  const fs::path dir = temp_dir("devices");
+  test::write_synthetic_run(dir, {});
+  PlotOptions opt;
+  opt.svg = false;
+  render_figures(dir, opt);
+  EXPECT_TRUE(fs::exists(dir / "plots" / "map.png"));
+  EXPECT_FALSE(fs::exists(dir / "plots" / "map.svg"));
+}
+
+TEST(Figures, MalformedFilesNameFileAndLine) {
+  const fs::path dir = temp_dir("malformed");
+  test::write_synthetic_run(dir, {});
+  replace_line(dir / "robots.csv", 5, "0.05,3,follower,abc,1,0,0,0,1,1,1,1,0,0");
+  EXPECT_NE(error_of(dir).find("robots.csv:5"), std::string::npos) << error_of(dir);
+  EXPECT_NE(error_of(dir).find("'abc'"), std::string::npos) << error_of(dir);
+
+  test::write_synthetic_run(dir, {});
+  replace_line(dir / "formation.csv", 3, "0.05,0.1,0.2");
+  EXPECT_NE(error_of(dir).find("formation.csv:3"), std::string::npos) << error_of(dir);
+
+  test::write_synthetic_run(dir, {});
+  replace_line(dir / "slam.csv", 1, "t,x,y");  // header without the needed columns
+  EXPECT_NE(error_of(dir).find("slam.csv:1"), std::string::npos) << error_of(dir);
+
+  test::write_synthetic_run(dir, {});
+  replace_line(dir / "robots.csv", 7, "0.05,42,follower,1,1,0,0,0,1,1,1,1,0,0");
+  EXPECT_NE(error_of(dir).find("robots.csv:7: robot 42"), std::string::npos) << error_of(dir);
+
+  test::write_synthetic_run(dir, {});
+  replace_line(dir / "fleet.csv", 2, "0,leader0,captain,0,0.55,0.8,pd");
+  EXPECT_NE(error_of(dir).find("fleet.csv:2: unknown role 'captain'"), std::string::npos)
+      << error_of(dir);
+
+  test::write_synthetic_run(dir, {});
+  test::write_file(dir / "metrics.json", "{\n \"scenario\": \"x\",\n oops\n}\n");
+  EXPECT_NE(error_of(dir).find("metrics.json:3"), std::string::npos) << error_of(dir);
+
+  fs::remove_all(dir);
+  EXPECT_NE(error_of(dir).find("not a run folder"), std::string::npos);
+}
+
+TEST(Figures, SameInputGivesIdenticalFiles) {
+  const fs::path a = temp_dir("det_a"), b = temp_dir("det_b");
+  test::write_synthetic_run(a, {});
+  test::write_synthetic_run(b, {});
+  render_figures(a);
+  render_figures(b);
+  for (const auto& name : kAll)
+    for (const char* ext : {".png", ".svg"}) {
+      const std::string fa = slurp(a / "plots" / (name + ext)),
+                        fb = slurp(b / "plots" / (name + ext));
+      EXPECT_FALSE(fa.empty());
+      EXPECT_TRUE(fa == fb) << name << ext << " differs between two renders of the same run";
+    }
+}
+
+TEST(Figures, LargeFleetIsColouredByGroupAndDecimated) {
+  const fs::path dir = temp_dir("large");
+  test::SyntheticRun c;
+  c.followers = 39;
+  c.groups = 3;  // 120 robots
+  c.ticks = 301;
+  c.rho = 6.0;
+  test::write_synthetic_run(dir, c);
+  PlotOptions opt;
+  opt.max_points = 20000;  // 166 points per robot path
+  EXPECT_EQ(render_figures(dir, opt).size(), kAll.size());
+  // The SVG size follows the point budget, not the data size.
+  EXPECT_LT(fs::file_size(dir / "plots" / "map.svg"), 3'000'000u);
 }

@@ -19,7 +19,7 @@ struct PlotOptions {
   /// Fleets with more robots than this are coloured by group and drawn with thin lines.
   int many_robots = 20;
   /// Upper bound on the points drawn per figure (paths and time series are decimated to fit).
-  int max_points = 400000;
+  int max_points = 200000;
 };
 
 /// Writes run_dir/plots/<figure>.png and .svg for map, formation_errors, tracking_error, torques,
