@@ -1,0 +1,152 @@
+// replay.html: self-contained, bounded size, and it plays in headless Chromium without JS errors.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "fleetform/plot/plot.hpp"
+#include "plot/png_decode.hpp"
+#include "plot/synthetic_run.hpp"
+
+namespace fs = std::filesystem;
+using namespace fleetform::plot;
+
+namespace {
+
+constexpr const char* kChromium = "/usr/bin/chromium";
+
+fs::path temp_dir(const std::string& name) {
+  return fs::temp_directory_path() / ("fleetform_replay_test_" + name);
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+nlohmann::json embedded_data(const std::string& html) {
+  const std::string open = "<script type=\"application/json\" id=\"ff-data\">";
+  const std::size_t b = html.find(open);
+  const std::size_t e = html.find("</script>", b);
+  if (b == std::string::npos || e == std::string::npos) return nullptr;
+  return nlohmann::json::parse(html.substr(b + open.size(), e - b - open.size()));
+}
+
+/// Runs headless Chromium on `url` with extra arguments; returns its stdout.
+std::string chromium(const fs::path& work, const std::string& args, const std::string& url) {
+  const fs::path profile = work / "chrome-profile";
+  fs::remove_all(profile);
+  fs::create_directories(profile);
+  const fs::path out = work / "chrome.out", err = work / "chrome.err";
+  const std::string cmd = std::string(kChromium) +
+                          " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run"
+                          " --disable-background-networking --disable-component-update"
+                          " --disable-sync --user-data-dir=" +
+                          profile.string() + " " + args + " '" + url + "' >" + out.string() +
+                          " 2>" + err.string();
+  const int rc = std::system(cmd.c_str());
+  EXPECT_EQ(rc, 0) << cmd << "\n" << slurp(err);
+  return slurp(out);
+}
+
+}  // namespace
+
+TEST(Replay, IsSelfContainedWithTheRunAsJson) {
+  const fs::path dir = temp_dir("content");
+  const int n = test::write_synthetic_run(dir, {});
+  write_replay(dir);
+  const std::string html = slurp(dir / "replay.html");
+  ASSERT_FALSE(html.empty());
+  EXPECT_EQ(html.find("http://"), std::string::npos);  // nothing to fetch: works from file://
+  EXPECT_EQ(html.find("https://"), std::string::npos);
+  EXPECT_EQ(html.find("<script src"), std::string::npos);
+  EXPECT_EQ(html.find("<link"), std::string::npos);
+  const nlohmann::json d = embedded_data(html);
+  ASSERT_TRUE(d.is_object());
+  EXPECT_EQ(d["robots"].size(), static_cast<std::size_t>(n));
+  EXPECT_EQ(d["t"].size(), 201u);  // short run: every log tick kept
+  EXPECT_EQ(d["landmarks_true"].size(), 6u);
+  EXPECT_EQ(d["landmarks_est"].size(), 6u);  // 5 mapped true landmarks + 1 spurious
+  EXPECT_EQ(d["obstacles"].size(), 2u);
+  EXPECT_EQ(d["formation"].size(), 201u);
+  EXPECT_EQ(d["slam"].size(), 201u);
+  EXPECT_EQ(d["metrics"]["scenario"], "synthetic");
+  // Poses are delta-encoded mm: the running sum reproduces robots.csv to 1 mm.
+  const RunData run = load_run(dir);
+  long long acc = 0;
+  for (std::size_t k = 0; k < 201; ++k) {
+    acc += d["pose"][2]["x"][k].get<long long>();
+    EXPECT_NEAR(acc / 1000.0, run.robots.x[run.robots.at(k, 2)], 0.0006) << k;
+  }
+  // Look-ahead offsets measured from the data.
+  EXPECT_NEAR(d["robots"][1]["d"].get<double>(), 0.8, 1e-3);
+}
+
+TEST(Replay, LongRunsAreDecimatedToAtMost600Frames) {
+  const fs::path dir = temp_dir("long");
+  test::SyntheticRun c;
+  c.ticks = 1500;
+  c.nn = c.slam = false;
+  test::write_synthetic_run(dir, c);
+  write_replay(dir);
+  const nlohmann::json d = embedded_data(slurp(dir / "replay.html"));
+  ASSERT_TRUE(d.is_object());
+  EXPECT_LE(d["t"].size(), 600u);
+  EXPECT_GE(d["t"].size(), 500u);
+  EXPECT_DOUBLE_EQ(d["t"].back().get<double>(), 1499 * 0.05);  // the last tick is kept
+}
+
+TEST(Replay, PlaysInHeadlessChromiumWithoutErrors) {
+  ASSERT_TRUE(fs::exists(kChromium))
+      << kChromium << " is missing: install Debian's chromium (scripts/setup)";
+  const fs::path dir = temp_dir("chromium");
+  test::write_synthetic_run(dir, {});
+  write_replay(dir);
+  const std::string dom =
+      chromium(dir, "--virtual-time-budget=15000 --window-size=1280,800 --dump-dom",
+               "file://" + (dir / "replay.html").string() + "#selftest");
+  EXPECT_NE(dom.find("<title>fleetform-selftest:done</title>"), std::string::npos)
+      << dom.substr(0, 2000);
+  const std::string open = "<pre id=\"ff-selftest\">";
+  const std::size_t b = dom.find(open);
+  ASSERT_NE(b, std::string::npos) << dom.substr(0, 2000);
+  const std::size_t e = dom.find("</pre>", b);
+  const nlohmann::json r = nlohmann::json::parse(dom.substr(b + open.size(), e - b - open.size()));
+  EXPECT_TRUE(r["errors"].empty()) << r.dump();
+  EXPECT_TRUE(r["ready"].get<bool>());
+  EXPECT_EQ(r["frames"], 201);
+  EXPECT_EQ(r["startFrame"], 0);
+  EXPECT_EQ(r["frame"], 200) << "playback did not reach the end: " << r.dump();
+  EXPECT_GT(r["draws"].get<int>(), 5) << r.dump();
+  // The four bodies are drawn as opaque discs: most of their area has the exact robot colour.
+  const double px = r["robotPixels"].get<double>(), expect = r["expectedRobotPixels"].get<double>();
+  EXPECT_GT(expect, 100.0);
+  EXPECT_GT(px, 0.5 * expect) << r.dump();
+  EXPECT_LT(px, 3.0 * expect) << r.dump();
+}
+
+TEST(Replay, ScreenshotShowsTheRobots) {
+  ASSERT_TRUE(fs::exists(kChromium))
+      << kChromium << " is missing: install Debian's chromium (scripts/setup)";
+  const fs::path dir = temp_dir("screenshot");
+  test::write_synthetic_run(dir, {});
+  write_replay(dir);
+  const fs::path shot = dir / "shot.png";
+  chromium(dir, "--virtual-time-budget=5000 --window-size=1280,800 --screenshot=" + shot.string(),
+           "file://" + (dir / "replay.html").string() + "#frame=last");
+  std::string why;
+  const auto img = test::decode_png(shot, why);
+  ASSERT_TRUE(img.ok) << why;
+  EXPECT_EQ(img.width, 1280);
+  // Leader (31, 119, 180) and the three followers' colours fill their bodies.
+  for (const auto& c : std::vector<std::array<int, 3>>{
+           {31, 119, 180}, {255, 127, 14}, {44, 160, 44}, {214, 39, 40}})
+    EXPECT_GT(img.count(c[0], c[1], c[2], 3), 300) << c[0] << "," << c[1] << "," << c[2];
+}
