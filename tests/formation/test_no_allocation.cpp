@@ -12,14 +12,25 @@
 #include "fleetform/formation/metrics.hpp"
 #include "formation_test_world.hpp"
 
+// AddressSanitizer has its own operator new/delete; replacing them there mixes allocators.
+#if defined(__SANITIZE_ADDRESS__)
+#define FLEETFORM_COUNT_ALLOCATIONS 0
+#else
+#define FLEETFORM_COUNT_ALLOCATIONS 1
+#endif
+
 namespace {
 std::atomic<long> g_allocations{0};
 }
 
+#if FLEETFORM_COUNT_ALLOCATIONS
 void* operator new(std::size_t size) {
   ++g_allocations;
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) {
+  return operator new(size);
 }
 void operator delete(void* p) noexcept {
   std::free(p);
@@ -27,11 +38,19 @@ void operator delete(void* p) noexcept {
 void operator delete(void* p, std::size_t) noexcept {
   std::free(p);
 }
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+#endif
 
 namespace fleetform::formation {
 namespace {
 
 TEST(FormationHotPath, WarmTickDoesNotAllocate) {
+  if (!FLEETFORM_COUNT_ALLOCATIONS) GTEST_SKIP() << "allocation counting is off under ASan";
   Rng rng(3);
   testing::TestWorld w(Vec2(0.0, 0.0), 0.55);
   w.config.sensing_noise = 0.01;
