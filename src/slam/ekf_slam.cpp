@@ -37,6 +37,20 @@ EkfSlam::EkfSlam(const SlamConfig& config, double half_track_m, const Vec3& init
   work_c_.resize(n_max, 2);
 }
 
+Mat3 EkfSlam::pose_covariance() const {
+  return cov_.topLeftCorner<3, 3>().selfadjointView<Eigen::Upper>();
+}
+
+Mat2 EkfSlam::landmark_covariance(int index) const {
+  const int L = 3 + 2 * index;
+  return cov_.block<2, 2>(L, L).selfadjointView<Eigen::Upper>();
+}
+
+Eigen::MatrixXd EkfSlam::covariance() const {
+  const int n = state_size();
+  return cov_.topLeftCorner(n, n).selfadjointView<Eigen::Upper>();
+}
+
 void EkfSlam::predict(const OdometryReading& odometry, double dt_s) {
   Mat3 F;     // J_pose_pose
   Mat32 Gvw;  // J_pose_(v,omega)
@@ -55,19 +69,16 @@ void EkfSlam::predict(const OdometryReading& odometry, double dt_s) {
   const Mat32 G = Gvw * body_from_wheel_jacobian(half_track_m_);
   const Mat3 Q = G * wheel_var.asDiagonal() * G.transpose();
 
-  // P_rr <- F P_rr F^T + Q. P_rm <- F P_rm, P_mr = P_rm^T; P_mm untouched (O(n)).
-  const Mat3 P_rr = cov_.topLeftCorner<3, 3>();
-  Mat3 P_rr_next = F * P_rr * F.transpose() + Q;
+  // P_rr <- F P_rr F^T + Q, P_rm <- F P_rm; P_mm untouched: O(n), never a full-matrix product.
+  const Mat3 P_rr = pose_covariance();
+  const Mat3 P_rr_next = F * P_rr * F.transpose() + Q;
   cov_.topLeftCorner<3, 3>() = 0.5 * (P_rr_next + P_rr_next.transpose());
   const int m = 2 * count_;
   if (m > 0) {
     // F = [[1, 0, a], [0, 1, b], [0, 0, 1]]: rows x and y of P_rm gain a and b times row theta.
-    const double a = F(0, 2);
-    const double b = F(1, 2);
     auto rows = cov_.block(0, 3, 3, m);
-    rows.row(0) += a * rows.row(2);
-    rows.row(1) += b * rows.row(2);
-    cov_.block(3, 0, m, 3) = rows.transpose();
+    rows.row(0) += F(0, 2) * rows.row(2);
+    rows.row(1) += F(1, 2) * rows.row(2);
   }
 }
 
@@ -78,9 +89,9 @@ double EkfSlam::mahalanobis(const Vec2& z, int index) const {
   const Vec2 z_hat = range_bearing(mean_.head<3>(), mean_.segment<2>(L), &H_r, &H_m);
   if (z_hat(0) < kMinRange) return std::numeric_limits<double>::infinity();
   // S = H P H^T + R over the 5 columns H touches.
-  const Mat3 P_rr = cov_.topLeftCorner<3, 3>();
+  const Mat3 P_rr = pose_covariance();
   const Mat32 P_rl = cov_.block<3, 2>(0, L);
-  const Mat2 P_ll = cov_.block<2, 2>(L, L);
+  const Mat2 P_ll = landmark_covariance(index);
   const Mat2 cross = H_r * P_rl * H_m.transpose();
   const Mat2 S = H_r * P_rr * H_r.transpose() + cross + cross.transpose() +
                  H_m * P_ll * H_m.transpose() + meas_cov_;
@@ -92,14 +103,19 @@ double EkfSlam::mahalanobis(const Vec2& z, int index) const {
 void EkfSlam::fuse(const Vec2& z, int index) {
   const int n = state_size();
   const int L = 3 + 2 * index;
+  const int tail = n - L - 2;
   Mat23 H_r;
   Mat2 H_m;
   const Vec2 z_hat = range_bearing(mean_.head<3>(), mean_.segment<2>(L), &H_r, &H_m);
 
-  // W = P H^T (n x 2), from the 5 columns H touches: O(n).
+  // W = P H^T (n x 2) from the 5 columns H touches, O(n). Only the upper triangle of P is
+  // stored, so column c of P is cov_(0:c, c) above the diagonal and row c, cov_(c, c:n), below.
   auto W = work_w_.topRows(n);
-  W.noalias() = cov_.block(0, 0, n, 3) * H_r.transpose();
-  W.noalias() += cov_.block(0, L, n, 2) * H_m.transpose();
+  W.topRows<3>().noalias() = pose_covariance() * H_r.transpose();
+  W.bottomRows(n - 3).noalias() = cov_.block(0, 3, 3, n - 3).transpose() * H_r.transpose();
+  W.topRows(L).noalias() += cov_.block(0, L, L, 2) * H_m.transpose();
+  W.middleRows<2>(L).noalias() += landmark_covariance(index) * H_m.transpose();
+  W.bottomRows(tail).noalias() += cov_.block(L, L + 2, 2, tail).transpose() * H_m.transpose();
   Mat2 S = H_r * W.topRows<3>() + H_m * W.middleRows<2>(L) + meas_cov_;
   S = 0.5 * (S + S.transpose());
   const Mat2 S_inv = S.inverse();
@@ -113,19 +129,15 @@ void EkfSlam::fuse(const Vec2& z, int index) {
 
   // Joseph form (I - KH) P (I - KH)^T + K R K^T expanded with HP = W^T:
   //   P - K W^T - W K^T + K S K^T = P - (K C^T + C K^T),  C = W - K S / 2,
-  // two n x 2 by 2 x n products: O(n^2), symmetric by construction; symmetrised below anyway.
+  // a symmetric rank-4 correction applied to the stored upper triangle only: 2 n^2
+  // multiply-adds per observation, no n x n temporary; symmetric by construction.
   auto C = work_c_.topRows(n);
   C.noalias() = W;
   C.noalias() -= 0.5 * (K * S);
-  auto P = cov_.topLeftCorner(n, n);
-  P.noalias() -= K * C.transpose();
-  P.noalias() -= C * K.transpose();
   for (int j = 0; j < n; ++j) {
-    for (int i = j + 1; i < n; ++i) {
-      const double avg = 0.5 * (P(i, j) + P(j, i));
-      P(i, j) = avg;
-      P(j, i) = avg;
-    }
+    const int len = j + 1;
+    cov_.col(j).head(len) -= (K.col(0).head(len) * C(j, 0) + K.col(1).head(len) * C(j, 1)) +
+                             (C.col(0).head(len) * K(j, 0) + C.col(1).head(len) * K(j, 1));
   }
 }
 
@@ -135,11 +147,12 @@ void EkfSlam::add_landmark(const Vec2& z, int true_id) {
   Mat23 G_p;
   Mat2 G_z;
   mean_.segment<2>(L) = landmark_from_range_bearing(mean_.head<3>(), z, &G_p, &G_z);
-  // P_Lx = G_p P_rx for every existing column (robot and map); P_LL = G_p P_rr G_p^T + G_z R G_z^T.
-  cov_.block(L, 0, 2, n).noalias() = G_p * cov_.block(0, 0, 3, n);
-  cov_.block(0, L, n, 2) = cov_.block(L, 0, 2, n).transpose();
-  const Mat2 P_ll =
-      G_p * cov_.topLeftCorner<3, 3>() * G_p.transpose() + G_z * meas_cov_ * G_z.transpose();
+  // P_Lx = G_p P_rx for every existing column (robot and map), stored as the new columns' upper
+  // part P_xL = P_xr G_p^T; P_LL = G_p P_rr G_p^T + G_z R G_z^T.
+  const Mat3 P_rr = pose_covariance();
+  cov_.block(0, L, 3, 2).noalias() = P_rr * G_p.transpose();
+  cov_.block(3, L, n - 3, 2).noalias() = cov_.block(0, 3, 3, n - 3).transpose() * G_p.transpose();
+  const Mat2 P_ll = G_p * P_rr * G_p.transpose() + G_z * meas_cov_ * G_z.transpose();
   cov_.block<2, 2>(L, L) = 0.5 * (P_ll + P_ll.transpose());
   true_ids_[static_cast<std::size_t>(count_)] = true_id;
   used_in_scan_[static_cast<std::size_t>(count_)] = scan_;

@@ -43,22 +43,20 @@ class EkfSlam {
   UpdateStats update(std::span<const LandmarkObservation> observations);
 
   Vec3 pose() const { return mean_.head<3>(); }
-  Mat3 pose_covariance() const { return cov_.topLeftCorner<3, 3>(); }
+  Mat3 pose_covariance() const;
   int landmark_count() const { return count_; }
   int capacity() const { return capacity_; }
   Vec2 landmark(int index) const { return mean_.segment<2>(3 + 2 * index); }
-  Mat2 landmark_covariance(int index) const {
-    return cov_.block<2, 2>(3 + 2 * index, 3 + 2 * index);
-  }
+  Mat2 landmark_covariance(int index) const;
   /// For evaluation only: the true id of the observation that created map entry `index`.
   int landmark_true_id(int index) const { return true_ids_[static_cast<std::size_t>(index)]; }
 
-  /// Active part of the state (3 + 2 landmark_count()) and of its covariance.
+  /// Active part of the state (3 + 2 landmark_count()).
   int state_size() const { return 3 + 2 * count_; }
   Eigen::Ref<const Eigen::VectorXd> mean() const { return mean_.head(state_size()); }
-  Eigen::Ref<const Eigen::MatrixXd> covariance() const {
-    return cov_.topLeftCorner(state_size(), state_size());
-  }
+  /// The full active covariance, assembled from the stored upper triangle (allocates: for tests
+  /// and evaluation, not for the per-tick path).
+  Eigen::MatrixXd covariance() const;
   const SlamConfig& config() const { return config_; }
 
  private:
@@ -76,7 +74,7 @@ class EkfSlam {
   int capacity_;
   int count_ = 0;
   Eigen::VectorXd mean_;
-  Eigen::MatrixXd cov_;
+  Eigen::MatrixXd cov_;  // only the upper triangle (i <= j) is kept up to date and ever read
   std::vector<int> true_ids_;
   std::vector<int> used_in_scan_;  // scan stamp per map entry (nearest: one use per scan)
   int scan_ = 0;
