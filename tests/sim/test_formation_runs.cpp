@@ -1,0 +1,128 @@
+// Whole-system formation runs: full dynamics, NN control, potential fields (issue 3, tests).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fleetform/common/rng.hpp"
+#include "sim_fixture.hpp"
+
+namespace ft = fleetform::testing;
+namespace fs = fleetform::scenario;
+using fleetform::Vec2;
+using fleetform::Vec3;
+
+namespace {
+
+fs::Scenario base_scenario(int followers, double duration) {
+  fs::Scenario sc;
+  sc.name = "formation-n" + std::to_string(followers);
+  sc.duration = duration;
+  sc.robot.friction = {2.0, 1.0, 0.01};
+  sc.robot.disturbance = {1.0, 0.5};
+  sc.control.dynamic.type = "nn_velocity";
+  sc.formation.spacing = followers <= 3 ? 2.1 : 2.0;  // rho >= 1.2 m leaves room for the leader
+  sc.output = {false, false, false};
+  fs::LeaderSpec leader;
+  leader.robot.name = "leader";
+  leader.robot.params = sc.robot;
+  leader.robot.control = sc.control;
+  leader.robot.control.nominal = sc.robot;
+  leader.robot.start = Vec3(0.0, 0.0, 0.0);
+  sc.leader = leader;
+  return sc;
+}
+
+fs::RobotSpec follower_at(const fs::Scenario& sc, double x, double y, double theta) {
+  fs::RobotSpec f;
+  f.name = "f";
+  f.params = sc.robot;
+  f.control = sc.control;
+  f.control.nominal = sc.robot;
+  f.start = Vec3(x, y, theta);
+  return f;
+}
+
+/// Followers packed in a tight hexagonal cluster behind the leader, bodies 1.25 m apart.
+fs::Scenario clustered(int n) {
+  fs::Scenario sc = base_scenario(n, 60.0);
+  const double pitch = 1.25;
+  int placed = 0;
+  for (int row = 0; placed < n; ++row) {
+    for (int col = 0; col < 3 && placed < n; ++col, ++placed) {
+      sc.followers.push_back(follower_at(sc, -2.2 - row * pitch * 0.866, (col - 1) * pitch + (row % 2) * 0.5 * pitch, 0.0));
+    }
+  }
+  return sc;
+}
+
+/// Followers at random places and headings in a 10 m x 10 m box, bodies at least 1.3 m apart
+/// and clear of the leader.
+fs::Scenario random_start(int n, std::uint64_t seed) {
+  fs::Scenario sc = base_scenario(n, 80.0);
+  fleetform::Rng rng(seed);
+  std::vector<Vec2> axles{Vec2(0.0, 0.0)};
+  while (static_cast<int>(sc.followers.size()) < n) {
+    const Vec2 p(rng.uniform(-5.0, 5.0), rng.uniform(-5.0, 5.0));
+    bool clear = true;
+    for (const Vec2& q : axles) clear = clear && (p - q).norm() >= 1.3;
+    if (!clear) continue;
+    axles.push_back(p);
+    sc.followers.push_back(follower_at(sc, p.x(), p.y(), rng.uniform(-3.14159, 3.14159)));
+  }
+  return sc;
+}
+
+void expect_formed(const fs::Scenario& sc, const std::string& label) {
+  const auto result = ft::run_quiet(sc, ft::fresh_dir(label));
+  ASSERT_FALSE(result.diverged) << label << ": " << result.message;
+  const auto& f = result.metrics["formation"];
+  EXPECT_FALSE(f["time_to_formation_s"].is_null()) << label << " never formed: final radius error "
+                                                  << f["radius_error_final_max_m"] << ", spacing error "
+                                                  << f["spacing_error_final_max_m"];
+  EXPECT_EQ(f["collisions"].get<int>(), 0) << label;
+  EXPECT_GT(f["min_robot_distance_m"].get<double>(), 2 * sc.robot.body_radius) << label;
+}
+
+}  // namespace
+
+TEST(FormationRuns, EveryPolygonFromAClusteredStart) {
+  for (int n = 2; n <= 8; ++n) {
+    fs::Scenario sc = clustered(n);
+    if (n == 2) sc.formation.spacing = 2.6;  // rho = L/2 must leave room for the leader's body
+    expect_formed(sc, "clustered-n" + std::to_string(n));
+  }
+}
+
+TEST(FormationRuns, EveryPolygonFromRandomStarts) {
+  for (int n = 2; n <= 8; ++n) {
+    fs::Scenario sc = random_start(n, 100 + n);
+    if (n == 2) sc.formation.spacing = 2.6;
+    expect_formed(sc, "random-n" + std::to_string(n));
+  }
+}
+
+TEST(FormationRuns, InvariantUnderRotationAndTranslationOfTheWholeProblem) {
+  fs::Scenario sc = fs::parse_scenario(fs::find_builtin("paper-fig5a")->yaml, "paper-fig5a");
+  sc.duration = 30.0;
+  sc.output = {false, false, true};
+  const double angle = 0.7;
+  const Vec2 shift(5.0, -3.0);
+  const Eigen::Rotation2Dd rot(angle);
+  fs::Scenario moved = sc;
+  auto move_pose = [&](Vec3& pose) {
+    const Vec2 p = rot * pose.head<2>() + shift;
+    pose = Vec3(p.x(), p.y(), pose.z() + angle);
+  };
+  move_pose(moved.leader->robot.start);
+  for (Vec2& w : moved.leader->robot.path->waypoints) w = rot * w + shift;
+  for (auto& f : moved.followers) move_pose(f.start);
+  const auto a = ft::run_quiet(sc, ft::fresh_dir("invariance-a"));
+  const auto b = ft::run_quiet(moved, ft::fresh_dir("invariance-b"));
+  // Every metric is a distance: equal up to round-off.
+  for (const char* key : {"radius_error_rms_m", "radius_error_final_max_m", "spacing_error_final_max_m",
+                          "min_robot_distance_m"}) {
+    EXPECT_NEAR(a.metrics["formation"][key].get<double>(), b.metrics["formation"][key].get<double>(), 1e-6)
+        << key;
+  }
+  EXPECT_NEAR(a.metrics["tracking"]["rms_m"].get<double>(), b.metrics["tracking"]["rms_m"].get<double>(), 1e-6);
+}
