@@ -20,9 +20,12 @@ double friction(const FrictionParams& f, double speed) {
 
 Vec2 disturbance(const DisturbanceParams& params, const DisturbancePhases& phases, double t_s) {
   if (params.amplitude == 0.0) return Vec2::Zero();
+  // sin(a + phi) = sin a cos phi + cos a sin phi: one sin/cos pair of the common phase a.
   const double phase = 2.0 * kPi * params.frequency * t_s;
+  const double sa = std::sin(phase), ca = std::cos(phase);
   return params.amplitude *
-         Vec2(std::sin(phase + phases.forward_rad), std::sin(phase + phases.rotation_rad));
+         Vec2(sa * phases.cos_forward + ca * phases.sin_forward,
+              sa * phases.cos_rotation + ca * phases.sin_rotation);
 }
 
 Vec2 saturate_torques(const Vec2& wheel_torques, double max_wheel_torque) {
@@ -85,17 +88,18 @@ Vec2 coriolis_force(const RobotParams& params, double t_s, double v, double omeg
   return Vec2(-mb * omega * omega, mb * v * omega);
 }
 
-StateDerivative plant_derivative(const RobotParams& params, const DisturbancePhases& phases,
-                                 const RobotState& s, const Vec2& wheel_torques, double t_s) {
-  const MassProperties mp = mass_properties(params, t_s);
+namespace {
+
+/// Right-hand side with the time-dependent inputs (mass properties, disturbance) already
+/// evaluated: RK4 needs them at only three distinct times per step, and the disturbance's sines
+/// dominated the cost of a step when evaluated per stage.
+StateDerivative derivative_with(const RobotParams& params, const MassProperties& mp,
+                                const Vec2& dist, const RobotState& s, const Vec2& wheel_torques) {
   const double b = params.com_offset;
   const double r = params.wheel_radius;
-  const double big_r = params.half_track;
-  const Vec2 dist = disturbance(params.disturbance, phases, t_s);
   const double force = (wheel_torques.x() + wheel_torques.y()) / r;
-  const double torque = big_r * (wheel_torques.x() - wheel_torques.y()) / r;
+  const double torque = params.half_track * (wheel_torques.x() - wheel_torques.y()) / r;
   const double mb = mp.mass * b;
-
   StateDerivative d;
   d.x = s.v * std::cos(s.theta);
   d.y = s.v * std::sin(s.theta);
@@ -106,20 +110,32 @@ StateDerivative plant_derivative(const RobotParams& params, const DisturbancePha
   return d;
 }
 
-namespace {
 RobotState advance(const RobotState& s, const StateDerivative& d, double h) {
   return RobotState{s.x + h * d.x, s.y + h * d.y, s.theta + h * d.theta, s.v + h * d.v,
                     s.omega + h * d.omega};
 }
+
 }  // namespace
+
+StateDerivative plant_derivative(const RobotParams& params, const DisturbancePhases& phases,
+                                 const RobotState& s, const Vec2& wheel_torques, double t_s) {
+  return derivative_with(params, mass_properties(params, t_s),
+                         disturbance(params.disturbance, phases, t_s), s, wheel_torques);
+}
 
 RobotState rk4_step(const RobotParams& params, const DisturbancePhases& phases,
                     const RobotState& s, const Vec2& tau, double t_s, double dt_s) {
   const double h = dt_s;
-  const StateDerivative k1 = plant_derivative(params, phases, s, tau, t_s);
-  const StateDerivative k2 = plant_derivative(params, phases, advance(s, k1, 0.5 * h), tau, t_s + 0.5 * h);
-  const StateDerivative k3 = plant_derivative(params, phases, advance(s, k2, 0.5 * h), tau, t_s + 0.5 * h);
-  const StateDerivative k4 = plant_derivative(params, phases, advance(s, k3, h), tau, t_s + h);
+  const MassProperties m0 = mass_properties(params, t_s);
+  const MassProperties m1 = mass_properties(params, t_s + 0.5 * h);
+  const MassProperties m2 = mass_properties(params, t_s + h);
+  const Vec2 d0 = disturbance(params.disturbance, phases, t_s);
+  const Vec2 d1 = disturbance(params.disturbance, phases, t_s + 0.5 * h);
+  const Vec2 d2 = disturbance(params.disturbance, phases, t_s + h);
+  const StateDerivative k1 = derivative_with(params, m0, d0, s, tau);
+  const StateDerivative k2 = derivative_with(params, m1, d1, advance(s, k1, 0.5 * h), tau);
+  const StateDerivative k3 = derivative_with(params, m1, d1, advance(s, k2, 0.5 * h), tau);
+  const StateDerivative k4 = derivative_with(params, m2, d2, advance(s, k3, h), tau);
   RobotState out;
   out.x = s.x + h / 6.0 * (k1.x + 2.0 * k2.x + 2.0 * k3.x + k4.x);
   out.y = s.y + h / 6.0 * (k1.y + 2.0 * k2.y + 2.0 * k3.y + k4.y);

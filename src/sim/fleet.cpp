@@ -51,8 +51,8 @@ RobotRuntime make_robot(const scenario::RobotSpec& spec, Role role, int group, c
     r.controller = control::make_controller(spec.control.dynamic, model, robot_seed);
     r.ideal_kinematic = spec.control.dynamic.type == "kinematic";
     Rng phase_rng(Rng::derive_seed(seed, 2 * static_cast<std::uint64_t>(index) + 1));
-    r.phases.forward_rad = phase_rng.uniform(0.0, 2.0 * kPi);
-    r.phases.rotation_rad = phase_rng.uniform(0.0, 2.0 * kPi);
+    const double forward = phase_rng.uniform(0.0, 2.0 * kPi);
+    r.phases = model::DisturbancePhases(forward, phase_rng.uniform(0.0, 2.0 * kPi));
   }
   return r;
 }

@@ -3,6 +3,8 @@
 //   m v' - m b w^2            = (tau_R + tau_L)/r - F(v) - tau_d,v
 //   (I + m b^2) w' + m b v w  = R (tau_R - tau_L)/r - F(w) - tau_d,w
 //   x' = v cos(theta), y' = v sin(theta), theta' = w
+#include <cmath>
+
 #include "fleetform/common/types.hpp"
 #include "fleetform/model/robot_params.hpp"
 
@@ -22,10 +24,15 @@ struct StateDerivative {
   double x = 0.0, y = 0.0, theta = 0.0, v = 0.0, omega = 0.0;
 };
 
-/// Phases of the seeded sinusoidal disturbance of one robot.
+/// Phases of the seeded sinusoidal disturbance of one robot, with their sines and cosines kept
+/// so that the disturbance costs one sin/cos pair per evaluation.
 struct DisturbancePhases {
-  double forward_rad = 0.0;
-  double rotation_rad = 0.0;
+  DisturbancePhases(double forward = 0.0, double rotation = 0.0)
+      : forward_rad(forward), rotation_rad(rotation), cos_forward(std::cos(forward)),
+        sin_forward(std::sin(forward)), cos_rotation(std::cos(rotation)),
+        sin_rotation(std::sin(rotation)) {}
+  double forward_rad, rotation_rad;
+  double cos_forward, sin_forward, cos_rotation, sin_rotation;
 };
 
 /// Mass and inertia in effect at time t (payload step included).
