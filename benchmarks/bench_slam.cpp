@@ -106,7 +106,6 @@ void BM_PythonRoboticsWorkload(benchmark::State& state) {
   state.counters["obs_per_step"] =
       static_cast<double>(observed) / static_cast<double>(state.iterations());
   state.counters["map_size"] = slam.landmark_count();
-  state.counters["pose_err_m"] = (truth.head<2>() - slam.pose().head<2>()).norm();
 }
 BENCHMARK(BM_PythonRoboticsWorkload)
     ->Args({20, 1})
