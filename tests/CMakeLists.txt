@@ -9,6 +9,9 @@ function(fleetform_area_tests area)
   endif()
   add_executable(fleetform_tests_${area} ${sources})
   target_link_libraries(fleetform_tests_${area} PRIVATE fleetform_${area} ${ARGN} GTest::gtest_main fleetform_warnings)
+  if(TARGET fleetform_cli)
+    add_dependencies(fleetform_tests_${area} fleetform_cli)  # CLI tests call the program
+  endif()
   target_include_directories(fleetform_tests_${area} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(fleetform_tests_${area} PRIVATE
     FLEETFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLEETFORM_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -7,6 +7,7 @@
 #include "fleetform/formation/formation_config.hpp"
 #include "fleetform/model/plant.hpp"
 #include "fleetform/slam/chi2.hpp"
+#include "fleetform/slam/models.hpp"
 
 namespace fleetform::sim {
 namespace {
@@ -139,8 +140,8 @@ void Recorder::log(double t, const Fleet& fleet, const std::optional<SlamView>& 
     const Mat3 cov = slam->filter->pose_covariance();
     Vec3 err(leader.state.x - est.x(), leader.state.y - est.y(),
              wrap_angle(leader.state.theta - est.z()));
-    double nees = kNaN;
-    if (cov.determinant() > 0.0) nees = err.dot(cov.ldlt().solve(err));
+    // Infinite while P is singular (the start pose is known exactly): such ticks are skipped.
+    const double nees = slam::pose_nees(Vec3(leader.state.x, leader.state.y, leader.state.theta), est, cov);
     slam_csv_->field(t).field(leader.state.x).field(leader.state.y).field(leader.state.theta);
     slam_csv_->field(est.x()).field(est.y()).field(est.z());
     slam_csv_->field(cov(0, 0)).field(cov(0, 1)).field(cov(0, 2)).field(cov(1, 1));
@@ -221,6 +222,7 @@ nlohmann::ordered_json Recorder::finish(double t_end, const Fleet& fleet,
     // samples (3 dof each); ticks are correlated, so this band is indicative only.
     s["nees_samples"] = slam_count_;
     s["landmarks_true"] = slam->landmarks.size();
+    s["landmarks_observed"] = slam->observed_landmarks;
     // landmarks.csv: one row per true landmark (with its best map entry) and per spurious entry.
     io::CsvWriter csv(dir_ / "landmarks.csv", "id,x_true,y_true,x_est,y_est,cov_xx,cov_xy,cov_yy");
     std::vector<int> map_of_true(slam->landmarks.size(), -1);

@@ -20,6 +20,7 @@ struct SlamView {
   const slam::EkfSlam* filter = nullptr;
   const RobotRuntime* leader = nullptr;
   std::span<const Vec2> landmarks;  // true
+  int observed_landmarks = 0;       // true landmarks seen at least once by the sensor
 };
 
 class Recorder {

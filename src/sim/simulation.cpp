@@ -42,6 +42,8 @@ struct SlamRuntime {
   int leader = -1;
   long long ticks_per_scan = 1;
   slam::OdometryReading last_odometry;
+  std::vector<std::uint8_t> observed;  // per true landmark: seen at least once
+  int observed_count = 0;
 };
 
 class Simulation {
@@ -135,6 +137,7 @@ class Simulation {
       slam_.landmarks.insert(slam_.landmarks.end(), generated.begin(), generated.end());
     }
     slam_.observations.reserve(slam_.landmarks.size());
+    slam_.observed.assign(slam_.landmarks.size(), 0);
     slam_.rng = Rng(Rng::derive_seed(sc_.seed, 1u << 22));
     slam_.leader = fleet_.groups.front().leader;  // squads share one SLAM leader: the first
     const RobotRuntime& leader = fleet_.robots[slam_.leader];
@@ -160,7 +163,8 @@ class Simulation {
 
   std::optional<SlamView> slam_view() const {
     if (!slam_.filter) return std::nullopt;
-    return SlamView{slam_.filter.get(), &fleet_.robots[slam_.leader], slam_.landmarks};
+    return SlamView{slam_.filter.get(), &fleet_.robots[slam_.leader], slam_.landmarks,
+                    slam_.observed_count};
   }
 
   void write_fleet_csv() {
@@ -323,6 +327,12 @@ class Simulation {
     const RobotRuntime& leader = fleet_.robots[slam_.leader];
     slam::sense_landmarks(Vec3(leader.state.x, leader.state.y, leader.state.theta), slam_.landmarks,
                           slam_.config.sensor, slam_.rng, slam_.observations);
+    for (const slam::LandmarkObservation& o : slam_.observations) {
+      if (o.true_id >= 0 && !slam_.observed[o.true_id]) {
+        slam_.observed[o.true_id] = 1;
+        ++slam_.observed_count;
+      }
+    }
     slam_.filter->update(slam_.observations);
   }
 
