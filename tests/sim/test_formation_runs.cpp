@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <sstream>
 
 #include "fleetform/common/rng.hpp"
 #include "sim_fixture.hpp"
@@ -125,4 +126,51 @@ TEST(FormationRuns, InvariantUnderRotationAndTranslationOfTheWholeProblem) {
         << key;
   }
   EXPECT_NEAR(a.metrics["tracking"]["rms_m"].get<double>(), b.metrics["tracking"]["rms_m"].get<double>(), 1e-6);
+}
+
+TEST(FormationRuns, VirtualPointModeAndVirtualLeaderForm) {
+  fs::Scenario sc = fs::parse_scenario(fs::find_builtin("virtual-leader")->yaml, "virtual-leader");
+  sc.duration = 60.0;
+  sc.output = {false, false, false};
+  const auto result = ft::run_quiet(sc, ft::fresh_dir("virtual-point"));
+  ASSERT_FALSE(result.diverged) << result.message;
+  const auto& f = result.metrics["formation"];
+  EXPECT_FALSE(f["time_to_formation_s"].is_null());
+  EXPECT_EQ(f["collisions"].get<int>(), 0);
+  // In virtual_point mode the robots track their virtual points: that error is the tracking metric.
+  EXPECT_LT(result.metrics["tracking"]["rms_second_half_m"].get<double>(), 0.01);
+}
+
+TEST(FormationRuns, FixedOrientationPutsSlotZeroAtTheRequestedAngle) {
+  // A virtual leader (no body) at the centre, so that every slot is reachable whatever heading a
+  // follower arrives with (behind a physical leader's body that depends on the heading).
+  fs::Scenario sc = random_start(4, 104);
+  sc.leader->type = "virtual";
+  sc.formation.fixed_orientation = true;
+  sc.formation.orientation = 0.5;
+  sc.output = {false, false, true};
+  const auto dir = ft::fresh_dir("fixed-orientation");
+  const auto result = ft::run_quiet(sc, dir);
+  ASSERT_FALSE(result.diverged) << result.message;
+  EXPECT_FALSE(result.metrics["formation"]["time_to_formation_s"].is_null());
+  // Final control points: their angles around the centre are orientation + k pi/2 (mod 2 pi).
+  std::istringstream csv(ft::read_file(dir / "robots.csv"));
+  std::string line, last_rows[5];
+  int count = 0;
+  std::getline(csv, line);
+  while (std::getline(csv, line)) last_rows[count++ % 5] = line;
+  double px[5], py[5];
+  for (const std::string& row : last_rows) {
+    std::istringstream r(row);
+    std::string cell[14];
+    for (auto& c : cell) std::getline(r, c, ',');
+    const int id = std::stoi(cell[1]);
+    px[id] = std::stod(cell[8]);
+    py[id] = std::stod(cell[9]);
+  }
+  for (int k = 1; k <= 4; ++k) {
+    const double angle = std::atan2(py[k], px[k]);  // the virtual leader holds (0, 0)
+    const double offset = std::remainder(angle - 0.5, fleetform::kPi / 2.0);
+    EXPECT_NEAR(offset, 0.0, 0.05) << "follower " << k;
+  }
 }
