@@ -10,6 +10,22 @@ namespace fleetform::formation {
 
 namespace {
 
+// Circulation side: the slide keeps the side of the field's own tangential part t.u only when
+// that part dominates the approach (|t.u| > fraction * c, field more than 45 degrees off the
+// contact normal); otherwise it always turns counter-clockwise around the other body (vortex
+// sense, t = e rotated by +90 degrees). Why not a small band: (1) with a look-ahead the
+// evaluation point swings sideways while the robot turns, so with a 1e-3 |u| band the side
+// flipped every few ticks (observed: n = 4 clustered, robot wobbling in place behind its
+// neighbour); (2) two robots pushing into each other must pick opposite absolute directions to
+// pass; "counter-clockwise around the other body" does that for both (e_ji = -e_ij), while a
+// mix of per-robot rules made them slide together (observed with 0.25 and 0.5: n = 7 clustered
+// never formed). With 1.0 the redirected tangential speed t.u + s c is never reversed and only
+// reaches 0 exactly at t.u = -c.
+constexpr double kCirculationTieFraction = 1.0;
+// Relative round-off allowed in the holonomic filter's feasibility check (a projection onto one
+// contact line leaves e . w ~ 1e-17 |v| rather than exactly 0).
+constexpr double kFilterTolerance = 1e-12;
+
 std::uint64_t splitmix64(std::uint64_t z) {
   z += 0x9E3779B97F4A7C15ULL;
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
@@ -67,6 +83,45 @@ double attraction_target_potential(const FieldContext& ctx, const Vec2& q, int s
     return slot_potential(q, s, cfg.attraction_gain);
   }
   return ring_potential(q, ctx.centre, ctx.target_radius_m, cfg.attraction_gain);
+}
+
+// Body safety filter for a holonomic point: the exact Euclidean projection of v onto the cone
+// {w : e_k . w >= 0 for every contact normal e_k} (no axle approaches any contact). In 2-D the
+// projection is v itself, its projection onto one contact line, or the apex 0 -- whichever is
+// feasible and closest. (Projecting contact by contact is not enough: with two normals more than
+// 90 degrees apart the second projection can re-create an approach to the first contact.)
+Vec2 project_holonomic(const Vec2& v, std::span<const Vec2> normals) {
+  auto feasible = [&](const Vec2& w) {
+    for (const Vec2& e : normals) {
+      if (e.dot(w) < -kFilterTolerance * v.norm()) return false;
+    }
+    return true;
+  };
+  if (feasible(v)) return v;
+  Vec2 best = Vec2::Zero();
+  double best_distance2 = v.squaredNorm();
+  for (const Vec2& e : normals) {
+    const double along = e.dot(v);
+    if (along >= 0.0) continue;
+    const Vec2 w = v - along * e;
+    const double distance2 = (v - w).squaredNorm();
+    if (distance2 < best_distance2 && feasible(w)) {
+      best = w;
+      best_distance2 = distance2;
+    }
+  }
+  return best;
+}
+
+// Body safety filter under the look-ahead law: the axle moves as h (h . v), so contact k is
+// approached iff (e_k . h)(h . v) < 0; then the along-heading part is removed (the robot only
+// turns), which satisfies every contact at once.
+Vec2 project_nonholonomic(const Vec2& v, const Vec2& h, std::span<const Vec2> normals) {
+  const double forward = h.dot(v);
+  for (const Vec2& e : normals) {
+    if (e.dot(h) * forward < 0.0) return v - forward * h;
+  }
+  return v;
 }
 
 }  // namespace
@@ -192,19 +247,43 @@ FieldTerms follower_field(const FieldContext& ctx, int self_id, const Vec2& q, c
 Vec2 desired_point_velocity(const FieldContext& ctx, int self_id, const Vec2& q, const Vec2& axle,
                             int slot, Rng* noise) {
   const FieldTerms terms = follower_field(ctx, self_id, q, axle, slot, noise);
-  Vec2 u = ctx.centre_velocity + terms.attraction + terms.repulsion + terms.leader + terms.obstacle;
+  const std::span<const Vec2> normals(terms.contact_normals.data(),
+                                      static_cast<std::size_t>(terms.contacts));
+  const Vec2 u =
+      ctx.centre_velocity + terms.attraction + terms.repulsion + terms.leader + terms.obstacle;
+  // Circulation (DESIGN.md section 4, "Bodies"): a safety filter that only removes the approach
+  // turns a contact into a local minimum -- the attraction is radial, so a follower radially
+  // outside the ring behind a neighbour's body has its whole field pointing into the contact, the
+  // filter removes it and nothing is left to move it sideways (observed: clustered starts of
+  // n = 4, 5 stuck for good 1 m outside the ring). The speed c_k = -e_k . u with which the field
+  // pushes into contact k is therefore re-issued as a slide of the same speed along the contact
+  // tangent t_k (perpendicular to e_k), i.e. around the other body; the side is chosen as
+  // explained at kCirculationTieFraction (counter-clockwise around the other body unless the
+  // field's own tangential part dominates). In the deadlock geometry (follower radially outside,
+  // directly behind its neighbour) this is counter-clockwise around the formation centre for
+  // every blocked follower. The term is non-zero only when the field points into a contact, so
+  // the regular polygon (no contacts) stays an exact equilibrium.
+  Vec2 circulation = Vec2::Zero();
+  for (const Vec2& e : normals) {
+    const double approach = -e.dot(u);
+    if (!(approach > 0.0)) continue;
+    const Vec2 t(-e.y(), e.x());  // e rotated by +90 degrees
+    const double along = t.dot(u);
+    const double side =
+        std::abs(along) > kCirculationTieFraction * approach ? (along > 0.0 ? 1.0 : -1.0) : 1.0;
+    circulation += (side * approach) * t;
+  }
+  // The point velocity itself must not point into any contact (else a robot under the look-ahead
+  // law just turns until its heading is the blocked direction and stops again: observed), so the
+  // redirected field is projected onto the feasible cone; for a robot with a look-ahead the
+  // heading filter then removes any along-heading motion that would still move its axle into a
+  // contact while it turns towards the slide direction.
+  const Vec2 slide = project_holonomic(u + circulation, normals);
   const Vec2 forward = ctx.control_points[static_cast<std::size_t>(self_id)] - axle;
   const double d = forward.norm();
-  for (int k = 0; k < terms.contacts; ++k) {
-    const Vec2& e = terms.contact_normals[static_cast<std::size_t>(k)];
-    if (d > kCoincident_m) {
-      const Vec2 h = forward / d;
-      if (e.dot(h) * h.dot(u) < 0.0) u -= h.dot(u) * h;  // axle would approach: only turn
-    } else if (e.dot(u) < 0.0) {
-      u -= e.dot(u) * e;  // holonomic point: drop the approaching component
-    }
-  }
-  return saturate(u + terms.body, ctx.config->max_speed);
+  const Vec2 filtered =
+      d > kCoincident_m ? project_nonholonomic(slide, forward / d, normals) : slide;
+  return saturate(filtered + terms.body, ctx.config->max_speed);
 }
 
 void desired_point_velocities(const FieldContext& ctx, std::span<const int> follower_ids,

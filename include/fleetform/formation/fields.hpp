@@ -115,15 +115,21 @@ struct FieldTerms {
 FieldTerms follower_field(const FieldContext& ctx, int self_id, const Vec2& q, const Vec2& axle,
                           int slot = -1, Rng* noise = nullptr);
 
-/// Desired point velocity dp_d = sat(f(dp_c + attraction + repulsion + leader + obstacle) + body,
-/// max_speed), where f is a body safety filter: the linear body spring alone can be overpowered by
-/// a far-away attraction (observed: holonomic points squeezed to 1.099 m with 1.1 m bodies), so
-/// for each contact normal e inside the protection distance the part of the velocity that would
-/// move the axle towards the other body is removed. The axle moves as a_dot = h h^T u under the
-/// look-ahead law (h = heading, from control point minus axle), so if e.(h h^T u) < 0 the
-/// along-heading part (h.u) h is removed (the robot only turns); for a holonomic point
-/// (control point == axle) the component along -e is removed. The body term is then added (it
-/// never approaches: see the header comment) and the sum saturated (scaling keeps signs).
+/// Desired point velocity dp_d = sat(f(u + circulation) + body, max_speed), u = dp_c + attraction
+/// + repulsion + leader + obstacle, where f is a body safety filter: the linear body spring alone
+/// can be overpowered by a far-away attraction (observed: holonomic points squeezed to 1.099 m
+/// with 1.1 m bodies). For each contact normal e inside the protection distance:
+///  - circulation (DESIGN.md section 4 "Bodies"): the speed c = -e.u > 0 with which u pushes into
+///    the contact is re-issued along the contact tangent t (e rotated by +-90 degrees: sliding
+///    around the other body), on the side of u's tangential part if |t.u| > c, else
+///    counter-clockwise around the other body. Without it a radial attraction straight into a
+///    contact is a local minimum (clustered starts stuck). Zero when nothing pushes into a contact.
+///  - f first projects onto the cone {v : e.v >= 0 for all contacts} (exact Euclidean projection),
+///    then, for a robot with look-ahead (axle a_dot = h h^T v, h = heading from control point
+///    minus axle), removes the along-heading part (h.v) h if e.(h h^T v) < 0 for any contact (the
+///    robot only turns). For a holonomic point (control point == axle) only the cone projection.
+/// The body term is then added (it never approaches: see the header comment) and the sum
+/// saturated (scaling keeps signs).
 Vec2 desired_point_velocity(const FieldContext& ctx, int self_id, const Vec2& q, const Vec2& axle,
                             int slot = -1, Rng* noise = nullptr);
 
