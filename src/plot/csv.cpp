@@ -1,18 +1,54 @@
 #include "plot/csv.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
-#include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
-#include <memory>
+#include <cstring>
 #include <stdexcept>
-#include <string_view>
 
 namespace fleetform::plot::detail {
 
 namespace {
+
+/// A read-only view of a whole file: memory-mapped (no copy, no zero-filling of a buffer).
+class MappedFile {
+ public:
+  MappedFile(const std::filesystem::path& path, const std::string& name) {
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) throw std::runtime_error(fmt::format("{}: cannot open {}", name, path.string()));
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0) {
+      ::close(fd_);
+      throw std::runtime_error(fmt::format("{}: cannot stat {}", name, path.string()));
+    }
+    size_ = static_cast<std::size_t>(st.st_size);
+    if (size_ == 0) return;
+    void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd_, 0);
+    if (p == MAP_FAILED) {
+      ::close(fd_);
+      throw std::runtime_error(fmt::format("{}: cannot map {}", name, path.string()));
+    }
+    ::madvise(p, size_, MADV_SEQUENTIAL);
+    data_ = static_cast<const char*>(p);
+  }
+  ~MappedFile() {
+    if (data_ != nullptr) ::munmap(const_cast<char*>(data_), size_);
+    if (fd_ >= 0) ::close(fd_);
+  }
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  std::string_view view() const { return {data_ != nullptr ? data_ : "", size_}; }
+
+ private:
+  int fd_ = -1;
+  const char* data_ = nullptr;
+  std::size_t size_ = 0;
+};
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -21,91 +57,119 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-std::string read_all(const std::filesystem::path& path, const std::string& name) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!f) throw std::runtime_error(fmt::format("{}: cannot open {}", name, path.string()));
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(path, ec);
-  std::string text;
-  if (!ec) {
-    text.resize(static_cast<std::size_t>(size));
-    text.resize(std::fread(text.data(), 1, text.size(), f.get()));
+std::size_t count_lines(std::string_view data) {
+  std::size_t n = 0;
+  const char* p = data.data();
+  const char* end = p + data.size();
+  while ((p = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)))) !=
+         nullptr) {
+    ++n;
+    ++p;
   }
-  char buf[1 << 16];  // whatever is beyond the size seen (or all of it if file_size failed)
-  std::size_t got = 0;
-  while ((got = std::fread(buf, 1, sizeof buf, f.get())) > 0) text.append(buf, got);
-  return text;
+  return n + 1;
+}
+
+bool parse_number(std::string_view f, double& v) {
+  if (f.empty()) return false;
+  const char* first = f.data();
+  if (*first == '+') ++first;  // from_chars rejects a leading '+'
+  const auto [ptr, ec] = std::from_chars(first, f.data() + f.size(), v);
+  return ec == std::errc() && ptr == f.data() + f.size();
 }
 
 }  // namespace
 
-CsvTable::CsvTable(const std::filesystem::path& path, const std::vector<std::string>& numeric,
-                   const std::vector<std::string>& text)
-    : file_(path.filename().string()), numeric_names_(numeric), text_names_(text) {
-  const std::string data = read_all(path, file_);
+void scan_csv(const std::filesystem::path& path, const std::vector<std::string>& numeric,
+              const std::vector<std::string>& text, CsvSink& sink) {
+  const std::string file = path.filename().string();
+  const MappedFile mapped(path, file);
+  const std::string_view data = mapped.view();
   // For each header column: -1 ignored, 2k numeric column k, 2k+1 text column k.
   std::vector<int> role;
   std::size_t ncols = 0;
+  std::vector<double> numbers(numeric.size());
+  std::vector<std::string_view> texts(text.size());
   std::size_t pos = 0, line = 0;
-  std::vector<std::string_view> fields;
-  numeric_.resize(numeric.size());
-  text_.resize(text.size());
-  const auto lines = static_cast<std::size_t>(std::count(data.begin(), data.end(), '\n')) + 1;
-  for (auto& col : numeric_) col.reserve(lines);
-  line_of_row_.reserve(lines);
   while (pos < data.size()) {
     std::size_t eol = data.find('\n', pos);
-    if (eol == std::string::npos) eol = data.size();
+    if (eol == std::string_view::npos) eol = data.size();
     ++line;
-    const std::string_view row(data.data() + pos, eol - pos);
+    const std::string_view row = data.substr(pos, eol - pos);
     pos = eol + 1;
     if (trim(row).empty()) continue;  // blank lines (e.g. a trailing newline) carry no data
-    fields.clear();
-    std::size_t b = 0;
-    while (true) {
-      const std::size_t comma = row.find(',', b);
-      fields.push_back(trim(row.substr(b, comma == std::string_view::npos ? row.npos : comma - b)));
-      if (comma == std::string_view::npos) break;
-      b = comma + 1;
-    }
-    if (role.empty()) {  // header
-      ncols = fields.size();
+    if (role.empty()) {               // header
+      std::vector<std::string_view> names;
+      for (std::size_t b = 0;;) {
+        const std::size_t comma = row.find(',', b);
+        names.push_back(
+            trim(row.substr(b, comma == std::string_view::npos ? row.npos : comma - b)));
+        if (comma == std::string_view::npos) break;
+        b = comma + 1;
+      }
+      ncols = names.size();
       role.assign(ncols, -1);
       auto find = [&](const std::string& name) -> std::size_t {
         for (std::size_t c = 0; c < ncols; ++c)
-          if (fields[c] == name) return c;
-        throw std::runtime_error(
-            fmt::format("{}:{}: header has no column '{}'", file_, line, name));
+          if (names[c] == name) return c;
+        throw std::runtime_error(fmt::format("{}:{}: header has no column '{}'", file, line, name));
       };
       for (std::size_t k = 0; k < numeric.size(); ++k)
         role[find(numeric[k])] = static_cast<int>(2 * k);
       for (std::size_t k = 0; k < text.size(); ++k)
         role[find(text[k])] = static_cast<int>(2 * k + 1);
+      sink.begin(count_lines(data.substr(pos)));
       continue;
     }
-    if (fields.size() != ncols)
-      throw std::runtime_error(fmt::format("{}:{}: expected {} fields (as in the header), got {}",
-                                           file_, line, ncols, fields.size()));
-    for (std::size_t c = 0; c < ncols; ++c) {
-      if (role[c] < 0) continue;
-      const std::string_view f = fields[c];
-      if (role[c] % 2 == 1) {
-        text_[static_cast<std::size_t>(role[c] / 2)].emplace_back(f);
-        continue;
+    // Fields are walked in place, one character pass per row (no memchr per field); only the
+    // requested ones are parsed.
+    const char* p = row.data();
+    const char* const end = p + row.size();
+    std::size_t c = 0;
+    while (true) {
+      const char* const start = p;
+      while (p != end && *p != ',') ++p;
+      if (c < ncols && role[c] >= 0) {
+        const std::string_view f =
+            trim(std::string_view(start, static_cast<std::size_t>(p - start)));
+        const auto k = static_cast<std::size_t>(role[c] / 2);
+        if (role[c] % 2 == 1) {
+          texts[k] = f;
+        } else if (!parse_number(f, numbers[k])) {
+          throw std::runtime_error(
+              fmt::format("{}:{}: column '{}': '{}' is not a number", file, line, numeric[k], f));
+        }
       }
-      double v = 0.0;
-      const char* first = f.data();
-      if (!f.empty() && f.front() == '+') ++first;  // from_chars rejects a leading '+'
-      const auto [ptr, ec] = std::from_chars(first, f.data() + f.size(), v);
-      if (f.empty() || ec != std::errc() || ptr != f.data() + f.size())
-        throw std::runtime_error(fmt::format("{}:{}: column '{}': '{}' is not a number", file_,
-                                             line, numeric[static_cast<std::size_t>(role[c] / 2)],
-                                             f));
-      numeric_[static_cast<std::size_t>(role[c] / 2)].push_back(v);
+      ++c;
+      if (p == end) break;
+      ++p;  // the comma
     }
-    line_of_row_.push_back(line);
+    if (c != ncols)
+      throw std::runtime_error(fmt::format("{}:{}: expected {} fields (as in the header), got {}",
+                                           file, line, ncols, c));
+    sink.row(CsvRow{numbers.data(), texts.data(), line});
   }
-  if (role.empty()) throw std::runtime_error(fmt::format("{}:1: empty file, no header row", file_));
+  if (role.empty()) throw std::runtime_error(fmt::format("{}:1: empty file, no header row", file));
+}
+
+CsvTable::CsvTable(const std::filesystem::path& path, const std::vector<std::string>& numeric,
+                   const std::vector<std::string>& text)
+    : file_(path.filename().string()), numeric_names_(numeric), text_names_(text) {
+  numeric_.resize(numeric.size());
+  text_.resize(text.size());
+  struct Sink : CsvSink {
+    CsvTable* t;
+    explicit Sink(CsvTable* table) : t(table) {}
+    void begin(std::size_t max_rows) override {
+      for (auto& col : t->numeric_) col.reserve(max_rows);
+      t->line_of_row_.reserve(max_rows);
+    }
+    void row(const CsvRow& r) override {
+      for (std::size_t k = 0; k < t->numeric_.size(); ++k) t->numeric_[k].push_back(r.numbers[k]);
+      for (std::size_t k = 0; k < t->text_.size(); ++k) t->text_[k].emplace_back(r.texts[k]);
+      t->line_of_row_.push_back(r.line);
+    }
+  } sink(this);
+  scan_csv(path, numeric, text, sink);
 }
 
 const std::vector<double>& CsvTable::numbers(const std::string& name) const {
@@ -124,15 +188,18 @@ std::string CsvTable::where(std::size_t row) const {
   return fmt::format("{}:{}", file_, line_of_row_.at(row));
 }
 
+int checked_integer(double v, const std::string& file, std::size_t line, const char* column) {
+  if (!std::isfinite(v) || v != std::floor(v) || std::fabs(v) > 2e9)
+    throw std::runtime_error(
+        fmt::format("{}:{}: column '{}': '{}' is not an integer", file, line, column, v));
+  return static_cast<int>(v);
+}
+
 std::vector<int> CsvTable::integers(const std::string& name) const {
   const std::vector<double>& v = numbers(name);
   std::vector<int> out(v.size());
-  for (std::size_t r = 0; r < v.size(); ++r) {
-    if (!std::isfinite(v[r]) || v[r] != std::floor(v[r]) || std::fabs(v[r]) > 2e9)
-      throw std::runtime_error(
-          fmt::format("{}: column '{}': '{}' is not an integer", where(r), name, v[r]));
-    out[r] = static_cast<int>(v[r]);
-  }
+  for (std::size_t r = 0; r < v.size(); ++r)
+    out[r] = checked_integer(v[r], file_, line_of_row_[r], name.c_str());
   return out;
 }
 

@@ -1,19 +1,42 @@
 #pragma once
 // A small strict CSV reader for the run-folder files (docs/outputs.md): header row, ',' separator,
 // '.' decimal point, "nan" for missing values. Errors name the file and the 1-based line.
-// Only the requested columns are kept, parsed in one pass (robots.csv of a 1,000-robot run has
-// millions of rows).
+// Only the requested columns are kept, parsed in one pass over the memory-mapped file (robots.csv
+// of a 1,000-robot run is ~100 MB): no copy of the file, no allocation per row.
 #include <cstddef>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace fleetform::plot::detail {
 
+/// One data row as seen by a CsvSink: the requested numeric fields (in request order) and text
+/// fields (views into the file, valid only during the call).
+struct CsvRow {
+  const double* numbers;
+  const std::string_view* texts;
+  std::size_t line;  // 1-based line in the file
+};
+
+/// Receives the rows of scan_csv.
+class CsvSink {
+ public:
+  virtual ~CsvSink() = default;
+  /// Called once after the header with an upper bound on the number of data rows (for reserve).
+  virtual void begin(std::size_t max_rows) { (void)max_rows; }
+  virtual void row(const CsvRow& row) = 0;
+};
+
+/// Streams `path` into `sink`; every column in `numeric` and `text` must be in the header, every
+/// data row must have as many fields as the header, and every `numeric` field must be a number
+/// (or nan). Throws std::runtime_error("<file>:<line>: ...").
+void scan_csv(const std::filesystem::path& path, const std::vector<std::string>& numeric,
+              const std::vector<std::string>& text, CsvSink& sink);
+
+/// The whole requested columns of a (small or medium) file.
 class CsvTable {
  public:
-  /// Reads `path`; every column in `numeric` and `text` must be in the header, every data row must
-  /// have as many fields as the header, and every `numeric` field must be a number (or nan).
   CsvTable(const std::filesystem::path& path, const std::vector<std::string>& numeric,
            const std::vector<std::string>& text = {});
 
@@ -35,5 +58,8 @@ class CsvTable {
   std::vector<std::vector<std::string>> text_;
   std::vector<std::size_t> line_of_row_;
 };
+
+/// Checks that `v` (read from `file` at `line`, column `column`) is an integer; returns it.
+int checked_integer(double v, const std::string& file, std::size_t line, const char* column);
 
 }  // namespace fleetform::plot::detail

@@ -73,9 +73,13 @@ Page::Page(const std::filesystem::path& file, const char* device, int width_px, 
   s.sdev(device);
   s.sfnam(file.string().c_str());
   s.spage(0.0, 0.0, width_px, height_px, 0, 0);
-  s.scmap0n(kPalette0 + kPaletteSize);
+  s.scmap0n(kColorCount);
   for (int i = 0; i < kPalette0 + kPaletteSize; ++i)
     s.scol0(i, kColors[i].r, kColors[i].g, kColors[i].b);
+  for (int i = 0; i < kPaletteSize; ++i) {
+    const Rgb& c = kColors[kPalette0 + i];
+    s.scol0a(kAlpha0 + i, c.r, c.g, c.b, 0.28);
+  }
   s.scolbg(255, 255, 255);
   s.init();
   // Character height: about 1/45 of the page width, i.e. ~8 pt when the figure is printed at a

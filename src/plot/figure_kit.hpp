@@ -29,6 +29,13 @@ inline constexpr int kPaletteSize = 20;
 inline int palette(int i) {
   return kPalette0 + ((i % kPaletteSize) + kPaletteSize) % kPaletteSize;
 }
+/// Translucent copies of the series colours follow them (for filled end-pose bodies, so that a
+/// start marker underneath stays visible).
+inline constexpr int kAlpha0 = kPalette0 + kPaletteSize;
+inline constexpr int kColorCount = kAlpha0 + kPaletteSize;
+inline int translucent(int palette_index) {
+  return palette_index - kPalette0 + kAlpha0;
+}
 
 /// The sRGB values of a colour index, for the HTML replay to use the same colours.
 void color_rgb(int index, int& r, int& g, int& b);

@@ -183,16 +183,32 @@ void draw_ellipse(plstream& s, double cx, double cy, const Ellipse& e) {
 // Figures
 // ------------------------------------------------------------------------------------------
 
-/// Ticks of the formation-polygon snapshots on the map.
-std::vector<std::size_t> snapshot_ticks(std::size_t ticks, bool many) {
+/// Ticks of the formation-polygon snapshots on the map (paper Figs. 4-6): the start, just after
+/// the formation is reached (metric time_to_formation_s, when known), the middle of the remaining
+/// run and the end. Large fleets get the start, the formation time and the end only.
+std::vector<std::size_t> snapshot_ticks(const RobotSeries& rs, double t_form, bool many) {
   std::vector<std::size_t> out;
+  const std::size_t ticks = rs.ticks();
   if (ticks == 0) return out;
-  const std::vector<double> fracs =
-      many ? std::vector<double>{0.0, 1.0} : std::vector<double>{0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0};
-  for (double f : fracs) {
-    const auto k = static_cast<std::size_t>(std::lround(f * static_cast<double>(ticks - 1)));
-    if (out.empty() || out.back() != k) out.push_back(k);
+  auto tick_at = [&](double t) {  // first tick at or after t
+    const auto it = std::lower_bound(rs.t.begin(), rs.t.end(), t);
+    return std::min<std::size_t>(static_cast<std::size_t>(it - rs.t.begin()), ticks - 1);
+  };
+  std::vector<std::size_t> want = {0};
+  const bool formed = finite(t_form) && t_form > rs.t.front() && t_form < rs.t.back();
+  const std::size_t k_form = formed ? tick_at(t_form) : 0;
+  if (formed) want.push_back(k_form);
+  if (!many) {
+    if (formed)
+      want.push_back(tick_at(0.5 * (rs.t[k_form] + rs.t.back())));
+    else
+      for (double f : {1.0 / 3.0, 2.0 / 3.0})
+        want.push_back(static_cast<std::size_t>(std::lround(f * static_cast<double>(ticks - 1))));
   }
+  want.push_back(ticks - 1);
+  std::sort(want.begin(), want.end());
+  for (std::size_t k : want)
+    if (out.empty() || out.back() != k) out.push_back(k);
   return out;
 }
 
@@ -210,7 +226,8 @@ void draw_formation_polygons(Page& page, const Style& st) {
       followers[r.group].push_back(static_cast<std::size_t>(r.index));
   }
   plstream& s = page.s();
-  const auto ticks = snapshot_ticks(rs.ticks(), st.many);
+  const auto ticks =
+      snapshot_ticks(rs, metric_or_nan(run, "/formation/time_to_formation_s"), st.many);
   for (std::size_t si = 0; si < ticks.size(); ++si) {
     const std::size_t k = ticks[si];
     const bool last = si + 1 == ticks.size();
@@ -252,13 +269,49 @@ void draw_formation_polygons(Page& page, const Style& st) {
   s.lsty(1);
 }
 
+/// Page and viewport of the map. Margins are fixed fractions of the page width (the character
+/// height follows the page width), so the axis labels, title and legend fit at any size.
+struct MapLayout {
+  double page_aspect = 1.0;  // height / width
+  double vx0 = 0, vx1 = 1, vy0 = 0, vy1 = 1;
+  bool legend_below = false;  // wide worlds: legend in columns under the map
+  double legend_offset_y = 0.0;
+};
+
+MapLayout map_layout(const MapWindow& w) {
+  const double a = (w.y_max - w.y_min) / (w.x_max - w.x_min);
+  // In units of the page width: room for the title above, for the tick numbers and the x label
+  // below, and for the y label left (4.6 character heights, see the mtex call).
+  constexpr double kTop = 0.065, kBottom = 0.10, kLeft = 0.12;
+  MapLayout L;
+  L.vx0 = kLeft;
+  if (a < 0.45) {
+    L.legend_below = true;
+    L.vx1 = 0.97;
+    constexpr double kLegend = 0.13;  // up to 3 legend rows under the x label
+    const double vw = L.vx1 - L.vx0;
+    L.page_aspect = vw * a + kTop + kBottom + kLegend;
+    L.vy1 = 1.0 - kTop / L.page_aspect;
+    L.vy0 = (kBottom + kLegend) / L.page_aspect;
+    L.legend_offset_y = (kBottom - 0.01) / (vw * a);  // in viewport heights, below the x label
+  } else {
+    L.vx1 = 0.62;  // the legend column takes the rest
+    const double vw = L.vx1 - L.vx0;
+    L.page_aspect = std::clamp(vw * a + kTop + kBottom, 0.5, 1.3);
+    L.vy1 = 1.0 - kTop / L.page_aspect;
+    L.vy0 = kBottom / L.page_aspect;
+  }
+  return L;
+}
+
 void figure_map(Page& page, const Style& st) {
   const RunData& run = *st.run;
   const RobotSeries& rs = run.robots;
   plstream& s = page.s();
   const MapWindow w = compute_map_window(run);
   const double aspect = (w.y_max - w.y_min) / (w.x_max - w.x_min);
-  s.vpas(0.08, 0.68, 0.15, 0.93, aspect);
+  const MapLayout layout = map_layout(w);
+  s.vpas(layout.vx0, layout.vx1, layout.vy0, layout.vy1, aspect);
   s.wind(w.x_min, w.x_max, w.y_min, w.y_max);
   s.col0(kGrid);
   s.width(page.lw(1.0));
@@ -282,7 +335,46 @@ void figure_map(Page& page, const Style& st) {
   draw_formation_polygons(page, st);
   bool any_group = false;
   for (const RobotInfo& r : run.fleet) any_group = any_group || (r.group >= 0 && !r.is_leader());
-  if (any_group) legend.push_back({LegendEntry::kLine, kPolygon, 2, 1.6, "formation (snapshots)"});
+  if (any_group) {
+    std::string when;
+    for (std::size_t k :
+         snapshot_ticks(rs, metric_or_nan(run, "/formation/time_to_formation_s"), st.many))
+      when += fmt::format("{}{:.3g}", when.empty() ? "" : ", ", rs.t[k]);
+    legend.push_back({LegendEntry::kLine, kPolygon, 2, 1.6, "formation at t = " + when + " s"});
+  }
+
+  // Single-robot tracking runs: the desired path of the control point, thin, under the path.
+  bool any_desired = false;
+  if (!st.many)
+    for (std::size_t i = 0; i < run.fleet.size(); ++i) {
+      if (run.fleet[i].role != "robot") continue;
+      const auto di = stride_indices(rs.ticks(), 5000);
+      std::vector<double> dx(di.size()), dy(di.size());
+      for (std::size_t j = 0; j < di.size(); ++j) {
+        dx[j] = rs.pdx[rs.at(di[j], i)];
+        dy[j] = rs.pdy[rs.at(di[j], i)];
+      }
+      s.col0(kForeground);
+      s.lsty(2);
+      s.width(page.lw(0.9));
+      draw_line(s, dx, dy);
+      // The path below is the axle centre's; the tracked point is the look-ahead point P, drawn
+      // thinly in the robot's colour so the tracking error is visible against p_d.
+      for (std::size_t j = 0; j < di.size(); ++j) {
+        dx[j] = rs.px[rs.at(di[j], i)];
+        dy[j] = rs.py[rs.at(di[j], i)];
+      }
+      s.col0(st.color[i]);
+      s.lsty(1);
+      s.width(page.lw(0.7));
+      draw_line(s, dx, dy);
+      any_desired = true;
+    }
+  s.lsty(1);
+  if (any_desired)
+    legend.push_back({LegendEntry::kLine, kForeground, 2, 0.9, "desired path p#dd#u"});
+  if (any_desired)
+    legend.push_back({LegendEntry::kLine, kForeground, 1, 0.7, "control point P (thin)"});
 
   // Paths, decimated so the whole map stays within the point budget.
   const std::size_t n = run.fleet.size();
@@ -312,7 +404,7 @@ void figure_map(Page& page, const Style& st) {
     for (std::size_t i = 0; i < n; ++i) {
       const RobotInfo& r = run.fleet[i];
       std::string label = robot_label(run, i);
-      if (r.role != "robot")
+      if (r.role != "robot" && r.name.rfind(r.role, 0) != 0)  // "leader (leader)" says it twice
         label += fmt::format(" ({})", r.is_virtual() ? "virtual leader" : r.role);
       legend.push_back({LegendEntry::kLine, st.color[i], r.is_virtual() ? 3 : 1,
                         r.is_leader() ? 4.0 : 1.6, label});
@@ -389,21 +481,48 @@ void figure_map(Page& page, const Style& st) {
           {LegendEntry::kSymbol, kSlam, 1, 1.0, "landmark estimate, 95 % ellipse", "×", 1.2});
   }
 
-  // Start (thin) and end (bold) poses as oriented bodies.
+  // Start poses as small open squares at the axle centre (turned with the heading), end poses as
+  // translucent filled bodies with a bold outline and heading: the two stay distinguishable when
+  // a looping path ends where it started (the square shows through the translucent disc).
   if (rs.ticks() > 0) {
     const std::size_t k_end = rs.ticks() - 1;
     for (std::size_t i = 0; i < n; ++i) {
-      for (std::size_t k : {std::size_t{0}, k_end}) {
-        const double bx = rs.x[rs.at(k, i)], by = rs.y[rs.at(k, i)], th = rs.theta[rs.at(k, i)];
-        if (!finite(bx) || !finite(by)) continue;
-        if (run.fleet[i].is_virtual())
-          draw_diamond(page, bx, by, 0.012 * extent, k == k_end);
-        else
-          draw_body(page, bx, by, finite(th) ? th : 0.0, body_radius(run, i), st.color[i],
-                    k == k_end && !st.many);
+      const double bx = rs.x[rs.at(0, i)], by = rs.y[rs.at(0, i)], th = rs.theta[rs.at(0, i)];
+      if (!finite(bx) || !finite(by)) continue;
+      if (run.fleet[i].is_virtual()) {
+        draw_diamond(page, bx, by, 0.012 * extent, false);
+        continue;
       }
+      const double h = 0.45 * body_radius(run, i), a = finite(th) ? th : 0.0;
+      const double c = std::cos(a), sn = std::sin(a);
+      double qx[5], qy[5];
+      const double u[5] = {1, -1, -1, 1, 1}, v[5] = {1, 1, -1, -1, 1};
+      for (int q = 0; q < 5; ++q) {
+        qx[q] = bx + h * (c * u[q] - sn * v[q]);
+        qy[q] = by + h * (sn * u[q] + c * v[q]);
+      }
+      s.col0(st.color[i]);
+      s.lsty(1);
+      s.width(page.lw(st.many ? 0.8 : 1.4));
+      s.line(5, qx, qy);
     }
-    legend.push_back({LegendEntry::kSymbol, kForeground, 1, 1.0, "start pose", "○", 1.3});
+    for (std::size_t i = 0; i < n; ++i) {
+      const double bx = rs.x[rs.at(k_end, i)], by = rs.y[rs.at(k_end, i)];
+      const double th = rs.theta[rs.at(k_end, i)];
+      if (!finite(bx) || !finite(by)) continue;
+      if (run.fleet[i].is_virtual()) {
+        draw_diamond(page, bx, by, 0.012 * extent, true);
+        continue;
+      }
+      const double r = body_radius(run, i);
+      if (!st.many) {  // large fleets: bodies are a few pixels wide, the outline suffices
+        circle_points(bx, by, r, 48, cx, cy);
+        s.col0(translucent(st.color[i]));
+        s.fill(static_cast<PLINT>(cx.size()), cx.data(), cy.data());
+      }
+      draw_body(page, bx, by, finite(th) ? th : 0.0, r, st.color[i], !st.many);
+    }
+    legend.push_back({LegendEntry::kSymbol, kForeground, 1, 1.0, "start pose", "□", 1.3});
     legend.push_back({LegendEntry::kSymbol, kForeground, 1, 1.0, "end pose (heading ▲)", "●", 1.3});
   }
 
@@ -412,14 +531,22 @@ void figure_map(Page& page, const Style& st) {
   s.box("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
   s.width(page.lw(1.0));
   s.mtex("b", 3.2, 0.5, 0.5, "x [m]");
-  s.mtex("l", 4.0, 0.5, 0.5, "y [m]");
+  s.mtex("l", 4.6, 0.5, 0.5, "y [m]");
   s.mtex("t", 1.0, 0.5, 0.5,
          fmt::format("{}: paths (t = {:.1f} to {:.1f} s)", escape(run.name),
                      rs.ticks() ? rs.t.front() : 0.0, rs.ticks() ? rs.t.back() : 0.0)
              .c_str());
-  draw_legend(page, legend,
-              PL_POSITION_SUBPAGE | PL_POSITION_INSIDE | PL_POSITION_RIGHT | PL_POSITION_TOP, 0.01,
-              0.07, 0.62);
+  if (layout.legend_below)
+    draw_legend(page, legend, PL_POSITION_OUTSIDE | PL_POSITION_BOTTOM, 0.0, layout.legend_offset_y,
+                0.55, std::min<int>(3, static_cast<int>(legend.size())));
+  else {
+    // Right of the (aspect-fitted) viewport, top-aligned with it, in subpage coordinates.
+    PLFLT x0, x1, y0, y1;
+    s.gvpd(x0, x1, y0, y1);
+    draw_legend(page, legend,
+                PL_POSITION_SUBPAGE | PL_POSITION_INSIDE | PL_POSITION_LEFT | PL_POSITION_TOP,
+                x1 + 0.02, 1.0 - y1, 0.62);
+  }
 }
 
 void figure_formation_errors(Page& page, const Style& st) {
@@ -557,7 +684,7 @@ void stacked_panels(Page& page, const Style& st, const std::vector<double>& t,
   Range tr;
   for (double v : t) tr.add(v);
   auto [t0, t1] = tr.padded(0.0);
-  const double top = 0.92, bottom = 0.1, gap = 0.035;
+  const double top = 0.92, bottom = 0.115, gap = 0.035;
   const double h = (top - bottom - gap * (panels - 1)) / panels;
   std::vector<LegendEntry> legend;
   for (int p = 0; p < panels; ++p) {
@@ -655,7 +782,7 @@ void figure_slam_error(Page& page, const Style& st) {
   for (double v : sl.t) tr.add(v);
   auto [t0, t1] = tr.padded(0.0);
   const char* labels[3] = {"x error [mm]", "y error [mm]", "θ error [mrad]"};
-  const double top = 0.92, bottom = 0.09, gap = 0.03;
+  const double top = 0.92, bottom = 0.1, gap = 0.03;
   const double h = (top - bottom - 2 * gap) / 3;
   for (int p = 0; p < 3; ++p) {
     Range yr;
@@ -849,7 +976,11 @@ MapWindow compute_map_window(const RunData& run) {
 }
 
 std::vector<std::string> render_figures(const fs::path& run_dir, const PlotOptions& options) {
-  const RunData run = load_run(run_dir);
+  return render_figures(load_run(run_dir), options);
+}
+
+std::vector<std::string> render_figures(const RunData& run, const PlotOptions& options) {
+  const fs::path& run_dir = run.dir;
   const Style st = make_style(run, options);
   const fs::path out = run_dir / "plots";
   fs::create_directories(out);
@@ -865,11 +996,8 @@ std::vector<std::string> render_figures(const fs::path& run_dir, const PlotOptio
   bool has_slam = run.slam && !run.slam->t.empty();
   bool has_formation = run.formation && !run.formation->t.empty();
   bool has_robots = run.robots.ticks() > 0;
-  // The map's page follows the world's shape (plus the legend column).
-  const MapWindow mw = compute_map_window(run);
-  // Viewport 0.60 of the width and 0.78 of the height: H / W = 0.65 (world aspect) / 0.84.
-  const double map_aspect =
-      std::clamp(0.60 * (mw.y_max - mw.y_min) / (mw.x_max - mw.x_min) / 0.78, 0.45, 1.1);
+  // The map's page follows the world's shape (plus the legend column or rows).
+  const double map_aspect = map_layout(compute_map_window(run)).page_aspect;
   const std::vector<Fig> figs = {
       {"map", map_aspect, true, figure_map},
       {"formation_errors", 0.6, has_formation, figure_formation_errors},

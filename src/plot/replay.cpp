@@ -59,7 +59,11 @@ void append_delta(json& out, const std::vector<double>& v, double scale) {
 }  // namespace
 
 void write_replay(const fs::path& run_dir) {
-  const RunData run = load_run(run_dir);
+  write_replay(load_run(run_dir));
+}
+
+void write_replay(const RunData& run) {
+  const fs::path& run_dir = run.dir;
   const RobotSeries& rs = run.robots;
   const std::size_t n = run.fleet.size();
   const std::size_t max_frames =

@@ -3,8 +3,10 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
 
 #include "plot/csv.hpp"
@@ -42,44 +44,47 @@ std::vector<RobotInfo> load_fleet(const fs::path& file) {
 }
 
 RobotSeries load_robots(const fs::path& file, std::size_t n_robots) {
-  CsvTable csv(file, {"t", "robot", "x", "y", "theta", "px", "py", "pdx", "pdy", "tau_r", "tau_l"});
-  const auto& t = csv.numbers("t");
-  const auto robot = csv.integers("robot");
-  RobotSeries s;
-  s.n_robots = n_robots;
-  // Ticks: rows are grouped by time; a new tick starts whenever t changes.
-  std::vector<std::size_t> tick_of_row(csv.rows());
-  for (std::size_t r = 0; r < csv.rows(); ++r) {
-    if (!std::isfinite(t[r]))
-      throw std::runtime_error(fmt::format("{}: time '{}' is not finite", csv.where(r), t[r]));
-    if (s.t.empty() || t[r] != s.t.back()) {
-      if (!s.t.empty() && t[r] < s.t.back())
-        throw std::runtime_error(fmt::format("{}: time {} goes backwards (previous {})",
-                                             csv.where(r), t[r], s.t.back()));
-      s.t.push_back(t[r]);
+  // Streamed straight into the dense tick x robot table (no per-column copy of the file).
+  struct Sink : detail::CsvSink {
+    RobotSeries s;
+    std::string file;
+    std::vector<double>* cols[9];
+    Sink(std::size_t n, std::string name) : file(std::move(name)) {
+      s.n_robots = n;
+      std::vector<double>* c[9] = {&s.x,   &s.y,   &s.theta, &s.px,   &s.py,
+                                   &s.pdx, &s.pdy, &s.tau_r, &s.tau_l};
+      std::copy(std::begin(c), std::end(c), std::begin(cols));
     }
-    if (robot[r] < 0 || static_cast<std::size_t>(robot[r]) >= n_robots)
-      throw std::runtime_error(fmt::format("{}: robot {} is not in fleet.csv ({} robots)",
-                                           csv.where(r), robot[r], n_robots));
-    tick_of_row[r] = s.t.size() - 1;
-  }
-  const std::size_t cells = s.t.size() * n_robots;
-  auto fill = [&](std::vector<double>& dst, const char* col) {
-    const auto& v = csv.numbers(col);
-    dst.assign(cells, kNaN);
-    for (std::size_t r = 0; r < v.size(); ++r)
-      dst[s.at(tick_of_row[r], static_cast<std::size_t>(robot[r]))] = v[r];
-  };
-  fill(s.x, "x");
-  fill(s.y, "y");
-  fill(s.theta, "theta");
-  fill(s.px, "px");
-  fill(s.py, "py");
-  fill(s.pdx, "pdx");
-  fill(s.pdy, "pdy");
-  fill(s.tau_r, "tau_r");
-  fill(s.tau_l, "tau_l");
-  return s;
+    void begin(std::size_t max_rows) override {
+      // Rows come one per robot per tick: reserve the whole table (+1 tick of slack).
+      const std::size_t ticks = max_rows / std::max<std::size_t>(s.n_robots, 1) + 1;
+      s.t.reserve(ticks);
+      for (auto* c : cols) c->reserve(ticks * s.n_robots);
+    }
+    void row(const detail::CsvRow& r) override {
+      const double t = r.numbers[0];
+      if (!std::isfinite(t))
+        throw std::runtime_error(fmt::format("{}:{}: time '{}' is not finite", file, r.line, t));
+      // Ticks: rows are grouped by time; a new tick starts whenever t changes.
+      if (s.t.empty() || t != s.t.back()) {
+        if (!s.t.empty() && t < s.t.back())
+          throw std::runtime_error(fmt::format("{}:{}: time {} goes backwards (previous {})", file,
+                                               r.line, t, s.t.back()));
+        s.t.push_back(t);
+        for (auto* c : cols) c->resize(c->size() + s.n_robots, kNaN);
+      }
+      const int robot = detail::checked_integer(r.numbers[1], file, r.line, "robot");
+      if (robot < 0 || static_cast<std::size_t>(robot) >= s.n_robots)
+        throw std::runtime_error(fmt::format("{}:{}: robot {} is not in fleet.csv ({} robots)",
+                                             file, r.line, robot, s.n_robots));
+      const std::size_t cell = s.at(s.t.size() - 1, static_cast<std::size_t>(robot));
+      for (std::size_t k = 0; k < 9; ++k) (*cols[k])[cell] = r.numbers[2 + k];
+    }
+  } sink(n_robots, file.filename().string());
+  detail::scan_csv(file,
+                   {"t", "robot", "x", "y", "theta", "px", "py", "pdx", "pdy", "tau_r", "tau_l"},
+                   {}, sink);
+  return std::move(sink.s);
 }
 
 FormationSeries load_formation(const fs::path& file) {

@@ -27,9 +27,14 @@ struct PlotOptions {
 /// Returns the names of the figures written. Throws std::runtime_error on malformed input.
 std::vector<std::string> render_figures(const std::filesystem::path& run_dir,
                                         const PlotOptions& options = {});
+/// Same, from an already loaded run folder (load_run(dir) once, then render_figures(run) and
+/// write_replay(run): a 1,000-robot run's robots.csv is ~100 MB). Writes run.dir/plots/.
+std::vector<std::string> render_figures(const RunData& run, const PlotOptions& options = {});
 
 /// Writes run_dir/replay.html: a self-contained (offline, file://) canvas replay of the run.
 void write_replay(const std::filesystem::path& run_dir);
+/// Same, from an already loaded run folder; writes run.dir/replay.html.
+void write_replay(const RunData& run);
 
 /// The world window [x_min, x_max] x [y_min, y_max] (metres) of the map figure: it covers every
 /// robot path with its bodies, obstacles, landmarks (true and estimated, with 95 % ellipses) and
