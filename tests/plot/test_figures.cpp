@@ -240,3 +240,56 @@ TEST(Figures, LargeFleetIsColouredByGroupAndDecimated) {
   // The SVG size follows the point budget, not the data size.
   EXPECT_LT(fs::file_size(dir / "plots" / "map.svg"), 3'000'000u);
 }
+
+TEST(Figures, LoadedRunOverloadsWriteTheSameFilesAsThePathOnes) {
+  const fs::path a = temp_dir("overload_a"), b = temp_dir("overload_b");
+  test::write_synthetic_run(a, {});
+  test::write_synthetic_run(b, {});
+  render_figures(a);
+  write_replay(a);
+  const RunData run = load_run(b);
+  EXPECT_EQ(render_figures(run), kAll);
+  write_replay(run);
+  for (const auto& name : kAll)
+    for (const char* ext : {".png", ".svg"})
+      EXPECT_TRUE(slurp(a / "plots" / (name + ext)) == slurp(b / "plots" / (name + ext)))
+          << name << ext;
+  // The replay embeds the run's name, identical here (both from metrics.json).
+  EXPECT_TRUE(slurp(a / "replay.html") == slurp(b / "replay.html"));
+}
+
+TEST(Figures, StreamingReaderFillsTheDenseTableAndLeavesMissingCellsNaN) {
+  const fs::path dir = temp_dir("dense");
+  test::write_synthetic_run(dir, {});
+  // Drop robot 2's row at the second tick (file line 2 + 4 + 2 = 8: header, 4 robots per tick)
+  // and write the file with CRLF line ends and no final newline.
+  std::istringstream in(slurp(dir / "robots.csv"));
+  std::string line, out;
+  std::vector<std::string> lines;
+  while (std::getline(in, line)) lines.push_back(line);
+  for (std::size_t l = 0; l < lines.size(); ++l) {
+    if (l + 1 == 8) continue;
+    out += lines[l];
+    if (l + 1 < lines.size()) out += "\r\n";
+  }
+  test::write_file(dir / "robots.csv", out);
+  const RunData run = load_run(dir);
+  const RobotSeries& rs = run.robots;
+  ASSERT_EQ(rs.n_robots, 4u);
+  EXPECT_EQ(rs.ticks(), 201u);
+  EXPECT_TRUE(std::isnan(rs.x[rs.at(1, 2)]));
+  EXPECT_TRUE(std::isnan(rs.tau_l[rs.at(1, 2)]));
+  EXPECT_FALSE(std::isnan(rs.x[rs.at(1, 1)]));
+  EXPECT_FALSE(std::isnan(rs.x[rs.at(1, 3)]));
+  // Values are the file's, parsed exactly (first data row).
+  std::istringstream row(lines[1]);
+  std::string t, robot, role, x;
+  std::getline(row, t, ',');
+  std::getline(row, robot, ',');
+  std::getline(row, role, ',');
+  std::getline(row, x, ',');
+  EXPECT_EQ(rs.x[rs.at(0, static_cast<std::size_t>(std::stoi(robot)))], std::stod(x));
+  EXPECT_NEAR(rs.t.back(), 200 * 0.05, 1e-9);
+  // The map is still drawn around the gap.
+  EXPECT_EQ(render_figures(run).size(), kAll.size());
+}
