@@ -12,6 +12,10 @@ double wrap_angle(double angle_rad) {
   return wrapped;
 }
 
+void require(ConfigErrors& errors, bool ok, const std::string& key, const std::string& message) {
+  if (!ok) errors.push_back({key, message});
+}
+
 void prefix_errors(ConfigErrors& errors, std::size_t first, const std::string& prefix) {
   for (std::size_t i = first; i < errors.size(); ++i) {
     errors[i].key = errors[i].key.empty() ? prefix : prefix + "." + errors[i].key;

@@ -4,9 +4,6 @@
 
 namespace fleetform::control {
 namespace {
-void require(ConfigErrors& errors, bool ok, const char* key, const char* message) {
-  if (!ok) errors.push_back({key, message});
-}
 
 // Below this reference speed the reference heading atan2(p_d') is undefined; backstepping then
 // holds the robot's own heading as reference (e3 = 0) and drops the curvature feed-forward.

@@ -5,12 +5,6 @@
 #include "fleetform/common/rng.hpp"
 
 namespace fleetform::control {
-namespace {
-void require(ConfigErrors& errors, bool ok, const char* key, const char* message) {
-  if (!ok) errors.push_back({key, message});
-}
-}  // namespace
-
 void NeuralNetConfig::validate(ConfigErrors& errors) const {
   require(errors, hidden >= 1, "hidden", "must be >= 1 hidden unit");
   require(errors, std::isfinite(f_gain) && f_gain > 0.0, "f_gain",

@@ -11,9 +11,6 @@
 
 namespace fleetform::control {
 namespace {
-void require(ConfigErrors& errors, bool ok, const char* key, const std::string& message) {
-  if (!ok) errors.push_back({key, message});
-}
 bool positive(const Vec2& gains) {
   return gains.allFinite() && gains.minCoeff() > 0.0;
 }

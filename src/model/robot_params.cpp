@@ -3,12 +3,6 @@
 #include <cmath>
 
 namespace fleetform::model {
-namespace {
-void require(ConfigErrors& errors, bool ok, const char* key, const char* message) {
-  if (!ok) errors.push_back({key, message});
-}
-}  // namespace
-
 void FrictionParams::validate(ConfigErrors& errors) const {
   require(errors, std::isfinite(viscous) && viscous >= 0.0, "viscous", "must be >= 0");
   require(errors, std::isfinite(coulomb) && coulomb >= 0.0, "coulomb", "must be >= 0");

@@ -3,12 +3,6 @@
 #include <cmath>
 
 namespace fleetform::slam {
-namespace {
-void require(ConfigErrors& errors, bool ok, const char* key, const char* message) {
-  if (!ok) errors.push_back({key, message});
-}
-}  // namespace
-
 void RangeBearingSensorConfig::validate(ConfigErrors& errors) const {
   require(errors, std::isfinite(range) && range > 0.0, "range", "must be > 0 m");
   require(errors, std::isfinite(fov_deg) && fov_deg > 0.0 && fov_deg <= 360.0, "fov_deg",

@@ -14,6 +14,9 @@ struct ConfigError {
 
 using ConfigErrors = std::vector<ConfigError>;
 
+/// Appends {key, message} when `ok` is false: the one-line form every validate() uses.
+void require(ConfigErrors& errors, bool ok, const std::string& key, const std::string& message);
+
 /// Appends `prefix.` to the key of every error appended after `first` (used by nested validate()).
 void prefix_errors(ConfigErrors& errors, std::size_t first, const std::string& prefix);
 
