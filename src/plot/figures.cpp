@@ -345,6 +345,7 @@ void figure_map(Page& page, const Style& st) {
 
   // Single-robot tracking runs: the desired path of the control point, thin, under the path.
   bool any_desired = false;
+  int p_color = kForeground;
   if (!st.many)
     for (std::size_t i = 0; i < run.fleet.size(); ++i) {
       if (run.fleet[i].role != "robot") continue;
@@ -369,12 +370,13 @@ void figure_map(Page& page, const Style& st) {
       s.width(page.lw(0.7));
       draw_line(s, dx, dy);
       any_desired = true;
+      p_color = st.color[i];
     }
   s.lsty(1);
   if (any_desired)
     legend.push_back({LegendEntry::kLine, kForeground, 2, 0.9, "desired path p#dd#u"});
   if (any_desired)
-    legend.push_back({LegendEntry::kLine, kForeground, 1, 0.7, "control point P (thin)"});
+    legend.push_back({LegendEntry::kLine, p_color, 1, 0.7, "control point P (thin)"});
 
   // Paths, decimated so the whole map stays within the point budget.
   const std::size_t n = run.fleet.size();
