@@ -129,8 +129,9 @@ int main(int argc, char** argv) {
       }
     }
     if (*plot) {
-      fleetform::plot::render_figures(plot_dir);
-      fleetform::plot::write_replay(plot_dir);
+      const fleetform::plot::RunData run = fleetform::plot::load_run(plot_dir);
+      fleetform::plot::render_figures(run);
+      fleetform::plot::write_replay(run);
       std::cout << "wrote " << (std::filesystem::path(plot_dir) / "plots").string() << " and replay.html\n";
       return 0;
     }

@@ -113,8 +113,9 @@ class Simulation {
       json << result.metrics.dump(2) << "\n";
     }
     if (options_.figures && (sc_.output.plots || sc_.output.replay) && sc_.output.robots_csv) {
-      if (sc_.output.plots) plot::render_figures(options_.output_dir);
-      if (sc_.output.replay) plot::write_replay(options_.output_dir);
+      const plot::RunData run = plot::load_run(options_.output_dir);  // read once for both
+      if (sc_.output.plots) plot::render_figures(run);
+      if (sc_.output.replay) plot::write_replay(run);
     }
     return result;
   }
