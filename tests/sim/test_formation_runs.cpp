@@ -174,3 +174,31 @@ TEST(FormationRuns, FixedOrientationPutsSlotZeroAtTheRequestedAngle) {
     EXPECT_NEAR(offset, 0.0, 0.05) << "follower " << k;
   }
 }
+
+TEST(FormationRuns, FollowersStartingFromOnePointSeparateWithoutNaNAndForm) {
+  // The paper starts its followers from one point: physically overlapping bodies. The fields'
+  // tie-breaks must separate them (no NaN, no stall) and the polygon must still form.
+  fs::Scenario sc = base_scenario(3, 60.0);
+  sc.formation.spacing = 2.1;
+  for (int k = 0; k < 3; ++k) sc.followers.push_back(follower_at(sc, -3.0, 0.0, 0.0));
+  sc.output = {false, false, true};
+  const auto dir = ft::fresh_dir("coincident");
+  const auto result = ft::run_quiet(sc, dir);
+  ASSERT_FALSE(result.diverged) << result.message;
+  EXPECT_EQ(ft::read_file(dir / "robots.csv").find("nan"), std::string::npos);
+  const auto& f = result.metrics["formation"];
+  EXPECT_FALSE(f["time_to_formation_s"].is_null());
+  // They start overlapping (counted as contacts at t = 0), then never touch again.
+  EXPECT_LE(f["collisions"].get<int>(), 3);
+  std::istringstream csv(ft::read_file(dir / "formation.csv"));
+  std::string line;
+  std::getline(csv, line);
+  double last_min_distance = 0.0;
+  while (std::getline(csv, line)) {
+    std::istringstream row(line);
+    std::string cell;
+    for (int i = 0; i < 5; ++i) std::getline(row, cell, ',');
+    last_min_distance = std::stod(cell);
+  }
+  EXPECT_GT(last_min_distance, 2 * sc.robot.body_radius);
+}
