@@ -1,13 +1,18 @@
 #!/usr/bin/env bash
-# Configures and builds fleetform into build/ (Release) or, with --sanitize, build-asan/.
+# Configures and builds fleetform into build/ (Release) or, with --sanitize, build-asan/
+# (ASan + UBSan, no benchmarks). Further arguments name the targets to build (default: all).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
 if [ "${1:-}" = "--sanitize" ]; then
+  shift
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" \
     -DFLEETFORM_SANITIZE=ON -DFLEETFORM_BUILD_BENCHMARKS=OFF >/dev/null
-  cmake --build build-asan -j "$jobs"
+  dir=build-asan
 else
   cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build build -j "$jobs"
+  dir=build
 fi
+targets=()
+for t in "$@"; do targets+=(--target "$t"); done
+cmake --build "$dir" -j "$jobs" "${targets[@]}"
