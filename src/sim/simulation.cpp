@@ -75,6 +75,7 @@ class Simulation {
 
   RunResult run() {
     std::filesystem::create_directories(options_.output_dir);
+    remove_previous_outputs();
     {
       std::ofstream yaml(options_.output_dir / "scenario.yaml", std::ios::binary);
       yaml << scenario::to_yaml(sc_);
@@ -95,7 +96,7 @@ class Simulation {
       recorder.control_tick(fleet_);
       physics(t);
       if (!check_finite(t + sc_.dt.control, result)) break;
-      estimate(k + 1, t + sc_.dt.control);
+      estimate(k + 1);
       progress.update(k + 1);
     }
     progress.done();
@@ -121,6 +122,22 @@ class Simulation {
   }
 
  private:
+  /// A folder reused for another run must not keep files this run does not write (e.g. the
+  /// slam.csv of an earlier SLAM run): only fleetform's own file names are removed.
+  void remove_previous_outputs() {
+    const std::filesystem::path& dir = options_.output_dir;
+    for (const char* name : {"scenario.yaml", "robots.csv", "fleet.csv", "nn.csv", "formation.csv",
+                             "slam.csv", "landmarks.csv", "metrics.json", "replay.html"}) {
+      std::filesystem::remove(dir / name);
+    }
+    if (std::filesystem::is_directory(dir / "plots")) {
+      for (const auto& entry : std::filesystem::directory_iterator(dir / "plots")) {
+        const auto ext = entry.path().extension();
+        if (ext == ".png" || ext == ".svg") std::filesystem::remove(entry.path());
+      }
+    }
+  }
+
   void setup_slam() {
     if (!sc_.leader || !sc_.leader->slam.enabled) return;
     slam_.config = sc_.leader->slam;
@@ -339,7 +356,7 @@ class Simulation {
 
   /// Estimate stage after the physics: the SLAM leader predicts with its odometry and fuses a
   /// scan when one is due; every other robot knows its own pose (DESIGN.md section 1).
-  void estimate(long long tick, double) {
+  void estimate(long long tick) {
     for (std::size_t i = 0; i < fleet_.robots.size(); ++i) {
       RobotRuntime& r = fleet_.robots[i];
       if (static_cast<int>(i) != slam_.leader) {

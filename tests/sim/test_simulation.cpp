@@ -88,3 +88,18 @@ TEST(Simulation, DivergingRunStopsWithAMessageAndKeepsItsRows) {
   const std::string metrics = ft::read_file(dir / "metrics.json");
   EXPECT_NE(metrics.find("\"diverged\": true"), std::string::npos);
 }
+
+TEST(Simulation, ReusedFolderKeepsNoStaleFilesOfAnEarlierRun) {
+  const auto dir = ft::fresh_dir("reuse");
+  fs::Scenario slam = builtin("paper-fig6");
+  slam.duration = 2.0;
+  ft::run_quiet(slam, dir);
+  ASSERT_TRUE(std::filesystem::exists(dir / "slam.csv"));
+  std::ofstream(dir / "notes.txt") << "mine";
+  fs::Scenario plain = builtin("track-circle");
+  plain.duration = 2.0;
+  ft::run_quiet(plain, dir);
+  EXPECT_FALSE(std::filesystem::exists(dir / "slam.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "formation.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "notes.txt"));  // not ours: kept
+}
