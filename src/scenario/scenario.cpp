@@ -45,22 +45,20 @@ void TimeSteps::validate(ConfigErrors& errors) const {
   positive(physics, "physics");
   positive(control, "control");
   positive(log, "log");
-  if (physics > 0 && control > 0) {
-    const double ratio = control / physics;
-    if (control < physics) {
-      errors.push_back({"control", "dt.control must be >= dt.physics"});
+  // Each period must be a whole number of the finer one (torques are held over whole physics
+  // steps, rows are written on control ticks).
+  auto multiple = [&](double coarse, double fine, const char* key, const std::string& coarse_name,
+                      const std::string& fine_name) {
+    if (!(coarse > 0 && fine > 0)) return;
+    const double ratio = coarse / fine;
+    if (coarse < fine) {
+      errors.push_back({key, coarse_name + " must be >= " + fine_name});
     } else if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
-      errors.push_back({"control", "dt.control must be an integer multiple of dt.physics"});
+      errors.push_back({key, coarse_name + " must be an integer multiple of " + fine_name});
     }
-  }
-  if (control > 0 && log > 0) {
-    const double ratio = log / control;
-    if (log < control) {
-      errors.push_back({"log", "dt.log must be >= dt.control"});
-    } else if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
-      errors.push_back({"log", "dt.log must be an integer multiple of dt.control"});
-    }
-  }
+  };
+  multiple(control, physics, "control", "dt.control", "dt.physics");
+  multiple(log, control, "log", "dt.log", "dt.control");
 }
 
 namespace {

@@ -87,29 +87,29 @@ void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& 
   out = value;
 }
 
-void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& sink, int& out) {
-  int value = 0;
+namespace {
+template <class Integer>
+void read_integer(const YAML::Node& node, const std::string& key, DiagnosticSink& sink,
+                  Integer& out, const char* expected) {
+  Integer value = 0;
   const std::string text = node.IsScalar() ? node.Scalar() : std::string();
   const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
   if (!node.IsScalar() || result.ec != std::errc() || result.ptr != text.data() + text.size() ||
       text.empty()) {
-    type_error(node, key, sink, "an integer");
+    type_error(node, key, sink, expected);
     return;
   }
   out = value;
 }
+}  // namespace
+
+void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& sink, int& out) {
+  read_integer(node, key, sink, out, "an integer");
+}
 
 void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& sink,
                 std::uint64_t& out) {
-  std::uint64_t value = 0;
-  const std::string text = node.IsScalar() ? node.Scalar() : std::string();
-  const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (!node.IsScalar() || result.ec != std::errc() || result.ptr != text.data() + text.size() ||
-      text.empty()) {
-    type_error(node, key, sink, "a non-negative integer");
-    return;
-  }
-  out = value;
+  read_integer(node, key, sink, out, "a non-negative integer");
 }
 
 void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& sink, bool& out) {

@@ -33,6 +33,12 @@ Vec2 control_point_of(const RobotRuntime& r, const model::RobotState& s) {
 
 bool finite(const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
 
+void stop_diverged(RunResult& result, double t, const RobotRuntime& r, const char* what) {
+  result.diverged = true;
+  result.message = "simulation diverged at t = " + std::to_string(t) + " s: robot '" + r.name +
+                   "' " + what + " (controller " + r.controller_type + ")";
+}
+
 struct SlamRuntime {
   slam::SlamConfig config;
   std::unique_ptr<slam::EkfSlam> filter;
@@ -231,9 +237,7 @@ class Simulation {
         r.torques = model::saturate_torques(out.wheel_torques, r.params.max_wheel_torque);
       }
       if (!finite(r.torques) || !finite(r.velocity_command) || !finite(command.velocity)) {
-        result.diverged = true;
-        result.message = "simulation diverged at t = " + std::to_string(t) + " s: robot '" + r.name +
-                         "' produced a non-finite command (controller " + r.controller_type + ")";
+        stop_diverged(result, t, r, "produced a non-finite command");
         return false;
       }
     }
@@ -332,9 +336,7 @@ class Simulation {
   bool check_finite(double t, RunResult& result) {
     for (const RobotRuntime& r : fleet_.robots) {
       if (!model::is_finite(r.state) || std::abs(r.state.v) > 1e6 || std::abs(r.state.omega) > 1e6) {
-        result.diverged = true;
-        result.message = "simulation diverged at t = " + std::to_string(t) + " s: robot '" + r.name +
-                         "' state is not finite (controller " + r.controller_type + ")";
+        stop_diverged(result, t, r, "state is not finite");
         return false;
       }
     }
