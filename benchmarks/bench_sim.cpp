@@ -44,9 +44,15 @@ void run(benchmark::State& state, double control_s, double physics_s) {
   state.counters["realtime_factor"] = benchmark::Counter(sim_seconds, benchmark::Counter::kIsRate);
 }
 
-void BM_Fleet_Control10ms_Physics1ms(benchmark::State& state) { run(state, 0.01, 0.001); }
-void BM_Fleet_Control10ms_Physics10ms(benchmark::State& state) { run(state, 0.01, 0.01); }
-void BM_Fleet_Control1ms_Physics1ms(benchmark::State& state) { run(state, 0.001, 0.001); }
+void BM_Fleet_Control10ms_Physics1ms(benchmark::State& state) {
+  run(state, 0.01, 0.001);
+}
+void BM_Fleet_Control10ms_Physics10ms(benchmark::State& state) {
+  run(state, 0.01, 0.01);
+}
+void BM_Fleet_Control1ms_Physics1ms(benchmark::State& state) {
+  run(state, 0.001, 0.001);
+}
 
 void BM_PaperFig6(benchmark::State& state) {
   fs::Scenario sc = fs::parse_scenario(fs::find_builtin("paper-fig6")->yaml, "paper-fig6");
@@ -62,7 +68,23 @@ void BM_PaperFig6(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_Fleet_Control10ms_Physics1ms)->Arg(12)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_Fleet_Control10ms_Physics10ms)->Arg(12)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_Fleet_Control1ms_Physics1ms)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Fleet_Control10ms_Physics1ms)
+    ->Arg(12)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_Fleet_Control10ms_Physics10ms)
+    ->Arg(12)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_Fleet_Control1ms_Physics1ms)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_PaperFig6)->Unit(benchmark::kMillisecond)->UseRealTime();

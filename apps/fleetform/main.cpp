@@ -1,9 +1,9 @@
 // fleetform: command-line program (DESIGN.md section 6).
 //   fleetform run [SCENARIO] [-o DIR] [--seed N] [--duration S] [--quiet] [--no-figures]
 //   fleetform list | show NAME | validate FILE | plot DIR
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -82,7 +82,8 @@ int main(int argc, char** argv) {
   std::optional<std::uint64_t> seed;
   std::optional<double> duration;
   bool quiet = false, no_figures = false;
-  CLI::App* run = app.add_subcommand("run", "Run a scenario (file or built-in name; default paper-fig6)");
+  CLI::App* run =
+      app.add_subcommand("run", "Run a scenario (file or built-in name; default paper-fig6)");
   run->add_option("scenario", scenario_arg, "Scenario file or built-in name");
   run->add_option("-o,--output", output_dir, "Output folder (default out/<name>/)");
   run->add_option("--seed", seed, "Override the scenario's seed");
@@ -113,7 +114,8 @@ int main(int argc, char** argv) {
     if (*show) {
       const fs::BuiltinScenario* b = fs::find_builtin(show_name);
       if (!b) {
-        std::cerr << "fleetform: no built-in scenario '" << show_name << "' (see `fleetform list`)\n";
+        std::cerr << "fleetform: no built-in scenario '" << show_name
+                  << "' (see `fleetform list`)\n";
         return 2;
       }
       std::cout << b->yaml;
@@ -132,7 +134,8 @@ int main(int argc, char** argv) {
       const fleetform::plot::RunData run = fleetform::plot::load_run(plot_dir);
       fleetform::plot::render_figures(run);
       fleetform::plot::write_replay(run);
-      std::cout << "wrote " << (std::filesystem::path(plot_dir) / "plots").string() << " and replay.html\n";
+      std::cout << "wrote " << (std::filesystem::path(plot_dir) / "plots").string()
+                << " and replay.html\n";
       return 0;
     }
     if (*run) {
@@ -152,7 +155,7 @@ int main(int argc, char** argv) {
       }
       fleetform::sim::RunOptions options;
       options.output_dir = output_dir.empty() ? std::filesystem::path("out") / sc.name
-                                               : std::filesystem::path(output_dir);
+                                              : std::filesystem::path(output_dir);
       options.quiet = quiet;
       options.figures = !no_figures;
       const fleetform::sim::RunResult result = fleetform::sim::run_scenario(sc, options);

@@ -1,10 +1,10 @@
 #include "fleetform/io/csv_writer.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 namespace fleetform::io {
 namespace {

@@ -23,9 +23,8 @@ Vec2 disturbance(const DisturbanceParams& params, const DisturbancePhases& phase
   // sin(a + phi) = sin a cos phi + cos a sin phi: one sin/cos pair of the common phase a.
   const double phase = 2.0 * kPi * params.frequency * t_s;
   const double sa = std::sin(phase), ca = std::cos(phase);
-  return params.amplitude *
-         Vec2(sa * phases.cos_forward + ca * phases.sin_forward,
-              sa * phases.cos_rotation + ca * phases.sin_rotation);
+  return params.amplitude * Vec2(sa * phases.cos_forward + ca * phases.sin_forward,
+                                 sa * phases.cos_rotation + ca * phases.sin_rotation);
 }
 
 Vec2 saturate_torques(const Vec2& wheel_torques, double max_wheel_torque) {
@@ -123,8 +122,8 @@ StateDerivative plant_derivative(const RobotParams& params, const DisturbancePha
                          disturbance(params.disturbance, phases, t_s), s, wheel_torques);
 }
 
-RobotState rk4_step(const RobotParams& params, const DisturbancePhases& phases,
-                    const RobotState& s, const Vec2& tau, double t_s, double dt_s) {
+RobotState rk4_step(const RobotParams& params, const DisturbancePhases& phases, const RobotState& s,
+                    const Vec2& tau, double t_s, double dt_s) {
   const double h = dt_s;
   const MassProperties m0 = mass_properties(params, t_s);
   const MassProperties m1 = mass_properties(params, t_s + 0.5 * h);

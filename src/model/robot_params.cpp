@@ -25,7 +25,8 @@ void RobotParams::validate(ConfigErrors& errors) const {
   require(errors, std::isfinite(mass) && mass > 0.0, "mass", "must be > 0 kg");
   require(errors, std::isfinite(inertia) && inertia > 0.0, "inertia",
           "must be > 0 kg m^2 (inertia about the centre of mass)");
-  require(errors, std::isfinite(wheel_radius) && wheel_radius > 0.0, "wheel_radius", "must be > 0 m");
+  require(errors, std::isfinite(wheel_radius) && wheel_radius > 0.0, "wheel_radius",
+          "must be > 0 m");
   require(errors, std::isfinite(half_track) && half_track > 0.0, "half_track", "must be > 0 m");
   require(errors, std::isfinite(lookahead) && lookahead > 0.0, "lookahead",
           "must be > 0 m (J(theta) is singular at d = 0)");

@@ -1,4 +1,5 @@
-// Built-in scenarios: the files of scenarios/, embedded at build time (cmake/embed_scenarios.cmake).
+// Built-in scenarios: the files of scenarios/, embedded at build time
+// (cmake/embed_scenarios.cmake).
 #include <yaml-cpp/yaml.h>
 
 #include "fleetform/scenario/scenario.hpp"

@@ -146,9 +146,12 @@ RobotSpec read_robot_entry(YamlReader& reader, const Defaults& defaults, bool wi
                defaults.nominal_node);
   if (control_node.IsDefined() && control_node.IsMap()) {
     const YAML::Node kin = child_of(control_node, "kinematic");
-    if (kin.IsDefined()) report_validation(spec.control.kinematic, kin, reader.join("control.kinematic"), reader.sink());
+    if (kin.IsDefined())
+      report_validation(spec.control.kinematic, kin, reader.join("control.kinematic"),
+                        reader.sink());
     const YAML::Node dyn = child_of(control_node, "dynamic");
-    if (dyn.IsDefined()) report_validation(spec.control.dynamic, dyn, reader.join("control.dynamic"), reader.sink());
+    if (dyn.IsDefined())
+      report_validation(spec.control.dynamic, dyn, reader.join("control.dynamic"), reader.sink());
   }
   if (spec.path) {
     const YAML::Node path_node = child_of(reader.node(), "path");
@@ -286,8 +289,8 @@ Scenario parse_checked(const std::string& yaml_text, DiagnosticSink& sink) {
     check(g.count >= 0, child_of(gen, "count"), "world.generate_landmarks.count", "must be >= 0",
           sink);
     if (g.count > 0) {
-      check((g.max_corner.array() > g.min_corner.array()).all(), gen,
-            "world.generate_landmarks", "max_corner must exceed min_corner in x and y", sink);
+      check((g.max_corner.array() > g.min_corner.array()).all(), gen, "world.generate_landmarks",
+            "max_corner must exceed min_corner in x and y", sink);
       check(g.min_separation >= 0.0, child_of(gen, "min_separation"),
             "world.generate_landmarks.min_separation", "must be >= 0 m", sink);
     }
@@ -296,19 +299,17 @@ Scenario parse_checked(const std::string& yaml_text, DiagnosticSink& sink) {
 
   // Cross-field checks.
   const YAML::Node squads_node = child_of(root, "squads");
-  check(sc.squads.count >= 1, child_of(squads_node, "count"), "squads.count", "must be >= 1",
+  check(sc.squads.count >= 1, child_of(squads_node, "count"), "squads.count", "must be >= 1", sink);
+  check(sc.squads.columns >= 1, child_of(squads_node, "columns"), "squads.columns", "must be >= 1",
         sink);
-  check(sc.squads.columns >= 1, child_of(squads_node, "columns"), "squads.columns",
-        "must be >= 1", sink);
   if (!sc.followers.empty()) {
     check(sc.leader.has_value(), child_of(root, "followers"), "followers",
           "followers need a leader (add a `leader:` section; `type: virtual` for a point)", sink);
     ConfigErrors geometry;
     const bool leader_has_body = sc.leader && sc.leader->type == "robot";
-    formation::validate_geometry(sc.formation, static_cast<int>(sc.followers.size()),
-                                 sc.robot.body_radius, sc.robot.lookahead,
-                                 leader_has_body ? sc.leader->robot.params.body_radius : 0.0,
-                                 geometry);
+    formation::validate_geometry(
+        sc.formation, static_cast<int>(sc.followers.size()), sc.robot.body_radius,
+        sc.robot.lookahead, leader_has_body ? sc.leader->robot.params.body_radius : 0.0, geometry);
     for (const ConfigError& e : geometry) {
       const YAML::Node fnode = child_of(root, "formation");
       sink.report(fnode.IsDefined() ? locate(fnode, e.key) : root.Mark(), "formation." + e.key,
@@ -319,15 +320,16 @@ Scenario parse_checked(const std::string& yaml_text, DiagnosticSink& sink) {
     check(!sc.world.landmarks.empty() || sc.world.generate_landmarks.count > 0,
           child_of(leader_node, "slam"), "leader.slam.enabled",
           "SLAM needs landmarks: give world.landmarks or world.generate_landmarks", sink);
-    const int total = static_cast<int>(sc.world.landmarks.size()) + sc.world.generate_landmarks.count;
+    const int total =
+        static_cast<int>(sc.world.landmarks.size()) + sc.world.generate_landmarks.count;
     check(total <= sc.leader->slam.max_landmarks, child_of(leader_node, "slam"),
           "leader.slam.max_landmarks",
           "is smaller than the number of landmarks in the world (" + std::to_string(total) + ")",
           sink);
   }
   if (sc.squads.count > 1) {
-    check(sc.leader.has_value(), squads_node, "squads", "squads copy a formation: it needs a leader",
-          sink);
+    check(sc.leader.has_value(), squads_node, "squads",
+          "squads copy a formation: it needs a leader", sink);
   }
   top.finish();
   return sc;

@@ -77,8 +77,7 @@ void DiagnosticSink::report(const YAML::Mark& mark, const std::string& key,
   diagnostics_.push_back(std::move(d));
 }
 
-void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& sink,
-                double& out) {
+void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& sink, double& out) {
   double value = 0.0;
   if (!node.IsScalar() || !parse_double(node.Scalar(), value)) {
     type_error(node, key, sink, "a number");
@@ -231,7 +230,9 @@ std::string format_double(double value) {
   return text;
 }
 
-void YamlWriter::write(double value) { out_ << format_double(value); }
+void YamlWriter::write(double value) {
+  out_ << format_double(value);
+}
 
 void YamlWriter::write(const Vec2& value) {
   out_ << YAML::Flow << YAML::BeginSeq << format_double(value.x()) << format_double(value.y())
@@ -255,7 +256,8 @@ YAML::Mark locate(const YAML::Node& map, const std::string& dotted_key) {
   std::size_t start = 0;
   while (start <= dotted_key.size() && current.IsMap()) {
     const std::size_t dot = dotted_key.find('.', start);
-    const std::string part = dotted_key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    const std::string part =
+        dotted_key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
     const YAML::Node& const_current = current;
     const YAML::Node child = const_current[part];
     if (!child.IsDefined()) break;

@@ -49,7 +49,9 @@ void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& 
                 formation::ReferenceMode& out);
 
 template <class T>
-concept HasFields = requires(YamlReader& reader, T& value) { fields(reader, value); };
+concept HasFields = requires(YamlReader& reader, T& value) {
+  fields(reader, value);
+};
 
 /// Reads the keys of one YAML map. Several field lists may read from the same map (a robot entry
 /// holds entry keys and robot keys); finish() then reports the keys none of them knew.
@@ -136,7 +138,7 @@ class YamlWriter {
     }
   }
   template <class T>
-    requires HasFields<T>
+  requires HasFields<T>
   void write(const T& value) {
     out_ << YAML::BeginMap;
     fields(*this, const_cast<T&>(value));  // field lists take T&; the writer only reads

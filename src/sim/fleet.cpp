@@ -109,7 +109,8 @@ Fleet build_fleet(const scenario::Scenario& sc) {
         scenario::RobotSpec follower = spec;
         if (sc.squads.count > 1) follower.name += "-" + std::to_string(squad + 1);
         group.followers.push_back(index);
-        fleet.robots.push_back(make_robot(follower, Role::follower, squad, offset, sc.seed, index++));
+        fleet.robots.push_back(
+            make_robot(follower, Role::follower, squad, offset, sc.seed, index++));
       }
       group.target_radius_m =
           formation::target_radius(sc.formation.spacing, static_cast<int>(group.followers.size()));

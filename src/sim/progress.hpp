@@ -23,7 +23,8 @@ class Progress {
     const double elapsed = std::chrono::duration<double>(now - start_).count();
     const double eta = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
     std::fprintf(stderr, "\r[%.*s%*s] %5.1f%%  %.0f s left ", filled,
-                 "########################################", width - filled, "", 100.0 * fraction, eta);
+                 "########################################", width - filled, "", 100.0 * fraction,
+                 eta);
     std::fflush(stderr);
   }
   void done() {

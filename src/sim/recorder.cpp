@@ -56,9 +56,11 @@ Recorder::Recorder(const scenario::Scenario& sc, const Fleet& fleet,
         dir / "formation.csv",
         "t,radius_error_rms_m,radius_error_max_m,spacing_error_max_m,min_robot_distance_m,"
         "in_formation");
-    for (const Group& g : fleet.groups) trackers_.emplace_back(g.target_radius_m, sc.formation.spacing);
+    for (const Group& g : fleet.groups)
+      trackers_.emplace_back(g.target_radius_m, sc.formation.spacing);
   }
-  contacts_ = std::make_unique<formation::ContactMonitor>(fleet.robots.size(), std::max(max_body, 1e-3));
+  contacts_ =
+      std::make_unique<formation::ContactMonitor>(fleet.robots.size(), std::max(max_body, 1e-3));
   if (with_slam) {
     slam_csv_ = std::make_unique<io::CsvWriter>(
         dir / "slam.csv",
@@ -141,7 +143,8 @@ void Recorder::log(double t, const Fleet& fleet, const std::optional<SlamView>& 
     Vec3 err(leader.state.x - est.x(), leader.state.y - est.y(),
              wrap_angle(leader.state.theta - est.z()));
     // Infinite while P is singular (the start pose is known exactly): such ticks are skipped.
-    const double nees = slam::pose_nees(Vec3(leader.state.x, leader.state.y, leader.state.theta), est, cov);
+    const double nees =
+        slam::pose_nees(Vec3(leader.state.x, leader.state.y, leader.state.theta), est, cov);
     slam_csv_->field(t).field(leader.state.x).field(leader.state.y).field(leader.state.theta);
     slam_csv_->field(est.x()).field(est.y()).field(est.z());
     slam_csv_->field(cov(0, 0)).field(cov(0, 1)).field(cov(0, 2)).field(cov(1, 1));
@@ -259,7 +262,8 @@ nlohmann::ordered_json Recorder::finish(double t_end, const Fleet& fleet,
     }
     for (int k = 0; k < filter.landmark_count(); ++k) {
       const int id = filter.landmark_true_id(k);
-      const bool is_primary = id >= 0 && id < static_cast<int>(map_of_true.size()) && map_of_true[id] == k;
+      const bool is_primary =
+          id >= 0 && id < static_cast<int>(map_of_true.size()) && map_of_true[id] == k;
       if (is_primary) continue;
       const Vec2 est = filter.landmark(k);
       const Mat2 c = filter.landmark_covariance(k);

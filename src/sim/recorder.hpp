@@ -2,10 +2,9 @@
 // The "record" stage: CSV rows at every log tick and the running sums behind metrics.json.
 #include <filesystem>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "fleet.hpp"
 #include "fleetform/formation/metrics.hpp"
@@ -25,8 +24,8 @@ struct SlamView {
 
 class Recorder {
  public:
-  Recorder(const scenario::Scenario& scenario, const Fleet& fleet,
-           const std::filesystem::path& dir, bool with_slam);
+  Recorder(const scenario::Scenario& scenario, const Fleet& fleet, const std::filesystem::path& dir,
+           bool with_slam);
 
   /// One log tick: robots.csv, nn.csv, formation.csv, slam.csv rows and the metric sums.
   void log(double t_s, const Fleet& fleet, const std::optional<SlamView>& slam);

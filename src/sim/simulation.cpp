@@ -31,7 +31,9 @@ Vec2 control_point_of(const RobotRuntime& r, const model::RobotState& s) {
   return r.has_body() ? model::control_point(s, r.params.lookahead) : Vec2(s.x, s.y);
 }
 
-bool finite(const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
+bool finite(const Vec2& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y());
+}
 
 void stop_diverged(RunResult& result, double t, const RobotRuntime& r, const char* what) {
   result.diverged = true;
@@ -55,14 +57,18 @@ struct SlamRuntime {
 class Simulation {
  public:
   Simulation(const scenario::Scenario& sc, const RunOptions& options)
-      : sc_(sc), options_(options), fleet_(build_fleet(sc)), noise_rng_(Rng::derive_seed(sc.seed, 1u << 20)) {
+      : sc_(sc),
+        options_(options),
+        fleet_(build_fleet(sc)),
+        noise_rng_(Rng::derive_seed(sc.seed, 1u << 20)) {
     const std::size_t n = fleet_.robots.size();
     control_points_.resize(n);
     axles_.resize(n);
     body_radii_.resize(n);
     pair_repulsive_.resize(n);
     obstacles_.reserve(sc.world.obstacles.size());
-    for (const scenario::Obstacle& o : sc.world.obstacles) obstacles_.push_back({o.center, o.radius});
+    for (const scenario::Obstacle& o : sc.world.obstacles)
+      obstacles_.push_back({o.center, o.radius});
     double max_lookahead = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       const RobotRuntime& r = fleet_.robots[i];
@@ -151,12 +157,12 @@ class Simulation {
     const scenario::LandmarkField& g = sc_.world.generate_landmarks;
     if (g.count > 0) {
       Rng landmark_rng(Rng::derive_seed(sc_.seed, 1u << 21));
-      const std::vector<Vec2> generated =
-          slam::generate_landmarks(g.count, g.min_corner, g.max_corner, g.min_separation, landmark_rng);
+      const std::vector<Vec2> generated = slam::generate_landmarks(
+          g.count, g.min_corner, g.max_corner, g.min_separation, landmark_rng);
       if (static_cast<int>(generated.size()) < g.count) {
-        throw std::runtime_error("world.generate_landmarks: only " + std::to_string(generated.size()) +
-                                 " of " + std::to_string(g.count) +
-                                 " landmarks fit the rectangle at that min_separation");
+        throw std::runtime_error(
+            "world.generate_landmarks: only " + std::to_string(generated.size()) + " of " +
+            std::to_string(g.count) + " landmarks fit the rectangle at that min_separation");
       }
       slam_.landmarks.insert(slam_.landmarks.end(), generated.begin(), generated.end());
     }
@@ -165,9 +171,11 @@ class Simulation {
     slam_.rng = Rng(Rng::derive_seed(sc_.seed, 1u << 22));
     slam_.leader = fleet_.groups.front().leader;  // squads share one SLAM leader: the first
     const RobotRuntime& leader = fleet_.robots[slam_.leader];
-    slam_.filter = std::make_unique<slam::EkfSlam>(slam_.config, leader.params.half_track,
-                                                   Vec3(leader.state.x, leader.state.y, leader.state.theta));
-    slam_.ticks_per_scan = std::max<long long>(1, std::llround(1.0 / (slam_.config.sensor.rate * sc_.dt.control)));
+    slam_.filter =
+        std::make_unique<slam::EkfSlam>(slam_.config, leader.params.half_track,
+                                        Vec3(leader.state.x, leader.state.y, leader.state.theta));
+    slam_.ticks_per_scan =
+        std::max<long long>(1, std::llround(1.0 / (slam_.config.sensor.rate * sc_.dt.control)));
     // First scan at t = 0 so the map starts from the initial view.
     scan();
   }
@@ -176,12 +184,14 @@ class Simulation {
     if (!sc_.formation.fixed_orientation) return;
     for (const Group& g : fleet_.groups) {
       std::vector<Vec2> points;
-      for (int f : g.followers) points.push_back(control_point_of(fleet_.robots[f], fleet_.robots[f].state));
+      for (int f : g.followers)
+        points.push_back(control_point_of(fleet_.robots[f], fleet_.robots[f].state));
       std::vector<int> slots(points.size());
       const RobotRuntime& leader = fleet_.robots[g.leader];
       formation::assign_slots(points, control_point_of(leader, leader.state), g.target_radius_m,
                               sc_.formation.orientation, slots);
-      for (std::size_t k = 0; k < g.followers.size(); ++k) fleet_.robots[g.followers[k]].slot = slots[k];
+      for (std::size_t k = 0; k < g.followers.size(); ++k)
+        fleet_.robots[g.followers[k]].slot = slots[k];
     }
   }
 
@@ -257,7 +267,8 @@ class Simulation {
         broadcast_velocity = leader.reference.point_velocity;
       } else {
         broadcast_point = model::control_point(leader.estimate, leader.params.lookahead);
-        broadcast_velocity = model::control_point_velocity(leader.estimate, leader.params.lookahead);
+        broadcast_velocity =
+            model::control_point_velocity(leader.estimate, leader.params.lookahead);
       }
       const Vec2 true_centre = control_points_[g.leader];
       formation::FieldContext ctx;
@@ -279,13 +290,16 @@ class Simulation {
         // Relative sensing of the leader when it is within S_r, else its broadcast (issue 3).
         const bool sees_leader = (true_centre - own).norm() <= sc_.formation.sensing_range;
         ctx.centre = sees_leader ? true_centre : broadcast_point;
-        const bool virtual_mode = sc_.formation.reference_mode == formation::ReferenceMode::virtual_point;
+        const bool virtual_mode =
+            sc_.formation.reference_mode == formation::ReferenceMode::virtual_point;
         if (virtual_mode && !r.reference_started) r.virtual_point = own;
         const Vec2 eval = virtual_mode ? r.virtual_point : own;
-        const Vec2 velocity = formation::desired_point_velocity(ctx, f, eval, axles_[f], r.slot, noise);
+        const Vec2 velocity =
+            formation::desired_point_velocity(ctx, f, eval, axles_[f], r.slot, noise);
         if (r.reference_started) {
           const Vec2 raw = (velocity - r.previous_desired_velocity) / dt;
-          r.filtered_acceleration += (dt / (kAccelerationFilter_s + dt)) * (raw - r.filtered_acceleration);
+          r.filtered_acceleration +=
+              (dt / (kAccelerationFilter_s + dt)) * (raw - r.filtered_acceleration);
         }
         r.previous_desired_velocity = velocity;
         r.reference_started = true;
@@ -315,7 +329,8 @@ class Simulation {
         if (r.ideal_kinematic) {
           const double dtheta = r.state.omega * h;
           const double mid = r.state.theta + 0.5 * dtheta;
-          const double chord = std::abs(dtheta) > 1e-12 ? 2.0 * std::sin(0.5 * dtheta) / dtheta : 1.0;
+          const double chord =
+              std::abs(dtheta) > 1e-12 ? 2.0 * std::sin(0.5 * dtheta) / dtheta : 1.0;
           r.state.x += r.state.v * h * chord * std::cos(mid);
           r.state.y += r.state.v * h * chord * std::sin(mid);
           r.state.theta += dtheta;
@@ -335,7 +350,8 @@ class Simulation {
 
   bool check_finite(double t, RunResult& result) {
     for (const RobotRuntime& r : fleet_.robots) {
-      if (!model::is_finite(r.state) || std::abs(r.state.v) > 1e6 || std::abs(r.state.omega) > 1e6) {
+      if (!model::is_finite(r.state) || std::abs(r.state.v) > 1e6 ||
+          std::abs(r.state.omega) > 1e6) {
         stop_diverged(result, t, r, "state is not finite");
         return false;
       }

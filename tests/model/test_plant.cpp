@@ -76,7 +76,9 @@ TEST(Plant, PointJacobianAndInverse) {
   const Vec2 fd = (fm::control_point(s2, d) - fm::control_point(s, d)) / h;
   EXPECT_TRUE(fd.isApprox(fm::control_point_velocity(s, d), 1e-5));
   // dJ^-1/dtheta against a central difference
-  const Mat2 djinv = (fm::point_jacobian_inverse(theta + h, d) - fm::point_jacobian_inverse(theta - h, d)) / (2 * h);
+  const Mat2 djinv =
+      (fm::point_jacobian_inverse(theta + h, d) - fm::point_jacobian_inverse(theta - h, d)) /
+      (2 * h);
   EXPECT_TRUE(djinv.isApprox(fm::point_jacobian_inverse_dtheta(theta, d), 1e-6));
 }
 
@@ -101,7 +103,8 @@ TEST(Plant, FrictionAndDisturbanceAreBounded) {
   EXPECT_NEAR(fm::friction(f, 0.5), 2.0 * 0.5 + 1.0, 1e-12);
   EXPECT_NEAR(fm::friction(f, -0.5), -2.0, 1e-12);
   fm::DisturbanceParams d{3.0, 0.5};
-  for (double t = 0; t < 5; t += 0.01) EXPECT_LE(fm::disturbance(d, {0.1, 0.2}, t).lpNorm<Eigen::Infinity>(), 3.0);
+  for (double t = 0; t < 5; t += 0.01)
+    EXPECT_LE(fm::disturbance(d, {0.1, 0.2}, t).lpNorm<Eigen::Infinity>(), 3.0);
 }
 
 TEST(RobotParams, ValidateReportsEveryImpossibleValue) {

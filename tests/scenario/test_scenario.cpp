@@ -93,8 +93,8 @@ TEST(Scenario, RobotEntriesOverrideDefaults) {
   EXPECT_DOUBLE_EQ(sc.followers[1].params.mass, 12.0);
   EXPECT_EQ(sc.followers[1].control.dynamic.type, "pd");
   EXPECT_EQ(sc.followers[0].control.dynamic.type, "nn_velocity");
-  EXPECT_DOUBLE_EQ(sc.followers[1].control.nominal.mass, 30.0);   // a 150 % belief
-  EXPECT_DOUBLE_EQ(sc.followers[0].control.nominal.mass, 20.0);   // nominal = truth by default
+  EXPECT_DOUBLE_EQ(sc.followers[1].control.nominal.mass, 30.0);  // a 150 % belief
+  EXPECT_DOUBLE_EQ(sc.followers[0].control.nominal.mass, 20.0);  // nominal = truth by default
   EXPECT_EQ(sc.followers[1].name, "follower2");
 }
 
@@ -166,6 +166,7 @@ TEST(Scenario, UnknownNameOrFileIsAClearError) {
     fs::load_scenario("no-such-scenario");
     FAIL() << "expected ScenarioError";
   } catch (const fs::ScenarioError& e) {
-    EXPECT_NE(std::string(e.what()).find("no such file and no built-in scenario"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("no such file and no built-in scenario"),
+              std::string::npos);
   }
 }

@@ -33,6 +33,8 @@ inline std::string read_file(const std::filesystem::path& path) {
   return text.str();
 }
 
-inline bool sanitizer_build() { return std::getenv("FLEETFORM_SANITIZER_BUILD") != nullptr; }
+inline bool sanitizer_build() {
+  return std::getenv("FLEETFORM_SANITIZER_BUILD") != nullptr;
+}
 
 }  // namespace fleetform::testing

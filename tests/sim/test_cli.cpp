@@ -37,17 +37,20 @@ TEST(Cli, ValidateNamesTheMisspeltKeyWithLineAndColumn) {
   std::ofstream(file) << "name: bad\nduration: 10\nrobot:\n  mass: 10\n  wheel_radus: 0.05\n";
   const Outcome o = run_cli("validate " + file.string(), "validate");
   EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.err.find("bad.yaml:5:3: robot.wheel_radus: unknown key 'wheel_radus' (did you mean 'wheel_radius'?)"),
+  EXPECT_NE(o.err.find("bad.yaml:5:3: robot.wheel_radus: unknown key 'wheel_radus' (did you mean "
+                       "'wheel_radius'?)"),
             std::string::npos)
       << o.err;
-  const Outcome run = run_cli("run " + file.string() + " -q -o " + (dir / "run").string(), "run-bad");
+  const Outcome run =
+      run_cli("run " + file.string() + " -q -o " + (dir / "run").string(), "run-bad");
   EXPECT_EQ(run.status, 2);
   EXPECT_FALSE(std::filesystem::exists(dir / "run" / "robots.csv"));
 }
 
 TEST(Cli, RunWritesTheRunFolderAndHonoursSeedAndDuration) {
   const auto dir = ft::fresh_dir("cli-run") / "out";
-  const Outcome o = run_cli("run track-circle --seed 7 --duration 5 --no-figures -o " + dir.string(), "run");
+  const Outcome o =
+      run_cli("run track-circle --seed 7 --duration 5 --no-figures -o " + dir.string(), "run");
   ASSERT_EQ(o.status, 0) << o.err;
   EXPECT_NE(o.out.find("tracking"), std::string::npos);
   const std::string metrics = ft::read_file(dir / "metrics.json");

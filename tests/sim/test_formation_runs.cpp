@@ -50,7 +50,8 @@ fs::Scenario clustered(int n) {
   int placed = 0;
   for (int row = 0; placed < n; ++row) {
     for (int col = 0; col < 3 && placed < n; ++col, ++placed) {
-      sc.followers.push_back(follower_at(sc, -2.2 - row * pitch * 0.866, (col - 1) * pitch + (row % 2) * 0.5 * pitch, 0.0));
+      sc.followers.push_back(follower_at(sc, -2.2 - row * pitch * 0.866,
+                                         (col - 1) * pitch + (row % 2) * 0.5 * pitch, 0.0));
     }
   }
   return sc;
@@ -77,9 +78,9 @@ void expect_formed(const fs::Scenario& sc, const std::string& label) {
   const auto result = ft::run_quiet(sc, ft::fresh_dir(label));
   ASSERT_FALSE(result.diverged) << label << ": " << result.message;
   const auto& f = result.metrics["formation"];
-  EXPECT_FALSE(f["time_to_formation_s"].is_null()) << label << " never formed: final radius error "
-                                                  << f["radius_error_final_max_m"] << ", spacing error "
-                                                  << f["spacing_error_final_max_m"];
+  EXPECT_FALSE(f["time_to_formation_s"].is_null())
+      << label << " never formed: final radius error " << f["radius_error_final_max_m"]
+      << ", spacing error " << f["spacing_error_final_max_m"];
   EXPECT_EQ(f["collisions"].get<int>(), 0) << label;
   EXPECT_GT(f["min_robot_distance_m"].get<double>(), 2 * sc.robot.body_radius) << label;
 }
@@ -120,12 +121,14 @@ TEST(FormationRuns, InvariantUnderRotationAndTranslationOfTheWholeProblem) {
   const auto a = ft::run_quiet(sc, ft::fresh_dir("invariance-a"));
   const auto b = ft::run_quiet(moved, ft::fresh_dir("invariance-b"));
   // Every metric is a distance: equal up to round-off.
-  for (const char* key : {"radius_error_rms_m", "radius_error_final_max_m", "spacing_error_final_max_m",
-                          "min_robot_distance_m"}) {
-    EXPECT_NEAR(a.metrics["formation"][key].get<double>(), b.metrics["formation"][key].get<double>(), 1e-6)
+  for (const char* key : {"radius_error_rms_m", "radius_error_final_max_m",
+                          "spacing_error_final_max_m", "min_robot_distance_m"}) {
+    EXPECT_NEAR(a.metrics["formation"][key].get<double>(),
+                b.metrics["formation"][key].get<double>(), 1e-6)
         << key;
   }
-  EXPECT_NEAR(a.metrics["tracking"]["rms_m"].get<double>(), b.metrics["tracking"]["rms_m"].get<double>(), 1e-6);
+  EXPECT_NEAR(a.metrics["tracking"]["rms_m"].get<double>(),
+              b.metrics["tracking"]["rms_m"].get<double>(), 1e-6);
 }
 
 TEST(FormationRuns, VirtualPointModeAndVirtualLeaderForm) {

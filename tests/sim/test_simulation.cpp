@@ -8,7 +8,9 @@ namespace ft = fleetform::testing;
 namespace fs = fleetform::scenario;
 
 namespace {
-fs::Scenario builtin(const char* name) { return fs::parse_scenario(fs::find_builtin(name)->yaml, name); }
+fs::Scenario builtin(const char* name) {
+  return fs::parse_scenario(fs::find_builtin(name)->yaml, name);
+}
 
 std::string without_wall_time(std::string json) {
   const std::size_t at = json.find("\"wall_time_s\"");
@@ -26,7 +28,8 @@ TEST(Simulation, TrackCircleWritesTheThreeFilesAndTracks) {
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   }
   const std::string csv = ft::read_file(dir / "robots.csv");
-  EXPECT_EQ(csv.substr(0, csv.find('\n')), "t,robot,role,x,y,theta,v,omega,px,py,pdx,pdy,tau_r,tau_l");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "t,robot,role,x,y,theta,v,omega,px,py,pdx,pdy,tau_r,tau_l");
   // 80 s at 0.05 s per row, one robot, plus the row at t = 0 and the header.
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 1601);
   // The NN controller tracks the circle under unknown friction and disturbance: second-half

@@ -13,7 +13,8 @@ TEST(SlamRuns, PaperFig6IsConsistentMapsEveryLandmarkOnceAndHoldsTheFormation) {
   const int seeds = ft::sanitizer_build() ? 2 : 5;
   double nees_sum = 0.0;
   for (int seed = 1; seed <= seeds; ++seed) {
-    fs::Scenario sc = fs::parse_scenario(fs::find_builtin(fs::kDefaultScenario)->yaml, "paper-fig6");
+    fs::Scenario sc =
+        fs::parse_scenario(fs::find_builtin(fs::kDefaultScenario)->yaml, "paper-fig6");
     sc.seed = static_cast<std::uint64_t>(seed);
     sc.output = {false, false, false};
     const auto dir = ft::fresh_dir("fig6-seed" + std::to_string(seed));

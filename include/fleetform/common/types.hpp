@@ -1,5 +1,6 @@
 #pragma once
-// Fixed-size Eigen aliases used across fleetform (DESIGN.md section 7: fixed-size types for 2x2/3x3).
+// Fixed-size Eigen aliases used across fleetform (DESIGN.md section 7: fixed-size types for
+// 2x2/3x3).
 #include <Eigen/Dense>
 
 namespace fleetform {

@@ -28,8 +28,11 @@ struct StateDerivative {
 /// so that the disturbance costs one sin/cos pair per evaluation.
 struct DisturbancePhases {
   DisturbancePhases(double forward = 0.0, double rotation = 0.0)
-      : forward_rad(forward), rotation_rad(rotation), cos_forward(std::cos(forward)),
-        sin_forward(std::sin(forward)), cos_rotation(std::cos(rotation)),
+      : forward_rad(forward),
+        rotation_rad(rotation),
+        cos_forward(std::cos(forward)),
+        sin_forward(std::sin(forward)),
+        cos_rotation(std::cos(rotation)),
         sin_rotation(std::sin(rotation)) {}
   double forward_rad, rotation_rad;
   double cos_forward, sin_forward, cos_rotation, sin_rotation;
@@ -59,7 +62,8 @@ Mat2 input_matrix_inverse(double wheel_radius, double half_track);
 
 /// Control point P = (x + d cos(theta), y + d sin(theta)).
 Vec2 control_point(const RobotState& state, double lookahead);
-/// J(theta) with P' = J (v, w)^T: [[cos, -d sin], [sin, d cos]] (top block of the paper's S(q), eq. 5).
+/// J(theta) with P' = J (v, w)^T: [[cos, -d sin], [sin, d cos]] (top block of the paper's S(q), eq.
+/// 5).
 Mat2 point_jacobian(double theta, double lookahead);
 /// J^-1 = [[cos, sin], [-sin/d, cos/d]].
 Mat2 point_jacobian_inverse(double theta, double lookahead);

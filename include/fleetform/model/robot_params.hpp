@@ -9,9 +9,9 @@ namespace fleetform::model {
 /// F(v) = viscous * v + coulomb * tanh(v / coulomb_smoothing); the same law acts on the forward
 /// channel (N, with v in m/s) and the rotational channel (N m, with omega in rad/s).
 struct FrictionParams {
-  double viscous = 0.0;              // N s/m (forward), N m s/rad (rotation)
-  double coulomb = 0.0;              // N (forward), N m (rotation)
-  double coulomb_smoothing = 0.01;   // m/s or rad/s; tanh width replacing sign()
+  double viscous = 0.0;             // N s/m (forward), N m s/rad (rotation)
+  double coulomb = 0.0;             // N (forward), N m (rotation)
+  double coulomb_smoothing = 0.01;  // m/s or rad/s; tanh width replacing sign()
   void validate(ConfigErrors& errors) const;
 };
 
@@ -26,21 +26,21 @@ struct DisturbanceParams {
 /// A step change of the body's mass and inertia at `time` (payload picked up: positive, dropped:
 /// negative). No controller is told. Disabled when time < 0.
 struct PayloadParams {
-  double time = -1.0;     // s
-  double mass = 0.0;      // kg added (may be negative)
-  double inertia = 0.0;   // kg m^2 added about the centre of mass (may be negative)
+  double time = -1.0;    // s
+  double mass = 0.0;     // kg added (may be negative)
+  double inertia = 0.0;  // kg m^2 added about the centre of mass (may be negative)
   void validate(ConfigErrors& errors) const;
 };
 
 struct RobotParams {
-  double mass = 10.0;             // kg
-  double inertia = 5.0;           // kg m^2 about the centre of mass (DESIGN.md section 2)
-  double wheel_radius = 0.05;     // m
-  double half_track = 0.5;        // m, axle centre to wheel
-  double lookahead = 0.8;         // m, control point P ahead of the axle centre
-  double com_offset = 0.0;        // m, centre of mass ahead of the axle centre (b)
-  double body_radius = 0.55;      // m, disc enclosing the body, centred on the axle
-  double max_wheel_torque = 50.0; // N m per wheel (saturation)
+  double mass = 10.0;              // kg
+  double inertia = 5.0;            // kg m^2 about the centre of mass (DESIGN.md section 2)
+  double wheel_radius = 0.05;      // m
+  double half_track = 0.5;         // m, axle centre to wheel
+  double lookahead = 0.8;          // m, control point P ahead of the axle centre
+  double com_offset = 0.0;         // m, centre of mass ahead of the axle centre (b)
+  double body_radius = 0.55;       // m, disc enclosing the body, centred on the axle
+  double max_wheel_torque = 50.0;  // N m per wheel (saturation)
   FrictionParams friction;
   DisturbanceParams disturbance;
   PayloadParams payload;

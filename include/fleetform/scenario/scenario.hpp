@@ -101,9 +101,9 @@ struct Scenario {
 /// A problem found while loading, with its place in the file.
 struct Diagnostic {
   std::string file;
-  int line = 0;    // 1-based; 0 when unknown
-  int column = 0;  // 1-based
-  std::string key; // full key path, e.g. "followers[2].mass"
+  int line = 0;     // 1-based; 0 when unknown
+  int column = 0;   // 1-based
+  std::string key;  // full key path, e.g. "followers[2].mass"
   std::string message;
   std::string to_string() const;  // "file:line:column: key: message"
 };

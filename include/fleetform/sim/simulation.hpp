@@ -2,9 +2,8 @@
 // One run of a scenario: wires sense -> estimate -> reference -> track -> actuate -> physics ->
 // record (DESIGN.md section 1) and writes the run folder (docs/outputs.md).
 #include <filesystem>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "fleetform/scenario/scenario.hpp"
 
@@ -19,8 +18,8 @@ struct RunOptions {
 
 struct RunResult {
   bool diverged = false;
-  std::string message;          // why the run stopped early (empty on success)
-  double stopped_at_s = 0.0;    // simulated time reached
+  std::string message;        // why the run stopped early (empty on success)
+  double stopped_at_s = 0.0;  // simulated time reached
   nlohmann::ordered_json metrics;
 };
 
