@@ -59,6 +59,10 @@ RobotRuntime make_robot(const scenario::RobotSpec& spec, Role role, int group, c
 
 }  // namespace
 
+Vec2 RobotRuntime::control_point() const {
+  return has_body() ? model::control_point(state, params.lookahead) : Vec2(state.x, state.y);
+}
+
 void update_virtual_leader(RobotRuntime& leader, double t_s) {
   leader.reference = leader.path->sample(t_s);
   const Vec2& p = leader.reference.point;

@@ -43,6 +43,10 @@ struct RobotRuntime {
   int slot = -1;
 
   bool has_body() const { return role != Role::virtual_leader; }
+  /// Control point P of the true state; a virtual leader is a point, its P is its position.
+  Vec2 control_point() const;
+  /// Radius of the body disc; 0 for a virtual leader, which has no body.
+  double body_radius_m() const { return has_body() ? params.body_radius : 0.0; }
 };
 
 struct Group {

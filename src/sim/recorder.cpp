@@ -14,11 +14,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-Vec2 control_point_of(const RobotRuntime& r) {
-  return r.has_body() ? model::control_point(r.state, r.params.lookahead)
-                      : Vec2(r.state.x, r.state.y);
-}
-
 nlohmann::ordered_json number_or_null(double value) {
   return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
 }
@@ -84,7 +79,7 @@ void Recorder::log(double t, const Fleet& fleet, const std::optional<SlamView>& 
   double tick_max = 0.0;
   for (std::size_t i = 0; i < fleet.robots.size(); ++i) {
     const RobotRuntime& r = fleet.robots[i];
-    const Vec2 p = control_point_of(r);
+    const Vec2 p = r.control_point();
     const Vec2& pd = r.reference.point;
     if (robots_csv_) {
       robots_csv_->field(t).field(static_cast<int>(i)).field(role_name(r.role));
@@ -110,7 +105,7 @@ void Recorder::log(double t, const Fleet& fleet, const std::optional<SlamView>& 
       tick_max = std::max(tick_max, std::sqrt(e2));
     }
     axles_[i] = Vec2(r.state.x, r.state.y);
-    body_radii_[i] = r.has_body() ? r.params.body_radius : 0.0;
+    body_radii_[i] = r.body_radius_m();
   }
   track_final_max_ = tick_max;
   const formation::ContactMonitor::Tick contact = contacts_->add(axles_, body_radii_);
@@ -122,9 +117,9 @@ void Recorder::log(double t, const Fleet& fleet, const std::optional<SlamView>& 
     for (std::size_t g = 0; g < fleet.groups.size(); ++g) {
       const Group& group = fleet.groups[g];
       scratch_points_.clear();
-      for (int f : group.followers) scratch_points_.push_back(control_point_of(fleet.robots[f]));
+      for (int f : group.followers) scratch_points_.push_back(fleet.robots[f].control_point());
       const formation::FormationSample s =
-          trackers_[g].add(t, scratch_points_, control_point_of(fleet.robots[group.leader]));
+          trackers_[g].add(t, scratch_points_, fleet.robots[group.leader].control_point());
       sum_sq += s.radius_error_rms_m * s.radius_error_rms_m * group.followers.size();
       n += group.followers.size();
       radius_max = std::max(radius_max, s.radius_error_max_m);

@@ -27,10 +27,6 @@ namespace {
 /// first-order filtered difference -- never a raw one (DESIGN.md section 3).
 constexpr double kAccelerationFilter_s = 0.05;
 
-Vec2 control_point_of(const RobotRuntime& r, const model::RobotState& s) {
-  return r.has_body() ? model::control_point(s, r.params.lookahead) : Vec2(s.x, s.y);
-}
-
 bool finite(const Vec2& v) {
   return std::isfinite(v.x()) && std::isfinite(v.y());
 }
@@ -72,7 +68,7 @@ class Simulation {
     double max_lookahead = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       const RobotRuntime& r = fleet_.robots[i];
-      body_radii_[i] = r.has_body() ? r.params.body_radius : 0.0;
+      body_radii_[i] = r.body_radius_m();
       pair_repulsive_[i] = r.role == Role::follower ? 1 : 0;
       max_lookahead = std::max(max_lookahead, r.params.lookahead);
     }
@@ -184,11 +180,10 @@ class Simulation {
     if (!sc_.formation.fixed_orientation) return;
     for (const Group& g : fleet_.groups) {
       std::vector<Vec2> points;
-      for (int f : g.followers)
-        points.push_back(control_point_of(fleet_.robots[f], fleet_.robots[f].state));
+      for (int f : g.followers) points.push_back(fleet_.robots[f].control_point());
       std::vector<int> slots(points.size());
       const RobotRuntime& leader = fleet_.robots[g.leader];
-      formation::assign_slots(points, control_point_of(leader, leader.state), g.target_radius_m,
+      formation::assign_slots(points, leader.control_point(), g.target_radius_m,
                               sc_.formation.orientation, slots);
       for (std::size_t k = 0; k < g.followers.size(); ++k)
         fleet_.robots[g.followers[k]].slot = slots[k];
@@ -207,7 +202,7 @@ class Simulation {
     for (std::size_t i = 0; i < fleet_.robots.size(); ++i) {
       const RobotRuntime& r = fleet_.robots[i];
       csv.field(static_cast<int>(i)).field(r.name).field(role_name(r.role)).field(r.group);
-      csv.field(r.has_body() ? r.params.body_radius : 0.0).field(r.params.lookahead);
+      csv.field(r.body_radius_m()).field(r.params.lookahead);
       csv.field(r.has_body() ? std::string_view(r.controller_type) : std::string_view("none"));
       csv.end_row();
     }
@@ -220,7 +215,7 @@ class Simulation {
     }
     for (std::size_t i = 0; i < fleet_.robots.size(); ++i) {
       const RobotRuntime& r = fleet_.robots[i];
-      control_points_[i] = control_point_of(r, r.state);
+      control_points_[i] = r.control_point();
       axles_[i] = Vec2(r.state.x, r.state.y);
     }
     // References of robots with a path (leaders, standalone robots).
