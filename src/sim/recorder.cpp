@@ -43,7 +43,7 @@ Recorder::Recorder(const scenario::Scenario& sc, const Fleet& fleet,
   }
   if (any_nn) nn_csv_ = std::make_unique<io::CsvWriter>(dir / "nn.csv", "t,robot,w_norm,v_norm");
   double max_body = 0.0;
-  for (const RobotRuntime& r : fleet.robots) max_body = std::max(max_body, r.params.body_radius);
+  for (const RobotRuntime& r : fleet.robots) max_body = std::max(max_body, r.body_radius_m());
   axles_.resize(fleet.robots.size());
   body_radii_.resize(fleet.robots.size());
   if (!fleet.groups.empty()) {
