@@ -1,4 +1,4 @@
-// Whole-system cost against fleet size (issue 3, DESIGN.md section 7): squads of a leader and
+// Whole-system cost against fleet size (targets in docs/benchmarks.md): squads of a leader and
 // four followers (full dynamics, NN control, potential fields, spatial-grid neighbour search),
 // reported as robot-seconds simulated per wall-second and as the real-time factor.
 #include <benchmark/benchmark.h>

@@ -1,6 +1,6 @@
-// EKF-SLAM cost (DESIGN.md section 7: O(n^2) per observation, <= 0.2 ms per step at 100
+// EKF-SLAM cost (target in docs/benchmarks.md: O(n^2) per observation, <= 0.2 ms per step at 100
 // landmarks), and the PythonRobotics EKF-SLAM workload for comparison (its ekf_slam.py: DT = 0.1,
-// v = 1 m/s, yaw rate 0.1 rad/s, MAX_RANGE = 20 m, every landmark visible; DESIGN.md section 7
+// v = 1 m/s, yaw rate 0.1 rad/s, MAX_RANGE = 20 m, every landmark visible; docs/benchmarks.md
 // quotes 11 ms/step at 20 landmarks and 154 ms/step at 50 for it).
 #include <benchmark/benchmark.h>
 

@@ -3,7 +3,7 @@
 namespace fleetform::control {
 namespace {
 
-// `computed_torque` (oracle, DESIGN.md section 3): exact feedback linearisation with the nominal
+// `computed_torque` (oracle, docs/design.md §3.2): exact feedback linearisation with the nominal
 // model, tau = B_bar^-1 (M_bar (v_c' + K4' e_c) + V_bar(v) v + F_bar(v)). With a correct model
 // the velocity error obeys e_c' = -K4' e_c (up to the disturbance, which it does not know).
 class ComputedTorqueController final : public DynamicController {

@@ -3,7 +3,7 @@
 namespace fleetform::control {
 namespace {
 
-// `kinematic` (DESIGN.md section 3): no dynamics at all, the robot's body velocity is set to the
+// `kinematic` (docs/design.md §3.2): no dynamics at all, the robot's body velocity is set to the
 // command instantly (v = v_c) -- the idealised robot of kinematic simulators. The simulation loop
 // honours ControlOutput::sets_velocity; no torque is produced.
 class KinematicController final : public DynamicController {

@@ -22,7 +22,7 @@ void KinematicLawConfig::validate(ConfigErrors& errors) const {
 
 KinematicCommand lookahead_law(const KinematicLawConfig& config, double lookahead_m,
                                const model::RobotState& state, const Reference& reference) {
-  // DESIGN.md section 3: u = p_d' + K_p (p_d - P), v_c = J^-1(theta) u.
+  // docs/design.md §3.1: u = p_d' + K_p (p_d - P), v_c = J^-1(theta) u.
   const Vec2 p = model::control_point(state, lookahead_m);
   const Vec2 body_velocity(state.v, state.omega);
   const Vec2 u = reference.point_velocity + config.kp * (reference.point - p);

@@ -9,7 +9,7 @@ void NeuralNetConfig::validate(ConfigErrors& errors) const {
   require(errors, hidden >= 1, "hidden", "must be >= 1 hidden unit");
   require(errors, std::isfinite(f_gain) && f_gain > 0.0, "f_gain",
           "must be > 0 (output-layer learning rate F)");
-  // DESIGN.md section 3: with explicit Euler updates at a 10 ms control period the network
+  // docs/design.md §3.3: with explicit Euler updates at a 10 ms control period the network
   // degrades above F ~ 1,000-5,000 and diverges near 20,000 (the effective rate is ~F ||sigma||^2).
   require(errors, !(std::isfinite(f_gain) && f_gain > 5000.0), "f_gain",
           "must be <= 5000: the Euler-discretised tuning law degrades above F ~ 1000-5000 and "

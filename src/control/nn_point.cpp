@@ -5,8 +5,8 @@
 namespace fleetform::control {
 namespace {
 
-// `nn_point` (the paper's eqs. 26-36, corrected; DESIGN.md section 3). Works on the control point
-// P directly and ignores the kinematic command:
+// `nn_point` (the paper's eqs. 26-36, corrected; docs/design.md §3.2, docs/model.md §3). Works on
+// the control point P directly and ignores the kinematic command:
 //   e = p_d - P, e' = p_d' - J(theta) v, r_f = e' + Lambda e  (the paper's "e' - Gamma e" has the
 //   wrong sign), u_P = f_hat + K_v r_f - gamma, tau = B_bar^-1 J(theta)^T u_P.
 // J^T maps a force at P to the body force/torque (virtual work: u_P . P' = (J^T u_P) . v).

@@ -3,7 +3,7 @@
 namespace fleetform::control {
 namespace {
 
-// `nn_velocity` (Fierro & Lewis 1998; DESIGN.md section 3):
+// `nn_velocity` (Fierro & Lewis 1998; docs/design.md §3.2):
 //   tau = B_bar^-1 (f_hat + K4 e_c - gamma),  f_hat = W^T sigma(V^T x),
 //   x = [1, v, w, v_c, w_c, v_c', w_c'] (bias inside the net),  s = e_c,
 //   gamma = -K_Z (||Z||_F + Z_B) e_c.

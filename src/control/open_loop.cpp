@@ -4,7 +4,7 @@ namespace fleetform::control {
 namespace {
 
 // `open_loop`: constant wheel torques from the scenario, for system identification and model
-// checks (DESIGN.md section 3). Ignores the command entirely.
+// checks (docs/design.md §3.2). Ignores the command entirely.
 class OpenLoopController final : public DynamicController {
  public:
   explicit OpenLoopController(const Vec2& torques) : torques_(torques) {}

@@ -3,7 +3,7 @@
 namespace fleetform::control {
 namespace {
 
-// `pd` (DESIGN.md section 3): tau = B_bar^-1 K4 e_c, e_c = v_c - v. The "D" of the outer
+// `pd` (docs/design.md §3.2): tau = B_bar^-1 K4 e_c, e_c = v_c - v. The "D" of the outer
 // position loop; on the velocity it is a pure proportional law, with no model at all.
 class PdController final : public DynamicController {
  public:

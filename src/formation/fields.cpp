@@ -251,7 +251,7 @@ Vec2 desired_point_velocity(const FieldContext& ctx, int self_id, const Vec2& q,
                                       static_cast<std::size_t>(terms.contacts));
   const Vec2 u =
       ctx.centre_velocity + terms.attraction + terms.repulsion + terms.leader + terms.obstacle;
-  // Circulation (DESIGN.md section 4, "Bodies"): a safety filter that only removes the approach
+  // Circulation (docs/design.md §4.3): a safety filter that only removes the approach
   // turns a contact into a local minimum -- the attraction is radial, so a follower radially
   // outside the ring behind a neighbour's body has its whole field pointing into the contact, the
   // filter removes it and nothing is left to move it sideways (observed: clustered starts of

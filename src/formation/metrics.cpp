@@ -20,7 +20,7 @@ FormationSample FormationMeasure::measure(std::span<const Vec2> follower_points,
   if (n == 2) {
     s.spacing_error_max_m = std::abs((follower_points[0] - follower_points[1]).norm() - spacing_m);
   } else if (n >= 3) {
-    // Angular neighbours around the centre (DESIGN.md section 6): sort by angle, O(n log n).
+    // Angular neighbours around the centre (docs/design.md §4.7): sort by angle, O(n log n).
     by_angle_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       const Vec2 d = follower_points[i] - centre;

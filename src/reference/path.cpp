@@ -173,7 +173,7 @@ Path::Path(const PathConfig& config) : config_(config) {
     line.length = (v[j] - v[i]).norm() - trim[i] - trim[j];
     pieces_.push_back(line);
     s += line.length;
-    // Then the fillet at vertex j, if that corner is rounded (DESIGN: C^1 path, |p''| = v^2/rho).
+    // Then the fillet at vertex j, if that corner is rounded (C^1 path, |p''| = v^2/rho on it).
     if (trim[j] > 0.0) {
       Piece arc;
       arc.is_arc = true;

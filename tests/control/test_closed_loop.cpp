@@ -14,8 +14,8 @@ using testing::ClosedLoopResult;
 using testing::ClosedLoopSetup;
 using testing::run_closed_loop;
 
-/// DESIGN.md section 3 test conditions: friction 2 v + 1 tanh(v / 0.01) on both channels and a
-/// 1 N / 1 N m, 0.5 Hz sinusoidal disturbance.
+/// The test conditions of docs/design.md §3.4: friction 2 v + 1 tanh(v / 0.01) on both channels
+/// and a 1 N / 1 N m, 0.5 Hz sinusoidal disturbance.
 ClosedLoopSetup disturbed_setup(const std::string& type) {
   ClosedLoopSetup setup;
   setup.plant.friction = {2.0, 1.0, 0.01};
@@ -79,7 +79,7 @@ TEST(ClosedLoop, PdErrorMatchesSteadyStateFrictionLag) {
 
 // The networks learn friction and (partly) the disturbance online. A reference implementation saw
 // 3.5 cm (pd) vs 0.20 / 0.14 cm (nn_velocity / nn_point); here 2.9 cm vs 0.13 / 0.16 cm, stable
-// within 0.12-0.17 cm over NN seeds 1-6. Require a 10x improvement (the brief asks for >= 3x).
+// within 0.12-0.17 cm over NN seeds 1-6. Require a 10x improvement over pd (docs/design.md §3.4).
 TEST(ClosedLoop, NeuralControllersTrackFarBetterThanPdUnderFrictionAndDisturbance) {
   const double pd = run_closed_loop(disturbed_setup("pd")).last_lap_rms_m;
   for (const std::string type : {"nn_velocity", "nn_point"}) {

@@ -1,4 +1,4 @@
-// Dynamic controllers (DESIGN.md section 3) on hand-computed cases, the registry and validation.
+// Dynamic controllers (docs/design.md §3.2) on hand-computed cases, the registry and validation.
 #include <gtest/gtest.h>
 
 #include <cmath>

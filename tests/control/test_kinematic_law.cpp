@@ -1,4 +1,4 @@
-// Kinematic laws (DESIGN.md section 3): hand-computed cases and the analytic derivative v_c'
+// Kinematic laws (docs/design.md §3.1): hand-computed cases and the analytic derivative v_c'
 // against a central finite difference along an exact motion.
 #include <gtest/gtest.h>
 

@@ -192,7 +192,7 @@ TEST(NeuralNetConfig, ValidationKeys) {
   EXPECT_EQ(errors[5].key, "initial_v_range");
 
   NeuralNetConfig fast;
-  fast.f_gain = 20000.0;  // DESIGN.md section 3: diverges with Euler updates at 10 ms
+  fast.f_gain = 20000.0;  // docs/design.md §3.3: diverges with Euler updates at 10 ms
   errors.clear();
   fast.validate(errors);
   ASSERT_EQ(errors.size(), 1u);

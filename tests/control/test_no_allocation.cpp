@@ -1,5 +1,5 @@
 // The per-tick hot path (kinematic law, every dynamic controller, NN evaluate/update) must not
-// allocate (common brief; DESIGN.md section 7). Counted by interposing malloc, which both
+// allocate (docs/design.md §1.3). Counted by interposing malloc, which both
 // operator new and Eigen's dynamic matrices use on glibc; skipped under the sanitizers, which own
 // malloc themselves.
 #include <gtest/gtest.h>

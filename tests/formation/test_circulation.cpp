@@ -1,4 +1,4 @@
-// Circulation around body contacts (DESIGN.md section 4, "Bodies"): the body safety filter of
+// Circulation around body contacts (docs/design.md §4.3): the body safety filter of
 // desired_point_velocity must not turn a contact into a local minimum of the radial attraction,
 // and must still never move an axle towards a contact.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Holonomic-point convergence (DESIGN.md section 4): points integrated under dp/dt = field
+// Holonomic-point convergence (docs/design.md §4): points integrated under dp/dt = field
 // (Euler, 10 ms) reach the 5 % formation criterion, and once their bodies have separated they
 // never overlap again. Each point is its own body centre (d = 0), body radius 0.55 m.
 #include <gtest/gtest.h>

@@ -76,7 +76,7 @@ TEST(FormationConfig, TargetRadiusIsPaperEq13) {
   EXPECT_NEAR(target_radius(2.0, 3), 2.0 / std::sqrt(3.0), 1e-15);
   EXPECT_NEAR(target_radius(2.0, 4), std::sqrt(2.0), 1e-15);
   EXPECT_NEAR(target_radius(2.0, 6), 2.0, 1e-14);
-  EXPECT_NEAR(target_radius(2.0, 5), 1.7013016167, 1e-9);  // DESIGN.md metrics example: 1.7
+  EXPECT_NEAR(target_radius(2.0, 5), 1.7013016167, 1e-9);  // paper-fig5b: 1.701 (docs/results.md)
   EXPECT_EQ(target_radius(2.0, 0), 0.0);
 }
 

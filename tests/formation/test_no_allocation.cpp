@@ -1,4 +1,4 @@
-// DESIGN.md section 7: no heap allocation in the per-tick hot path. Counts global operator new
+// docs/design.md §1.3: no heap allocation in the per-tick hot path. Counts global operator new
 // calls around a warm tick (grid rebuild, group field, metrics).
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The fleetform program as a user calls it (DESIGN.md section 6).
+// The fleetform program as a user calls it (README.md "Using it", docs/design.md §6).
 #include <gtest/gtest.h>
 
 #include <cstdlib>

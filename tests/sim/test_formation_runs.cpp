@@ -1,4 +1,4 @@
-// Whole-system formation runs: full dynamics, NN control, potential fields (issue 3, tests).
+// Whole-system formation runs: full dynamics, NN control, potential fields (docs/design.md §4).
 #include <gtest/gtest.h>
 
 #include <cmath>

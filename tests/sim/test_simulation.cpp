@@ -33,7 +33,7 @@ TEST(Simulation, TrackCircleWritesTheThreeFilesAndTracks) {
   // 80 s at 0.05 s per row, one robot, plus the row at t = 0 and the header.
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 1601);
   // The NN controller tracks the circle under unknown friction and disturbance: second-half
-  // RMS a few millimetres at most (DESIGN.md section 3 reports ~2 mm).
+  // RMS a few millimetres at most (about 1 mm: docs/design.md §3.4).
   EXPECT_LT(result.metrics["tracking"]["rms_second_half_m"].get<double>(), 0.005);
   EXPECT_TRUE(result.metrics["formation"].is_null());
   EXPECT_TRUE(result.metrics["slam"].is_null());

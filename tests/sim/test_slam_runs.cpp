@@ -1,4 +1,4 @@
-// The SLAM leader in the closed loop (issue 4): the default scenario, paper-fig6.
+// The SLAM leader in the closed loop: the default scenario, paper-fig6.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -47,8 +47,8 @@ TEST(SlamRuns, PaperFig6IsConsistentMapsEveryLandmarkOnceAndHoldsTheFormation) {
     ASSERT_GT(rows, 1000);
     EXPECT_LT(static_cast<double>(outside) / rows, 0.03) << "seed " << seed;
   }
-  // Average NEES over seeds and time: near its 3 degrees of freedom (DESIGN.md section 5 reports
-  // 3.2-3.3 for this kind of run; the Monte Carlo band test of the filter itself is in tests/slam).
+  // Average NEES over seeds and time: near its 3 degrees of freedom (docs/design.md §5.6;
+  // the Monte Carlo band test of the filter itself is in tests/slam).
   const double nees = nees_sum / seeds;
   EXPECT_GT(nees, 2.0);
   EXPECT_LT(nees, 4.5);

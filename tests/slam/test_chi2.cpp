@@ -42,7 +42,7 @@ TEST(Chi2, NormalQuantile) {
 }
 
 TEST(Chi2, AverageNeesBandOfThirtyRuns) {
-  // DESIGN.md section 5: 30 runs, 3-dof pose -> [2.19, 3.94].
+  // docs/design.md §5.6: 30 runs, 3-dof pose -> [2.19, 3.94].
   const NeesBand band = average_nees_band(3, 30);
   EXPECT_NEAR(band.lower, 65.647 / 30.0, 1e-4);
   EXPECT_NEAR(band.upper, 118.136 / 30.0, 1e-4);

@@ -1,4 +1,4 @@
-// Monte Carlo consistency of the EKF-SLAM (DESIGN.md section 5): average pose NEES inside the
+// Monte Carlo consistency of the EKF-SLAM (docs/design.md §5.6): average pose NEES inside the
 // two-sided 95 % chi-square band, errors within 3 sigma, and the map built with unknown ids.
 #include <gtest/gtest.h>
 
@@ -43,7 +43,7 @@ TEST(SlamConsistency, KnownAssociationNeesInsideChiSquareBand) {
   // Compared quantity: the NEES averaged over the runs at each scan, then over the scans. Each
   // per-scan average is N eps ~ chi2(3N) for a consistent filter; the scans are strongly
   // correlated in time, so the time average is judged with the same per-scan band (as in
-  // DESIGN.md section 5), and we also require most scans to lie inside that band.
+  // docs/design.md §5.6), and we also require most scans to lie inside that band.
   const NeesBand band = average_nees_band(3, runs);
   double time_avg = 0.0;
   int inside = 0;

@@ -1,4 +1,4 @@
-// EKF-SLAM algebra (DESIGN.md section 5): the O(n) prediction and O(n^2) Joseph update against
+// EKF-SLAM algebra (docs/design.md §5.1-5.3): the O(n) prediction and O(n^2) Joseph update against
 // dense textbook formulas, information adding up for repeated observations, covariance invariants.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Jacobians of the EKF-SLAM models against central finite differences (DESIGN.md section 5), and
+// Jacobians of the EKF-SLAM models against central finite differences (docs/design.md §5), and
 // the pose NEES.
 #include <gtest/gtest.h>
 

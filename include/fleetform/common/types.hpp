@@ -1,6 +1,6 @@
 #pragma once
-// Fixed-size Eigen aliases used across fleetform (DESIGN.md section 7: fixed-size types for
-// 2x2/3x3).
+// Fixed-size Eigen aliases used across fleetform for the 2x2 and 3x3 algebra (docs/design.md
+// §1.3).
 #include <Eigen/Dense>
 
 namespace fleetform {

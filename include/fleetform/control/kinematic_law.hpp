@@ -1,5 +1,5 @@
 #pragma once
-// Kinematic tracking laws (DESIGN.md section 3): from a reference and the robot's (estimated)
+// Kinematic tracking laws (docs/design.md §3.1): from a reference and the robot's (estimated)
 // state they produce the commanded body velocity v_c = (v_c, w_c) and its time derivative,
 // computed analytically so that no noisy difference reaches the dynamic controllers.
 #include <string>
@@ -27,7 +27,7 @@ struct KinematicLawConfig {
   void validate(ConfigErrors& errors) const;
 };
 
-/// `lookahead`: u = p_d' + K_p (p_d - P), v_c = J(theta)^-1 u (DESIGN.md section 3); its derivative
+/// `lookahead`: u = p_d' + K_p (p_d - P), v_c = J(theta)^-1 u (docs/design.md §3.1); its derivative
 /// uses P' = J v and theta' = w of the measured state.
 KinematicCommand lookahead_law(const KinematicLawConfig& config, double lookahead_m,
                                const model::RobotState& state, const Reference& reference);

@@ -1,5 +1,5 @@
 #pragma once
-// Potential fields of the followers (DESIGN.md section 4, paper eqs. 14-25 with corrected
+// Potential fields of the followers (docs/design.md §4, paper eqs. 14-25 with corrected
 // gradients), evaluated on control points in (x, y) only. Every field u is minus the gradient of
 // the potential V given next to it, so tests can check u = -grad V by finite differences.
 //
@@ -55,7 +55,7 @@ Vec2 slot_field(const Vec2& p, const Vec2& s, double k);
 Vec2 self_tie(int id, std::uint64_t salt);
 Vec2 pair_tie(int i, int j);
 
-/// v scaled down to norm max_speed if longer (the "sat" of DESIGN.md section 4).
+/// v scaled down to norm max_speed if longer (the "sat" of docs/design.md §4.3).
 Vec2 saturate(const Vec2& v, double max_speed);
 
 /// Slot k of n at p_c + rho (cos(phi + 2 pi k/n), sin(phi + 2 pi k/n)).
@@ -119,7 +119,7 @@ FieldTerms follower_field(const FieldContext& ctx, int self_id, const Vec2& q, c
 /// + repulsion + leader + obstacle, where f is a body safety filter: the linear body spring alone
 /// can be overpowered by a far-away attraction (observed: holonomic points squeezed to 1.099 m
 /// with 1.1 m bodies). For each contact normal e inside the protection distance:
-///  - circulation (DESIGN.md section 4 "Bodies"): the speed c = -e.u > 0 with which u pushes into
+///  - circulation (docs/design.md §4.3): the speed c = -e.u > 0 with which u pushes into
 ///    the contact is re-issued along the contact tangent t (e rotated by +-90 degrees: sliding
 ///    around the other body), on the side of u's tangential part if |t.u| > c, else
 ///    counter-clockwise around the other body. Without it a radial attraction straight into a

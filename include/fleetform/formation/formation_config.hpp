@@ -1,5 +1,5 @@
 #pragma once
-// Configuration of the follower formation (DESIGN.md section 4, paper eqs. 13-25) and the
+// Configuration of the follower formation (docs/design.md §4, paper eqs. 13-25) and the
 // geometric admissibility check of a spacing for robots with bodies.
 #include <string_view>
 
@@ -7,7 +7,7 @@
 
 namespace fleetform::formation {
 
-/// How a follower turns the field into its desired point (DESIGN.md section 4).
+/// How a follower turns the field into its desired point (docs/design.md §4.4).
 enum class ReferenceMode {
   direct,         // field evaluated at the robot's own control point: p_d = P, K_p = 0
   virtual_point,  // a holonomic point is integrated under the field and the robot tracks it
@@ -44,8 +44,8 @@ struct FormationConfig {
 /// convention of fleetform, so that it stays one spacing away from the leader). n < 1 -> 0.
 double target_radius(double spacing_m, int followers);
 
-/// Rejects formations whose robots cannot fit (key `spacing`, or `followers`). Rule (DESIGN.md
-/// section 4 "Bodies"): with a common heading -- the formation moving in one direction -- axle
+/// Rejects formations whose robots cannot fit (key `spacing`, or `followers`). Rule (docs/design.md
+/// §4.6): with a common heading -- the formation moving in one direction -- axle
 /// centres are the control points translated by the same vector -d*heading, so the bodies are as
 /// far apart as the control points. Hence the nominal polygon is body-collision-free iff
 ///   L   >= 2 r_f + body_margin          (two neighbouring followers, side L), and

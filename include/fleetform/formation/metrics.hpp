@@ -1,9 +1,9 @@
 #pragma once
-// Formation metrics (DESIGN.md section 6). Radius and spacing errors use TRUE control points of
-// one group's followers and the true centre; spacing is measured between angular neighbours
-// around the centre; "in formation" means every radius error < 5 % of rho and every spacing error
-// < 5 % of L. Body distances are between axle centres of all robots; a collision is two body
-// discs overlapping, counted once per contact event (a pair that newly overlaps).
+// Formation metrics (docs/design.md §4.7 and §6). Radius and spacing errors use TRUE control
+// points of one group's followers and the true centre; spacing is measured between angular
+// neighbours around the centre; "in formation" means every radius error < 5 % of rho and every
+// spacing error < 5 % of L. Body distances are between axle centres of all robots; a collision is
+// two body discs overlapping, counted once per contact event (a pair that newly overlaps).
 // Per tick cost: O(n log n) for the angular sort, O(n) for the grid-based body checks; no
 // allocation after the first tick with a given robot count.
 #include <cstdint>
@@ -35,7 +35,7 @@ struct FormationMeasure {
 
   double target_radius_m = 0.0;
   double spacing_m = 0.0;
-  double tolerance_fraction = 0.05;  // DESIGN.md section 6: 5 %
+  double tolerance_fraction = 0.05;  // docs/design.md §4.7: 5 %
   FormationSample measure(std::span<const Vec2> follower_points, const Vec2& centre);
 
  private:

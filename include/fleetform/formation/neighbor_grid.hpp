@@ -1,10 +1,10 @@
 #pragma once
-// Uniform spatial grid for neighbour queries (DESIGN.md section 7: neighbour search linear in the
-// fleet size). Points are binned into square cells of side `cell_size_m` (normally the sensing
-// range), cells are hashed into a power-of-two bucket table, and the points are stored bucket by
-// bucket with a stable counting sort. build() is O(n) and, once the capacity for n points has
-// been reached (reserve() or a first build), allocates nothing. A query visits the cells
-// overlapping the disc and reports every point within the radius exactly once.
+// Uniform spatial grid for neighbour queries, so that neighbour search is linear in the fleet size
+// (docs/design.md §1.3). Points are binned into square cells of side `cell_size_m` (normally the
+// sensing range), cells are hashed into a power-of-two bucket table, and the points are stored
+// bucket by bucket with a stable counting sort. build() is O(n) and, once the capacity for n
+// points has been reached (reserve() or a first build), allocates nothing. A query visits the
+// cells overlapping the disc and reports every point within the radius exactly once.
 #include <cmath>
 #include <cstdint>
 #include <span>

@@ -1,5 +1,5 @@
 #pragma once
-// The true robot: reduced Euler-Lagrange dynamics in body velocities (DESIGN.md section 2).
+// The true robot: reduced Euler-Lagrange dynamics in body velocities (docs/design.md §2).
 //   m v' - m b w^2            = (tau_R + tau_L)/r - F(v) - tau_d,v
 //   (I + m b^2) w' + m b v w  = R (tau_R - tau_L)/r - F(w) - tau_d,w
 //   x' = v cos(theta), y' = v sin(theta), theta' = w

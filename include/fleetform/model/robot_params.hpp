@@ -1,5 +1,5 @@
 #pragma once
-// Physical parameters of one differential-drive robot (DESIGN.md section 2). These are the truth
+// Physical parameters of one differential-drive robot (docs/design.md §2.1). These are the truth
 // the plant integrates; controllers see only the kinematic ones (wheel radius, half-track,
 // look-ahead) and, for the oracle `computed_torque`, a nominal copy that may be wrong on purpose.
 #include "fleetform/common/config_error.hpp"
@@ -34,7 +34,7 @@ struct PayloadParams {
 
 struct RobotParams {
   double mass = 10.0;              // kg
-  double inertia = 5.0;            // kg m^2 about the centre of mass (DESIGN.md section 2)
+  double inertia = 5.0;            // kg m^2 about the centre of mass (docs/model.md §1)
   double wheel_radius = 0.05;      // m
   double half_track = 0.5;         // m, axle centre to wheel
   double lookahead = 0.8;          // m, control point P ahead of the axle centre

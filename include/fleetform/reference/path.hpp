@@ -1,6 +1,6 @@
 #pragma once
-// Time-parametrised reference paths for a robot's control point P (DESIGN.md section 1,
-// "reference"): the leader's desired point p_d(t) and its first three time derivatives, all
+// Time-parametrised reference paths for a robot's control point P (the "reference" stage of
+// docs/design.md §1.1): the leader's desired point p_d(t) and its first three time derivatives, all
 // analytic so that no controller ever differences a reference.
 //
 // Path types (PathConfig::type):

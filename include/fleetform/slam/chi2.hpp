@@ -1,5 +1,5 @@
 #pragma once
-// Chi-square distribution helpers for filter consistency checks (DESIGN.md section 5): the
+// Chi-square distribution helpers for filter consistency checks (docs/design.md §5.6): the
 // average NEES of a d-dimensional state over N Monte Carlo runs satisfies N * mean ~ chi2(d N),
 // so its two-sided 95 % band is [chi2_quantile(0.025, dN) / N, chi2_quantile(0.975, dN) / N].
 

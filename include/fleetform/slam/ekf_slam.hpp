@@ -1,5 +1,5 @@
 #pragma once
-// EKF-SLAM of the leader (DESIGN.md section 5). State [x, y, theta, m1x, m1y, m2x, ...]; the mean
+// EKF-SLAM of the leader (docs/design.md §5). State [x, y, theta, m1x, m1y, m2x, ...]; the mean
 // and the full covariance are preallocated for `max_landmarks` at construction, and predict() /
 // update() do not allocate.
 //

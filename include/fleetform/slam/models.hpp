@@ -1,5 +1,5 @@
 #pragma once
-// The EKF-SLAM models and their Jacobians (DESIGN.md section 5), as free functions so that each
+// The EKF-SLAM models and their Jacobians (docs/design.md §5), as free functions so that each
 // can be checked against finite differences. Jacobians are named J_out_in (manif style) and are
 // written only when the pointer is non-null.
 #include "fleetform/common/types.hpp"

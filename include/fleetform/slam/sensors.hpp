@@ -1,5 +1,5 @@
 #pragma once
-// The leader's sensors (DESIGN.md sections 1 and 5): wheel-encoder odometry and a range-bearing
+// The leader's sensors (docs/design.md §1.1 and §5.5): wheel-encoder odometry and a range-bearing
 // landmark sensor, plus a seeded landmark-field generator. All noise comes from fleetform::Rng.
 #include <span>
 #include <vector>

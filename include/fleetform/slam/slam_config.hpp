@@ -1,5 +1,5 @@
 #pragma once
-// Configuration of the leader's EKF-SLAM (DESIGN.md section 5) and of its two sensors. Field names
+// Configuration of the leader's EKF-SLAM (docs/design.md §5) and of its two sensors. Field names
 // are the scenario YAML keys under `leader.slam` (and `leader.slam.sensor`).
 #include <string>
 
