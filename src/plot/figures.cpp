@@ -304,21 +304,23 @@ MapLayout map_layout(const MapWindow& w) {
   return L;
 }
 
-void figure_map(Page& page, const Style& st) {
-  const RunData& run = *st.run;
-  const RobotSeries& rs = run.robots;
+// The map figure, drawn in layers from the bottom up; each layer appends its legend entries, so
+// the legend lists them in drawing order.
+
+/// Fits the aspect-true viewport of the window into the layout and draws the grid.
+void draw_map_grid(Page& page, const MapWindow& w, const MapLayout& layout) {
   plstream& s = page.s();
-  const MapWindow w = compute_map_window(run);
   const double aspect = (w.y_max - w.y_min) / (w.x_max - w.x_min);
-  const MapLayout layout = map_layout(w);
   s.vpas(layout.vx0, layout.vx1, layout.vy0, layout.vy1, aspect);
   s.wind(w.x_min, w.x_max, w.y_min, w.y_max);
   s.col0(kGrid);
   s.width(page.lw(1.0));
   s.box("g", 0.0, 0, "g", 0.0, 0);
-  std::vector<LegendEntry> legend;
+}
 
-  // Obstacles (filled circles).
+/// Obstacles as filled circles.
+void draw_obstacles(Page& page, const RunData& run, std::vector<LegendEntry>& legend) {
+  plstream& s = page.s();
   std::vector<double> cx, cy;
   for (const Obstacle& o : run.world.obstacles) {
     if (!finite(o.radius_m) || o.radius_m <= 0) continue;
@@ -331,7 +333,12 @@ void figure_map(Page& page, const Style& st) {
   }
   if (!run.world.obstacles.empty())
     legend.push_back({LegendEntry::kBox, kObstacleFill, 1, 1.0, "obstacle"});
+}
 
+/// The formation polygons at the snapshot ticks; the legend entry lists their times.
+void draw_formation_snapshots(Page& page, const Style& st, std::vector<LegendEntry>& legend) {
+  const RunData& run = *st.run;
+  const RobotSeries& rs = run.robots;
   draw_formation_polygons(page, st);
   bool any_group = false;
   for (const RobotInfo& r : run.fleet) any_group = any_group || (r.group >= 0 && !r.is_leader());
@@ -342,43 +349,58 @@ void figure_map(Page& page, const Style& st) {
       when += fmt::format("{}{:.3g}", when.empty() ? "" : ", ", rs.t[k]);
     legend.push_back({LegendEntry::kLine, kPolygon, 2, 1.6, "formation at t = " + when + " s"});
   }
+}
 
-  // Single-robot tracking runs: the desired path of the control point, thin, under the path.
+/// One tracking robot's desired path p_d (dashed) and its control point's path P (thin).
+void draw_desired_path(Page& page, const Style& st, std::size_t i) {
+  const RobotSeries& rs = st.run->robots;
+  plstream& s = page.s();
+  const auto di = stride_indices(rs.ticks(), 5000);
+  std::vector<double> dx(di.size()), dy(di.size());
+  for (std::size_t j = 0; j < di.size(); ++j) {
+    dx[j] = rs.pdx[rs.at(di[j], i)];
+    dy[j] = rs.pdy[rs.at(di[j], i)];
+  }
+  s.col0(kForeground);
+  s.lsty(2);
+  s.width(page.lw(0.9));
+  draw_line(s, dx, dy);
+  // The robot's own path (drawn later) is the axle centre's; the tracked point is the look-ahead
+  // point P, drawn thinly in the robot's colour so the tracking error is visible against p_d.
+  for (std::size_t j = 0; j < di.size(); ++j) {
+    dx[j] = rs.px[rs.at(di[j], i)];
+    dy[j] = rs.py[rs.at(di[j], i)];
+  }
+  s.col0(st.color[i]);
+  s.lsty(1);
+  s.width(page.lw(0.7));
+  draw_line(s, dx, dy);
+}
+
+/// Single-robot tracking runs: the desired path of the control point, thin, under the path.
+void draw_desired_paths(Page& page, const Style& st, std::vector<LegendEntry>& legend) {
+  const RunData& run = *st.run;
   bool any_desired = false;
   int p_color = kForeground;
   if (!st.many)
     for (std::size_t i = 0; i < run.fleet.size(); ++i) {
       if (run.fleet[i].role != "robot") continue;
-      const auto di = stride_indices(rs.ticks(), 5000);
-      std::vector<double> dx(di.size()), dy(di.size());
-      for (std::size_t j = 0; j < di.size(); ++j) {
-        dx[j] = rs.pdx[rs.at(di[j], i)];
-        dy[j] = rs.pdy[rs.at(di[j], i)];
-      }
-      s.col0(kForeground);
-      s.lsty(2);
-      s.width(page.lw(0.9));
-      draw_line(s, dx, dy);
-      // The path below is the axle centre's; the tracked point is the look-ahead point P, drawn
-      // thinly in the robot's colour so the tracking error is visible against p_d.
-      for (std::size_t j = 0; j < di.size(); ++j) {
-        dx[j] = rs.px[rs.at(di[j], i)];
-        dy[j] = rs.py[rs.at(di[j], i)];
-      }
-      s.col0(st.color[i]);
-      s.lsty(1);
-      s.width(page.lw(0.7));
-      draw_line(s, dx, dy);
+      draw_desired_path(page, st, i);
       any_desired = true;
       p_color = st.color[i];
     }
-  s.lsty(1);
+  page.s().lsty(1);
   if (any_desired)
     legend.push_back({LegendEntry::kLine, kForeground, 2, 0.9, "desired path p#dd#u"});
   if (any_desired)
     legend.push_back({LegendEntry::kLine, p_color, 1, 0.7, "control point P (thin)"});
+}
 
-  // Paths, decimated so the whole map stays within the point budget.
+/// The robots' (axle-centre) paths, decimated so the whole map stays within the point budget.
+void draw_robot_paths(Page& page, const Style& st) {
+  const RunData& run = *st.run;
+  const RobotSeries& rs = run.robots;
+  plstream& s = page.s();
   const std::size_t n = run.fleet.size();
   const std::size_t per_robot = std::clamp<std::size_t>(
       static_cast<std::size_t>(st.opt->max_points) / std::max<std::size_t>(n, 1), 50, 5000);
@@ -402,6 +424,13 @@ void figure_map(Page& page, const Style& st) {
   for (std::size_t i = 0; i < n; ++i)
     if (run.fleet[i].is_leader()) draw_path(i);
   s.lsty(1);
+}
+
+/// Legend of the paths: one entry per robot for small fleets; per follower group (at most four)
+/// and one for all leaders for large ones.
+void add_path_legend(const Style& st, std::vector<LegendEntry>& legend) {
+  const RunData& run = *st.run;
+  const std::size_t n = run.fleet.size();
   if (!st.many) {
     for (std::size_t i = 0; i < n; ++i) {
       const RobotInfo& r = run.fleet[i];
@@ -411,39 +440,47 @@ void figure_map(Page& page, const Style& st) {
       legend.push_back({LegendEntry::kLine, st.color[i], r.is_virtual() ? 3 : 1,
                         r.is_leader() ? 4.0 : 1.6, label});
     }
-  } else {
-    std::map<int, int> seen;
-    for (std::size_t i = 0; i < n && seen.size() < 4; ++i) {
-      const RobotInfo& r = run.fleet[i];
-      if (r.is_leader() || seen.count(r.group)) continue;
-      seen[r.group] = st.color[i];
-      legend.push_back(
-          {LegendEntry::kLine, st.color[i], 1, 1.6,
-           r.group < 0 ? std::string("robots") : fmt::format("group {} followers", r.group)});
-    }
-    for (std::size_t i = 0; i < n; ++i)
-      if (run.fleet[i].is_leader()) {
-        legend.push_back({LegendEntry::kLine, st.color[i], run.fleet[i].is_virtual() ? 3 : 1, 4.0,
-                          "leader paths"});
-        break;
-      }
+    return;
   }
+  std::map<int, int> seen;
+  for (std::size_t i = 0; i < n && seen.size() < 4; ++i) {
+    const RobotInfo& r = run.fleet[i];
+    if (r.is_leader() || seen.count(r.group)) continue;
+    seen[r.group] = st.color[i];
+    legend.push_back(
+        {LegendEntry::kLine, st.color[i], 1, 1.6,
+         r.group < 0 ? std::string("robots") : fmt::format("group {} followers", r.group)});
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (run.fleet[i].is_leader()) {
+      legend.push_back({LegendEntry::kLine, st.color[i], run.fleet[i].is_virtual() ? 3 : 1, 4.0,
+                        "leader paths"});
+      break;
+    }
+}
 
-  // SLAM: the leader's estimated path, true landmarks and map estimates with 95 % ellipses.
-  if (run.slam) {
-    std::vector<double> ex, ey;
-    const auto si = stride_indices(run.slam->t.size(), 5000);
-    for (std::size_t j : si) {
-      ex.push_back(run.slam->x_est[j]);
-      ey.push_back(run.slam->y_est[j]);
-    }
-    s.col0(kSlam);
-    s.lsty(2);
-    s.width(page.lw(1.4));
-    draw_line(s, ex, ey);
-    s.lsty(1);
-    legend.push_back({LegendEntry::kLine, kSlam, 2, 1.4, "leader, EKF estimate"});
+/// SLAM: the leader's estimated path.
+void draw_slam_path(Page& page, const RunData& run, std::vector<LegendEntry>& legend) {
+  if (!run.slam) return;
+  plstream& s = page.s();
+  std::vector<double> ex, ey;
+  const auto si = stride_indices(run.slam->t.size(), 5000);
+  for (std::size_t j : si) {
+    ex.push_back(run.slam->x_est[j]);
+    ey.push_back(run.slam->y_est[j]);
   }
+  s.col0(kSlam);
+  s.lsty(2);
+  s.width(page.lw(1.4));
+  draw_line(s, ex, ey);
+  s.lsty(1);
+  legend.push_back({LegendEntry::kLine, kSlam, 2, 1.4, "leader, EKF estimate"});
+}
+
+/// True landmarks (the world's list, else the true positions in landmarks.csv) as '+' marks of
+/// a fixed fraction of the map extent.
+void draw_true_landmarks(Page& page, const RunData& run, double extent,
+                         std::vector<LegendEntry>& legend) {
   std::vector<double> lx, ly;
   for (const auto& [px, py] : run.world.landmarks) {
     lx.push_back(px);
@@ -455,79 +492,107 @@ void figure_map(Page& page, const Style& st) {
         lx.push_back(l.x_true);
         ly.push_back(l.y_true);
       }
-  const double extent = std::max(w.x_max - w.x_min, w.y_max - w.y_min);
-  if (!lx.empty()) {
-    s.col0(kLandmark);
-    s.width(page.lw(1.5));
-    const double h = 0.008 * extent;
-    for (std::size_t j = 0; j < lx.size(); ++j) {  // a '+' of fixed world size, crisp in SVG
-      s.join(lx[j] - h, ly[j], lx[j] + h, ly[j]);
-      s.join(lx[j], ly[j] - h, lx[j], ly[j] + h);
-    }
-    legend.push_back({LegendEntry::kSymbol, kLandmark, 1, 1.0, "landmark (true)", "+", 1.2});
+  if (lx.empty()) return;
+  plstream& s = page.s();
+  s.col0(kLandmark);
+  s.width(page.lw(1.5));
+  const double h = 0.008 * extent;
+  for (std::size_t j = 0; j < lx.size(); ++j) {  // a '+' of fixed world size, crisp in SVG
+    s.join(lx[j] - h, ly[j], lx[j] + h, ly[j]);
+    s.join(lx[j], ly[j] - h, lx[j], ly[j] + h);
   }
-  if (run.landmarks) {
-    bool any = false;
-    s.col0(kSlam);
-    s.width(page.lw(1.2));
-    const double h = 0.006 * extent;
-    for (const LandmarkRow& l : *run.landmarks) {
-      if (!finite(l.x_est) || !finite(l.y_est)) continue;
-      any = true;
-      s.join(l.x_est - h, l.y_est - h, l.x_est + h, l.y_est + h);
-      s.join(l.x_est - h, l.y_est + h, l.x_est + h, l.y_est - h);
-      draw_ellipse(s, l.x_est, l.y_est, confidence_ellipse_95(l.cov_xx, l.cov_xy, l.cov_yy));
-    }
-    if (any)
-      legend.push_back(
-          {LegendEntry::kSymbol, kSlam, 1, 1.0, "landmark estimate, 95 % ellipse", "×", 1.2});
-  }
+  legend.push_back({LegendEntry::kSymbol, kLandmark, 1, 1.0, "landmark (true)", "+", 1.2});
+}
 
-  // Start poses as small open squares at the axle centre (turned with the heading), end poses as
-  // translucent filled bodies with a bold outline and heading: the two stay distinguishable when
-  // a looping path ends where it started (the square shows through the translucent disc).
-  if (rs.ticks() > 0) {
-    const std::size_t k_end = rs.ticks() - 1;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double bx = rs.x[rs.at(0, i)], by = rs.y[rs.at(0, i)], th = rs.theta[rs.at(0, i)];
-      if (!finite(bx) || !finite(by)) continue;
-      if (run.fleet[i].is_virtual()) {
-        draw_diamond(page, bx, by, 0.012 * extent, false);
-        continue;
-      }
-      const double h = 0.45 * body_radius(run, i), a = finite(th) ? th : 0.0;
-      const double c = std::cos(a), sn = std::sin(a);
-      double qx[5], qy[5];
-      const double u[5] = {1, -1, -1, 1, 1}, v[5] = {1, 1, -1, -1, 1};
-      for (int q = 0; q < 5; ++q) {
-        qx[q] = bx + h * (c * u[q] - sn * v[q]);
-        qy[q] = by + h * (sn * u[q] + c * v[q]);
-      }
-      s.col0(st.color[i]);
-      s.lsty(1);
-      s.width(page.lw(st.many ? 0.8 : 1.4));
-      s.line(5, qx, qy);
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      const double bx = rs.x[rs.at(k_end, i)], by = rs.y[rs.at(k_end, i)];
-      const double th = rs.theta[rs.at(k_end, i)];
-      if (!finite(bx) || !finite(by)) continue;
-      if (run.fleet[i].is_virtual()) {
-        draw_diamond(page, bx, by, 0.012 * extent, true);
-        continue;
-      }
-      const double r = body_radius(run, i);
-      if (!st.many) {  // large fleets: bodies are a few pixels wide, the outline suffices
-        circle_points(bx, by, r, 48, cx, cy);
-        s.col0(translucent(st.color[i]));
-        s.fill(static_cast<PLINT>(cx.size()), cx.data(), cy.data());
-      }
-      draw_body(page, bx, by, finite(th) ? th : 0.0, r, st.color[i], !st.many);
-    }
-    legend.push_back({LegendEntry::kSymbol, kForeground, 1, 1.0, "start pose", "□", 1.3});
-    legend.push_back({LegendEntry::kSymbol, kForeground, 1, 1.0, "end pose (heading ▲)", "●", 1.3});
+/// The SLAM map: each landmark estimate as a '×' with its 95 % confidence ellipse.
+void draw_landmark_estimates(Page& page, const RunData& run, double extent,
+                             std::vector<LegendEntry>& legend) {
+  if (!run.landmarks) return;
+  plstream& s = page.s();
+  bool any = false;
+  s.col0(kSlam);
+  s.width(page.lw(1.2));
+  const double h = 0.006 * extent;
+  for (const LandmarkRow& l : *run.landmarks) {
+    if (!finite(l.x_est) || !finite(l.y_est)) continue;
+    any = true;
+    s.join(l.x_est - h, l.y_est - h, l.x_est + h, l.y_est + h);
+    s.join(l.x_est - h, l.y_est + h, l.x_est + h, l.y_est - h);
+    draw_ellipse(s, l.x_est, l.y_est, confidence_ellipse_95(l.cov_xx, l.cov_xy, l.cov_yy));
   }
+  if (any)
+    legend.push_back(
+        {LegendEntry::kSymbol, kSlam, 1, 1.0, "landmark estimate, 95 % ellipse", "×", 1.2});
+}
 
+/// Start poses: a small open square at the axle centre, turned with the heading (a diamond for a
+/// virtual leader).
+void draw_start_poses(Page& page, const Style& st, double extent) {
+  const RunData& run = *st.run;
+  const RobotSeries& rs = run.robots;
+  plstream& s = page.s();
+  for (std::size_t i = 0; i < run.fleet.size(); ++i) {
+    const double bx = rs.x[rs.at(0, i)], by = rs.y[rs.at(0, i)], th = rs.theta[rs.at(0, i)];
+    if (!finite(bx) || !finite(by)) continue;
+    if (run.fleet[i].is_virtual()) {
+      draw_diamond(page, bx, by, 0.012 * extent, false);
+      continue;
+    }
+    const double h = 0.45 * body_radius(run, i), a = finite(th) ? th : 0.0;
+    const double c = std::cos(a), sn = std::sin(a);
+    double qx[5], qy[5];
+    const double u[5] = {1, -1, -1, 1, 1}, v[5] = {1, 1, -1, -1, 1};
+    for (int q = 0; q < 5; ++q) {
+      qx[q] = bx + h * (c * u[q] - sn * v[q]);
+      qy[q] = by + h * (sn * u[q] + c * v[q]);
+    }
+    s.col0(st.color[i]);
+    s.lsty(1);
+    s.width(page.lw(st.many ? 0.8 : 1.4));
+    s.line(5, qx, qy);
+  }
+}
+
+/// End poses: translucent filled bodies (small fleets) with a bold outline and heading (a filled
+/// diamond for a virtual leader).
+void draw_end_poses(Page& page, const Style& st, double extent) {
+  const RunData& run = *st.run;
+  const RobotSeries& rs = run.robots;
+  plstream& s = page.s();
+  const std::size_t k_end = rs.ticks() - 1;
+  std::vector<double> cx, cy;
+  for (std::size_t i = 0; i < run.fleet.size(); ++i) {
+    const double bx = rs.x[rs.at(k_end, i)], by = rs.y[rs.at(k_end, i)];
+    const double th = rs.theta[rs.at(k_end, i)];
+    if (!finite(bx) || !finite(by)) continue;
+    if (run.fleet[i].is_virtual()) {
+      draw_diamond(page, bx, by, 0.012 * extent, true);
+      continue;
+    }
+    const double r = body_radius(run, i);
+    if (!st.many) {  // large fleets: bodies are a few pixels wide, the outline suffices
+      circle_points(bx, by, r, 48, cx, cy);
+      s.col0(translucent(st.color[i]));
+      s.fill(static_cast<PLINT>(cx.size()), cx.data(), cy.data());
+    }
+    draw_body(page, bx, by, finite(th) ? th : 0.0, r, st.color[i], !st.many);
+  }
+}
+
+/// Start and end poses. The two stay distinguishable when a looping path ends where it started:
+/// the start square shows through the translucent end disc.
+void draw_poses(Page& page, const Style& st, double extent, std::vector<LegendEntry>& legend) {
+  if (st.run->robots.ticks() == 0) return;
+  draw_start_poses(page, st, extent);
+  draw_end_poses(page, st, extent);
+  legend.push_back({LegendEntry::kSymbol, kForeground, 1, 1.0, "start pose", "□", 1.3});
+  legend.push_back({LegendEntry::kSymbol, kForeground, 1, 1.0, "end pose (heading ▲)", "●", 1.3});
+}
+
+/// Axes frame, axis labels and the title with the run's time span.
+void draw_map_frame(Page& page, const RunData& run) {
+  const RobotSeries& rs = run.robots;
+  plstream& s = page.s();
   s.col0(kForeground);
   s.width(page.lw(1.5));
   s.box("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
@@ -538,17 +603,41 @@ void figure_map(Page& page, const Style& st) {
          fmt::format("{}: paths (t = {:.1f} to {:.1f} s)", escape(run.name),
                      rs.ticks() ? rs.t.front() : 0.0, rs.ticks() ? rs.t.back() : 0.0)
              .c_str());
-  if (layout.legend_below)
+}
+
+/// The legend: in rows under the map for wide worlds, else in a column right of it.
+void draw_map_legend(Page& page, const MapLayout& layout, const std::vector<LegendEntry>& legend) {
+  if (layout.legend_below) {
     draw_legend(page, legend, PL_POSITION_OUTSIDE | PL_POSITION_BOTTOM, 0.0, layout.legend_offset_y,
                 0.55, std::min<int>(3, static_cast<int>(legend.size())));
-  else {
-    // Right of the (aspect-fitted) viewport, top-aligned with it, in subpage coordinates.
-    PLFLT x0, x1, y0, y1;
-    s.gvpd(x0, x1, y0, y1);
-    draw_legend(page, legend,
-                PL_POSITION_SUBPAGE | PL_POSITION_INSIDE | PL_POSITION_LEFT | PL_POSITION_TOP,
-                x1 + 0.02, 1.0 - y1, 0.62);
+    return;
   }
+  // Right of the (aspect-fitted) viewport, top-aligned with it, in subpage coordinates.
+  PLFLT x0, x1, y0, y1;
+  page.s().gvpd(x0, x1, y0, y1);
+  draw_legend(page, legend,
+              PL_POSITION_SUBPAGE | PL_POSITION_INSIDE | PL_POSITION_LEFT | PL_POSITION_TOP,
+              x1 + 0.02, 1.0 - y1, 0.62);
+}
+
+void figure_map(Page& page, const Style& st) {
+  const RunData& run = *st.run;
+  const MapWindow w = compute_map_window(run);
+  const MapLayout layout = map_layout(w);
+  draw_map_grid(page, w, layout);
+  const double extent = std::max(w.x_max - w.x_min, w.y_max - w.y_min);
+  std::vector<LegendEntry> legend;
+  draw_obstacles(page, run, legend);
+  draw_formation_snapshots(page, st, legend);
+  draw_desired_paths(page, st, legend);
+  draw_robot_paths(page, st);
+  add_path_legend(st, legend);
+  draw_slam_path(page, run, legend);
+  draw_true_landmarks(page, run, extent, legend);
+  draw_landmark_estimates(page, run, extent, legend);
+  draw_poses(page, st, extent, legend);
+  draw_map_frame(page, run);
+  draw_map_legend(page, layout, legend);
 }
 
 void figure_formation_errors(Page& page, const Style& st) {

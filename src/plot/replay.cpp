@@ -56,106 +56,121 @@ void append_delta(json& out, const std::vector<double>& v, double scale) {
   }
 }
 
-}  // namespace
-
-void write_replay(const fs::path& run_dir) {
-  write_replay(load_run(run_dir));
-}
-
-void write_replay(const RunData& run) {
-  const fs::path& run_dir = run.dir;
-  const RobotSeries& rs = run.robots;
+/// The robot ticks kept as replay frames: at most kMaxFrames, fewer for big fleets so that
+/// robots x frames stays within kRobotFrameBudget.
+std::vector<std::size_t> replay_frames(const RunData& run) {
   const std::size_t n = run.fleet.size();
   const std::size_t max_frames =
       std::clamp<std::size_t>(kRobotFrameBudget / std::max<std::size_t>(n, 1), 60, kMaxFrames);
-  const std::vector<std::size_t> frames = detail::stride_indices(rs.ticks(), max_frames);
+  return detail::stride_indices(run.robots.ticks(), max_frames);
+}
 
-  json d;
-  d["name"] = run.name;
-  d["t"] = json::array();
-  for (std::size_t k : frames) d["t"].push_back(round_to(rs.t[k], 1e-3));
+/// Look-ahead along the heading, measured from the data (0 for a virtual leader whose control
+/// point is its position), so the page can place control points without storing them.
+double lookahead_m(const RobotSeries& rs, std::size_t i) {
+  for (std::size_t k = 0; k < rs.ticks(); ++k) {
+    const std::size_t c = rs.at(k, i);
+    if (std::isfinite(rs.px[c]) && std::isfinite(rs.x[c]) && std::isfinite(rs.theta[c]))
+      return (rs.px[c] - rs.x[c]) * std::cos(rs.theta[c]) +
+             (rs.py[c] - rs.y[c]) * std::sin(rs.theta[c]);
+  }
+  return 0.0;
+}
 
+/// One robot's static description: name, role, group, body radius, look-ahead and colour.
+json robot_json(const RunData& run, std::size_t i, int color) {
+  const RobotInfo& r = run.fleet[i];
+  double radius = r.body_radius_m;
+  if (!(radius > 0))
+    radius = std::isfinite(run.world.body_radius_m) ? run.world.body_radius_m : 0.3;
+  return {{"name", r.name},
+          {"role", r.role},
+          {"group", r.group},
+          {"r", r.is_virtual() ? 0.0 : round_to(radius, 1e-3)},
+          {"d", round_to(lookahead_m(run.robots, i), 1e-3)},
+          {"color", hex_color(color)}};
+}
+
+/// One robot's poses at the frames, delta-encoded in mm / mrad.
+json pose_json(const RobotSeries& rs, std::size_t i, const std::vector<std::size_t>& frames) {
+  std::vector<double> x(frames.size()), y(frames.size()), th(frames.size());
+  for (std::size_t j = 0; j < frames.size(); ++j) {
+    const std::size_t c = rs.at(frames[j], i);
+    x[j] = rs.x[c];
+    y[j] = rs.y[c];
+    th[j] = rs.theta[c];
+  }
+  json p = {{"x", json::array()}, {"y", json::array()}, {"th", json::array()}};
+  append_delta(p["x"], x, 1e3);
+  append_delta(p["y"], y, 1e3);
+  append_delta(p["th"], th, 1e3);
+  return p;
+}
+
+/// "robots" (one description per robot) and "pose" (one pose series per robot). Colours follow
+/// the figures: by group for large fleets, else one palette colour per non-virtual robot.
+void add_robots(json& d, const RunData& run, const std::vector<std::size_t>& frames) {
+  const std::size_t n = run.fleet.size();
   const bool many = n > 20;
   json robots = json::array();
   json pose = json::array();
   int k_color = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const RobotInfo& r = run.fleet[i];
-    // Look-ahead along the heading, measured from the data (0 for a virtual leader whose control
-    // point is its position), so the page can place control points without storing them.
-    double d_m = 0.0;
-    for (std::size_t k = 0; k < rs.ticks(); ++k) {
-      const std::size_t c = rs.at(k, i);
-      if (std::isfinite(rs.px[c]) && std::isfinite(rs.x[c]) && std::isfinite(rs.theta[c])) {
-        d_m = (rs.px[c] - rs.x[c]) * std::cos(rs.theta[c]) +
-              (rs.py[c] - rs.y[c]) * std::sin(rs.theta[c]);
-        break;
-      }
-    }
     int color = 0;
     if (many)
       color =
           r.group < 0 ? detail::palette(7) : detail::palette(r.group * 3 + (r.is_leader() ? 1 : 0));
     else
       color = r.is_virtual() ? detail::kForeground : detail::palette(k_color++);
-    double radius = r.body_radius_m;
-    if (!(radius > 0))
-      radius = std::isfinite(run.world.body_radius_m) ? run.world.body_radius_m : 0.3;
-    robots.push_back({{"name", r.name},
-                      {"role", r.role},
-                      {"group", r.group},
-                      {"r", r.is_virtual() ? 0.0 : round_to(radius, 1e-3)},
-                      {"d", round_to(d_m, 1e-3)},
-                      {"color", hex_color(color)}});
-    std::vector<double> x(frames.size()), y(frames.size()), th(frames.size());
-    for (std::size_t j = 0; j < frames.size(); ++j) {
-      const std::size_t c = rs.at(frames[j], i);
-      x[j] = rs.x[c];
-      y[j] = rs.y[c];
-      th[j] = rs.theta[c];
-    }
-    json p = {{"x", json::array()}, {"y", json::array()}, {"th", json::array()}};
-    append_delta(p["x"], x, 1e3);
-    append_delta(p["y"], y, 1e3);
-    append_delta(p["th"], th, 1e3);
-    pose.push_back(std::move(p));
+    robots.push_back(robot_json(run, i, color));
+    pose.push_back(pose_json(run.robots, i, frames));
   }
   d["robots"] = std::move(robots);
   d["pose"] = std::move(pose);
+}
 
-  // Nearest earlier row of a time-indexed file for each frame.
-  auto rows_for_frames = [&](const std::vector<double>& t) {
-    std::vector<std::size_t> out;
-    std::size_t r = 0;
-    for (std::size_t k : frames) {
-      while (r + 1 < t.size() && t[r + 1] <= rs.t[k] + 1e-9) ++r;
-      out.push_back(r);
-    }
-    return out;
-  };
-  if (run.formation && !run.formation->t.empty()) {
-    const FormationSeries& f = *run.formation;
-    json rows = json::array();
-    for (std::size_t r : rows_for_frames(f.t))
-      rows.push_back({finite_or_null(f.radius_error_rms_m[r], 1e-5),
-                      finite_or_null(f.radius_error_max_m[r], 1e-5),
-                      finite_or_null(f.spacing_error_max_m[r], 1e-5),
-                      finite_or_null(f.min_robot_distance_m[r], 1e-4),
-                      finite_or_null(f.in_formation[r], 1)});
-    d["formation"] = std::move(rows);
+/// For each frame, the nearest earlier row of a time-indexed file with times `t`.
+std::vector<std::size_t> rows_for_frames(const RobotSeries& rs,
+                                         const std::vector<std::size_t>& frames,
+                                         const std::vector<double>& t) {
+  std::vector<std::size_t> out;
+  std::size_t r = 0;
+  for (std::size_t k : frames) {
+    while (r + 1 < t.size() && t[r + 1] <= rs.t[k] + 1e-9) ++r;
+    out.push_back(r);
   }
-  if (run.slam && !run.slam->t.empty()) {
-    const SlamSeries& s = *run.slam;
-    json rows = json::array();
-    for (std::size_t r : rows_for_frames(s.t)) {
-      const Ellipse e = confidence_ellipse_95(s.cov_xx[r], s.cov_xy[r], s.cov_yy[r]);
-      rows.push_back({finite_or_null(s.x_est[r], 1e-3), finite_or_null(s.y_est[r], 1e-3),
-                      finite_or_null(s.theta_est[r], 1e-3), finite_or_null(e.a, 1e-3),
-                      finite_or_null(e.b, 1e-3), finite_or_null(e.angle_rad, 1e-3),
-                      finite_or_null(s.nees[r], 1e-3), finite_or_null(s.landmarks_mapped[r], 1)});
-    }
-    d["slam"] = std::move(rows);
+  return out;
+}
+
+/// Per frame: radius error rms and max, spacing error max, minimum robot distance, in formation.
+json formation_json(const FormationSeries& f, const std::vector<std::size_t>& rows) {
+  json out = json::array();
+  for (std::size_t r : rows)
+    out.push_back({finite_or_null(f.radius_error_rms_m[r], 1e-5),
+                   finite_or_null(f.radius_error_max_m[r], 1e-5),
+                   finite_or_null(f.spacing_error_max_m[r], 1e-5),
+                   finite_or_null(f.min_robot_distance_m[r], 1e-4),
+                   finite_or_null(f.in_formation[r], 1)});
+  return out;
+}
+
+/// Per frame: the leader's estimated pose, its 95 % position ellipse, NEES and landmarks mapped.
+json slam_json(const SlamSeries& s, const std::vector<std::size_t>& rows) {
+  json out = json::array();
+  for (std::size_t r : rows) {
+    const Ellipse e = confidence_ellipse_95(s.cov_xx[r], s.cov_xy[r], s.cov_yy[r]);
+    out.push_back({finite_or_null(s.x_est[r], 1e-3), finite_or_null(s.y_est[r], 1e-3),
+                   finite_or_null(s.theta_est[r], 1e-3), finite_or_null(e.a, 1e-3),
+                   finite_or_null(e.b, 1e-3), finite_or_null(e.angle_rad, 1e-3),
+                   finite_or_null(s.nees[r], 1e-3), finite_or_null(s.landmarks_mapped[r], 1)});
   }
+  return out;
+}
+
+/// "landmarks_true" (the world's list, else the true positions in landmarks.csv) and
+/// "landmarks_est" (estimates with their 95 % ellipses and ids).
+void add_landmarks(json& d, const RunData& run) {
   json lm_true = json::array(), lm_est = json::array();
   for (const auto& [x, y] : run.world.landmarks)
     lm_true.push_back({round_to(x, 1e-3), round_to(y, 1e-3)});
@@ -170,17 +185,39 @@ void write_replay(const RunData& run) {
     }
   d["landmarks_true"] = std::move(lm_true);
   d["landmarks_est"] = std::move(lm_est);
-  json obstacles = json::array();
+}
+
+json obstacles_json(const RunData& run) {
+  json out = json::array();
   for (const Obstacle& o : run.world.obstacles)
-    obstacles.push_back({round_to(o.x, 1e-3), round_to(o.y, 1e-3), round_to(o.radius_m, 1e-3)});
-  d["obstacles"] = std::move(obstacles);
+    out.push_back({round_to(o.x, 1e-3), round_to(o.y, 1e-3), round_to(o.radius_m, 1e-3)});
+  return out;
+}
+
+/// The whole run as the page's JSON data object.
+json replay_data(const RunData& run) {
+  const std::vector<std::size_t> frames = replay_frames(run);
+  const RobotSeries& rs = run.robots;
+  json d;
+  d["name"] = run.name;
+  d["t"] = json::array();
+  for (std::size_t k : frames) d["t"].push_back(round_to(rs.t[k], 1e-3));
+  add_robots(d, run, frames);
+  if (run.formation && !run.formation->t.empty())
+    d["formation"] = formation_json(*run.formation, rows_for_frames(rs, frames, run.formation->t));
+  if (run.slam && !run.slam->t.empty())
+    d["slam"] = slam_json(*run.slam, rows_for_frames(rs, frames, run.slam->t));
+  add_landmarks(d, run);
+  d["obstacles"] = obstacles_json(run);
   d["sensing_range"] = finite_or_null(run.world.sensing_range_m, 1e-3);
   const MapWindow w = compute_map_window(run);
   d["window"] = {w.x_min, w.x_max, w.y_min, w.y_max};
   d["metrics"] = run.metrics;
+  return d;
+}
 
-  std::string data = d.dump();
-  // The JSON sits inside a <script> element: "</" must not end it early.
+/// The JSON sits inside a <script> element: "</" must not end it early.
+std::string script_safe(const std::string& data) {
   std::string safe;
   safe.reserve(data.size() + 16);
   for (std::size_t i = 0; i < data.size(); ++i) {
@@ -191,18 +228,34 @@ void write_replay(const RunData& run) {
       safe += data[i];
     }
   }
+  return safe;
+}
+
+/// The page: the template with the data and the (HTML-safe) run name filled in.
+std::string replay_html(const std::string& data, const std::string& run_name) {
   std::string html(detail::kReplayTemplate);
   const std::string marker = "@@FLEETFORM_DATA@@";
   const std::size_t at = html.find(marker);
   if (at == std::string::npos) throw std::logic_error("replay template has no data marker");
-  html.replace(at, marker.size(), safe);
+  html.replace(at, marker.size(), script_safe(data));
   const std::string title_marker = "@@FLEETFORM_TITLE@@";
   if (const std::size_t tt = html.find(title_marker); tt != std::string::npos) {
     std::string name;
-    for (char c : run.name) name += (c == '<' || c == '>' || c == '&') ? '_' : c;
+    for (char c : run_name) name += (c == '<' || c == '>' || c == '&') ? '_' : c;
     html.replace(tt, title_marker.size(), name);
   }
-  const fs::path out = run_dir / "replay.html";
+  return html;
+}
+
+}  // namespace
+
+void write_replay(const fs::path& run_dir) {
+  write_replay(load_run(run_dir));
+}
+
+void write_replay(const RunData& run) {
+  const std::string html = replay_html(replay_data(run).dump(), run.name);
+  const fs::path out = run.dir / "replay.html";
   std::ofstream f(out, std::ios::binary);
   if (!f) throw std::runtime_error(fmt::format("{}: cannot write", out.string()));
   f << html;
