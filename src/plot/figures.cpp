@@ -12,7 +12,9 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "fleetform/common/types.hpp"
 #include "fleetform/plot/plot.hpp"
+#include "fleetform/slam/chi2.hpp"
 #include "plot/figure_kit.hpp"
 
 namespace fleetform::plot {
@@ -22,10 +24,20 @@ using namespace detail;
 
 namespace {
 
-constexpr double kChi2_2_95 = 5.991;  // chi^2 with 2 dof, 95 % quantile
-constexpr double kNeesLow = 0.216;    // chi^2_3 2.5 % quantile (single run, two-sided 95 %)
-constexpr double kNeesHigh = 9.348;   // chi^2_3 97.5 % quantile
-constexpr double kTwoPi = 6.283185307179586;
+constexpr double kTwoPi = 2.0 * kPi;
+
+/// The 95 % quantile of chi^2 with 2 dof: a position covariance scaled by it gives the 95 %
+/// confidence ellipse.
+double chi2_2dof_95() {
+  static const double q = slam::chi2_quantile(0.95, 2);
+  return q;
+}
+
+/// The two-sided 95 % band of a single run's pose NEES (3 dof).
+const slam::NeesBand& pose_nees_band_95() {
+  static const slam::NeesBand band = slam::average_nees_band(3, 1, 0.95);
+  return band;
+}
 
 bool finite(double v) {
   return std::isfinite(v);
@@ -924,8 +936,9 @@ void figure_slam_nees(Page& page, const Style& st) {
       ++cnt;
     }
   }
-  yr.add(kNeesLow);
-  yr.add(kNeesHigh);
+  const slam::NeesBand& band = pose_nees_band_95();
+  yr.add(band.lower);
+  yr.add(band.upper);
   auto [y0, y1] = log_range(yr);
   auto [t0, t1] = tr.padded(0.0);
   const double floor_v = std::pow(10.0, y0);
@@ -941,11 +954,12 @@ void figure_slam_nees(Page& page, const Style& st) {
   s.col0(kBand);
   s.lsty(2);
   s.width(page.lw(1.6));
-  s.join(t0, std::log10(kNeesLow), t1, std::log10(kNeesLow));
-  s.join(t0, std::log10(kNeesHigh), t1, std::log10(kNeesHigh));
+  s.join(t0, std::log10(band.lower), t1, std::log10(band.lower));
+  s.join(t0, std::log10(band.upper), t1, std::log10(band.upper));
   std::vector<LegendEntry> legend = {
       {LegendEntry::kLine, palette(0), 1, 1.4, "NEES ε(t)"},
-      {LegendEntry::kLine, kBand, 2, 1.6, "χ²#d3#u 95 % band [0.216, 9.348]"}};
+      {LegendEntry::kLine, kBand, 2, 1.6,
+       fmt::format("χ²#d3#u 95 % band [{:.3f}, {:.3f}]", band.lower, band.upper)}};
   const double mean = cnt ? sum / static_cast<double>(cnt) : kNaN;
   if (finite(mean) && mean > 0) {
     s.col0(kForeground);
@@ -1000,8 +1014,8 @@ Ellipse confidence_ellipse_95(double cxx, double cxy, double cyy) {
   const double mean = 0.5 * (cxx + cyy);
   const double rad = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
   const double l1 = std::max(mean + rad, 0.0), l2 = std::max(mean - rad, 0.0);
-  e.a = std::sqrt(kChi2_2_95 * l1);
-  e.b = std::sqrt(kChi2_2_95 * l2);
+  e.a = std::sqrt(chi2_2dof_95() * l1);
+  e.b = std::sqrt(chi2_2dof_95() * l2);
   e.angle_rad = 0.5 * std::atan2(2.0 * cxy, cxx - cyy);
   return e;
 }
@@ -1035,8 +1049,8 @@ MapWindow compute_map_window(const RunData& run) {
       xr.add(l.x_true);
       yr.add(l.y_true);
       if (!finite(l.x_est) || !finite(l.y_est)) continue;
-      const double hx = std::sqrt(kChi2_2_95 * std::max(l.cov_xx, 0.0));
-      const double hy = std::sqrt(kChi2_2_95 * std::max(l.cov_yy, 0.0));
+      const double hx = std::sqrt(chi2_2dof_95() * std::max(l.cov_xx, 0.0));
+      const double hy = std::sqrt(chi2_2dof_95() * std::max(l.cov_yy, 0.0));
       xr.add(l.x_est - (finite(hx) ? hx : 0.0));
       xr.add(l.x_est + (finite(hx) ? hx : 0.0));
       yr.add(l.y_est - (finite(hy) ? hy : 0.0));

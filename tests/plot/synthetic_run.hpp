@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "fleetform/common/types.hpp"
+
 namespace fleetform::plot::test {
 
 struct SyntheticRun {
@@ -79,7 +81,7 @@ inline int write_synthetic_run(const std::filesystem::path& dir, const Synthetic
         th = lth;
         if (c.virtual_leader) d = 0.0;
       } else {
-        const double a = 2.0 * 3.141592653589793 * (j - 1) / c.followers;
+        const double a = 2.0 * kPi * (j - 1) / c.followers;
         const double r = c.rho * (1.0 + 1.5 * conv);
         const double lpx = lx + c.lookahead * std::cos(lth), lpy = ly + c.lookahead * std::sin(lth);
         // control point on the ring around the leader's control point; axle d behind it
@@ -136,7 +138,7 @@ inline int write_synthetic_run(const std::filesystem::path& dir, const Synthetic
                   "  obstacles:\n    - {{center: [6.0, -1.0], radius: 0.7}}\n    - {{center: "
                   "[-1.0, 4.0], radius: 0.5}}\n",
                   (c.ticks - 1) * c.dt, c.body_radius, c.lookahead,
-                  2.0 * c.rho * std::sin(3.141592653589793 / c.followers), yaml_lm));
+                  2.0 * c.rho * std::sin(kPi / c.followers), yaml_lm));
   write_file(
       dir / "metrics.json",
       fmt::format(R"({{"scenario": "synthetic", "seed": 1, "sim_time_s": {}, "wall_time_s": 0.2,
@@ -149,8 +151,7 @@ inline int write_synthetic_run(const std::filesystem::path& dir, const Synthetic
  "control": {{"torque_rms_nm": 3.0, "saturation_fraction": 0.0}}}}
 )",
                   (c.ticks - 1) * c.dt, c.followers * c.groups, c.rho,
-                  2.0 * c.rho * std::sin(3.141592653589793 / c.followers), c.n_landmarks,
-                  c.n_landmarks - 1));
+                  2.0 * c.rho * std::sin(kPi / c.followers), c.n_landmarks, c.n_landmarks - 1));
   return n;
 }
 

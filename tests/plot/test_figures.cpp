@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "fleetform/common/types.hpp"
 #include "fleetform/plot/plot.hpp"
 #include "plot/png_decode.hpp"
 #include "plot/synthetic_run.hpp"
@@ -122,15 +123,17 @@ TEST(Figures, MapWindowCoversEveryTrajectoryLandmarkAndObstacle) {
 }
 
 TEST(Figures, ConfidenceEllipseMatchesChiSquare2) {
+  // chi^2 with 2 dof is exponential with mean 2: its 95 % quantile is -2 ln(1 - 0.95).
+  const double q = -2.0 * std::log(0.05);
   const Ellipse axis = confidence_ellipse_95(4.0, 0.0, 1.0);
-  EXPECT_NEAR(axis.a, std::sqrt(5.991 * 4.0), 1e-12);
-  EXPECT_NEAR(axis.b, std::sqrt(5.991 * 1.0), 1e-12);
+  EXPECT_NEAR(axis.a, std::sqrt(q * 4.0), 1e-12);
+  EXPECT_NEAR(axis.b, std::sqrt(q * 1.0), 1e-12);
   EXPECT_NEAR(axis.angle_rad, 0.0, 1e-12);
   // R diag(9, 1) R^T with R a rotation by 30 deg.
-  const double a = 30.0 * 3.141592653589793 / 180.0, c = std::cos(a), s = std::sin(a);
+  const double a = 30.0 * fleetform::kPi / 180.0, c = std::cos(a), s = std::sin(a);
   const Ellipse rot = confidence_ellipse_95(9 * c * c + s * s, (9 - 1) * c * s, 9 * s * s + c * c);
-  EXPECT_NEAR(rot.a, std::sqrt(5.991 * 9.0), 1e-9);
-  EXPECT_NEAR(rot.b, std::sqrt(5.991 * 1.0), 1e-9);
+  EXPECT_NEAR(rot.a, std::sqrt(q * 9.0), 1e-9);
+  EXPECT_NEAR(rot.b, std::sqrt(q * 1.0), 1e-9);
   EXPECT_NEAR(rot.angle_rad, a, 1e-9);
   EXPECT_TRUE(std::isnan(confidence_ellipse_95(NAN, 0, 1).a));
 }

@@ -1,7 +1,7 @@
 #pragma once
 // Figures (PLplot, cairo drivers) and the offline HTML replay of a run folder.
 //
-// Both read only the run folder (docs/outputs.md + metrics.json, DESIGN.md section 6) and never
+// Both read only the run folder (docs/outputs.md + metrics.json, docs/design.md §6) and never
 // the simulator's memory, so `fleetform plot DIR` can redraw any saved run.
 #include <filesystem>
 #include <string>
@@ -45,7 +45,8 @@ struct MapWindow {
 MapWindow compute_map_window(const RunData& run);
 
 /// Semi-axes (a >= b) and the angle (rad, of the a axis) of the 95 % confidence ellipse of a 2-D
-/// Gaussian with covariance [[cxx, cxy], [cxy, cyy]]: axes sqrt(5.991 lambda_i) (chi^2_2 95 %).
+/// Gaussian with covariance [[cxx, cxy], [cxy, cyy]]: axes sqrt(q lambda_i), q the 95 % quantile of
+/// chi^2 with 2 dof (slam::chi2_quantile(0.95, 2)).
 struct Ellipse {
   double a = 0.0, b = 0.0, angle_rad = 0.0;
 };
