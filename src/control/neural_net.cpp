@@ -1,10 +1,34 @@
 #include "fleetform/control/neural_net.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "fleetform/common/rng.hpp"
 
 namespace fleetform::control {
+namespace {
+// Size preconditions are checked in every build type (Eigen's own checks vanish in Release and a
+// wrong size would write out of bounds); the message is only built when a check fails.
+void require_size(Eigen::Index size, Eigen::Index expected, const char* argument,
+                  const char* function, const char* expected_name) {
+  if (size == expected) return;
+  throw std::invalid_argument(std::string("TwoLayerNet::") + function + ": " + argument + " has " +
+                              std::to_string(size) + " elements, expected " + expected_name +
+                              " = " + std::to_string(expected));
+}
+
+const NeuralNetConfig& checked_shape(const NeuralNetConfig& config, int inputs, int outputs) {
+  if (config.hidden < 1 || inputs < 0 || outputs < 1) {
+    throw std::invalid_argument(
+        "TwoLayerNet: needs config.hidden >= 1, inputs >= 0 and outputs >= 1, got " +
+        std::to_string(config.hidden) + ", " + std::to_string(inputs) + ", " +
+        std::to_string(outputs));
+  }
+  return config;
+}
+}  // namespace
+
 void NeuralNetConfig::validate(ConfigErrors& errors) const {
   require(errors, hidden >= 1, "hidden", "must be >= 1 hidden unit");
   require(errors, std::isfinite(f_gain) && f_gain > 0.0, "f_gain",
@@ -24,7 +48,7 @@ void NeuralNetConfig::validate(ConfigErrors& errors) const {
 }
 
 TwoLayerNet::TwoLayerNet(const NeuralNetConfig& config, int inputs, int outputs, std::uint64_t seed)
-    : config_(config),
+    : config_(checked_shape(config, inputs, outputs)),
       w_(Eigen::MatrixXd::Zero(config.hidden + 1, outputs)),
       v_(inputs + 1, config.hidden),
       x_aug_(Eigen::VectorXd::Zero(inputs + 1)),
@@ -47,6 +71,7 @@ TwoLayerNet::TwoLayerNet(const NeuralNetConfig& config, int inputs, int outputs,
 }
 
 const Eigen::VectorXd& TwoLayerNet::evaluate(const Eigen::VectorXd& x) {
+  require_size(x.size(), inputs(), "x", "evaluate", "inputs()");
   x_aug_(0) = 1.0;  // bias unit of the input layer
   x_aug_.tail(x_aug_.size() - 1) = x;
   hidden_pre_.noalias() = v_.transpose() * x_aug_;  // V^T x
@@ -61,6 +86,7 @@ const Eigen::VectorXd& TwoLayerNet::evaluate(const Eigen::VectorXd& x) {
 }
 
 void TwoLayerNet::update(const Eigen::VectorXd& s, double dt_s) {
+  require_size(s.size(), outputs(), "s", "update", "outputs()");
   // Lewis, Jagannathan & Yesildirek 1998 (two-layer tuning with e-modification), Euler step:
   //   W' = F sigma s^T - F sigma' V^T x s^T - kappa F ||s|| W
   //   V' = G x (sigma'^T W s)^T - kappa G ||s|| V

@@ -1,9 +1,10 @@
 #include "fleetform/formation/fields.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace fleetform::formation {
@@ -25,6 +26,26 @@ constexpr double kCirculationTieFraction = 1.0;
 // Relative round-off allowed in the holonomic filter's feasibility check (a projection onto one
 // contact line leaves e . w ~ 1e-17 |v| rather than exactly 0).
 constexpr double kFilterTolerance = 1e-12;
+
+// Preconditions of the public functions are checked in every build type (an assert would vanish
+// in Release): a pointer or size comparison per call keeps the hot path cheap, and the message is
+// only built when a check fails.
+void require_context(const FieldContext& ctx, const char* function) {
+  if (ctx.config == nullptr || ctx.grid == nullptr) {
+    throw std::invalid_argument(std::string(function) + ": ctx." +
+                                (ctx.config == nullptr ? "config" : "grid") + " must not be null");
+  }
+}
+
+/// `argument` must have `expected` elements (or none, when `may_be_empty`).
+void require_size(std::size_t size, std::size_t expected, bool may_be_empty, const char* argument,
+                  const char* expected_from, const char* function) {
+  if (size == expected || (may_be_empty && size == 0)) return;
+  throw std::invalid_argument(
+      std::string(function) + ": " + argument + " has " + std::to_string(size) + " elements but " +
+      expected_from + " has " + std::to_string(expected) +
+      (may_be_empty ? " (pass it empty or with one element each)" : " (they must match)"));
+}
 
 std::uint64_t splitmix64(std::uint64_t z) {
   z += 0x9E3779B97F4A7C15ULL;
@@ -188,7 +209,7 @@ Vec2 slot_position(const Vec2& centre, double rho, double orientation_rad, int n
 
 FieldTerms follower_field(const FieldContext& ctx, int self_id, const Vec2& q, const Vec2& axle,
                           int slot, Rng* noise) {
-  assert(ctx.config != nullptr && ctx.grid != nullptr);
+  require_context(ctx, "follower_field");
   const FormationConfig& cfg = *ctx.config;
   const double sigma = cfg.sensing_noise;
   const bool noisy = noise != nullptr && sigma > 0.0;
@@ -246,6 +267,7 @@ FieldTerms follower_field(const FieldContext& ctx, int self_id, const Vec2& q, c
 
 Vec2 desired_point_velocity(const FieldContext& ctx, int self_id, const Vec2& q, const Vec2& axle,
                             int slot, Rng* noise) {
+  require_context(ctx, "desired_point_velocity");
   const FieldTerms terms = follower_field(ctx, self_id, q, axle, slot, noise);
   const std::span<const Vec2> normals(terms.contact_normals.data(),
                                       static_cast<std::size_t>(terms.contacts));
@@ -289,9 +311,12 @@ Vec2 desired_point_velocity(const FieldContext& ctx, int self_id, const Vec2& q,
 void desired_point_velocities(const FieldContext& ctx, std::span<const int> follower_ids,
                               std::span<const Vec2> eval_points, std::span<const int> slots,
                               std::span<Vec2> out, Rng* noise) {
-  assert(out.size() == follower_ids.size());
-  assert(eval_points.empty() || eval_points.size() == follower_ids.size());
-  assert(slots.empty() || slots.size() == follower_ids.size());
+  const char* function = "desired_point_velocities";
+  require_context(ctx, function);
+  require_size(out.size(), follower_ids.size(), false, "out", "follower_ids", function);
+  require_size(eval_points.size(), follower_ids.size(), true, "eval_points", "follower_ids",
+               function);
+  require_size(slots.size(), follower_ids.size(), true, "slots", "follower_ids", function);
   for (std::size_t k = 0; k < follower_ids.size(); ++k) {
     const int id = follower_ids[k];
     const auto i = static_cast<std::size_t>(id);
@@ -302,6 +327,7 @@ void desired_point_velocities(const FieldContext& ctx, std::span<const int> foll
 }
 
 double follower_potential(const FieldContext& ctx, int self_id, const Vec2& q, int slot) {
+  require_context(ctx, "follower_potential");
   const FormationConfig& cfg = *ctx.config;
   double v = attraction_target_potential(ctx, q, slot);
   v += shell_potential(q, ctx.centre, cfg.leader_safety_fraction * ctx.target_radius_m,
@@ -319,6 +345,7 @@ double follower_potential(const FieldContext& ctx, int self_id, const Vec2& q, i
 }
 
 double body_potential(const FieldContext& ctx, int self_id, const Vec2& q, const Vec2& axle) {
+  require_context(ctx, "body_potential");
   const FormationConfig& cfg = *ctx.config;
   const double own_radius = body_radius_of(ctx, self_id);
   if (own_radius <= 0.0) return 0.0;
@@ -339,7 +366,7 @@ double body_potential(const FieldContext& ctx, int self_id, const Vec2& q, const
 void assign_slots(std::span<const Vec2> points, const Vec2& centre, double rho,
                   double orientation_rad, std::span<int> out) {
   const std::size_t n = points.size();
-  assert(out.size() == n);
+  require_size(out.size(), n, false, "out", "points", "assign_slots");
   if (n == 0) return;
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), std::size_t{0});

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace fleetform::formation {
 
@@ -95,6 +97,11 @@ ContactMonitor::Tick ContactMonitor::add(std::span<const Vec2> axles,
                                          std::span<const double> body_radii_m) {
   Tick tick;
   const std::size_t n = axles.size();
+  if (body_radii_m.size() != n) {  // checked in every build type: a size comparison per tick
+    throw std::invalid_argument("ContactMonitor::add: body_radii_m has " +
+                                std::to_string(body_radii_m.size()) + " elements but axles has " +
+                                std::to_string(n) + " (they must match)");
+  }
   grid_.build(axles);
   std::swap(prev_overlapping_, overlapping_);
   overlapping_.clear();

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "fleetform/slam/models.hpp"
 
@@ -17,6 +19,18 @@ EkfSlam::EkfSlam(const SlamConfig& config, double half_track_m, const Vec3& init
       half_track_m_(half_track_m),
       nearest_(config.association == "nearest"),
       capacity_(config.max_landmarks) {
+  // Checked in every build type: an invalid capacity or noise would corrupt the preallocation or
+  // make the filter singular.
+  ConfigErrors errors;
+  config.validate(errors);
+  if (!errors.empty()) {
+    throw std::invalid_argument("EkfSlam: config." + errors.front().key + ": " +
+                                errors.front().message);
+  }
+  if (!(std::isfinite(half_track_m) && half_track_m > 0.0)) {
+    throw std::invalid_argument("EkfSlam: half_track_m must be > 0, got " +
+                                std::to_string(half_track_m));
+  }
   const double bearing_std = config.sensor.bearing_noise_deg * kDegToRad;
   meas_cov_ << config.sensor.range_noise * config.sensor.range_noise, 0.0, 0.0,
       bearing_std * bearing_std;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "fleetform/control/neural_net.hpp"
 
@@ -168,6 +169,19 @@ TEST(TwoLayerNet, RobustTerm) {
   config.kz = 0.0;
   TwoLayerNet off(config, 2, 2, 1);
   EXPECT_EQ(off.robust_term(s).norm(), 0.0);
+}
+
+TEST(TwoLayerNet, WrongSizesThrowInEveryBuildType) {
+  NeuralNetConfig config;
+  TwoLayerNet net(config, 6, 2, 1);
+  EXPECT_THROW(net.evaluate(Eigen::VectorXd::Zero(5)), std::invalid_argument);
+  net.evaluate(Eigen::VectorXd::Zero(6));
+  EXPECT_THROW(net.update(Eigen::VectorXd::Zero(3), 0.01), std::invalid_argument);
+  EXPECT_EQ(net.w().norm(), 0.0);  // nothing was written
+  config.hidden = 0;
+  EXPECT_THROW(TwoLayerNet(config, 6, 2, 1), std::invalid_argument);
+  config.hidden = 10;
+  EXPECT_THROW(TwoLayerNet(config, 6, 0, 1), std::invalid_argument);
 }
 
 TEST(NeuralNetConfig, ValidationKeys) {

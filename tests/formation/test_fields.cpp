@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "fleetform/common/rng.hpp"
@@ -350,6 +352,47 @@ TEST(FormationField, GroupFunctionMatchesSingleCallsAndVirtualPoints) {
     EXPECT_EQ(out_virt[k], desired_point_velocity(ctx, id, virt[k], w.axles[k + 1]));
     EXPECT_LE(out[k].norm(), w.config.max_speed + 1e-15);
   }
+}
+
+// Preconditions are checked in every build type, Release included (not with assert), and the
+// message names the function and the argument.
+TEST(FormationField, WrongSizesAndMissingContextThrow) {
+  Rng rng(8);
+  TestWorld w = random_world(rng, 3);
+  const FieldContext ctx = w.context();
+  const std::vector<int> ids{1, 2, 3};
+  std::vector<Vec2> out(3), two_outputs(2), two_points(2);
+  const std::vector<int> two_slots(2);
+  EXPECT_NO_THROW(desired_point_velocities(ctx, ids, {}, {}, out));
+  EXPECT_THROW(desired_point_velocities(ctx, ids, {}, {}, two_outputs), std::invalid_argument);
+  EXPECT_THROW(desired_point_velocities(ctx, ids, two_points, {}, out), std::invalid_argument);
+  EXPECT_THROW(desired_point_velocities(ctx, ids, {}, two_slots, out), std::invalid_argument);
+  auto message = [&](std::span<const Vec2> eval_points, std::span<Vec2> outputs) {
+    try {
+      desired_point_velocities(ctx, ids, eval_points, {}, outputs);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message({}, two_outputs).find("desired_point_velocities: out has 2 elements"), 0u);
+  EXPECT_EQ(message(two_points, out).find("desired_point_velocities: eval_points has 2"), 0u);
+
+  FieldContext no_grid = ctx;
+  no_grid.grid = nullptr;
+  EXPECT_THROW(follower_field(no_grid, 1, w.points[1], w.axles[1]), std::invalid_argument);
+  EXPECT_THROW(desired_point_velocities(no_grid, ids, {}, {}, out), std::invalid_argument);
+  FieldContext no_config = ctx;
+  no_config.config = nullptr;
+  EXPECT_THROW(desired_point_velocity(no_config, 1, w.points[1], w.axles[1]),
+               std::invalid_argument);
+  EXPECT_THROW(follower_potential(no_config, 1, w.points[1]), std::invalid_argument);
+  EXPECT_THROW(body_potential(no_config, 1, w.points[1], w.axles[1]), std::invalid_argument);
+
+  std::vector<int> slots(2);
+  EXPECT_THROW(assign_slots(w.points, w.points[0], 1.0, 0.0, slots), std::invalid_argument);
+  slots.resize(w.points.size());
+  EXPECT_NO_THROW(assign_slots(w.points, w.points[0], 1.0, 0.0, slots));
 }
 
 TEST(FormationSlots, AssignmentKeepsAngularOrderAndFindsTheNearestRotation) {

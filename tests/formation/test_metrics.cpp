@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include "fleetform/common/rng.hpp"
@@ -119,6 +120,14 @@ TEST(ContactMonitor, CountsContactEventsNotOverlappingTicks) {
   EXPECT_EQ(t.new_contacts, 1);
   EXPECT_EQ(monitor.collisions(), 2);
   EXPECT_NEAR(monitor.min_distance_m(), 0.5, 1e-15);
+}
+
+TEST(ContactMonitor, RadiiOfTheWrongSizeThrowInEveryBuildType) {
+  ContactMonitor monitor(3, 0.5);
+  const std::vector<Vec2> axles{{0.0, 0.0}, {0.9, 0.0}, {3.0, 0.0}};
+  const std::vector<double> two_radii{0.5, 0.5};
+  EXPECT_THROW(monitor.add(axles, two_radii), std::invalid_argument);
+  EXPECT_EQ(monitor.collisions(), 0);
 }
 
 TEST(ContactMonitor, MinimumDistanceMatchesBruteForceDenseAndSparse) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include "fleetform/common/rng.hpp"
@@ -251,6 +252,17 @@ TEST(EkfSlam, FullMapDropsNewLandmarks) {
   EXPECT_EQ(s.dropped, 1);
   EXPECT_EQ(slam.landmark_count(), 2);
   EXPECT_EQ(slam.capacity(), 2);
+}
+
+TEST(EkfSlam, InvalidConfigurationOrHalfTrackThrowsInEveryBuildType) {
+  SlamConfig config = test_config();
+  EXPECT_NO_THROW(EkfSlam(config, 0.5, Vec3::Zero()));
+  EXPECT_THROW(EkfSlam(config, 0.0, Vec3::Zero()), std::invalid_argument);
+  config.max_landmarks = -1;
+  EXPECT_THROW(EkfSlam(config, 0.5, Vec3::Zero()), std::invalid_argument);
+  config = test_config();
+  config.sensor.range_noise = 0.0;  // R singular
+  EXPECT_THROW(EkfSlam(config, 0.5, Vec3::Zero()), std::invalid_argument);
 }
 
 }  // namespace
