@@ -14,10 +14,13 @@ struct ConfigError {
 
 using ConfigErrors = std::vector<ConfigError>;
 
-/// Appends {key, message} when `ok` is false: the one-line form every validate() uses.
+/// Appends {key, message} when `ok` is false: the one-line form every validate() uses. Throws only
+/// std::bad_alloc.
 void require(ConfigErrors& errors, bool ok, const std::string& key, const std::string& message);
 
 /// Appends `prefix.` to the key of every error appended after `first` (used by nested validate()).
+/// An empty key becomes `prefix`; first >= errors.size() changes nothing. Throws only
+/// std::bad_alloc.
 void prefix_errors(ConfigErrors& errors, std::size_t first, const std::string& prefix);
 
 }  // namespace fleetform

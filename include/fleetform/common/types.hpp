@@ -12,7 +12,7 @@ using Mat3 = Eigen::Matrix3d;
 
 inline constexpr double kPi = 3.14159265358979323846;
 
-/// Wraps an angle to (-pi, pi].
+/// Wraps an angle (rad) to (-pi, pi]. Non-finite input gives NaN; never throws.
 double wrap_angle(double angle_rad);
 
 }  // namespace fleetform

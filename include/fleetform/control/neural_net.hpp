@@ -19,18 +19,26 @@ struct NeuralNetConfig {
   double kz = 0.0;               // robust-term gain K_Z (gamma = -K_Z (||Z||_F + Z_B) s)
   double zb = 10.0;              // bound Z_B on the ideal weights
   double initial_v_range = 1.0;  // V_0 ~ U(-range, range), seeded; W_0 = 0
+  /// Appends one error per invalid field (key = YAML key; f_gain > 5000 is rejected); never throws.
   void validate(ConfigErrors& errors) const;
 };
 
 class TwoLayerNet {
  public:
-  /// inputs excludes the bias unit; outputs is 2 for both controllers.
+  /// inputs excludes the bias unit; outputs is 2 for both controllers. Allocates every work vector
+  /// here, so evaluate() and update() never allocate. The learning gains are not checked here
+  /// (see NeuralNetConfig::validate). @throws std::invalid_argument unless config.hidden >= 1,
+  /// inputs >= 0 and outputs >= 1.
   TwoLayerNet(const NeuralNetConfig& config, int inputs, int outputs, std::uint64_t seed);
 
-  /// f_hat for input x (size inputs, no bias). Caches sigma for the following update().
+  /// f_hat for input x (size inputs, no bias unit), in the units of the controller's force.
+  /// Caches sigma for the following update().
+  /// @throws std::invalid_argument if x.size() != inputs().
   const Eigen::VectorXd& evaluate(const Eigen::VectorXd& x);
   /// Tuning law step with error signal s (size outputs), using the x and sigma of evaluate().
   /// Call evaluate() once before every update() (the update reuses its cached intermediates).
+  /// dt_s: the Euler step (s), normally the control period.
+  /// @throws std::invalid_argument if s.size() != outputs() (the weights are then unchanged).
   void update(const Eigen::VectorXd& s, double dt_s);
   /// Robust term gamma = -K_Z (||Z||_F + Z_B) s, Z = diag(W, V). Allocates (tests, tools).
   Eigen::VectorXd robust_term(const Eigen::VectorXd& s) const;

@@ -16,6 +16,10 @@
 // Coincident points (R < kCoincident_m) have no gradient direction; a deterministic tie-break
 // direction derived from the robots' ids is used instead (opposite for the two robots of a pair),
 // so robots started at one point separate with finite, non-zero, non-NaN velocities.
+//
+// Units: positions and radii in m, gains k in 1/s, so every field u is a velocity in m/s and every
+// potential V is in m^2/s. Only the functions that say so throw; their checks are one pointer or
+// size comparison, so they stay on in Release.
 #include <array>
 #include <cstdint>
 #include <span>
@@ -36,13 +40,14 @@ struct CircleObstacle {
 
 // ---- Elementary kernels (one term each) --------------------------------------------------------
 
-/// Ring spring V = 1/2 k (|p - c| - rho)^2 and u = -grad_p V. `tie` (unit) is used when p ~ c.
+/// Ring spring V = 1/2 k (|p - c| - rho)^2 and u = -grad_p V. @pre `tie` is a unit vector; it gives
+/// the direction when |p - c| < kCoincident_m.
 double ring_potential(const Vec2& p, const Vec2& c, double rho, double k);
 Vec2 ring_field(const Vec2& p, const Vec2& c, double rho, double k, const Vec2& tie);
 
 /// Shell repulsion V = 1/2 k (r0 - |p - c|)^2 for |p - c| < r0, else 0; u = -grad_p V points away
 /// from c. Pair repulsion (r0 = L), leader (r0 = f rho), obstacles (r0 = radius + delta) and body
-/// protection (r0 = D_ij) are all this kernel.
+/// protection (r0 = D_ij) are all this kernel. @pre `tie` is a unit vector (used when p ~ c).
 double shell_potential(const Vec2& p, const Vec2& c, double r0, double k);
 Vec2 shell_field(const Vec2& p, const Vec2& c, double r0, double k, const Vec2& tie);
 
@@ -55,10 +60,11 @@ Vec2 slot_field(const Vec2& p, const Vec2& s, double k);
 Vec2 self_tie(int id, std::uint64_t salt);
 Vec2 pair_tie(int i, int j);
 
-/// v scaled down to norm max_speed if longer (the "sat" of docs/design.md §4.3).
+/// v scaled down to norm max_speed if longer (the "sat" of docs/design.md §4.3), direction kept.
+/// @pre max_speed >= 0.
 Vec2 saturate(const Vec2& v, double max_speed);
 
-/// Slot k of n at p_c + rho (cos(phi + 2 pi k/n), sin(phi + 2 pi k/n)).
+/// Slot k of n at p_c + rho (cos(phi + 2 pi k/n), sin(phi + 2 pi k/n)); n < 1 counts as 1.
 Vec2 slot_position(const Vec2& centre, double rho, double orientation_rad, int n, int k);
 
 // ---- The follower field ------------------------------------------------------------------------
@@ -112,6 +118,9 @@ struct FieldTerms {
 /// slot < 0: ring attraction (paper eq. 19); slot >= 0: attraction to that slot (fixed
 /// orientation mode). With config->sensing_noise > 0 and noise != nullptr, every relative
 /// position measurement (neighbours, centre) gets independent N(0, sigma^2 I) noise.
+/// @pre control_points and axles (and body_radii_m, pair_repulsive unless empty) hold every id the
+///      grid reports, self_id included; the grid was built on control_points. No allocation.
+/// @throws std::invalid_argument if ctx.config or ctx.grid is null.
 FieldTerms follower_field(const FieldContext& ctx, int self_id, const Vec2& q, const Vec2& axle,
                           int slot = -1, Rng* noise = nullptr);
 
@@ -129,23 +138,28 @@ FieldTerms follower_field(const FieldContext& ctx, int self_id, const Vec2& q, c
 ///    minus axle), removes the along-heading part (h.v) h if e.(h h^T v) < 0 for any contact (the
 ///    robot only turns). For a holonomic point (control point == axle) only the cone projection.
 /// The body term is then added (it never approaches: see the header comment) and the sum
-/// saturated (scaling keeps signs).
+/// saturated (scaling keeps signs). @pre as follower_field. No allocation.
+/// @throws std::invalid_argument if ctx.config or ctx.grid is null.
 Vec2 desired_point_velocity(const FieldContext& ctx, int self_id, const Vec2& q, const Vec2& axle,
                             int slot = -1, Rng* noise = nullptr);
 
 /// The same for a whole group: out[k] is the desired velocity of follower follower_ids[k],
 /// evaluated at eval_points[k] (empty span: at its own control point = `direct` mode) with slot
 /// slots[k] (empty span: ring attraction). `out` must have follower_ids.size() elements.
-/// No allocation.
+/// No allocation. @pre as follower_field, for every id in follower_ids.
+/// @throws std::invalid_argument if out.size() != follower_ids.size(), if eval_points or slots is
+///         neither empty nor of that size, or if ctx.config or ctx.grid is null.
 void desired_point_velocities(const FieldContext& ctx, std::span<const int> follower_ids,
                               std::span<const Vec2> eval_points, std::span<const int> slots,
                               std::span<Vec2> out, Rng* noise = nullptr);
 
 /// Potential whose negative gradient w.r.t. q is attraction + repulsion + leader + obstacle of
-/// follower_field (noise-free). Used by the finite-difference tests.
+/// follower_field (noise-free), in m^2/s. Used by the finite-difference tests.
+/// @throws std::invalid_argument if ctx.config or ctx.grid is null.
 double follower_potential(const FieldContext& ctx, int self_id, const Vec2& q, int slot = -1);
 /// Body-protection potential as a function of the follower's axle centre: -grad_axle of it is
 /// the `body` term (when q = the follower's control point, or its neighbour set covers the bodies).
+/// @throws std::invalid_argument if ctx.config or ctx.grid is null.
 double body_potential(const FieldContext& ctx, int self_id, const Vec2& q, const Vec2& axle);
 
 // ---- Slot assignment (fixed_orientation mode) --------------------------------------------------
@@ -153,7 +167,8 @@ double body_potential(const FieldContext& ctx, int self_id, const Vec2& q, const
 /// Assigns slots 0..n-1 (n = points.size()) to points: both are ordered by angle around the
 /// centre and the cyclic shift with the least sum of squared distances is chosen, so the
 /// assignment keeps the robots' angular order (no crossing paths). O(n^2) -- call once at start.
-/// out[k] = slot of points[k].
+/// out[k] = slot of points[k]. Allocates (two vectors of n).
+/// @throws std::invalid_argument if out.size() != points.size().
 void assign_slots(std::span<const Vec2> points, const Vec2& centre, double rho,
                   double orientation_rad, std::span<int> out);
 

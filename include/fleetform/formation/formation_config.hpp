@@ -42,6 +42,7 @@ struct FormationConfig {
 /// Circumradius of the target polygon: rho = L / (2 sin(pi/n)) for n >= 2 (paper eq. 13).
 /// For n = 1 there is no polygon; the single follower holds rho = L from the centre (a
 /// convention of fleetform, so that it stays one spacing away from the leader). n < 1 -> 0.
+/// spacing_m and the result in m; never throws.
 double target_radius(double spacing_m, int followers);
 
 /// Rejects formations whose robots cannot fit (key `spacing`, or `followers`). Rule (docs/design.md
@@ -56,7 +57,8 @@ double target_radius(double spacing_m, int followers);
 /// other, whose axles are only L - 2d apart) are not excluded here; the body protection handles
 /// them by pushing the control points (and with them the axles) apart. `lookahead_m` (d) is
 /// checked for sanity (>= 0) and used in the message that explains this.
-/// Also requires followers >= 1, body radii >= 0.
+/// Also requires followers >= 1, body radii >= 0. Radii and lengths in m. Appends the problems to
+/// `errors` (a bad `config` itself is left to FormationConfig::validate); never throws.
 void validate_geometry(const FormationConfig& config, int followers, double body_radius_m,
                        double lookahead_m, ConfigErrors& errors);
 /// Same with a leader body radius different from the followers' (0 = virtual leader, no body).

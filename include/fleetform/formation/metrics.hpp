@@ -33,9 +33,12 @@ struct FormationMeasure {
   FormationMeasure(double target_radius, double spacing, double tolerance = 0.05)
       : target_radius_m(target_radius), spacing_m(spacing), tolerance_fraction(tolerance) {}
 
-  double target_radius_m = 0.0;
-  double spacing_m = 0.0;
+  double target_radius_m = 0.0;      // rho (m)
+  double spacing_m = 0.0;            // L (m)
   double tolerance_fraction = 0.05;  // docs/design.md §4.7: 5 %
+  /// Errors (m) of the followers' control points (m) around `centre` (m). Allocates, and may throw
+  /// std::bad_alloc, only while the scratch grows. @pre target_radius_m > 0 and, for n >= 2,
+  /// spacing_m > 0 (else the sample is never in formation).
   FormationSample measure(std::span<const Vec2> follower_points, const Vec2& centre);
 
  private:
@@ -47,13 +50,14 @@ class FormationTracker {
  public:
   FormationTracker(double target_radius_m, double spacing_m, double tolerance_fraction = 0.05);
 
-  /// Measures and records the tick at time t_s; returns the tick's sample.
+  /// Measures and records the tick at time t_s (s, non-decreasing); returns the tick's sample.
+  /// Throws only std::bad_alloc, as measure().
   FormationSample add(double t_s, std::span<const Vec2> follower_points, const Vec2& centre);
 
-  /// Start of the final unbroken in-formation stretch; NaN if not in formation at the last tick
+  /// Start of the final unbroken in-formation stretch (s); NaN if not in formation at the last tick
   /// (JSON null). Never formed -> NaN.
   double time_to_formation_s() const;
-  /// RMS of the radius errors over all followers and the ticks from time_to_formation_s to the
+  /// RMS of the radius errors (m) over all followers and the ticks from time_to_formation_s to the
   /// end -- the accuracy while holding formation. If the run ends out of formation, over the
   /// whole run instead (time_to_formation_s is then NaN, which flags it).
   double radius_error_rms_m() const;
@@ -78,7 +82,7 @@ class FormationTracker {
 class ContactMonitor {
  public:
   /// robots: number of robots; body radii are passed per tick (0 = no body, e.g. virtual leader)
-  /// and must not exceed max_body_radius_m, which sizes the grid cells.
+  /// and must not exceed max_body_radius_m (m), which sizes the grid cells. Reserves for `robots`.
   ContactMonitor(std::size_t robots, double max_body_radius_m);
 
   struct Tick {
@@ -87,8 +91,10 @@ class ContactMonitor {
     int new_contacts = 0;  // pairs overlapping now that did not overlap at the previous tick
   };
 
-  /// min distance counts pairs where both robots have a body (> 0); with fewer than two such
-  /// robots it is +inf.
+  /// Axle centres (m) and body radii (m, 0 = no body) by robot. min distance counts pairs where
+  /// both robots have a body (> 0); with fewer than two such robots it is +inf.
+  /// @pre every radius <= max_body_radius_m (else overlaps of larger bodies may be missed).
+  /// @throws std::invalid_argument if body_radii_m.size() != axles.size().
   Tick add(std::span<const Vec2> axles, std::span<const double> body_radii_m);
 
   double min_distance_m() const { return min_distance_m_; }  // over the whole run

@@ -16,24 +16,29 @@ namespace fleetform::formation {
 
 class NeighborGrid {
  public:
+  /// cell_size_m as for set_cell_size(). Never throws.
   explicit NeighborGrid(double cell_size_m = 4.0);
 
-  /// Cell side; changing it takes effect at the next build(). Must be > 0.
+  /// Cell side (m); a value that is not finite and > 0 is replaced by 1 m. Call build() again
+  /// before the next query: the stored points are binned with the old side. Never throws.
   void set_cell_size(double cell_size_m);
   double cell_size_m() const { return cell_; }
 
-  /// Preallocates for up to `points` points so that build() never allocates.
+  /// Preallocates for up to `points` points so that build() never allocates (may throw
+  /// std::bad_alloc).
   void reserve(std::size_t points);
 
   /// Bins the points; ids reported by queries are indices into `points`. The grid copies the
   /// positions, so `points` may change afterwards (queries then see the positions at build time).
   /// Non-finite points are stored but never reported (their distance test fails).
+  /// @pre points.size() < 2^31. Allocates only beyond the reserved capacity.
   void build(std::span<const Vec2> points);
 
   std::size_t size() const { return entries_.size(); }
 
   /// Calls f(id, position) for every point with |position - p| <= radius_m, in a deterministic
-  /// order (cells row by row, points within a cell by increasing id). No allocation.
+  /// order (cells row by row, points within a cell by increasing id). No allocation. A negative or
+  /// NaN radius_m, or a non-finite p, reports nothing. Throws only what f throws.
   template <class F>
   void for_each_within(const Vec2& p, double radius_m, F&& f) const;
 

@@ -12,6 +12,7 @@ struct FrictionParams {
   double viscous = 0.0;             // N s/m (forward), N m s/rad (rotation)
   double coulomb = 0.0;             // N (forward), N m (rotation)
   double coulomb_smoothing = 0.01;  // m/s or rad/s; tanh width replacing sign()
+  /// Appends one error per invalid field (key = YAML key); never throws.
   void validate(ConfigErrors& errors) const;
 };
 
@@ -20,6 +21,7 @@ struct FrictionParams {
 struct DisturbanceParams {
   double amplitude = 0.0;  // N (forward) and N m (rotation)
   double frequency = 0.0;  // Hz
+  /// Appends one error per invalid field (key = YAML key); never throws.
   void validate(ConfigErrors& errors) const;
 };
 
@@ -29,6 +31,7 @@ struct PayloadParams {
   double time = -1.0;    // s
   double mass = 0.0;     // kg added (may be negative)
   double inertia = 0.0;  // kg m^2 added about the centre of mass (may be negative)
+  /// Appends one error per invalid field (key = YAML key); never throws.
   void validate(ConfigErrors& errors) const;
 };
 
@@ -45,6 +48,8 @@ struct RobotParams {
   DisturbanceParams disturbance;
   PayloadParams payload;
 
+  /// Appends one error per problem, keys relative to the robot entry (e.g. "friction.viscous"),
+  /// including the mass and inertia after a payload change; never throws.
   void validate(ConfigErrors& errors) const;
 };
 

@@ -48,24 +48,27 @@ struct PathConfig {
   double phase = 0.0;           // rad, circle / figure8 start angle a(start_time)
   bool clockwise = false;       // circle / figure8 direction of travel
 
-  /// Appends one error per problem, keyed as in the scenario YAML ("speed", "waypoints", ...).
+  /// Appends one error per problem, keyed as in the scenario YAML ("speed", "waypoints", ...);
+  /// never throws.
   void validate(ConfigErrors& errors) const;
 };
 
 class Path {
  public:
   /// Precomputes the pieces (segments and fillet arcs) and the figure-eight lap length.
-  /// Throws std::invalid_argument (with the first validation message) if `config` is invalid.
+  /// @throws std::invalid_argument "path.<key>: <message>" (the first problem) if `config` fails
+  ///         validate().
   explicit Path(const PathConfig& config);
 
-  /// p_d and its first three time derivatives at time t_s. No allocation; O(log pieces).
+  /// p_d (m) and its first three time derivatives (m/s, m/s^2, m/s^3) at time t_s (s), for any
+  /// finite t_s. No allocation; O(log pieces); never throws.
   Reference sample(double t_s) const;
 
-  /// Length of one pass (one lap for looping waypoints, circle and figure8); 0 for hold.
+  /// Length of one pass in m (one lap for looping waypoints, circle and figure8); 0 for hold.
   double length_m() const { return length_m_; }
-  /// Time for one pass at `speed`; +inf for hold.
+  /// Time for one pass at `speed` in s; +inf for hold.
   double duration_s() const { return duration_s_; }
-  /// The point held before start_time.
+  /// The point held before start_time (m).
   Vec2 start_point() const { return start_point_; }
   const PathConfig& config() const { return config_; }
 

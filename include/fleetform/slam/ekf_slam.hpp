@@ -25,30 +25,39 @@ struct UpdateStats {
 
 class EkfSlam {
  public:
-  /// `config` must be valid (SlamConfig::validate). The initial pose covariance is
+  /// initial_pose = (x, y, theta) in m, m, rad; half_track_m = R (m). Allocates the state and
+  /// covariance for config.max_landmarks. The initial pose covariance is
   /// diag(initial_position_std^2, initial_position_std^2, initial_heading_std^2).
+  /// @throws std::invalid_argument "EkfSlam: config.<key>: <message>" if `config` fails
+  ///         SlamConfig::validate, or if half_track_m is not > 0.
   EkfSlam(const SlamConfig& config, double half_track_m, const Vec3& initial_pose);
 
   /// Propagates the pose with the odometry reading over dt (motion_model, the exact arc). The
   /// process noise is the wheel noise of the reading, diag((odometry_noise u_i)^2 +
   /// odometry_noise_floor^2) for the measured rim speeds u_R,L, mapped through
   /// d pose/d(v, omega) * d(v, omega)/d(u_R, u_L) -- the same model measure_odometry() draws from,
-  /// so call predict() once per odometry reading.
+  /// so call predict() once per odometry reading. odometry in m/s and rad/s, dt_s in s.
+  /// O(n), no allocation, never throws.
   void predict(const OdometryReading& odometry, double dt_s);
 
   /// Fuses one scan, observation by observation in the given order. Association: `known` uses
   /// true_id; `nearest` takes the mapped landmark of smallest Mahalanobis distance d^2 (each map
   /// entry at most once per scan), updates it if d^2 <= gate_chi2, creates a new landmark if
   /// d^2 > new_landmark_chi2 (or the map is empty), and otherwise discards the observation.
+  /// Ranges (m) <= 1e-6 are discarded. O(n^2) per observation, no allocation, never throws.
   UpdateStats update(std::span<const LandmarkObservation> observations);
 
+  /// Estimated axle pose (m, m, rad, heading in (-pi, pi]) and its 3x3 covariance.
   Vec3 pose() const { return mean_.head<3>(); }
   Mat3 pose_covariance() const;
   int landmark_count() const { return count_; }
   int capacity() const { return capacity_; }
+  /// Map entry `index` (m) and its 2x2 covariance (m^2). @pre 0 <= index < landmark_count()
+  /// (not checked).
   Vec2 landmark(int index) const { return mean_.segment<2>(3 + 2 * index); }
   Mat2 landmark_covariance(int index) const;
   /// For evaluation only: the true id of the observation that created map entry `index`.
+  /// @pre 0 <= index < landmark_count() (not checked).
   int landmark_true_id(int index) const { return true_ids_[static_cast<std::size_t>(index)]; }
 
   /// Active part of the state (3 + 2 landmark_count()).

@@ -16,6 +16,7 @@ struct RangeBearingSensorConfig {
   double bearing_noise_deg = 1.0;  // deg, std of the bearing
   double rate = 10.0;              // Hz, scans per second (the simulation loop schedules scans)
 
+  /// Appends one error per invalid field (key = YAML key); never throws.
   void validate(ConfigErrors& errors) const;
 };
 
@@ -44,6 +45,8 @@ struct SlamConfig {
   /// further new landmarks are dropped (counted in UpdateStats::dropped).
   int max_landmarks = 200;
 
+  /// Appends one error per invalid field (key = YAML key, `sensor.` for the sensor's); never
+  /// throws. EkfSlam's constructor throws on the first of them.
   void validate(ConfigErrors& errors) const;
 };
 
