@@ -29,7 +29,7 @@ if(FLEETFORM_SANITIZE)
   target_link_options(fleetform_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
-# One static library per stage of the data flow (DESIGN.md section 1); each is built from
+# One static library per stage of the data flow (docs/design.md §1); each is built from
 # every source in src/<area>/ so that adding a component is adding a file pair.
 function(fleetform_area area)
   cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
@@ -49,7 +49,7 @@ endfunction()
 fleetform_area(common)
 fleetform_area(model DEPS fleetform_common)
 fleetform_area(reference DEPS fleetform_common)
-fleetform_area(control DEPS fleetform_model fleetform_reference)
+fleetform_area(control DEPS fleetform_model fleetform_reference nlohmann_json::nlohmann_json)
 fleetform_area(formation DEPS fleetform_common)
 fleetform_area(slam DEPS fleetform_common)
 fleetform_area(scenario DEPS fleetform_reference fleetform_model fleetform_control fleetform_formation fleetform_slam yaml-cpp)
@@ -64,14 +64,17 @@ add_custom_command(
 target_sources(fleetform_scenario PRIVATE ${builtin_scenarios_cpp})
 fleetform_area(io DEPS fleetform_common nlohmann_json::nlohmann_json fmt::fmt)
 fleetform_area(plot DEPS fleetform_common fleetform_slam nlohmann_json::nlohmann_json yaml-cpp fmt::fmt PkgConfig::PLPLOT)
-fleetform_area(sim DEPS fleetform_scenario fleetform_io fleetform_plot nlohmann_json::nlohmann_json fmt::fmt)
+fleetform_area(sim DEPS fleetform_scenario fleetform_io nlohmann_json::nlohmann_json)
 
+# The library users link: everything but the figures (fleetform::plot, which needs PLplot/cairo).
 add_library(fleetform INTERFACE)
 target_link_libraries(fleetform INTERFACE fleetform_sim)
+add_library(fleetform::fleetform ALIAS fleetform)
+add_library(fleetform::plot ALIAS fleetform_plot)
 
 add_executable(fleetform_cli apps/fleetform/main.cpp)
 set_target_properties(fleetform_cli PROPERTIES OUTPUT_NAME fleetform RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_link_libraries(fleetform_cli PRIVATE fleetform CLI11::CLI11 fmt::fmt fleetform_warnings)
+target_link_libraries(fleetform_cli PRIVATE fleetform::fleetform fleetform::plot CLI11::CLI11 fmt::fmt fleetform_warnings)
 
 if(FLEETFORM_BUILD_TESTS)
   enable_testing()

@@ -52,9 +52,8 @@ void BM_ControlStep(benchmark::State& bench, const std::string& type, const std:
   const model::RobotParams plant = plant_params();
   const model::DisturbancePhases phases{0.0, 1.0};
   control::KinematicLawConfig law_config;
-  law_config.type = law;
-  control::DynamicControllerConfig config;
-  config.type = type;
+  law_config.type = enum_from_string<control::KinematicLawType>(law);
+  const control::DynamicControllerConfig config = control::dynamic_controller_config(type);
   control::ControllerModel model;
   model.nominal = plant;
   auto controller = control::make_controller(config, model, 1);
@@ -68,7 +67,7 @@ void BM_ControlStep(benchmark::State& bench, const std::string& type, const std:
     in.reference = circle(t);
     in.command = control::kinematic_command(law_config, plant.lookahead, state, in.reference);
     const control::ControlOutput out = controller->compute(in);
-    if (out.sets_velocity) {
+    if (controller->sets_velocity()) {
       state.v = out.velocity.x();
       state.omega = out.velocity.y();
       for (int i = 0; i < kSubsteps; ++i) state = arc_step(state, kPhysicsDt);
@@ -98,8 +97,7 @@ BENCHMARK_CAPTURE(BM_ControlStep, backstepping_nn_velocity, std::string("nn_velo
 
 // The controller alone (no physics), to separate its cost from the plant's.
 void BM_ControllerOnly(benchmark::State& bench, const std::string& type) {
-  control::DynamicControllerConfig config;
-  config.type = type;
+  const control::DynamicControllerConfig config = control::dynamic_controller_config(type);
   control::ControllerModel model;
   auto controller = control::make_controller(config, model, 1);
   control::ControlInput in;
@@ -117,7 +115,7 @@ BENCHMARK_CAPTURE(BM_ControllerOnly, nn_point, std::string("nn_point"));
 
 void BM_KinematicLaw(benchmark::State& bench, const std::string& law) {
   control::KinematicLawConfig config;
-  config.type = law;
+  config.type = enum_from_string<control::KinematicLawType>(law);
   const model::RobotState state{3.0, -0.8, 1.5, 0.4, 0.1};
   const reference::Reference ref = circle(0.3);
   for (auto _ : bench) {

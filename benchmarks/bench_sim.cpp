@@ -24,13 +24,11 @@ fs::Scenario fleet(int followers, double control_s, double physics_s) {
   return sc;
 }
 
-/// Quiet, figure-less runs into a scratch folder: the benchmark measures the simulation.
-fleetform::sim::RunOptions scratch_options(const char* folder) {
-  fleetform::sim::RunOptions options;
-  options.output_dir = std::filesystem::temp_directory_path() / folder;
-  options.quiet = true;
-  options.figures = false;
-  return options;
+/// One in-memory run: the engine with no observer, so nothing touches the disk.
+fleetform::sim::Metrics simulate(const fs::Scenario& sc) {
+  fleetform::sim::Simulation simulation(sc);
+  simulation.run();
+  return simulation.metrics();
 }
 
 void run(benchmark::State& state, double control_s, double physics_s) {
@@ -38,11 +36,7 @@ void run(benchmark::State& state, double control_s, double physics_s) {
   fs::Scenario sc = fleet(followers, control_s, physics_s);
   sc.duration = followers >= 10000 ? 0.5 : 2.0;
   const int robots = followers + sc.squads.count;
-  const fleetform::sim::RunOptions options = scratch_options("fleetform-bench-sim");
-  for (auto _ : state) {
-    const auto result = fleetform::sim::run_scenario(sc, options);
-    benchmark::DoNotOptimize(result.metrics);
-  }
+  for (auto _ : state) benchmark::DoNotOptimize(simulate(sc));
   const double sim_seconds = sc.duration * state.iterations();
   state.counters["robots"] = robots;
   state.counters["robot_s_per_wall_s"] =
@@ -63,8 +57,7 @@ void BM_Fleet_Control1ms_Physics1ms(benchmark::State& state) {
 void BM_PaperFig6(benchmark::State& state) {
   fs::Scenario sc = fs::parse_scenario(fs::find_builtin("paper-fig6")->yaml, "paper-fig6");
   sc.output = {false, false, false};
-  const fleetform::sim::RunOptions options = scratch_options("fleetform-bench-fig6");
-  for (auto _ : state) benchmark::DoNotOptimize(fleetform::sim::run_scenario(sc, options).metrics);
+  for (auto _ : state) benchmark::DoNotOptimize(simulate(sc));
   state.counters["realtime_factor"] =
       benchmark::Counter(sc.duration * state.iterations(), benchmark::Counter::kIsRate);
 }

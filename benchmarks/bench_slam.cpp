@@ -74,7 +74,8 @@ void BM_PythonRoboticsWorkload(benchmark::State& state) {
   const bool nearest = state.range(1) != 0;
   SlamConfig config;
   config.enabled = true;
-  config.association = nearest ? "nearest" : "known";
+  config.association =
+      nearest ? fleetform::slam::DataAssociation::nearest : fleetform::slam::DataAssociation::known;
   config.max_landmarks = n_landmarks;
   config.sensor.range = 20.0;
   config.odometry_noise = 0.05;

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 
 #include "fleetform/common/config_error.hpp"
@@ -20,6 +21,36 @@ void prefix_errors(ConfigErrors& errors, std::size_t first, const std::string& p
   for (std::size_t i = first; i < errors.size(); ++i) {
     errors[i].key = errors[i].key.empty() ? prefix : prefix + "." + errors[i].key;
   }
+}
+
+namespace {
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+}  // namespace
+
+std::string closest_spelling(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_distance = 3;  // suggest only close spellings
+  for (const std::string& candidate : candidates) {
+    const std::size_t d = edit_distance(word, candidate);
+    if (d < best_distance) {
+      best_distance = d;
+      best = candidate;
+    }
+  }
+  return best;
 }
 
 double Rng::normal() {

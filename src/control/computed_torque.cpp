@@ -1,4 +1,4 @@
-#include "control/computed_torque.hpp"
+#include "control/builtins.hpp"
 
 namespace fleetform::control {
 namespace {
@@ -8,8 +8,8 @@ namespace {
 // the velocity error obeys e_c' = -K4' e_c (up to the disturbance, which it does not know).
 class ComputedTorqueController final : public DynamicController {
  public:
-  ComputedTorqueController(const DynamicControllerConfig& config, const ControllerModel& model)
-      : k4_(config.k4_computed_torque),
+  ComputedTorqueController(const ControllerParams& params, const ControllerModel& model)
+      : k4_(vec2_param(params, "k4")),
         nominal_(model.nominal),
         b_inv_(model::input_matrix_inverse(model.wheel_radius, model.half_track)) {}
 
@@ -34,9 +34,18 @@ class ComputedTorqueController final : public DynamicController {
 
 }  // namespace
 
-std::unique_ptr<DynamicController> make_computed_torque_controller(
-    const DynamicControllerConfig& config, const ControllerModel& model, std::uint64_t) {
-  return std::make_unique<ComputedTorqueController>(config, model);
+ControllerDefinition computed_torque_definition() {
+  ControllerDefinition d;
+  d.name = "computed_torque";
+  d.description = "oracle: feedback linearisation with the nominal model (control.nominal)";
+  d.defaults["k4"] = vec2_value(10.0, 10.0);  // 1/s, K4' of e_c' = -K4' e_c
+  d.validate = [](const ControllerParams& p, ConfigErrors& errors) {
+    require_positive_gains(p, "k4", "1/s", errors);
+  };
+  d.factory = [](const ControllerParams& p, const ControllerModel& model, std::uint64_t) {
+    return std::make_unique<ComputedTorqueController>(p, model);
+  };
+  return d;
 }
 
 }  // namespace fleetform::control

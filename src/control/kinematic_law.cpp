@@ -11,8 +11,8 @@ constexpr double kMinReferenceSpeed = 1e-6;  // m/s
 }  // namespace
 
 void KinematicLawConfig::validate(ConfigErrors& errors) const {
-  require(errors, type == "lookahead" || type == "backstepping", "type",
-          "unknown kinematic law; valid: lookahead, backstepping");
+  require(errors, !to_string(type).empty(), "type",
+          "unknown kinematic law; valid: " + enum_choices<KinematicLawType>());
   // K_p = 0 is legitimate: the `direct` formation mode evaluates the field at P itself.
   require(errors, std::isfinite(kp) && kp >= 0.0, "kp", "must be >= 0 1/s");
   require(errors, std::isfinite(k1) && k1 > 0.0, "k1", "must be > 0 1/s (Kanayama stability)");
@@ -86,7 +86,8 @@ KinematicCommand backstepping_law(const KinematicLawConfig& config, const model:
 
 KinematicCommand kinematic_command(const KinematicLawConfig& config, double lookahead_m,
                                    const model::RobotState& state, const Reference& reference) {
-  if (config.type == "backstepping") return backstepping_law(config, state, reference);
+  if (config.type == KinematicLawType::backstepping)
+    return backstepping_law(config, state, reference);
   return lookahead_law(config, lookahead_m, state, reference);
 }
 

@@ -1,6 +1,6 @@
-#include "control/nn_point.hpp"
-
 #include <cmath>
+
+#include "control/builtins.hpp"
 
 namespace fleetform::control {
 namespace {
@@ -16,13 +16,13 @@ class NnPointController final : public DynamicController {
  public:
   static constexpr int kInputs = 10;
 
-  NnPointController(const DynamicControllerConfig& config, const ControllerModel& model,
+  NnPointController(const ControllerParams& params, const ControllerModel& model,
                     std::uint64_t seed)
-      : lambda_(config.lambda),
-        kv_(config.kv),
+      : lambda_(number_param(params, "lambda")),
+        kv_(number_param(params, "kv")),
         lookahead_(model.lookahead),
         b_inv_(model::input_matrix_inverse(model.wheel_radius, model.half_track)),
-        net_(config.network, kInputs, 2, seed),
+        net_(network_config(params.at("network")), kInputs, 2, seed),
         x_(Eigen::VectorXd::Zero(kInputs)),
         s_(Eigen::VectorXd::Zero(2)) {}
 
@@ -45,7 +45,9 @@ class NnPointController final : public DynamicController {
     return out;
   }
 
-  std::array<double, 2> weight_norms() const override { return {net_.w().norm(), net_.v().norm()}; }
+  std::optional<WeightNorms> weight_norms() const override {
+    return WeightNorms{net_.w().norm(), net_.v().norm()};
+  }
 
  private:
   double lambda_, kv_, lookahead_;
@@ -56,10 +58,22 @@ class NnPointController final : public DynamicController {
 
 }  // namespace
 
-std::unique_ptr<DynamicController> make_nn_point_controller(const DynamicControllerConfig& config,
-                                                            const ControllerModel& model,
-                                                            std::uint64_t seed) {
-  return std::make_unique<NnPointController>(config, model, seed);
+ControllerDefinition nn_point_definition() {
+  ControllerDefinition d;
+  d.name = "nn_point";
+  d.description = "two-layer NN on the control point's filtered error (the paper's controller)";
+  d.defaults["lambda"] = 2.0;  // 1/s, r_f = e' + lambda e
+  d.defaults["kv"] = 50.0;     // N s/m, gain on r_f
+  d.defaults["network"] = network_params(NeuralNetConfig{});
+  d.validate = [](const ControllerParams& p, ConfigErrors& errors) {
+    require_positive(p, "lambda", "1/s (filtered error r_f = e' + lambda e)", errors);
+    require_positive(p, "kv", "N s/m (gain on r_f)", errors);
+    validate_network_params(p, errors);
+  };
+  d.factory = [](const ControllerParams& p, const ControllerModel& model, std::uint64_t seed) {
+    return std::make_unique<NnPointController>(p, model, seed);
+  };
+  return d;
 }
 
 }  // namespace fleetform::control

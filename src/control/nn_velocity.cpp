@@ -1,4 +1,4 @@
-#include "control/nn_velocity.hpp"
+#include "control/builtins.hpp"
 
 namespace fleetform::control {
 namespace {
@@ -12,11 +12,11 @@ class NnVelocityController final : public DynamicController {
  public:
   static constexpr int kInputs = 6;
 
-  NnVelocityController(const DynamicControllerConfig& config, const ControllerModel& model,
+  NnVelocityController(const ControllerParams& params, const ControllerModel& model,
                        std::uint64_t seed)
-      : k4_(config.k4),
+      : k4_(vec2_param(params, "k4")),
         b_inv_(model::input_matrix_inverse(model.wheel_radius, model.half_track)),
-        net_(config.network, kInputs, 2, seed),
+        net_(network_config(params.at("network")), kInputs, 2, seed),
         x_(Eigen::VectorXd::Zero(kInputs)),
         s_(Eigen::VectorXd::Zero(2)) {}
 
@@ -35,7 +35,9 @@ class NnVelocityController final : public DynamicController {
     return out;
   }
 
-  std::array<double, 2> weight_norms() const override { return {net_.w().norm(), net_.v().norm()}; }
+  std::optional<WeightNorms> weight_norms() const override {
+    return WeightNorms{net_.w().norm(), net_.v().norm()};
+  }
 
  private:
   Vec2 k4_;
@@ -46,9 +48,20 @@ class NnVelocityController final : public DynamicController {
 
 }  // namespace
 
-std::unique_ptr<DynamicController> make_nn_velocity_controller(
-    const DynamicControllerConfig& config, const ControllerModel& model, std::uint64_t seed) {
-  return std::make_unique<NnVelocityController>(config, model, seed);
+ControllerDefinition nn_velocity_definition() {
+  ControllerDefinition d;
+  d.name = "nn_velocity";
+  d.description = "two-layer NN on the velocity error (Fierro & Lewis 1998), online tuning";
+  d.defaults["k4"] = vec2_value(100.0, 50.0);  // N s/m, N m s/rad
+  d.defaults["network"] = network_params(NeuralNetConfig{});
+  d.validate = [](const ControllerParams& p, ConfigErrors& errors) {
+    require_positive_gains(p, "k4", "(N s/m, N m s/rad)", errors);
+    validate_network_params(p, errors);
+  };
+  d.factory = [](const ControllerParams& p, const ControllerModel& model, std::uint64_t seed) {
+    return std::make_unique<NnVelocityController>(p, model, seed);
+  };
+  return d;
 }
 
 }  // namespace fleetform::control

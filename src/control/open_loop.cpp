@@ -1,4 +1,4 @@
-#include "control/open_loop.hpp"
+#include "control/builtins.hpp"
 
 namespace fleetform::control {
 namespace {
@@ -20,10 +20,19 @@ class OpenLoopController final : public DynamicController {
 
 }  // namespace
 
-std::unique_ptr<DynamicController> make_open_loop_controller(const DynamicControllerConfig& config,
-                                                             const ControllerModel&,
-                                                             std::uint64_t) {
-  return std::make_unique<OpenLoopController>(config.open_loop_torques);
+ControllerDefinition open_loop_definition() {
+  ControllerDefinition d;
+  d.name = "open_loop";
+  d.description = "constant wheel torques (system identification, model checks)";
+  d.defaults["torques"] = vec2_value(0.0, 0.0);  // N m (tau_R, tau_L)
+  d.validate = [](const ControllerParams& p, ConfigErrors& errors) {
+    require(errors, vec2_param(p, "torques").allFinite(), "torques",
+            "open-loop torques must be finite");
+  };
+  d.factory = [](const ControllerParams& p, const ControllerModel&, std::uint64_t) {
+    return std::make_unique<OpenLoopController>(vec2_param(p, "torques"));
+  };
+  return d;
 }
 
 }  // namespace fleetform::control

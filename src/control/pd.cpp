@@ -1,4 +1,4 @@
-#include "control/pd.hpp"
+#include "control/builtins.hpp"
 
 namespace fleetform::control {
 namespace {
@@ -7,8 +7,9 @@ namespace {
 // position loop; on the velocity it is a pure proportional law, with no model at all.
 class PdController final : public DynamicController {
  public:
-  PdController(const DynamicControllerConfig& config, const ControllerModel& model)
-      : k4_(config.k4), b_inv_(model::input_matrix_inverse(model.wheel_radius, model.half_track)) {}
+  PdController(const ControllerParams& params, const ControllerModel& model)
+      : k4_(vec2_param(params, "k4")),
+        b_inv_(model::input_matrix_inverse(model.wheel_radius, model.half_track)) {}
 
   ControlOutput compute(const ControlInput& input) override {
     const Vec2 e_c = input.command.velocity - Vec2(input.state.v, input.state.omega);
@@ -24,9 +25,18 @@ class PdController final : public DynamicController {
 
 }  // namespace
 
-std::unique_ptr<DynamicController> make_pd_controller(const DynamicControllerConfig& config,
-                                                      const ControllerModel& model, std::uint64_t) {
-  return std::make_unique<PdController>(config, model);
+ControllerDefinition pd_definition() {
+  ControllerDefinition d;
+  d.name = "pd";
+  d.description = "proportional on the velocity error, no model: tau = B^-1 K4 (v_c - v)";
+  d.defaults["k4"] = vec2_value(100.0, 50.0);  // N s/m, N m s/rad
+  d.validate = [](const ControllerParams& p, ConfigErrors& errors) {
+    require_positive_gains(p, "k4", "(N s/m, N m s/rad)", errors);
+  };
+  d.factory = [](const ControllerParams& p, const ControllerModel& model, std::uint64_t) {
+    return std::make_unique<PdController>(p, model);
+  };
+  return d;
 }
 
 }  // namespace fleetform::control

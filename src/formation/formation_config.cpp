@@ -9,19 +9,7 @@
 namespace fleetform::formation {
 
 bool parse_reference_mode(std::string_view text, ReferenceMode& out) {
-  if (text == "direct") {
-    out = ReferenceMode::direct;
-    return true;
-  }
-  if (text == "virtual_point") {
-    out = ReferenceMode::virtual_point;
-    return true;
-  }
-  return false;
-}
-
-std::string_view to_string(ReferenceMode mode) {
-  return mode == ReferenceMode::direct ? "direct" : "virtual_point";
+  return parse_enum(text, out);
 }
 
 namespace {

@@ -40,10 +40,9 @@ std::string fmt_index(std::size_t i) {
 }  // namespace
 
 void PathConfig::validate(ConfigErrors& errors) const {
-  const bool is_waypoints = type == "waypoints";
-  if (type != "hold" && !is_waypoints && type != "circle" && type != "figure8") {
-    errors.push_back(
-        {"type", "unknown path type '" + type + "' (expected hold, waypoints, circle or figure8)"});
+  const bool is_waypoints = type == PathType::waypoints;
+  if (to_string(type).empty()) {
+    errors.push_back({"type", "unknown path type (expected " + enum_choices<PathType>() + ")"});
   }
   if (!(std::isfinite(speed) && speed > 0.0)) errors.push_back({"speed", "must be > 0 m/s"});
   if (!(std::isfinite(radius) && radius > 0.0)) errors.push_back({"radius", "must be > 0 m"});
@@ -55,7 +54,8 @@ void PathConfig::validate(ConfigErrors& errors) const {
   }
   if (!is_waypoints) {
     if (!waypoints.empty()) {
-      errors.push_back({"waypoints", "only used by type 'waypoints' (type is '" + type + "')"});
+      errors.push_back({"waypoints", "only used by type 'waypoints' (type is '" +
+                                         std::string(to_string(type)) + "')"});
     }
     return;
   }
@@ -114,14 +114,14 @@ Path::Path(const PathConfig& config) : config_(config) {
     throw std::invalid_argument("path." + errors.front().key + ": " + errors.front().message);
   }
   const double sign = config.clockwise ? -1.0 : 1.0;
-  if (config.type == "hold") {
+  if (config.type == PathType::hold) {
     kind_ = Kind::kHold;
     start_point_ = end_point_ = config.center;
     length_m_ = 0.0;
     duration_s_ = std::numeric_limits<double>::infinity();
     return;
   }
-  if (config.type == "circle") {
+  if (config.type == PathType::circle) {
     kind_ = Kind::kCircle;
     length_m_ = 2.0 * kPi * config.radius;
     duration_s_ = length_m_ / config.speed;
@@ -129,7 +129,7 @@ Path::Path(const PathConfig& config) : config_(config) {
     start_point_ = sample_circle(0.0).point;
     return;
   }
-  if (config.type == "figure8") {
+  if (config.type == PathType::figure8) {
     kind_ = Kind::kFigure8;
     // Lap length A * integral_0^2pi sqrt(cos^2 a + cos^2 2a) da. The integrand is smooth and
     // periodic, so the trapezoidal rule converges exponentially fast.

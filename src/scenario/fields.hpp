@@ -56,16 +56,6 @@ void fields(A& a, NeuralNetConfig& n) {
   a("zb", n.zb);
   a("initial_v_range", n.initial_v_range);
 }
-template <class A>
-void fields(A& a, DynamicControllerConfig& d) {
-  a("type", d.type);
-  a("k4", d.k4);
-  a("k4_computed_torque", d.k4_computed_torque);
-  a("lambda", d.lambda);
-  a("kv", d.kv);
-  a("torques", d.open_loop_torques);
-  a("network", d.network);
-}
 }  // namespace fleetform::control
 
 namespace fleetform::reference {
@@ -139,7 +129,7 @@ void fields(A& a, TimeSteps& t) {
 template <class A>
 void fields(A& a, Obstacle& o) {
   a("center", o.center);
-  a("radius", o.radius);
+  a("radius", o.radius_m);
 }
 template <class A>
 void fields(A& a, LandmarkField& f) {

@@ -10,6 +10,7 @@
 
 #include "fields.hpp"
 #include "fleetform/model/plant.hpp"
+#include "validate.hpp"
 #include "yaml_archive.hpp"
 
 namespace fleetform::scenario {
@@ -63,31 +64,8 @@ void TimeSteps::validate(ConfigErrors& errors) const {
 
 namespace {
 
-/// Reports validate() errors of a struct read from `node` at the place of each key.
-/// `already` holds (key, message) pairs reported for the defaults this struct inherited; such
-/// errors are not repeated for every robot that inherits them.
-template <class T>
-void report_validation(const T& value, const YAML::Node& node, const std::string& key_path,
-                       DiagnosticSink& sink, const ConfigErrors* already = nullptr) {
-  ConfigErrors errors;
-  value.validate(errors);
-  for (const ConfigError& e : errors) {
-    bool inherited = false;
-    if (already) {
-      for (const ConfigError& a : *already) {
-        if (a.key == e.key && a.message == e.message) inherited = true;
-      }
-    }
-    const YAML::Mark mark = node.IsDefined() ? locate(node, e.key) : YAML::Mark();
-    const bool key_in_node = node.IsDefined() && node.IsMap() && mark.pos != node.Mark().pos;
-    if (inherited && !key_in_node) continue;
-    sink.report(mark, key_path.empty() ? e.key : key_path + "." + e.key, e.message);
-  }
-}
-
 struct Defaults {
   model::RobotParams robot;
-  ConfigErrors robot_errors;
   ControlConfig control;
   YAML::Node nominal_node;  // control.nominal at the top level (overrides of the true params)
 };
@@ -133,45 +111,101 @@ RobotSpec read_robot_entry(YamlReader& reader, const Defaults& defaults, bool wi
   spec.control = defaults.control;
   reader("name", spec.name);
   reader("start", spec.start);
-  if (with_path) {
-    reader("path", spec.path);
-  }
+  if (with_path) reader("path", spec.path);
   fields(reader, spec.params);
   reader.skip("control");
   if (!reader.ok()) return spec;
-  report_validation(spec.params, reader.node(), reader.key_path(), reader.sink(),
-                    &defaults.robot_errors);
-  const YAML::Node control_node = child_of(reader.node(), "control");
-  read_control(control_node, reader.join("control"), reader.sink(), spec.control, spec.params,
-               defaults.nominal_node);
-  if (control_node.IsDefined() && control_node.IsMap()) {
-    const YAML::Node kin = child_of(control_node, "kinematic");
-    if (kin.IsDefined())
-      report_validation(spec.control.kinematic, kin, reader.join("control.kinematic"),
-                        reader.sink());
-    const YAML::Node dyn = child_of(control_node, "dynamic");
-    if (dyn.IsDefined())
-      report_validation(spec.control.dynamic, dyn, reader.join("control.dynamic"), reader.sink());
-  }
+  read_control(child_of(reader.node(), "control"), reader.join("control"), reader.sink(),
+               spec.control, spec.params, defaults.nominal_node);
   if (spec.path) {
     const YAML::Node path_node = child_of(reader.node(), "path");
-    // `path: {waypoints: [...], speed: ...}` without a type means a waypoint path (DESIGN.md
-    // section 6 writes it so); a hold without a centre holds the robot's start control point.
+    // `path: {waypoints: [...], speed: ...}` without a type means a waypoint path; a hold
+    // without a centre holds the robot's start control point.
     if (!child_of(path_node, "type").IsDefined() && !spec.path->waypoints.empty()) {
-      spec.path->type = "waypoints";
+      spec.path->type = reference::PathType::waypoints;
     }
-    if (spec.path->type == "hold" && !child_of(path_node, "center").IsDefined()) {
+    if (spec.path->type == reference::PathType::hold &&
+        !child_of(path_node, "center").IsDefined()) {
       model::RobotState start{spec.start.x(), spec.start.y(), spec.start.z(), 0.0, 0.0};
       spec.path->center = model::control_point(start, spec.params.lookahead);
     }
-    report_validation(*spec.path, path_node, reader.join("path"), reader.sink());
   }
   return spec;
 }
 
-void check(bool ok, const YAML::Node& node, const std::string& key, const std::string& message,
-           DiagnosticSink& sink) {
-  if (!ok) sink.report(node.IsDefined() ? node.Mark() : YAML::Mark(), key, message);
+/// `robot:` and `control:` at the top level: the defaults every robot entry starts from.
+Defaults read_defaults(YamlReader& top, const YAML::Node& root, DiagnosticSink& sink) {
+  Defaults defaults;
+  top("robot", defaults.robot);
+  top.skip("control");
+  const YAML::Node control_node = child_of(root, "control");
+  defaults.nominal_node = child_of(control_node, "nominal");
+  // kinematic/dynamic are read here once; the nominal overrides are applied per robot.
+  read_control(control_node, "control", sink, defaults.control, defaults.robot, YAML::Node());
+  return defaults;
+}
+
+std::optional<LeaderSpec> read_leader(YamlReader& top, const YAML::Node& root,
+                                      const Defaults& defaults, DiagnosticSink& sink) {
+  top.skip("leader");
+  const YAML::Node leader_node = child_of(root, "leader");
+  if (!leader_node.IsDefined() || leader_node.IsNull()) return std::nullopt;
+  YamlReader reader(leader_node, "leader", sink);
+  LeaderSpec leader;
+  reader("type", leader.type);
+  reader("slam", leader.slam);
+  leader.robot = read_robot_entry(reader, defaults, /*with_path=*/true);
+  reader.finish();
+  if (leader.robot.name.empty()) leader.robot.name = "leader";
+  return leader;
+}
+
+/// `followers:` or `robots:`: a list of robot entries, named `<prefix><n>` when unnamed.
+std::vector<RobotSpec> read_entries(YamlReader& top, const YAML::Node& root, const char* key,
+                                    bool with_path, const char* prefix, const Defaults& defaults,
+                                    DiagnosticSink& sink) {
+  std::vector<RobotSpec> out;
+  top.skip(key);
+  const YAML::Node list = child_of(root, key);
+  if (!list.IsDefined() || list.IsNull()) return out;
+  if (!list.IsSequence()) {
+    sink.report(list.Mark(), key, "expected a list of robot entries");
+    return out;
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string path = std::string(key) + "[" + std::to_string(i) + "]";
+    YamlReader reader(list[i], path, sink);
+    RobotSpec spec = read_robot_entry(reader, defaults, with_path);
+    reader.finish();
+    if (spec.name.empty()) spec.name = prefix + std::to_string(i + 1);
+    out.push_back(std::move(spec));
+  }
+  return out;
+}
+
+World read_world(YamlReader& top, const YAML::Node& root, DiagnosticSink& sink) {
+  World world;
+  top.skip("world");
+  const YAML::Node world_node = child_of(root, "world");
+  if (!world_node.IsDefined() || world_node.IsNull()) return world;
+  YamlReader reader(world_node, "world", sink);
+  reader("landmarks", world.landmarks);
+  reader("generate_landmarks", world.generate_landmarks);
+  reader.skip("obstacles");
+  const YAML::Node obstacles = child_of(world_node, "obstacles");
+  if (obstacles.IsDefined() && !obstacles.IsNull()) {
+    if (!obstacles.IsSequence()) {
+      sink.report(obstacles.Mark(), "world.obstacles", "expected a list of {center, radius}");
+    } else {
+      for (std::size_t i = 0; i < obstacles.size(); ++i) {
+        Obstacle o;
+        reader.read_into(obstacles[i], "world.obstacles[" + std::to_string(i) + "]", o);
+        world.obstacles.push_back(o);
+      }
+    }
+  }
+  reader.finish();
+  return world;
 }
 
 Scenario parse_checked(const std::string& yaml_text, DiagnosticSink& sink) {
@@ -195,143 +229,22 @@ Scenario parse_checked(const std::string& yaml_text, DiagnosticSink& sink) {
   top("duration", sc.duration);
   top("seed", sc.seed);
   top("dt", sc.dt);
-  report_validation(sc.dt, child_of(root, "dt"), "dt", sink);
-  check(std::isfinite(sc.duration) && sc.duration > 0.0, child_of(root, "duration"), "duration",
-        "must be > 0 s", sink);
-
-  Defaults defaults;
-  top("robot", defaults.robot);
-  {
-    defaults.robot.validate(defaults.robot_errors);
-    report_validation(defaults.robot, child_of(root, "robot"), "robot", sink);
-  }
-  top.skip("control");
-  const YAML::Node control_node = child_of(root, "control");
-  defaults.nominal_node = child_of(control_node, "nominal");
-  {
-    // Defaults: kinematic/dynamic read here once; the nominal overrides are applied per robot.
-    read_control(control_node, "control", sink, defaults.control, defaults.robot, YAML::Node());
-    report_validation(defaults.control.kinematic, child_of(control_node, "kinematic"),
-                      "control.kinematic", sink);
-    report_validation(defaults.control.dynamic, child_of(control_node, "dynamic"),
-                      "control.dynamic", sink);
-  }
+  const Defaults defaults = read_defaults(top, root, sink);
   sc.robot = defaults.robot;
   sc.control = defaults.control;
-
-  top.skip("leader");
-  const YAML::Node leader_node = child_of(root, "leader");
-  if (leader_node.IsDefined() && !leader_node.IsNull()) {
-    YamlReader reader(leader_node, "leader", sink);
-    LeaderSpec leader;
-    reader("type", leader.type);
-    reader("slam", leader.slam);
-    leader.robot = read_robot_entry(reader, defaults, /*with_path=*/true);
-    reader.finish();
-    if (leader.robot.name.empty()) leader.robot.name = "leader";
-    check(leader.type == "robot" || leader.type == "virtual", child_of(leader_node, "type"),
-          "leader.type", "must be 'robot' or 'virtual', got '" + leader.type + "'", sink);
-    report_validation(leader.slam, child_of(leader_node, "slam"), "leader.slam", sink);
-    check(!(leader.type == "virtual" && leader.slam.enabled), child_of(leader_node, "slam"),
-          "leader.slam.enabled", "a virtual leader has no body and cannot run SLAM", sink);
-    sc.leader = std::move(leader);
-  }
-
-  auto read_entries = [&](const char* key, std::vector<RobotSpec>& out, bool with_path,
-                          const char* prefix) {
-    top.skip(key);
-    const YAML::Node list = child_of(root, key);
-    if (!list.IsDefined() || list.IsNull()) return;
-    if (!list.IsSequence()) {
-      sink.report(list.Mark(), key, "expected a list of robot entries");
-      return;
-    }
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const std::string path = std::string(key) + "[" + std::to_string(i) + "]";
-      YamlReader reader(list[i], path, sink);
-      RobotSpec spec = read_robot_entry(reader, defaults, with_path);
-      reader.finish();
-      if (spec.name.empty()) spec.name = prefix + std::to_string(i + 1);
-      out.push_back(std::move(spec));
-    }
-  };
-  read_entries("followers", sc.followers, /*with_path=*/false, "follower");
-  read_entries("robots", sc.robots, /*with_path=*/true, "robot");
-
+  sc.leader = read_leader(top, root, defaults, sink);
+  sc.followers = read_entries(top, root, "followers", false, "follower", defaults, sink);
+  sc.robots = read_entries(top, root, "robots", true, "robot", defaults, sink);
   top("formation", sc.formation);
-  report_validation(sc.formation, child_of(root, "formation"), "formation", sink);
   top("squads", sc.squads);
-  top.skip("world");
-  const YAML::Node world_node = child_of(root, "world");
-  if (world_node.IsDefined() && !world_node.IsNull()) {
-    YamlReader world(world_node, "world", sink);
-    world("landmarks", sc.world.landmarks);
-    world("generate_landmarks", sc.world.generate_landmarks);
-    world.skip("obstacles");
-    const YAML::Node obstacles = child_of(world_node, "obstacles");
-    if (obstacles.IsDefined() && !obstacles.IsNull()) {
-      if (!obstacles.IsSequence()) {
-        sink.report(obstacles.Mark(), "world.obstacles", "expected a list of {center, radius}");
-      } else {
-        for (std::size_t i = 0; i < obstacles.size(); ++i) {
-          Obstacle o;
-          const std::string path = "world.obstacles[" + std::to_string(i) + "]";
-          world.read_into(obstacles[i], path, o);
-          check(std::isfinite(o.radius) && o.radius > 0.0, child_of(obstacles[i], "radius"),
-                path + ".radius", "must be > 0 m", sink);
-          sc.world.obstacles.push_back(o);
-        }
-      }
-    }
-    world.finish();
-    const LandmarkField& g = sc.world.generate_landmarks;
-    const YAML::Node gen = child_of(world_node, "generate_landmarks");
-    check(g.count >= 0, child_of(gen, "count"), "world.generate_landmarks.count", "must be >= 0",
-          sink);
-    if (g.count > 0) {
-      check((g.max_corner.array() > g.min_corner.array()).all(), gen, "world.generate_landmarks",
-            "max_corner must exceed min_corner in x and y", sink);
-      check(g.min_separation >= 0.0, child_of(gen, "min_separation"),
-            "world.generate_landmarks.min_separation", "must be >= 0 m", sink);
-    }
-  }
+  sc.world = read_world(top, root, sink);
   top("output", sc.output);
-
-  // Cross-field checks.
-  const YAML::Node squads_node = child_of(root, "squads");
-  check(sc.squads.count >= 1, child_of(squads_node, "count"), "squads.count", "must be >= 1", sink);
-  check(sc.squads.columns >= 1, child_of(squads_node, "columns"), "squads.columns", "must be >= 1",
-        sink);
-  if (!sc.followers.empty()) {
-    check(sc.leader.has_value(), child_of(root, "followers"), "followers",
-          "followers need a leader (add a `leader:` section; `type: virtual` for a point)", sink);
-    ConfigErrors geometry;
-    const bool leader_has_body = sc.leader && sc.leader->type == "robot";
-    formation::validate_geometry(
-        sc.formation, static_cast<int>(sc.followers.size()), sc.robot.body_radius,
-        sc.robot.lookahead, leader_has_body ? sc.leader->robot.params.body_radius : 0.0, geometry);
-    for (const ConfigError& e : geometry) {
-      const YAML::Node fnode = child_of(root, "formation");
-      sink.report(fnode.IsDefined() ? locate(fnode, e.key) : root.Mark(), "formation." + e.key,
-                  e.message);
-    }
-  }
-  if (sc.leader && sc.leader->slam.enabled) {
-    check(!sc.world.landmarks.empty() || sc.world.generate_landmarks.count > 0,
-          child_of(leader_node, "slam"), "leader.slam.enabled",
-          "SLAM needs landmarks: give world.landmarks or world.generate_landmarks", sink);
-    const int total =
-        static_cast<int>(sc.world.landmarks.size()) + sc.world.generate_landmarks.count;
-    check(total <= sc.leader->slam.max_landmarks, child_of(leader_node, "slam"),
-          "leader.slam.max_landmarks",
-          "is smaller than the number of landmarks in the world (" + std::to_string(total) + ")",
-          sink);
-  }
-  if (sc.squads.count > 1) {
-    check(sc.leader.has_value(), squads_node, "squads",
-          "squads copy a formation: it needs a leader", sink);
-  }
   top.finish();
+
+  // The values are read: the same checks as for a scenario built in code, placed in the file.
+  for (const ConfigError& e : validation_errors(sc)) {
+    sink.report(locate(root, e.key), e.key, e.message);
+  }
   return sc;
 }
 

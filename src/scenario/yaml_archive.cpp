@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 namespace fleetform::scenario {
@@ -21,26 +22,6 @@ std::string type_name(const YAML::Node& node) {
     default:
       return "an undefined value";
   }
-}
-
-void type_error(const YAML::Node& node, const std::string& key, DiagnosticSink& sink,
-                const std::string& expected) {
-  sink.report(node.Mark(), key, "expected " + expected + ", got " + type_name(node));
-}
-
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
 }
 
 bool parse_double(const std::string& text, double& out) {
@@ -64,6 +45,18 @@ bool parse_double(const std::string& text, double& out) {
   return result.ec == std::errc() && result.ptr == end && begin != end;
 }
 
+}  // namespace
+
+void report_type_error(const YAML::Node& node, const std::string& key, DiagnosticSink& sink,
+                       const std::string& expected) {
+  sink.report(node.Mark(), key, "expected " + expected + ", got " + type_name(node));
+}
+
+namespace {
+void type_error(const YAML::Node& node, const std::string& key, DiagnosticSink& sink,
+                const std::string& expected) {
+  report_type_error(node, key, sink, expected);
+}
 }  // namespace
 
 void DiagnosticSink::report(const YAML::Mark& mark, const std::string& key,
@@ -181,12 +174,134 @@ void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& 
   if (sink.diagnostics().size() == before) out = std::move(points);
 }
 
+namespace {
+
+using control::ControllerParams;
+
+/// Same kind of value (for keeping an inherited value when the controller type changes).
+bool same_kind(const ControllerParams& a, const ControllerParams& b) {
+  if (a.is_number() || b.is_number()) return a.is_number() && b.is_number();
+  if (a.is_array()) return b.is_array() && a.size() == b.size();
+  return a.type() == b.type();
+}
+
+/// `base` with the values of `inherited` for every key both have with the same kind.
+ControllerParams merged(ControllerParams base, const ControllerParams& inherited) {
+  for (auto& [key, value] : base.items()) {
+    const auto it = inherited.find(key);
+    if (it == inherited.end()) continue;
+    if (value.is_object()) {
+      if (it->is_object()) value = merged(value, *it);
+    } else if (same_kind(value, *it)) {
+      value = *it;
+    }
+  }
+  return base;
+}
+
+void unknown_param_key(const YAML::Node& key_node, const std::string& path,
+                       const ControllerParams& known, bool with_type, DiagnosticSink& sink) {
+  std::vector<std::string> candidates;
+  for (const auto& [k, v] : known.items()) candidates.push_back(k);
+  if (with_type) candidates.push_back("type");
+  const std::string key = key_node.Scalar();
+  std::string message = "unknown key '" + key + "' for this controller";
+  const std::string hint = closest_spelling(key, candidates);
+  if (!hint.empty()) message += " (did you mean '" + hint + "'?)";
+  sink.report(key_node.Mark(), path, message);
+}
+
+/// Reads `node` with the kind of the value already in `value` (its default).
+void read_param(const YAML::Node& node, const std::string& key, DiagnosticSink& sink,
+                ControllerParams& value) {
+  if (value.is_object()) {
+    if (!node.IsMap()) {
+      type_error(node, key, sink, "a map of keys");
+      return;
+    }
+    for (const auto& entry : node) {
+      const std::string k = entry.first.Scalar();
+      const std::string path = key + "." + k;
+      if (!value.contains(k)) {
+        unknown_param_key(entry.first, path, value, false, sink);
+        continue;
+      }
+      if (entry.second.IsNull()) continue;
+      read_param(entry.second, path, sink, value[k]);
+    }
+  } else if (value.is_boolean()) {
+    bool b = value.get<bool>();
+    read_value(node, key, sink, b);
+    value = b;
+  } else if (value.is_number_integer()) {
+    int i = value.get<int>();
+    read_value(node, key, sink, i);
+    value = i;
+  } else if (value.is_number()) {
+    double d = value.get<double>();
+    read_value(node, key, sink, d);
+    value = d;
+  } else if (value.is_string()) {
+    std::string s = value.get<std::string>();
+    read_value(node, key, sink, s);
+    value = s;
+  } else if (value.is_array()) {
+    const std::size_t n = value.size();
+    if (!node.IsSequence() || node.size() != n) {
+      type_error(node, key, sink, "a list of " + std::to_string(n) + " numbers");
+      return;
+    }
+    ControllerParams list = ControllerParams::array();
+    const std::size_t before = sink.diagnostics().size();
+    for (std::size_t i = 0; i < n; ++i) {
+      double x = 0.0;
+      read_value(node[i], key + "[" + std::to_string(i) + "]", sink, x);
+      list.push_back(x);
+    }
+    if (sink.diagnostics().size() == before) value = std::move(list);
+  }
+}
+
+}  // namespace
+
 void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& sink,
-                formation::ReferenceMode& out) {
-  std::string text;
-  if (node.IsScalar()) text = node.Scalar();
-  if (!node.IsScalar() || !formation::parse_reference_mode(text, out)) {
-    type_error(node, key, sink, "'direct' or 'virtual_point'");
+                control::DynamicControllerConfig& out) {
+  if (!node.IsMap()) {
+    type_error(node, key, sink, "a map of keys");
+    return;
+  }
+  const YAML::Node& map = node;
+  const YAML::Node type_node = map["type"];
+  if (type_node.IsDefined() && !type_node.IsNull()) {
+    std::string type = out.type;
+    read_value(type_node, key + ".type", sink, type);
+    if (type != out.type) {
+      const control::ControllerDefinition* definition = control::find_controller(type);
+      if (!definition) {
+        std::string names;
+        for (const std::string& name : control::controller_names()) {
+          names += (names.empty() ? "" : ", ") + name;
+        }
+        std::string message = "unknown dynamic controller '" + type + "'; valid: " + names;
+        const std::string hint = closest_spelling(type, control::controller_names());
+        if (!hint.empty()) message += " (did you mean '" + hint + "'?)";
+        sink.report(type_node.Mark(), key + ".type", message);
+        return;
+      }
+      out.params = merged(definition->defaults, out.params);
+      out.type = type;
+    }
+  }
+  for (const auto& entry : node) {
+    const std::string k = entry.first.Scalar();
+    if (k == "type") continue;
+    const std::string path = key + "." + k;
+    if (!out.params.contains(k)) {
+      unknown_param_key(entry.first, path, out.params, true, sink);
+      continue;
+    }
+    if (entry.second.IsNull()) continue;
+    read_param(entry.second, path, sink, out.params[k]);
   }
 }
 
@@ -204,15 +319,8 @@ void YamlReader::finish() {
   for (const auto& entry : node_) {
     const std::string key = entry.first.Scalar();
     if (known_.count(key)) continue;
-    std::string best;
-    std::size_t best_distance = 3;  // suggest only close spellings
-    for (const std::string& candidate : known_) {
-      const std::size_t d = edit_distance(key, candidate);
-      if (d < best_distance) {
-        best_distance = d;
-        best = candidate;
-      }
-    }
+    const std::string best =
+        closest_spelling(key, std::vector<std::string>(known_.begin(), known_.end()));
     std::string message = "unknown key '" + key + "'";
     if (!best.empty()) message += " (did you mean '" + best + "'?)";
     sink_.report(entry.first.Mark(), join(key), message);
@@ -234,6 +342,40 @@ void YamlWriter::write(double value) {
   out_ << format_double(value);
 }
 
+void YamlWriter::write(const control::DynamicControllerConfig& value) {
+  out_ << YAML::BeginMap << YAML::Key << "type" << YAML::Value << value.type;
+  for (const auto& [key, param] : value.params.items()) {
+    out_ << YAML::Key << key << YAML::Value;
+    write_param(param);
+  }
+  out_ << YAML::EndMap;
+}
+
+void YamlWriter::write_param(const control::ControllerParams& value) {
+  if (value.is_object()) {
+    out_ << YAML::BeginMap;
+    for (const auto& [key, item] : value.items()) {
+      out_ << YAML::Key << key << YAML::Value;
+      write_param(item);
+    }
+    out_ << YAML::EndMap;
+  } else if (value.is_array()) {
+    out_ << YAML::Flow << YAML::BeginSeq;
+    for (const auto& item : value) write_param(item);
+    out_ << YAML::EndSeq;
+  } else if (value.is_boolean()) {
+    out_ << value.get<bool>();
+  } else if (value.is_number_integer()) {
+    out_ << value.get<long long>();
+  } else if (value.is_number()) {
+    out_ << format_double(value.get<double>());
+  } else if (value.is_string()) {
+    out_ << value.get<std::string>();
+  } else {
+    out_ << YAML::Null;
+  }
+}
+
 void YamlWriter::write(const Vec2& value) {
   out_ << YAML::Flow << YAML::BeginSeq << format_double(value.x()) << format_double(value.y())
        << YAML::EndSeq;
@@ -251,25 +393,45 @@ void YamlWriter::write(const std::vector<Vec2>& value) {
 }
 
 YAML::Mark locate(const YAML::Node& map, const std::string& dotted_key) {
-  YAML::Node current = map;
+  // Walks "a.b[2].c" from `map`; stops at the deepest part that exists, so a problem with a key
+  // the file does not hold (a default) is placed at the map that would hold it.
+  // Note: a YAML::Node assigned with `=` overwrites the node it refers to; reset() rebinds it.
+  YAML::Node current;
+  current.reset(map);
   YAML::Mark mark = map.Mark();
   std::size_t start = 0;
   while (start <= dotted_key.size() && current.IsMap()) {
     const std::size_t dot = dotted_key.find('.', start);
-    const std::string part =
+    std::string part =
         dotted_key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    long long index = -1;
+    const std::size_t bracket = part.find('[');
+    if (bracket != std::string::npos && part.back() == ']') {
+      index = std::atoll(part.c_str() + bracket + 1);
+      part.resize(bracket);
+    }
     const YAML::Node& const_current = current;
-    const YAML::Node child = const_current[part];
+    YAML::Node child;
+    child.reset(const_current[part]);
     if (!child.IsDefined()) break;
+    const bool last = dot == std::string::npos;
     // Point at the key itself when it is the last part (values of maps have no useful mark).
     for (const auto& entry : current) {
       if (entry.first.Scalar() == part) {
-        mark = dot == std::string::npos ? entry.second.Mark() : entry.first.Mark();
+        mark = last && index < 0 ? entry.second.Mark() : entry.first.Mark();
         break;
       }
     }
-    if (dot == std::string::npos) break;
-    current = child;
+    if (index >= 0) {
+      if (!child.IsSequence() || index >= static_cast<long long>(child.size())) break;
+      const YAML::Node& const_child = child;
+      YAML::Node item;
+      item.reset(const_child[static_cast<std::size_t>(index)]);
+      mark = item.Mark();
+      child.reset(item);
+    }
+    if (last) break;
+    current.reset(child);
     start = dot + 1;
   }
   return mark;

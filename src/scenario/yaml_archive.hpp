@@ -10,7 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "fleetform/common/named_enum.hpp"
 #include "fleetform/common/types.hpp"
+#include "fleetform/control/dynamic_controller.hpp"
 #include "fleetform/formation/formation_config.hpp"
 #include "fleetform/scenario/scenario.hpp"
 
@@ -45,8 +47,22 @@ void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& 
 void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& sink,
                 std::vector<Vec2>& out);
 
+/// Reports "expected <expected>, got <what the node holds>" at the node.
+void report_type_error(const YAML::Node& node, const std::string& key, DiagnosticSink& sink,
+                       const std::string& expected);
+
+template <NamedEnum E>
+void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& sink, E& out) {
+  if (!node.IsScalar() || !parse_enum(node.Scalar(), out)) {
+    report_type_error(node, key, sink, enum_choices<E>());
+  }
+}
+
+/// `control.dynamic`: `type` first (a new type starts from that controller's defaults, keeping
+/// inherited values of keys it shares with the old one), then the controller's own keys, each read
+/// with the kind of its default; keys the controller does not define are reported.
 void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& sink,
-                formation::ReferenceMode& out);
+                control::DynamicControllerConfig& out);
 
 template <class T>
 concept HasFields = requires(YamlReader& reader, T& value) {
@@ -128,7 +144,12 @@ class YamlWriter {
   void write(const Vec2& value);
   void write(const Vec3& value);
   void write(const std::vector<Vec2>& value);
-  void write(formation::ReferenceMode value) { out_ << std::string(formation::to_string(value)); }
+  template <NamedEnum E>
+  void write(E value) {
+    out_ << std::string(to_string(value));
+  }
+  void write(const control::DynamicControllerConfig& value);
+  void write_param(const control::ControllerParams& value);
   template <class T>
   void write(const std::optional<T>& value) {
     if (value) {

@@ -6,20 +6,6 @@
 
 namespace fleetform::sim {
 
-const char* role_name(Role role) {
-  switch (role) {
-    case Role::robot:
-      return "robot";
-    case Role::leader:
-      return "leader";
-    case Role::virtual_leader:
-      return "virtual_leader";
-    case Role::follower:
-      return "follower";
-  }
-  return "robot";
-}
-
 namespace {
 
 reference::PathConfig shifted(reference::PathConfig path, const Vec2& offset) {
@@ -39,7 +25,7 @@ RobotRuntime make_robot(const scenario::RobotSpec& spec, Role role, int group, c
                               spec.start.z(), 0.0, 0.0};
   r.estimate = r.state;
   r.kinematic = spec.control.kinematic;
-  r.controller_type = spec.control.dynamic.type;
+  r.controller_name = spec.control.dynamic.type;
   if (spec.path) r.path.emplace(shifted(*spec.path, offset));
   if (role != Role::virtual_leader) {
     control::ControllerModel model;
@@ -49,7 +35,7 @@ RobotRuntime make_robot(const scenario::RobotSpec& spec, Role role, int group, c
     model.nominal = spec.control.nominal;
     const std::uint64_t robot_seed = Rng::derive_seed(seed, 2 * static_cast<std::uint64_t>(index));
     r.controller = control::make_controller(spec.control.dynamic, model, robot_seed);
-    r.ideal_kinematic = spec.control.dynamic.type == "kinematic";
+    r.ideal_kinematic = r.controller->sets_velocity();
     Rng phase_rng(Rng::derive_seed(seed, 2 * static_cast<std::uint64_t>(index) + 1));
     const double forward = phase_rng.uniform(0.0, 2.0 * kPi);
     r.phases = model::DisturbancePhases(forward, phase_rng.uniform(0.0, 2.0 * kPi));
@@ -89,11 +75,13 @@ Fleet build_fleet(const scenario::Scenario& sc) {
       const Vec2 offset(column * sc.squads.offset.x(), row * sc.squads.offset.y());
       Group group;
       group.leader = index;
-      const Role leader_role = sc.leader->type == "virtual" ? Role::virtual_leader : Role::leader;
+      const Role leader_role = sc.leader->type == scenario::LeaderType::virtual_point
+                                   ? Role::virtual_leader
+                                   : Role::leader;
       scenario::RobotSpec leader_spec = sc.leader->robot;
       if (!leader_spec.path) {
         reference::PathConfig hold;
-        hold.type = "hold";
+        hold.type = reference::PathType::hold;
         model::RobotState start{leader_spec.start.x(), leader_spec.start.y(), leader_spec.start.z(),
                                 0.0, 0.0};
         hold.center = leader_role == Role::virtual_leader
@@ -101,7 +89,7 @@ Fleet build_fleet(const scenario::Scenario& sc) {
                           : model::control_point(start, leader_spec.params.lookahead);
         leader_spec.path = hold;
       }
-      if (sc.squads.count > 1) leader_spec.name += "-" + std::to_string(squad + 1);
+      if (sc.squads.count > 1) leader_spec.name.append("-").append(std::to_string(squad + 1));
       fleet.robots.push_back(make_robot(leader_spec, leader_role, squad, offset, sc.seed, index++));
       if (leader_role == Role::virtual_leader) {
         RobotRuntime& leader = fleet.robots.back();
@@ -111,7 +99,7 @@ Fleet build_fleet(const scenario::Scenario& sc) {
       }
       for (const scenario::RobotSpec& spec : sc.followers) {
         scenario::RobotSpec follower = spec;
-        if (sc.squads.count > 1) follower.name += "-" + std::to_string(squad + 1);
+        if (sc.squads.count > 1) follower.name.append("-").append(std::to_string(squad + 1));
         group.followers.push_back(index);
         fleet.robots.push_back(
             make_robot(follower, Role::follower, squad, offset, sc.seed, index++));

@@ -12,11 +12,9 @@
 #include "fleetform/model/plant.hpp"
 #include "fleetform/reference/path.hpp"
 #include "fleetform/scenario/scenario.hpp"
+#include "fleetform/sim/simulation.hpp"
 
 namespace fleetform::sim {
-
-enum class Role { robot, leader, virtual_leader, follower };
-const char* role_name(Role role);
 
 struct RobotRuntime {
   std::string name;
@@ -27,15 +25,15 @@ struct RobotRuntime {
   model::RobotState state;     // truth
   model::RobotState estimate;  // what the robot's controller believes (SLAM leader: EKF pose)
   control::KinematicLawConfig kinematic;
-  std::string controller_type;
+  std::string controller_name;  // the dynamic controller's type, or what set_controller named it
   std::unique_ptr<control::DynamicController> controller;
   std::optional<reference::Path> path;
   reference::Reference reference;  // desired motion of P at the current tick
   Vec2 torques = Vec2::Zero();     // applied (saturated) wheel torques
-  bool ideal_kinematic = false;    // `kinematic` controller: v = v_c instantly
+  bool ideal_kinematic = false;    // kinematic-level controller: v = v_c instantly
   Vec2 velocity_command = Vec2::Zero();
   bool saturated = false;
-  // Followers: reference generation state (DESIGN.md section 4).
+  // Followers: reference generation state (docs/design.md §4).
   Vec2 virtual_point = Vec2::Zero();
   Vec2 previous_desired_velocity = Vec2::Zero();
   Vec2 filtered_acceleration = Vec2::Zero();

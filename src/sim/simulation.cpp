@@ -1,40 +1,33 @@
-// The simulation loop: it only wires the stages of DESIGN.md section 1 together.
+// The simulation engine: it only wires the stages of docs/design.md §1 together, in memory.
 #include "fleetform/sim/simulation.hpp"
-
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <fstream>
 #include <limits>
+#include <mutex>
+#include <stdexcept>
 
 #include "fleet.hpp"
 #include "fleetform/formation/fields.hpp"
 #include "fleetform/formation/neighbor_grid.hpp"
 #include "fleetform/model/plant.hpp"
-#include "fleetform/plot/plot.hpp"
 #include "fleetform/slam/ekf_slam.hpp"
 #include "fleetform/slam/sensors.hpp"
-#include "progress.hpp"
-#include "recorder.hpp"
+#include "metrics_recorder.hpp"
 
 namespace fleetform::sim {
 namespace {
 
 /// Time constant of the filter that turns the follower's field velocity into p_d'' (s). The field
 /// has no analytic time derivative (it depends on every neighbour's motion), so p_d'' is a
-/// first-order filtered difference -- never a raw one (DESIGN.md section 3).
+/// first-order filtered difference -- never a raw one (docs/design.md §4).
 constexpr double kAccelerationFilter_s = 0.05;
+
+/// Speeds beyond this are treated as divergence (m/s, rad/s): no robot of this kind moves so.
+constexpr double kAbsurdSpeed = 1e6;
 
 bool finite(const Vec2& v) {
   return std::isfinite(v.x()) && std::isfinite(v.y());
-}
-
-void stop_diverged(RunResult& result, double t, const RobotRuntime& r, const char* what) {
-  result.diverged = true;
-  result.message = "simulation diverged at t = " + std::to_string(t) + " s: robot '" + r.name +
-                   "' " + what + " (controller " + r.controller_type + ")";
 }
 
 struct SlamRuntime {
@@ -50,109 +43,93 @@ struct SlamRuntime {
   int observed_count = 0;
 };
 
-class Simulation {
- public:
-  Simulation(const scenario::Scenario& sc, const RunOptions& options)
-      : sc_(sc),
-        options_(options),
-        fleet_(build_fleet(sc)),
-        noise_rng_(Rng::derive_seed(sc.seed, 1u << 20)) {
-    const std::size_t n = fleet_.robots.size();
-    control_points_.resize(n);
-    axles_.resize(n);
-    body_radii_.resize(n);
-    pair_repulsive_.resize(n);
-    obstacles_.reserve(sc.world.obstacles.size());
-    for (const scenario::Obstacle& o : sc.world.obstacles)
-      obstacles_.push_back({o.center, o.radius});
-    double max_lookahead = 0.0;
+}  // namespace
+
+struct Simulation::Impl {
+  scenario::Scenario sc;
+  Fleet fleet;
+  Rng noise_rng;
+  SlamRuntime slam;
+  std::vector<Vec2> control_points, axles;
+  std::vector<double> body_radii;
+  std::vector<std::uint8_t> pair_repulsive;
+  std::vector<formation::CircleObstacle> obstacles;
+  double max_lookahead = 0.0;
+  formation::NeighborGrid grid;
+  long long substeps = 1;
+  long long log_every = 1;
+  long long total_ticks = 0;
+  std::unique_ptr<MetricsRecorder> recorder;
+
+  // Progress of the run.
+  long long tick = 0;
+  bool started = false;
+  Status status = Status::running;
+  std::string stop_reason;
+  double wall_time_s = 0.0;
+  std::vector<Observer*> observers;
+  std::atomic<bool> stop_requested{false};
+  std::mutex stop_mutex;
+  std::string requested_reason;
+
+  // robots(): refreshed lazily when the state changed since the last call.
+  mutable std::vector<RobotView> views;
+  mutable long long views_version = -1;
+  long long version = 0;
+
+  explicit Impl(scenario::Scenario scenario)
+      : sc(std::move(scenario)),
+        fleet(build_fleet(sc)),
+        noise_rng(Rng::derive_seed(sc.seed, 1u << 20)) {
+    const std::size_t n = fleet.robots.size();
+    control_points.resize(n);
+    axles.resize(n);
+    body_radii.resize(n);
+    pair_repulsive.resize(n);
+    obstacles = sc.world.obstacles;
     for (std::size_t i = 0; i < n; ++i) {
-      const RobotRuntime& r = fleet_.robots[i];
-      body_radii_[i] = r.body_radius_m();
-      pair_repulsive_[i] = r.role == Role::follower ? 1 : 0;
+      const RobotRuntime& r = fleet.robots[i];
+      body_radii[i] = r.body_radius_m();
+      pair_repulsive[i] = r.role == Role::follower ? 1 : 0;
       max_lookahead = std::max(max_lookahead, r.params.lookahead);
     }
-    max_lookahead_ = max_lookahead;
-    grid_.set_cell_size(sc.formation.sensing_range);
-    grid_.reserve(n);
-    substeps_ = std::lround(sc.dt.control / sc.dt.physics);
-    log_every_ = std::lround(sc.dt.log / sc.dt.control);
+    grid.set_cell_size(sc.formation.sensing_range);
+    grid.reserve(n);
+    substeps = std::lround(sc.dt.control / sc.dt.physics);
+    log_every = std::lround(sc.dt.log / sc.dt.control);
+    total_ticks = std::llround(sc.duration / sc.dt.control);
     setup_slam();
     setup_slots();
+    recorder = std::make_unique<MetricsRecorder>(sc, fleet);
+    views.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const RobotRuntime& r = fleet.robots[i];
+      RobotView& v = views[i];
+      v.name = r.name;
+      v.role = r.role;
+      v.group = r.group;
+      v.controller = r.has_body() ? r.controller_name : "none";
+      v.body_radius_m = r.body_radius_m();
+      v.lookahead_m = r.params.lookahead;
+    }
+    control_stage(0.0);  // a divergence here leaves status = diverged
   }
 
-  RunResult run() {
-    std::filesystem::create_directories(options_.output_dir);
-    remove_previous_outputs();
-    {
-      std::ofstream yaml(options_.output_dir / "scenario.yaml", std::ios::binary);
-      yaml << scenario::to_yaml(sc_);
-    }
-    write_fleet_csv();
-    Recorder recorder(sc_, fleet_, options_.output_dir, slam_.filter != nullptr);
-    const auto wall_start = std::chrono::steady_clock::now();
-    const long long ticks = std::llround(sc_.duration / sc_.dt.control);
-    Progress progress(ticks, options_.progress && !options_.quiet && isatty(2));
-    RunResult result;
-    double t = 0.0;
-    long long k = 0;
-    for (; k <= ticks; ++k) {
-      t = k * sc_.dt.control;
-      if (!control_tick(t, result)) break;
-      if (k % log_every_ == 0) recorder.log(t, fleet_, slam_view());
-      if (k == ticks) break;
-      recorder.control_tick(fleet_);
-      physics(t);
-      if (!check_finite(t + sc_.dt.control, result)) break;
-      estimate(k + 1);
-      progress.update(k + 1);
-    }
-    progress.done();
-    result.stopped_at_s = t;
-    result.metrics = recorder.finish(t, fleet_, slam_view());
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    result.metrics["wall_time_s"] = wall;
-    if (result.diverged) {
-      result.metrics["diverged"] = true;
-      result.metrics["divergence"] = result.message;
-    }
-    {
-      std::ofstream json(options_.output_dir / "metrics.json", std::ios::binary);
-      json << result.metrics.dump(2) << "\n";
-    }
-    if (options_.figures && (sc_.output.plots || sc_.output.replay) && sc_.output.robots_csv) {
-      const plot::RunData run = plot::load_run(options_.output_dir);  // read once for both
-      if (sc_.output.plots) plot::render_figures(run);
-      if (sc_.output.replay) plot::write_replay(run);
-    }
-    return result;
-  }
+  double t() const { return tick * sc.dt.control; }
 
- private:
-  /// A folder reused for another run must not keep files this run does not write (e.g. the
-  /// slam.csv of an earlier SLAM run): only fleetform's own file names are removed.
-  void remove_previous_outputs() {
-    const std::filesystem::path& dir = options_.output_dir;
-    for (const char* name : {"scenario.yaml", "robots.csv", "fleet.csv", "nn.csv", "formation.csv",
-                             "slam.csv", "landmarks.csv", "metrics.json", "replay.html"}) {
-      std::filesystem::remove(dir / name);
-    }
-    if (std::filesystem::is_directory(dir / "plots")) {
-      for (const auto& entry : std::filesystem::directory_iterator(dir / "plots")) {
-        const auto ext = entry.path().extension();
-        if (ext == ".png" || ext == ".svg") std::filesystem::remove(entry.path());
-      }
-    }
+  void diverge(double t_s, const RobotRuntime& r, const char* what) {
+    status = Status::diverged;
+    stop_reason = "simulation diverged at t = " + std::to_string(t_s) + " s: robot '" + r.name +
+                  "' " + what + " (controller " + r.controller_name + ")";
   }
 
   void setup_slam() {
-    if (!sc_.leader || !sc_.leader->slam.enabled) return;
-    slam_.config = sc_.leader->slam;
-    slam_.landmarks = sc_.world.landmarks;
-    const scenario::LandmarkField& g = sc_.world.generate_landmarks;
+    if (!sc.leader || !sc.leader->slam.enabled) return;
+    slam.config = sc.leader->slam;
+    slam.landmarks = sc.world.landmarks;
+    const scenario::LandmarkField& g = sc.world.generate_landmarks;
     if (g.count > 0) {
-      Rng landmark_rng(Rng::derive_seed(sc_.seed, 1u << 21));
+      Rng landmark_rng(Rng::derive_seed(sc.seed, 1u << 21));
       const std::vector<Vec2> generated = slam::generate_landmarks(
           g.count, g.min_corner, g.max_corner, g.min_separation, landmark_rng);
       if (static_cast<int>(generated.size()) < g.count) {
@@ -160,101 +137,89 @@ class Simulation {
             "world.generate_landmarks: only " + std::to_string(generated.size()) + " of " +
             std::to_string(g.count) + " landmarks fit the rectangle at that min_separation");
       }
-      slam_.landmarks.insert(slam_.landmarks.end(), generated.begin(), generated.end());
+      slam.landmarks.insert(slam.landmarks.end(), generated.begin(), generated.end());
     }
-    slam_.observations.reserve(slam_.landmarks.size());
-    slam_.observed.assign(slam_.landmarks.size(), 0);
-    slam_.rng = Rng(Rng::derive_seed(sc_.seed, 1u << 22));
-    slam_.leader = fleet_.groups.front().leader;  // squads share one SLAM leader: the first
-    const RobotRuntime& leader = fleet_.robots[slam_.leader];
-    slam_.filter =
-        std::make_unique<slam::EkfSlam>(slam_.config, leader.params.half_track,
+    slam.observations.reserve(slam.landmarks.size());
+    slam.observed.assign(slam.landmarks.size(), 0);
+    slam.rng = Rng(Rng::derive_seed(sc.seed, 1u << 22));
+    slam.leader = fleet.groups.front().leader;  // squads share one SLAM leader: the first
+    const RobotRuntime& leader = fleet.robots[slam.leader];
+    slam.filter =
+        std::make_unique<slam::EkfSlam>(slam.config, leader.params.half_track,
                                         Vec3(leader.state.x, leader.state.y, leader.state.theta));
-    slam_.ticks_per_scan =
-        std::max<long long>(1, std::llround(1.0 / (slam_.config.sensor.rate * sc_.dt.control)));
+    slam.ticks_per_scan =
+        std::max<long long>(1, std::llround(1.0 / (slam.config.sensor.rate * sc.dt.control)));
     // First scan at t = 0 so the map starts from the initial view.
     scan();
   }
 
   void setup_slots() {
-    if (!sc_.formation.fixed_orientation) return;
-    for (const Group& g : fleet_.groups) {
+    if (!sc.formation.fixed_orientation) return;
+    for (const Group& g : fleet.groups) {
       std::vector<Vec2> points;
-      for (int f : g.followers) points.push_back(fleet_.robots[f].control_point());
+      for (int f : g.followers) points.push_back(fleet.robots[f].control_point());
       std::vector<int> slots(points.size());
-      const RobotRuntime& leader = fleet_.robots[g.leader];
+      const RobotRuntime& leader = fleet.robots[g.leader];
       formation::assign_slots(points, leader.control_point(), g.target_radius_m,
-                              sc_.formation.orientation, slots);
+                              sc.formation.orientation, slots);
       for (std::size_t k = 0; k < g.followers.size(); ++k)
-        fleet_.robots[g.followers[k]].slot = slots[k];
+        fleet.robots[g.followers[k]].slot = slots[k];
     }
   }
 
   std::optional<SlamView> slam_view() const {
-    if (!slam_.filter) return std::nullopt;
-    return SlamView{slam_.filter.get(), &fleet_.robots[slam_.leader], slam_.landmarks,
-                    slam_.observed_count};
-  }
-
-  void write_fleet_csv() {
-    io::CsvWriter csv(options_.output_dir / "fleet.csv",
-                      "robot,name,role,group,body_radius_m,lookahead_m,controller");
-    for (std::size_t i = 0; i < fleet_.robots.size(); ++i) {
-      const RobotRuntime& r = fleet_.robots[i];
-      csv.field(static_cast<int>(i)).field(r.name).field(role_name(r.role)).field(r.group);
-      csv.field(r.body_radius_m()).field(r.params.lookahead);
-      csv.field(r.has_body() ? std::string_view(r.controller_type) : std::string_view("none"));
-      csv.end_row();
-    }
+    if (!slam.filter) return std::nullopt;
+    return SlamView{slam.filter.get(), &fleet.robots[slam.leader], slam.landmarks,
+                    slam.observed_count};
   }
 
   /// Sense + estimate + reference + track + actuate at time t. False if the run must stop.
-  bool control_tick(double t, RunResult& result) {
-    for (RobotRuntime& r : fleet_.robots) {
-      if (r.role == Role::virtual_leader) update_virtual_leader(r, t);
+  bool control_stage(double t_s) {
+    for (RobotRuntime& r : fleet.robots) {
+      if (r.role == Role::virtual_leader) update_virtual_leader(r, t_s);
     }
-    for (std::size_t i = 0; i < fleet_.robots.size(); ++i) {
-      const RobotRuntime& r = fleet_.robots[i];
-      control_points_[i] = r.control_point();
-      axles_[i] = Vec2(r.state.x, r.state.y);
+    for (std::size_t i = 0; i < fleet.robots.size(); ++i) {
+      const RobotRuntime& r = fleet.robots[i];
+      control_points[i] = r.control_point();
+      axles[i] = Vec2(r.state.x, r.state.y);
     }
     // References of robots with a path (leaders, standalone robots).
-    for (RobotRuntime& r : fleet_.robots) {
-      if (r.path && r.role != Role::virtual_leader) r.reference = r.path->sample(t);
+    for (RobotRuntime& r : fleet.robots) {
+      if (r.path && r.role != Role::virtual_leader) r.reference = r.path->sample(t_s);
     }
-    if (!fleet_.groups.empty()) follower_references();
+    if (!fleet.groups.empty()) follower_references();
     // Track + actuate.
-    for (RobotRuntime& r : fleet_.robots) {
+    for (RobotRuntime& r : fleet.robots) {
       if (!r.has_body()) continue;
       const control::KinematicCommand command =
           control::kinematic_command(r.kinematic, r.params.lookahead, r.estimate, r.reference);
       control::ControlInput input;
-      input.t_s = t;
-      input.dt_s = sc_.dt.control;
+      input.t_s = t_s;
+      input.dt_s = sc.dt.control;
       input.state = r.estimate;
       input.command = command;
       input.reference = r.reference;
       const control::ControlOutput out = r.controller->compute(input);
-      if (out.sets_velocity) {
+      if (r.ideal_kinematic) {
         r.velocity_command = out.velocity;
         r.torques = Vec2::Zero();
       } else {
         r.torques = model::saturate_torques(out.wheel_torques, r.params.max_wheel_torque);
       }
       if (!finite(r.torques) || !finite(r.velocity_command) || !finite(command.velocity)) {
-        stop_diverged(result, t, r, "produced a non-finite command");
+        diverge(t_s, r, "produced a non-finite command");
         return false;
       }
     }
     return true;
   }
 
-  /// Reference stage of the followers: potential field + leader feed-forward (DESIGN.md section 4).
+  /// Reference stage of the followers: potential field + leader feed-forward (docs/design.md §4).
   void follower_references() {
-    grid_.build(control_points_);
-    const double dt = sc_.dt.control;
-    for (const Group& g : fleet_.groups) {
-      const RobotRuntime& leader = fleet_.robots[g.leader];
+    grid.build(control_points);
+    const double dt = sc.dt.control;
+    for (const Group& g : fleet.groups) {
+      const RobotRuntime& leader = fleet.robots[g.leader];
       // Broadcast: the leader's own estimate of its control point and of its velocity.
       Vec2 broadcast_point, broadcast_velocity;
       if (leader.role == Role::virtual_leader) {
@@ -265,32 +230,32 @@ class Simulation {
         broadcast_velocity =
             model::control_point_velocity(leader.estimate, leader.params.lookahead);
       }
-      const Vec2 true_centre = control_points_[g.leader];
+      const Vec2 true_centre = control_points[g.leader];
       formation::FieldContext ctx;
-      ctx.config = &sc_.formation;
+      ctx.config = &sc.formation;
       ctx.target_radius_m = g.target_radius_m;
       ctx.group_size = static_cast<int>(g.followers.size());
       ctx.centre_velocity = broadcast_velocity;
-      ctx.control_points = control_points_;
-      ctx.axles = axles_;
-      ctx.body_radii_m = body_radii_;
-      ctx.pair_repulsive = pair_repulsive_;
-      ctx.grid = &grid_;
-      ctx.obstacles = obstacles_;
-      ctx.max_lookahead_m = max_lookahead_;
-      Rng* noise = sc_.formation.sensing_noise > 0.0 ? &noise_rng_ : nullptr;
+      ctx.control_points = control_points;
+      ctx.axles = axles;
+      ctx.body_radii_m = body_radii;
+      ctx.pair_repulsive = pair_repulsive;
+      ctx.grid = &grid;
+      ctx.obstacles = obstacles;
+      ctx.max_lookahead_m = max_lookahead;
+      Rng* noise = sc.formation.sensing_noise > 0.0 ? &noise_rng : nullptr;
       for (int f : g.followers) {
-        RobotRuntime& r = fleet_.robots[f];
-        const Vec2 own = control_points_[f];
-        // Relative sensing of the leader when it is within S_r, else its broadcast (issue 3).
-        const bool sees_leader = (true_centre - own).norm() <= sc_.formation.sensing_range;
+        RobotRuntime& r = fleet.robots[f];
+        const Vec2 own = control_points[f];
+        // Relative sensing of the leader when it is within S_r, else its broadcast.
+        const bool sees_leader = (true_centre - own).norm() <= sc.formation.sensing_range;
         ctx.centre = sees_leader ? true_centre : broadcast_point;
         const bool virtual_mode =
-            sc_.formation.reference_mode == formation::ReferenceMode::virtual_point;
+            sc.formation.reference_mode == formation::ReferenceMode::virtual_point;
         if (virtual_mode && !r.reference_started) r.virtual_point = own;
         const Vec2 eval = virtual_mode ? r.virtual_point : own;
         const Vec2 velocity =
-            formation::desired_point_velocity(ctx, f, eval, axles_[f], r.slot, noise);
+            formation::desired_point_velocity(ctx, f, eval, axles[f], r.slot, noise);
         if (r.reference_started) {
           const Vec2 raw = (velocity - r.previous_desired_velocity) / dt;
           r.filtered_acceleration +=
@@ -307,11 +272,11 @@ class Simulation {
     }
   }
 
-  /// RK4 over the physics sub-steps with the torques held (DESIGN.md section 2).
-  void physics(double t) {
-    const double h = sc_.dt.physics;
-    for (std::size_t i = 0; i < fleet_.robots.size(); ++i) {
-      RobotRuntime& r = fleet_.robots[i];
+  /// RK4 over the physics sub-steps with the torques held (docs/design.md §2).
+  void physics(double t_s) {
+    const double h = sc.dt.physics;
+    for (std::size_t i = 0; i < fleet.robots.size(); ++i) {
+      RobotRuntime& r = fleet.robots[i];
       if (!r.has_body()) continue;
       double v_sum = 0.0, w_sum = 0.0;
       if (r.ideal_kinematic) {
@@ -319,8 +284,8 @@ class Simulation {
         r.state.v = r.velocity_command.x();
         r.state.omega = r.velocity_command.y();
       }
-      for (long long s = 0; s < substeps_; ++s) {
-        const double ts = t + s * h;
+      for (long long s = 0; s < substeps; ++s) {
+        const double ts = t_s + s * h;
         if (r.ideal_kinematic) {
           const double dtheta = r.state.omega * h;
           const double mid = r.state.theta + 0.5 * dtheta;
@@ -335,19 +300,19 @@ class Simulation {
         v_sum += r.state.v;
         w_sum += r.state.omega;
       }
-      if (static_cast<int>(i) == slam_.leader) {
+      if (static_cast<int>(i) == slam.leader) {
         // Encoder increments over the control period give the mean body velocities.
-        slam_.last_odometry = slam::measure_odometry(v_sum / substeps_, w_sum / substeps_,
-                                                     r.params.half_track, slam_.config, slam_.rng);
+        slam.last_odometry = slam::measure_odometry(v_sum / substeps, w_sum / substeps,
+                                                    r.params.half_track, slam.config, slam.rng);
       }
     }
   }
 
-  bool check_finite(double t, RunResult& result) {
-    for (const RobotRuntime& r : fleet_.robots) {
-      if (!model::is_finite(r.state) || std::abs(r.state.v) > 1e6 ||
-          std::abs(r.state.omega) > 1e6) {
-        stop_diverged(result, t, r, "state is not finite");
+  bool check_finite(double t_s) {
+    for (const RobotRuntime& r : fleet.robots) {
+      if (!model::is_finite(r.state) || std::abs(r.state.v) > kAbsurdSpeed ||
+          std::abs(r.state.omega) > kAbsurdSpeed) {
+        diverge(t_s, r, "state is not finite");
         return false;
       }
     }
@@ -355,55 +320,228 @@ class Simulation {
   }
 
   void scan() {
-    const RobotRuntime& leader = fleet_.robots[slam_.leader];
-    slam::sense_landmarks(Vec3(leader.state.x, leader.state.y, leader.state.theta), slam_.landmarks,
-                          slam_.config.sensor, slam_.rng, slam_.observations);
-    for (const slam::LandmarkObservation& o : slam_.observations) {
-      if (o.true_id >= 0 && !slam_.observed[o.true_id]) {
-        slam_.observed[o.true_id] = 1;
-        ++slam_.observed_count;
+    const RobotRuntime& leader = fleet.robots[slam.leader];
+    slam::sense_landmarks(Vec3(leader.state.x, leader.state.y, leader.state.theta), slam.landmarks,
+                          slam.config.sensor, slam.rng, slam.observations);
+    for (const slam::LandmarkObservation& o : slam.observations) {
+      if (o.true_id >= 0 && !slam.observed[o.true_id]) {
+        slam.observed[o.true_id] = 1;
+        ++slam.observed_count;
       }
     }
-    slam_.filter->update(slam_.observations);
+    slam.filter->update(slam.observations);
   }
 
   /// Estimate stage after the physics: the SLAM leader predicts with its odometry and fuses a
-  /// scan when one is due; every other robot knows its own pose (DESIGN.md section 1).
-  void estimate(long long tick) {
-    for (std::size_t i = 0; i < fleet_.robots.size(); ++i) {
-      RobotRuntime& r = fleet_.robots[i];
-      if (static_cast<int>(i) != slam_.leader) {
+  /// scan when one is due; every other robot knows its own pose (docs/design.md §1).
+  void estimate(long long next_tick) {
+    for (std::size_t i = 0; i < fleet.robots.size(); ++i) {
+      RobotRuntime& r = fleet.robots[i];
+      if (static_cast<int>(i) != slam.leader) {
         r.estimate = r.state;
         continue;
       }
-      slam_.filter->predict(slam_.last_odometry, sc_.dt.control);
-      if (tick % slam_.ticks_per_scan == 0) scan();
-      const Vec3 pose = slam_.filter->pose();
-      r.estimate = model::RobotState{pose.x(), pose.y(), pose.z(), slam_.last_odometry.v,
-                                     slam_.last_odometry.omega};
+      slam.filter->predict(slam.last_odometry, sc.dt.control);
+      if (next_tick % slam.ticks_per_scan == 0) scan();
+      const Vec3 pose = slam.filter->pose();
+      r.estimate = model::RobotState{pose.x(), pose.y(), pose.z(), slam.last_odometry.v,
+                                     slam.last_odometry.omega};
     }
   }
 
-  const scenario::Scenario& sc_;
-  RunOptions options_;
-  Fleet fleet_;
-  Rng noise_rng_;
-  SlamRuntime slam_;
-  std::vector<Vec2> control_points_, axles_;
-  std::vector<double> body_radii_;
-  std::vector<std::uint8_t> pair_repulsive_;
-  std::vector<formation::CircleObstacle> obstacles_;
-  double max_lookahead_ = 0.0;
-  formation::NeighborGrid grid_;
-  long long substeps_ = 1;
-  long long log_every_ = 1;
+  void record_log(const Simulation& self) {
+    recorder->log(t(), fleet, slam_view());
+    for (Observer* o : observers) o->on_log(self);
+  }
+
+  /// First advance: observers see the start, then t = 0 is recorded (or, if the commands at
+  /// t = 0 already diverged, the end).
+  void begin(const Simulation& self) {
+    started = true;
+    for (Observer* o : observers) o->on_start(self);
+    if (status == Status::running) {
+      record_log(self);
+    } else {
+      for (Observer* o : observers) o->on_finish(self, status);
+    }
+  }
 };
 
-}  // namespace
+Simulation::Simulation(scenario::Scenario scenario) {
+  const std::vector<scenario::Diagnostic> problems = scenario::validate(scenario);
+  if (!problems.empty()) throw scenario::ScenarioError(problems);
+  impl_ = std::make_unique<Impl>(std::move(scenario));
+}
 
-RunResult run_scenario(const scenario::Scenario& scenario, const RunOptions& options) {
-  Simulation simulation(scenario, options);
-  return simulation.run();
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+Status Simulation::step() {
+  Impl& s = *impl_;
+  if (!s.started) s.begin(*this);
+  if (s.status != Status::running) return s.status;
+  if (s.stop_requested.load(std::memory_order_relaxed)) {
+    std::lock_guard<std::mutex> lock(s.stop_mutex);
+    s.status = Status::stopped;
+    s.stop_reason = s.requested_reason;
+    for (Observer* o : s.observers) o->on_finish(*this, s.status);
+    return s.status;
+  }
+  if (s.tick >= s.total_ticks) {  // a zero-length run
+    s.status = Status::finished;
+    for (Observer* o : s.observers) o->on_finish(*this, s.status);
+    return s.status;
+  }
+  const auto wall_start = std::chrono::steady_clock::now();
+  const double t = s.t();
+  s.recorder->control_tick(s.fleet);
+  s.physics(t);
+  ++s.version;
+  const double t_next = t + s.sc.dt.control;
+  bool ok = s.check_finite(t_next);
+  if (ok) {
+    s.estimate(s.tick + 1);
+    ++s.tick;
+    ok = s.control_stage(s.t());
+  }
+  s.wall_time_s +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  if (ok) {
+    if (s.tick % s.log_every == 0) s.record_log(*this);
+    for (Observer* o : s.observers) o->on_tick(*this);
+    if (s.tick >= s.total_ticks) s.status = Status::finished;
+  }
+  if (s.status != Status::running) {
+    for (Observer* o : s.observers) o->on_finish(*this, s.status);
+  }
+  return s.status;
+}
+
+Status Simulation::advance_to(double t_s) {
+  if (!std::isfinite(t_s)) {
+    throw std::invalid_argument("Simulation::advance_to: t_s must be finite");
+  }
+  const long long target = std::llround(t_s / impl_->sc.dt.control);
+  if (!impl_->started) impl_->begin(*this);
+  while (impl_->status == Status::running && impl_->tick < target) step();
+  return impl_->status;
+}
+
+Status Simulation::run() {
+  if (!impl_->started) impl_->begin(*this);
+  while (impl_->status == Status::running) step();
+  return impl_->status;
+}
+
+void Simulation::request_stop(std::string reason) {
+  std::lock_guard<std::mutex> lock(impl_->stop_mutex);
+  impl_->requested_reason = std::move(reason);
+  impl_->stop_requested.store(true, std::memory_order_relaxed);
+}
+
+Status Simulation::status() const {
+  return impl_->status;
+}
+const std::string& Simulation::stop_reason() const {
+  return impl_->stop_reason;
+}
+double Simulation::time_s() const {
+  return impl_->t();
+}
+long long Simulation::tick() const {
+  return impl_->tick;
+}
+bool Simulation::is_log_tick() const {
+  return impl_->tick % impl_->log_every == 0;
+}
+const scenario::Scenario& Simulation::scenario() const {
+  return impl_->sc;
+}
+
+const std::vector<RobotView>& Simulation::robots() const {
+  const Impl& s = *impl_;
+  if (s.views_version == s.version) return s.views;
+  const slam::EkfSlam* filter = s.slam.filter.get();
+  for (std::size_t i = 0; i < s.fleet.robots.size(); ++i) {
+    const RobotRuntime& r = s.fleet.robots[i];
+    RobotView& v = s.views[i];
+    v.controller = r.has_body() ? r.controller_name : "none";
+    v.state = r.state;
+    v.control_point = r.control_point();
+    v.desired_point = r.reference.point;
+    v.desired_velocity = r.reference.point_velocity;
+    v.torques = r.torques;
+    v.weight_norms = r.controller ? r.controller->weight_norms() : std::nullopt;
+    v.has_estimate = filter && static_cast<int>(i) == s.slam.leader;
+    if (v.has_estimate) {
+      v.estimate = filter->pose();
+      v.estimate_covariance = filter->pose_covariance();
+    }
+  }
+  s.views_version = s.version;
+  return s.views;
+}
+
+const slam::EkfSlam* Simulation::slam() const {
+  return impl_->slam.filter.get();
+}
+std::span<const Vec2> Simulation::true_landmarks() const {
+  return impl_->slam.filter ? std::span<const Vec2>(impl_->slam.landmarks)
+                            : std::span<const Vec2>(impl_->sc.world.landmarks);
+}
+std::optional<FormationTick> Simulation::formation_tick() const {
+  return impl_->recorder->last_formation();
+}
+double Simulation::slam_nees() const {
+  return impl_->recorder->last_nees();
+}
+
+Metrics Simulation::metrics() const {
+  const Impl& s = *impl_;
+  // Time reached: the last tick whose commands were computed (a divergence in the physics keeps
+  // the time of the last good state).
+  Metrics m = s.recorder->metrics(s.t(), s.fleet, s.slam_view());
+  m.wall_time_s = s.wall_time_s;
+  if (s.status == Status::diverged) {
+    m.diverged = true;
+    m.divergence = s.stop_reason;
+  }
+  return m;
+}
+
+std::string Simulation::metrics_json() const {
+  return to_json(metrics());
+}
+
+void Simulation::set_controller(std::size_t robot,
+                                std::unique_ptr<control::DynamicController> controller,
+                                std::string name) {
+  Impl& s = *impl_;
+  if (robot >= s.fleet.robots.size()) {
+    throw std::invalid_argument("Simulation::set_controller: robot " + std::to_string(robot) +
+                                " does not exist (the fleet has " +
+                                std::to_string(s.fleet.robots.size()) + " robots)");
+  }
+  RobotRuntime& r = s.fleet.robots[robot];
+  if (!r.has_body()) {
+    throw std::invalid_argument("Simulation::set_controller: robot " + std::to_string(robot) +
+                                " ('" + r.name + "') is a virtual leader and has no controller");
+  }
+  if (!controller) {
+    throw std::invalid_argument("Simulation::set_controller: the controller is null");
+  }
+  r.controller = std::move(controller);
+  r.controller_name = std::move(name);
+  r.ideal_kinematic = r.controller->sets_velocity();
+  ++s.version;
+}
+
+void Simulation::add_observer(Observer& observer) {
+  if (impl_->started) {
+    throw std::logic_error("Simulation::add_observer: observers must be added before stepping");
+  }
+  impl_->observers.push_back(&observer);
 }
 
 }  // namespace fleetform::sim

@@ -17,7 +17,7 @@ constexpr double kMinRange = 1e-6;
 EkfSlam::EkfSlam(const SlamConfig& config, double half_track_m, const Vec3& initial_pose)
     : config_(config),
       half_track_m_(half_track_m),
-      nearest_(config.association == "nearest"),
+      nearest_(config.association == DataAssociation::nearest),
       capacity_(config.max_landmarks) {
   // Checked in every build type: an invalid capacity or noise would corrupt the preallocation or
   // make the filter singular.

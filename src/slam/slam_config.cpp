@@ -15,8 +15,8 @@ void RangeBearingSensorConfig::validate(ConfigErrors& errors) const {
 }
 
 void SlamConfig::validate(ConfigErrors& errors) const {
-  require(errors, association == "known" || association == "nearest", "association",
-          "must be 'known' or 'nearest'");
+  require(errors, !to_string(association).empty(), "association",
+          "must be " + enum_choices<DataAssociation>());
   const std::size_t first = errors.size();
   sensor.validate(errors);
   prefix_errors(errors, first, "sensor");

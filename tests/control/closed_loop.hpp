@@ -51,7 +51,7 @@ struct ClosedLoopResult {
   double last_lap_max_m = 0.0;
   double torque_rms_nm = 0.0;
   bool finite = true;
-  std::array<double, 2> weight_norms{0.0, 0.0};
+  WeightNorms weight_norms;  // zeros for a controller without weights
 };
 
 /// Unicycle pose advanced exactly over dt with (v, w) held (the `kinematic` robot).
@@ -104,7 +104,7 @@ inline ClosedLoopResult run_closed_loop(const ClosedLoopSetup& setup, std::uint6
     input.command = kinematic_command(setup.law, d, state, ref);
     input.reference = ref;
     const ControlOutput out = controller->compute(input);
-    if (out.sets_velocity) {
+    if (controller->sets_velocity()) {
       state.v = out.velocity.x();
       state.omega = out.velocity.y();
       state = kinematic_step(state, control_dt);
@@ -123,7 +123,7 @@ inline ClosedLoopResult run_closed_loop(const ClosedLoopSetup& setup, std::uint6
   }
   result.last_lap_rms_m = std::sqrt(sum_sq / static_cast<double>(samples));
   result.torque_rms_nm = std::sqrt(torque_sq / static_cast<double>(ticks));
-  result.weight_norms = controller->weight_norms();
+  result.weight_norms = controller->weight_norms().value_or(WeightNorms{});
   return result;
 }
 

@@ -20,7 +20,7 @@ ClosedLoopSetup disturbed_setup(const std::string& type) {
   ClosedLoopSetup setup;
   setup.plant.friction = {2.0, 1.0, 0.01};
   setup.plant.disturbance = {1.0, 0.5};
-  setup.controller.type = type;
+  setup.controller = dynamic_controller_config(type);
   setup.model.nominal = setup.plant;  // computed_torque knows friction, not the disturbance
   return setup;
 }
@@ -39,8 +39,8 @@ class CleanConvergence : public ::testing::TestWithParam<CleanCase> {};
 // residual of learning transients: far below 1 mm.
 TEST_P(CleanConvergence, LastLapErrorBelowOneMillimetre) {
   ClosedLoopSetup setup;
-  setup.law.type = GetParam().law;
-  setup.controller.type = GetParam().controller;
+  setup.law.type = enum_from_string<KinematicLawType>(GetParam().law);
+  setup.controller = dynamic_controller_config(GetParam().controller);
   setup.model.nominal = setup.plant;
   setup.measure_axle = GetParam().law == "backstepping";  // backstepping tracks the axle
   const ClosedLoopResult result = run_closed_loop(setup);
@@ -67,8 +67,9 @@ TEST(ClosedLoop, PdErrorMatchesSteadyStateFrictionLag) {
   const double d = setup.plant.lookahead, radius = setup.circle.radius_m;
   const double w = setup.circle.rate();
   const double v = w * std::sqrt(radius * radius - d * d);  // axle speed on its inner circle
-  const Vec2 e_c(model::friction(setup.plant.friction, v) / setup.controller.k4.x(),
-                 model::friction(setup.plant.friction, w) / setup.controller.k4.y());
+  const Vec2 e_c(
+      model::friction(setup.plant.friction, v) / vec2_param(setup.controller.params, "k4").x(),
+      model::friction(setup.plant.friction, w) / vec2_param(setup.controller.params, "k4").y());
   const double predicted = Vec2(e_c.x(), d * e_c.y()).norm() / setup.law.kp;  // |J e_c| / K_p
   const ClosedLoopResult result = run_closed_loop(setup);
   ASSERT_TRUE(result.finite);
@@ -88,11 +89,11 @@ TEST(ClosedLoop, NeuralControllersTrackFarBetterThanPdUnderFrictionAndDisturbanc
       ASSERT_TRUE(nn.finite) << type;
       std::printf("%s (seed %d) last-lap RMS %.3f cm vs pd %.3f cm, |W| %.2f |V| %.2f\n",
                   type.c_str(), static_cast<int>(seed), 100 * nn.last_lap_rms_m, 100 * pd,
-                  nn.weight_norms[0], nn.weight_norms[1]);
+                  nn.weight_norms.w, nn.weight_norms.v);
       EXPECT_LT(10.0 * nn.last_lap_rms_m, pd) << type;
       // The weights stay bounded (e-modification) and have actually moved away from W_0 = 0.
-      EXPECT_GT(nn.weight_norms[0], 0.1) << type;
-      EXPECT_LT(nn.weight_norms[0], 100.0) << type;
+      EXPECT_GT(nn.weight_norms.w, 0.1) << type;
+      EXPECT_LT(nn.weight_norms.w, 100.0) << type;
     }
   }
 }
@@ -120,10 +121,10 @@ TEST(ClosedLoop, ComputedTorqueWithMassErrorBetweenPdAndNetworks) {
 // Backstepping + pd under friction: the same friction lag appears on the axle; the NN removes it.
 TEST(ClosedLoop, BacksteppingWithNetworkBeatsBacksteppingWithPd) {
   ClosedLoopSetup setup = disturbed_setup("pd");
-  setup.law.type = "backstepping";
+  setup.law.type = KinematicLawType::backstepping;
   setup.measure_axle = true;
   const double pd = run_closed_loop(setup).last_lap_rms_m;
-  setup.controller.type = "nn_velocity";
+  setup.controller = dynamic_controller_config("nn_velocity");
   const ClosedLoopResult nn = run_closed_loop(setup);
   ASSERT_TRUE(nn.finite);
   std::printf("backstepping axle RMS: pd %.3f cm, nn_velocity %.3f cm\n", 100 * pd,

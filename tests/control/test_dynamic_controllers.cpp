@@ -1,6 +1,7 @@
 // Dynamic controllers (docs/design.md §3.2) on hand-computed cases, the registry and validation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -25,18 +26,21 @@ ControlInput velocity_case() {
   return in;
 }
 
+/// The controller `type` with its defaults, changed by `overrides` (a JSON merge patch).
 std::unique_ptr<DynamicController> make(const std::string& type,
-                                        DynamicControllerConfig config = {},
+                                        const ControllerParams& overrides = ControllerParams(),
                                         ControllerModel model = {}) {
-  config.type = type;
+  DynamicControllerConfig config = dynamic_controller_config(type);
+  if (overrides.is_object()) config.params.merge_patch(overrides);
   return make_controller(config, model, 5);
 }
 
 TEST(Registry, HasTheSixControllersInOrder) {
   const std::vector<std::string> expected = {"kinematic",   "pd",       "computed_torque",
                                              "nn_velocity", "nn_point", "open_loop"};
-  EXPECT_EQ(controller_names(), expected);
-  ASSERT_EQ(controller_registry().size(), expected.size());
+  const std::vector<std::string> names = controller_names();
+  ASSERT_GE(names.size(), expected.size());
+  EXPECT_EQ(std::vector<std::string>(names.begin(), names.begin() + 6), expected);
   for (const std::string& name : expected) EXPECT_NE(make(name), nullptr) << name;
 }
 
@@ -51,30 +55,30 @@ TEST(Registry, UnknownNameThrowsListingValidNames) {
 }
 
 TEST(Registry, InvalidConfigurationThrows) {
-  DynamicControllerConfig config;
-  config.k4 = Vec2(-1.0, 50.0);
-  EXPECT_THROW(make("pd", config), std::invalid_argument);
+  EXPECT_THROW(make("pd", {{"k4", {-1.0, 50.0}}}), std::invalid_argument);
+  EXPECT_THROW(make("pd", {{"k4", {1.0, 50.0, 3.0}}}), std::invalid_argument);  // wrong length
+  EXPECT_THROW(make("pd", {{"kv", 1.0}}), std::invalid_argument);  // a key pd does not have
 }
 
 TEST(KinematicController, SetsVelocityToTheCommand) {
-  const ControlOutput out = make("kinematic")->compute(velocity_case());
-  EXPECT_TRUE(out.sets_velocity);
+  const auto controller = make("kinematic");
+  EXPECT_TRUE(controller->sets_velocity());
+  EXPECT_FALSE(controller->weight_norms().has_value());
+  const ControlOutput out = controller->compute(velocity_case());
   EXPECT_EQ(out.velocity, Vec2(0.5, 0.3));
   EXPECT_EQ(out.wheel_torques, Vec2::Zero());
 }
 
 TEST(OpenLoopController, AppliesConfiguredTorques) {
-  DynamicControllerConfig config;
-  config.open_loop_torques = Vec2(1.5, -0.5);
-  const ControlOutput out = make("open_loop", config)->compute(velocity_case());
-  EXPECT_FALSE(out.sets_velocity);
+  const auto controller = make("open_loop", {{"torques", {1.5, -0.5}}});
+  EXPECT_FALSE(controller->sets_velocity());
+  const ControlOutput out = controller->compute(velocity_case());
   EXPECT_EQ(out.wheel_torques, Vec2(1.5, -0.5));
 }
 
 TEST(PdController, HandComputedCase) {
   // K4 e_c = (100 * 0.3, 50 * 0.2) = (30, 10): tau = (1.25, 0.25).
   const ControlOutput out = make("pd")->compute(velocity_case());
-  EXPECT_FALSE(out.sets_velocity);
   EXPECT_NEAR(out.wheel_torques.x(), 1.25, 1e-12);
   EXPECT_NEAR(out.wheel_torques.y(), 0.25, 1e-12);
 }
@@ -116,13 +120,15 @@ TEST(NnVelocityController, ZeroOutputWeightsGivePdPartThenLearns) {
   auto nn = make("nn_velocity");
   auto pd = make("pd");
   const ControlInput in = velocity_case();
-  EXPECT_EQ(nn->weight_norms()[0], 0.0);
-  EXPECT_GT(nn->weight_norms()[1], 0.0);  // V_0 seeded
+  ASSERT_TRUE(nn->weight_norms().has_value());
+  EXPECT_FALSE(pd->weight_norms().has_value());
+  EXPECT_EQ(nn->weight_norms()->w, 0.0);
+  EXPECT_GT(nn->weight_norms()->v, 0.0);  // V_0 seeded
   const ControlOutput first = nn->compute(in);
   EXPECT_NEAR((first.wheel_torques - pd->compute(in).wheel_torques).norm(), 0.0, 1e-12);
   // The error e_c = (0.3, 0.2) was positive on both channels: the learnt f_hat now pushes in the
   // same direction, so the next torque is larger than the PD part on both body channels.
-  EXPECT_GT(nn->weight_norms()[0], 0.0);
+  EXPECT_GT(nn->weight_norms()->w, 0.0);
   const ControlOutput second = nn->compute(in);
   const Mat2 b = model::input_matrix(0.05, 0.5);
   const Vec2 body_first = b * first.wheel_torques, body_second = b * second.wheel_torques;
@@ -132,11 +138,8 @@ TEST(NnVelocityController, ZeroOutputWeightsGivePdPartThenLearns) {
 
 TEST(NnVelocityController, RobustTermAddsToThePdPart) {
   // With V_0 = 0 and W_0 = 0, ||Z|| = 0 and -gamma = K_Z Z_B e_c: like pd with K4 + K_Z Z_B.
-  DynamicControllerConfig config;
-  config.network.kz = 0.5;
-  config.network.zb = 20.0;
-  config.network.initial_v_range = 0.0;
-  const ControlOutput out = make("nn_velocity", config)->compute(velocity_case());
+  const ControllerParams network = {{"kz", 0.5}, {"zb", 20.0}, {"initial_v_range", 0.0}};
+  const ControlOutput out = make("nn_velocity", {{"network", network}})->compute(velocity_case());
   const Vec2 expected = wheel_torques_for((100.0 + 10.0) * 0.3, (50.0 + 10.0) * 0.2);
   EXPECT_NEAR((out.wheel_torques - expected).norm(), 0.0, 1e-12);
 }
@@ -172,33 +175,115 @@ TEST(NnPointController, TorqueMappingAtAGeneralHeading) {
   EXPECT_NEAR((out.wheel_torques - expected).norm(), 0.0, 1e-12);
 }
 
-TEST(DynamicControllerConfig, ValidationKeys) {
+TEST(DynamicControllerConfig, DefaultsAreValidForEveryBuiltIn) {
+  for (const std::string& name : controller_names()) {
+    ConfigErrors errors;
+    dynamic_controller_config(name).validate(errors);
+    EXPECT_TRUE(errors.empty()) << name << ": " << (errors.empty() ? "" : errors[0].message);
+  }
   ConfigErrors errors;
-  DynamicControllerConfig{}.validate(errors);
+  DynamicControllerConfig{}.validate(errors);  // nn_velocity with its defaults
   EXPECT_TRUE(errors.empty());
+}
 
-  DynamicControllerConfig bad;
-  bad.type = "lqr";
-  bad.k4 = Vec2(100.0, 0.0);
-  bad.k4_computed_torque = Vec2(std::nan(""), 10.0);
-  bad.lambda = -2.0;
-  bad.kv = 0.0;
-  bad.open_loop_torques = Vec2(INFINITY, 0.0);
-  bad.network.hidden = 0;
-  bad.network.f_gain = 1e5;
-  bad.validate(errors);
-  ASSERT_EQ(errors.size(), 8u);
+TEST(DynamicControllerConfig, EachControllerValidatesOnlyItsOwnKeys) {
+  auto keys_of = [](const std::string& type, const ControllerParams& patch) {
+    DynamicControllerConfig config = dynamic_controller_config(type);
+    config.params.merge_patch(patch);
+    ConfigErrors errors;
+    config.validate(errors);
+    std::vector<std::string> keys;
+    for (const ConfigError& e : errors) keys.push_back(e.key);
+    return keys;
+  };
+  using Keys = std::vector<std::string>;
+  EXPECT_EQ(keys_of("pd", {{"k4", {100.0, 0.0}}}), Keys{"k4"});
+  EXPECT_EQ(keys_of("computed_torque", {{"k4", {std::nan(""), 10.0}}}), Keys{"k4"});
+  EXPECT_EQ(keys_of("nn_point", {{"lambda", -2.0}, {"kv", 0.0}}), (Keys{"lambda", "kv"}));
+  EXPECT_EQ(keys_of("open_loop", {{"torques", {INFINITY, 0.0}}}), Keys{"torques"});
+  EXPECT_EQ(keys_of("nn_velocity", {{"network", {{"hidden", 0}, {"f_gain", 1e5}}}}),
+            (Keys{"network.hidden", "network.f_gain"}));
+  EXPECT_EQ(keys_of("nn_velocity", {{"network", {{"hidden", 2.5}}}}), Keys{"network"});
+  // Keys of another controller, and values of the wrong kind, are errors of their own.
+  EXPECT_EQ(keys_of("pd", {{"lambda", 2.0}}), Keys{"lambda"});
+  EXPECT_EQ(keys_of("pd", {{"k4", "fast"}}), Keys{"k4"});
+  EXPECT_EQ(keys_of("nn_point", {{"network", {{"hiden", 3}}}}), Keys{"network.hiden"});
+
+  DynamicControllerConfig unknown;
+  unknown.type = "lqr";
+  ConfigErrors errors;
+  unknown.validate(errors);
+  ASSERT_EQ(errors.size(), 1u);
   EXPECT_EQ(errors[0].key, "type");
   for (const std::string& name : controller_names()) {
     EXPECT_NE(errors[0].message.find(name), std::string::npos) << name;
   }
-  EXPECT_EQ(errors[1].key, "k4");
-  EXPECT_EQ(errors[2].key, "k4_computed_torque");
-  EXPECT_EQ(errors[3].key, "lambda");
-  EXPECT_EQ(errors[4].key, "kv");
-  EXPECT_EQ(errors[5].key, "torques");
-  EXPECT_EQ(errors[6].key, "network.hidden");
-  EXPECT_EQ(errors[7].key, "network.f_gain");
+}
+
+TEST(DynamicControllerConfig, MissingKeysAreReported) {
+  DynamicControllerConfig config = dynamic_controller_config("nn_point");
+  config.params.erase("kv");
+  ConfigErrors errors;
+  config.validate(errors);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].key, "kv");
+}
+
+// A user controller: a bang-bang law with its own key, registered once for the whole test binary.
+class BangBang final : public DynamicController {
+ public:
+  explicit BangBang(double torque) : torque_(torque) {}
+  ControlOutput compute(const ControlInput& in) override {
+    ControlOutput out;
+    const double e = in.command.velocity.x() - in.state.v;
+    out.wheel_torques = Vec2::Constant(e > 0 ? torque_ : -torque_);
+    return out;
+  }
+
+ private:
+  double torque_;
+};
+
+void register_bang_bang_once() {
+  static const bool done = [] {
+    register_controller(
+        "test_bang_bang",
+        [](const ControllerParams& p, const ControllerModel&, std::uint64_t) {
+          return std::make_unique<BangBang>(number_param(p, "torque"));
+        },
+        {{"torque", 2.0}},
+        [](const ControllerParams& p, ConfigErrors& errors) {
+          require(errors, number_param(p, "torque") > 0.0, "torque", "must be > 0 N m");
+        });
+    return true;
+  }();
+  (void)done;
+}
+
+TEST(Registry, UserControllerIsBuiltByNameWithItsOwnKeys) {
+  register_bang_bang_once();
+  const std::vector<std::string> names = controller_names();
+  EXPECT_NE(std::find(names.begin(), names.end(), "test_bang_bang"), names.end());
+  const ControlOutput out = make("test_bang_bang", {{"torque", 3.0}})->compute(velocity_case());
+  EXPECT_EQ(out.wheel_torques, Vec2(3.0, 3.0));  // v_c = 0.5 > v = 0.2
+  EXPECT_THROW(make("test_bang_bang", {{"torque", -1.0}}), std::invalid_argument);
+  EXPECT_THROW(make("test_bang_bang", {{"k4", {1.0, 1.0}}}), std::invalid_argument);
+}
+
+TEST(Registry, RegistrationPreconditionsAreChecked) {
+  register_bang_bang_once();
+  auto factory = [](const ControllerParams&, const ControllerModel&, std::uint64_t) {
+    return std::unique_ptr<DynamicController>(std::make_unique<BangBang>(1.0));
+  };
+  EXPECT_THROW(register_controller("test_bang_bang", factory), std::invalid_argument);  // taken
+  EXPECT_THROW(register_controller("pd", factory), std::invalid_argument);
+  EXPECT_THROW(register_controller("Bad Name", factory), std::invalid_argument);
+  EXPECT_THROW(register_controller("", factory), std::invalid_argument);
+  EXPECT_THROW(register_controller("no_factory", ControllerFactory{}), std::invalid_argument);
+  EXPECT_THROW(register_controller("list_defaults", factory, ControllerParams::array({1.0})),
+               std::invalid_argument);
+  EXPECT_THROW(register_controller("typed", factory, {{"type", 1.0}}), std::invalid_argument);
+  EXPECT_EQ(find_controller("no_factory"), nullptr);
 }
 
 }  // namespace

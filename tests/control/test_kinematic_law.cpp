@@ -99,7 +99,7 @@ TEST(KinematicCommand, DispatchesOnType) {
   KinematicLawConfig config;
   const Vec2 look = kinematic_command(config, 0.8, state, ref).velocity;
   EXPECT_NEAR((look - lookahead_law(config, 0.8, state, ref).velocity).norm(), 0.0, 0.0);
-  config.type = "backstepping";
+  config.type = KinematicLawType::backstepping;
   const Vec2 back = kinematic_command(config, 0.8, state, ref).velocity;
   EXPECT_NEAR((back - backstepping_law(config, state, ref).velocity).norm(), 0.0, 0.0);
   EXPECT_GT((look - back).norm(), 0.1);
@@ -125,7 +125,7 @@ Vec2 command_along_motion(const KinematicLawConfig& config, const model::RobotSt
 
 void expect_derivative_matches_difference(const std::string& type) {
   KinematicLawConfig config;
-  config.type = type;
+  config.type = enum_from_string<KinematicLawType>(type);
   config.kp = 1.7;
   const model::RobotState q0{0.4, -0.3, 0.5, 0.6, -0.35};
   const double h = 1e-5;
@@ -160,7 +160,7 @@ TEST(KinematicLawConfig, ValidationKeys) {
   EXPECT_TRUE(errors.empty());
 
   KinematicLawConfig bad;
-  bad.type = "pure_pursuit";
+  bad.type = static_cast<KinematicLawType>(9);  // not a listed value
   bad.kp = -1.0;
   bad.k1 = 0.0;
   bad.k2 = std::nan("");

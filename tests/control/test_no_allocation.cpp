@@ -57,13 +57,14 @@ TEST(HotPath, ControllersAndLawsDoNotAllocate) {
   ControllerModel model;
   std::vector<std::unique_ptr<DynamicController> > controllers;
   for (const std::string& name : controller_names()) {
-    DynamicControllerConfig config;
-    config.type = name;
-    config.network.kz = 0.1;  // exercise the robust term too
+    DynamicControllerConfig config = dynamic_controller_config(name);
+    if (config.params.contains("network")) {
+      config.params["network"]["kz"] = 0.1;  // exercise the robust term too
+    }
     controllers.push_back(make_controller(config, model, 3));
   }
   KinematicLawConfig lookahead, backstepping;
-  backstepping.type = "backstepping";
+  backstepping.type = KinematicLawType::backstepping;
   ControlInput in;
   in.state = model::RobotState{0.2, 0.1, 0.4, 0.3, 0.05};
   in.reference.point = Vec2(1.0, 0.5);
@@ -77,7 +78,7 @@ TEST(HotPath, ControllersAndLawsDoNotAllocate) {
       in.command = kinematic_command(k % 2 ? lookahead : backstepping, 0.8, in.state, in.reference);
       for (auto& controller : controllers) {
         sink += controller->compute(in).wheel_torques.sum();
-        sink += controller->weight_norms()[0];
+        sink += controller->weight_norms().value_or(WeightNorms{}).w;
       }
     }
     EXPECT_EQ(counter.count(), 0);

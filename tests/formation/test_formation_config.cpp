@@ -63,8 +63,8 @@ TEST(FormationConfig, ReferenceModeRoundTrip) {
   ReferenceMode m = ReferenceMode::direct;
   EXPECT_TRUE(parse_reference_mode("virtual_point", m));
   EXPECT_EQ(m, ReferenceMode::virtual_point);
-  EXPECT_EQ(to_string(m), "virtual_point");
-  EXPECT_TRUE(parse_reference_mode(to_string(ReferenceMode::direct), m));
+  EXPECT_EQ(fleetform::to_string(m), "virtual_point");
+  EXPECT_TRUE(parse_reference_mode(fleetform::to_string(ReferenceMode::direct), m));
   EXPECT_EQ(m, ReferenceMode::direct);
   EXPECT_FALSE(parse_reference_mode("Direct", m));
   EXPECT_EQ(m, ReferenceMode::direct);

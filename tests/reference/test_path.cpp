@@ -11,12 +11,13 @@ namespace fr = fleetform::reference;
 using fleetform::ConfigErrors;
 using fleetform::kPi;
 using fleetform::Vec2;
+using fleetform::reference::PathType;
 
 namespace {
 
 fr::PathConfig waypoint_config(std::vector<Vec2> points, bool loop, double corner_radius) {
   fr::PathConfig c;
-  c.type = "waypoints";
+  c.type = PathType::waypoints;
   c.waypoints = std::move(points);
   c.loop = loop;
   c.corner_radius = corner_radius;
@@ -42,7 +43,7 @@ bool has_key(const ConfigErrors& errors, const std::string& key) {
 std::vector<double> times_off_breakpoints(const fr::Path& path, double t0, double t1, int count,
                                           double h) {
   std::vector<double> breaks = {path.config().start_time};
-  if (path.config().type == "waypoints") {
+  if (path.config().type == PathType::waypoints) {
     // The joins are where the velocity (sharp corners, the stop) or the acceleration (line/arc)
     // jumps: find them with a fine scan and keep the stencils away from them.
     const double dt = 1e-3;
@@ -93,7 +94,7 @@ TEST(PathValidation, DefaultsAreValid) {
 
 TEST(PathValidation, ReportsEachBadKey) {
   fr::PathConfig c;
-  c.type = "spiral";
+  c.type = static_cast<PathType>(9);  // not a listed value
   c.speed = 0.0;
   c.radius = -1.0;
   c.start_time = std::numeric_limits<double>::quiet_NaN();
@@ -131,7 +132,7 @@ TEST(PathValidation, WaypointProblems) {
   {
     ConfigErrors errors;
     fr::PathConfig c;
-    c.type = "circle";
+    c.type = PathType::circle;
     c.waypoints = {{0, 0}, {1, 0}};  // would be silently ignored
     c.validate(errors);
     ASSERT_EQ(errors.size(), 1u);
@@ -165,7 +166,7 @@ TEST(PathValidation, CornerRadiusMustFitHalfOfEachAdjacentSegment) {
 
 TEST(PathValidation, ConstructorRejectsInvalidConfig) {
   fr::PathConfig c;
-  c.type = "waypoints";
+  c.type = PathType::waypoints;
   EXPECT_THROW(fr::Path{c}, std::invalid_argument);
 }
 
@@ -318,17 +319,17 @@ TEST(Path, LoopRepeatsWithPeriodDuration) {
 }
 
 TEST(Path, StartTimeHoldsTheFirstPoint) {
-  for (const char* type : {"waypoints", "circle", "figure8"}) {
+  for (PathType type : {PathType::waypoints, PathType::circle, PathType::figure8}) {
     fr::PathConfig c = waypoint_config(zigzag(), false, 0.5);
     c.type = type;
-    if (c.type != "waypoints") c.waypoints.clear();
+    if (c.type != PathType::waypoints) c.waypoints.clear();
     c.start_time = 2.0;
     c.phase = 0.3;
     const fr::Path path(c);
     for (double t : {-1.0, 0.0, 1.999}) {
       const fr::Reference r = path.sample(t);
-      EXPECT_EQ(r.point, path.start_point()) << type;
-      EXPECT_EQ(r.point_velocity, Vec2::Zero()) << type;
+      EXPECT_EQ(r.point, path.start_point()) << fleetform::to_string(type);
+      EXPECT_EQ(r.point_velocity, Vec2::Zero()) << fleetform::to_string(type);
     }
     // Shifted in time: sample(start_time + tau) of this path == sample(tau) of the unshifted one.
     c.start_time = 0.0;
@@ -336,13 +337,14 @@ TEST(Path, StartTimeHoldsTheFirstPoint) {
     for (double tau : {0.1, 1.0, 7.3}) {
       EXPECT_NEAR((path.sample(2.0 + tau).point - unshifted.sample(tau).point).norm(), 0.0, 1e-12);
     }
-    EXPECT_NEAR((path.sample(2.0 + 1e-9).point - path.start_point()).norm(), 0.0, 1e-8) << type;
+    EXPECT_NEAR((path.sample(2.0 + 1e-9).point - path.start_point()).norm(), 0.0, 1e-8)
+        << fleetform::to_string(type);
   }
 }
 
 TEST(Path, CircleIsAnalytic) {
   fr::PathConfig c;
-  c.type = "circle";
+  c.type = PathType::circle;
   c.center = Vec2(1, 2);
   c.radius = 3.0;
   c.speed = 0.5;
@@ -374,7 +376,7 @@ TEST(Path, CircleIsAnalytic) {
 
 TEST(Path, Figure8MeanSpeedAndShape) {
   fr::PathConfig c;
-  c.type = "figure8";
+  c.type = PathType::figure8;
   c.center = Vec2(-1, 1);
   c.radius = 2.0;
   c.speed = 0.4;
@@ -407,19 +409,20 @@ TEST(Path, Figure8MeanSpeedAndShape) {
 
 TEST(Path, DerivativesMatchFiniteDifferences) {
   fr::PathConfig circle;
-  circle.type = "circle";
+  circle.type = PathType::circle;
   circle.radius = 2.0;
   circle.speed = 0.7;
   circle.phase = 1.0;
   circle.clockwise = true;
   circle.start_time = 1.0;
   fr::PathConfig figure8 = circle;
-  figure8.type = "figure8";
+  figure8.type = PathType::figure8;
   figure8.clockwise = false;
   for (const fr::PathConfig& c :
        {circle, figure8, waypoint_config(zigzag(), false, 0.0),
         waypoint_config(zigzag(), false, 1.0), waypoint_config(square(), true, 2.0)}) {
-    SCOPED_TRACE(c.type + " corner_radius=" + std::to_string(c.corner_radius));
+    SCOPED_TRACE(std::string(fleetform::to_string(c.type)) +
+                 " corner_radius=" + std::to_string(c.corner_radius));
     const fr::Path path(c);
     expect_derivatives_match(path, 0.0, 2.5 * std::min(path.duration_s(), 100.0));
   }

@@ -149,7 +149,7 @@ TEST(Scenario, PathWithoutTypeIsWaypointsAndHoldDefaultsToStart) {
       "  - start: [1, 2, 0]\n"
       "    path: {type: hold}\n";
   const fs::Scenario sc = fs::parse_scenario(yaml, "t.yaml");
-  EXPECT_EQ(sc.robots[0].path->type, "waypoints");
+  EXPECT_EQ(sc.robots[0].path->type, fleetform::reference::PathType::waypoints);
   EXPECT_NEAR(sc.robots[1].path->center.x(), 1.0 + 0.8, 1e-12);  // the start control point
   EXPECT_NEAR(sc.robots[1].path->center.y(), 2.0, 1e-12);
 }

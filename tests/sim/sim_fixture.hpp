@@ -2,11 +2,12 @@
 // Shared helpers for the simulation tests: run a scenario from YAML text into a fresh folder.
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
 #include "fleetform/scenario/scenario.hpp"
-#include "fleetform/sim/simulation.hpp"
+#include "fleetform/sim/run.hpp"
 
 namespace fleetform::testing {
 
@@ -18,12 +19,26 @@ inline std::filesystem::path fresh_dir(const std::string& name) {
   return dir;
 }
 
-inline sim::RunResult run_quiet(const scenario::Scenario& sc, const std::filesystem::path& dir) {
+/// A finished run as the tests read it: the typed result, and metrics.json as written to disk.
+struct TestRun {
+  sim::RunResult result;
+  bool diverged = false;
+  std::string message;
+  double stopped_at_s = 0.0;
+  nlohmann::ordered_json metrics;  // parsed from the metrics.json file the run wrote
+};
+
+inline TestRun run_quiet(const scenario::Scenario& sc, const std::filesystem::path& dir) {
   sim::RunOptions options;
   options.output_dir = dir;
-  options.quiet = true;
-  options.figures = false;
-  return sim::run_scenario(sc, options);
+  TestRun run;
+  run.result = sim::run_scenario(sc, options);
+  run.diverged = run.result.diverged();
+  run.message = run.result.message;
+  run.stopped_at_s = run.result.stopped_at_s;
+  std::ifstream in(dir / "metrics.json", std::ios::binary);
+  run.metrics = nlohmann::ordered_json::parse(in);
+  return run;
 }
 
 inline std::string read_file(const std::filesystem::path& path) {

@@ -20,7 +20,7 @@ fs::Scenario base_scenario(int followers, double duration) {
   sc.duration = duration;
   sc.robot.friction = {2.0, 1.0, 0.01};
   sc.robot.disturbance = {1.0, 0.5};
-  sc.control.dynamic.type = "nn_velocity";
+  sc.control.dynamic = fleetform::control::dynamic_controller_config("nn_velocity");
   sc.formation.spacing = followers <= 3 ? 2.1 : 2.0;  // rho >= 1.2 m leaves room for the leader
   sc.output = {false, false, false};
   fs::LeaderSpec leader;
@@ -148,7 +148,7 @@ TEST(FormationRuns, FixedOrientationPutsSlotZeroAtTheRequestedAngle) {
   // A virtual leader (no body) at the centre, so that every slot is reachable whatever heading a
   // follower arrives with (behind a physical leader's body that depends on the heading).
   fs::Scenario sc = random_start(4, 104);
-  sc.leader->type = "virtual";
+  sc.leader->type = fs::LeaderType::virtual_point;
   sc.formation.fixed_orientation = true;
   sc.formation.orientation = 0.5;
   sc.output = {false, false, true};

@@ -65,7 +65,7 @@ TEST(Simulation, SwitchingTheDynamicControllerChangesTheResult) {
   // Same feedback gain, unknown friction and disturbance: the NN tracks clearly better than PD.
   fs::Scenario nn = builtin("track-circle");
   fs::Scenario pd = nn;
-  pd.robots[0].control.dynamic.type = "pd";
+  pd.robots[0].control.dynamic = fleetform::control::dynamic_controller_config("pd");
   const auto nn_result = ft::run_quiet(nn, ft::fresh_dir("switch-nn"));
   const auto pd_result = ft::run_quiet(pd, ft::fresh_dir("switch-pd"));
   const double nn_rms = nn_result.metrics["tracking"]["rms_second_half_m"].get<double>();
@@ -77,8 +77,8 @@ TEST(Simulation, DivergingRunStopsWithAMessageAndKeepsItsRows) {
   // A PD gain far beyond what 10 ms RK4 physics can integrate: the velocity loop blows up.
   fs::Scenario sc = builtin("track-circle");
   sc.dt = {0.05, 0.05, 0.05};
-  sc.robots[0].control.dynamic.type = "pd";
-  sc.robots[0].control.dynamic.k4 = fleetform::Vec2(5000.0, 5000.0);
+  sc.robots[0].control.dynamic = fleetform::control::dynamic_controller_config("pd");
+  sc.robots[0].control.dynamic.params["k4"] = fleetform::control::vec2_value(5000.0, 5000.0);
   sc.robots[0].params.max_wheel_torque = 1e12;
   const auto dir = ft::fresh_dir("diverge");
   const auto result = ft::run_quiet(sc, dir);

@@ -72,7 +72,7 @@ TEST(SlamConsistency, KnownAssociationNeesInsideChiSquareBand) {
 TEST(SlamConsistency, NearestAssociationMapsWellSeparatedLandmarksWithoutDuplicates) {
   LapSetup setup = testing::default_lap(11, 25, 2.5);
   ASSERT_EQ(setup.landmarks.size(), 25u);
-  setup.config.association = "nearest";
+  setup.config.association = DataAssociation::nearest;
   const int runs = testing::sanitizer_build() ? 3 : 10;
   int observed = 0, mapped = 0, duplicates = 0, wrong = 0;
   long components = 0, outside = 0;

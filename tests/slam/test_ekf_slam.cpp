@@ -18,7 +18,7 @@ using Eigen::VectorXd;
 
 constexpr double kDeg = kPi / 180.0;
 
-SlamConfig test_config(const char* association = "known") {
+SlamConfig test_config(DataAssociation association = DataAssociation::known) {
   SlamConfig config;
   config.enabled = true;
   config.association = association;
@@ -188,7 +188,7 @@ TEST(EkfSlam, RepeatedObservationFromAKnownPoseAddsInformation) {
 
 TEST(EkfSlam, CovarianceStaysSymmetricPsdOverALongNoisyRun) {
   Rng rng(21);
-  SlamConfig config = test_config("nearest");
+  SlamConfig config = test_config(DataAssociation::nearest);
   config.max_landmarks = 20;
   config.sensor.range = 5.0;
   std::vector<Vec2> landmarks;
@@ -213,7 +213,7 @@ TEST(EkfSlam, CovarianceStaysSymmetricPsdOverALongNoisyRun) {
 }
 
 TEST(EkfSlam, NearestAssociationGatesAndDiscardsAmbiguousObservations) {
-  SlamConfig config = test_config("nearest");
+  SlamConfig config = test_config(DataAssociation::nearest);
   config.initial_position_std = 0.0;
   config.initial_heading_std_deg = 0.0;
   const Vec3 pose(0.0, 0.0, 0.0);

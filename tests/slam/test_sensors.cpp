@@ -25,7 +25,7 @@ TEST(SlamConfig, DefaultsAreValid) {
 
 TEST(SlamConfig, EveryProblemIsReportedWithItsYamlKey) {
   SlamConfig config;
-  config.association = "magic";
+  config.association = static_cast<DataAssociation>(7);  // not a listed value
   config.sensor.range = -1.0;
   config.sensor.fov_deg = 400.0;
   config.sensor.range_noise = 0.0;

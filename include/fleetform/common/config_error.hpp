@@ -23,4 +23,8 @@ void require(ConfigErrors& errors, bool ok, const std::string& key, const std::s
 /// std::bad_alloc.
 void prefix_errors(ConfigErrors& errors, std::size_t first, const std::string& prefix);
 
+/// The candidate closest to `word` by edit distance when it is a likely misspelling (distance
+/// <= 2), else "" -- for "did you mean" hints.
+std::string closest_spelling(const std::string& word, const std::vector<std::string>& candidates);
+
 }  // namespace fleetform

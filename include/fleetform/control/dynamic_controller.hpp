@@ -1,32 +1,42 @@
 #pragma once
 // Dynamic (inner-loop) controllers: from the kinematic command and the measured body velocities
-// they produce wheel torques (DESIGN.md section 3). The dynamics (m, I, b, friction, disturbance)
+// they produce wheel torques (docs/design.md §3). The dynamics (m, I, b, friction, disturbance)
 // are unknown to all of them except `computed_torque`, which is given a nominal model.
+//
+// Controllers are open: each one is registered by name with its own configuration keys (their
+// defaults and a validate function), and scenario files name it under `control.dynamic.type`.
+// Nothing outside a controller names a controller type; what the rest of the library needs to
+// know about one comes from its capabilities (sets_velocity(), weight_norms()).
 #include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "fleetform/common/config_error.hpp"
 #include "fleetform/common/types.hpp"
+#include "fleetform/control/controller_params.hpp"
 #include "fleetform/control/kinematic_law.hpp"
-#include "fleetform/control/neural_net.hpp"
 #include "fleetform/model/plant.hpp"
 
 namespace fleetform::control {
 
+/// The default keys of the registered controller `type`; an empty map for an unknown name.
+ControllerParams controller_defaults(std::string_view type);
+
+/// Which controller a robot runs and its configuration keys.
 struct DynamicControllerConfig {
-  std::string type =
-      "nn_velocity";     // kinematic | pd | computed_torque | nn_velocity | nn_point | open_loop
-  Vec2 k4{100.0, 50.0};  // velocity-error gains of pd / nn_velocity (N s/m, N m s/rad)
-  Vec2 k4_computed_torque{10.0, 10.0};  // 1/s, computed_torque's K4'
-  double lambda = 2.0;                  // 1/s, nn_point filtered-error gain (r_f = e' + Lambda e)
-  double kv = 50.0;                     // N s/m, nn_point gain on r_f
-  Vec2 open_loop_torques{0.0, 0.0};     // N m (tau_R, tau_L) for open_loop (YAML key "torques")
-  NeuralNetConfig network;              // shared by nn_velocity and nn_point
-  /// Error keys: type, k4, k4_computed_torque, lambda, kv, torques, network.<key>.
+  std::string type = "nn_velocity";  // a registered controller name (controller_names())
+  /// The controller's keys: every key of its definition's defaults, with the values in use.
+  /// Use dynamic_controller_config(type) to start from the defaults of a type.
+  ControllerParams params = controller_defaults(type);
+
+  /// Error keys: `type` (unknown controller), then the controller's own keys (e.g. `k4`,
+  /// `network.hidden`): keys its defaults do not have, values of the wrong kind, and whatever the
+  /// controller's validate function reports. Never throws.
   void validate(ConfigErrors& errors) const;
 };
 
@@ -40,41 +50,85 @@ struct ControlInput {
 };
 
 struct ControlOutput {
-  Vec2 wheel_torques = Vec2::Zero();  // (tau_R, tau_L) before saturation
-  /// `kinematic` only: the velocity the ideal robot is given instantly (v = v_c).
-  bool sets_velocity = false;
+  Vec2 wheel_torques = Vec2::Zero();  // N m, (tau_R, tau_L) before saturation
+  /// Kinematic-level controllers only (see DynamicController::sets_velocity()): the body velocity
+  /// (v in m/s, omega in rad/s) the ideal robot is given instantly.
   Vec2 velocity = Vec2::Zero();
 };
 
-/// Model knowledge handed to controllers: kinematics always; the nominal dynamics are used by
-/// `computed_torque` only.
+/// Model knowledge handed to controllers: kinematics always; the nominal dynamics are meant for
+/// model-based controllers (`computed_torque`) only.
 struct ControllerModel {
-  double wheel_radius = 0.05;
-  double half_track = 0.5;
-  double lookahead = 0.8;
-  model::RobotParams nominal;  // computed_torque's belief of the dynamics
+  double wheel_radius = 0.05;  // m
+  double half_track = 0.5;     // m
+  double lookahead = 0.8;      // m
+  model::RobotParams nominal;  // the controller's belief of the dynamics
+};
+
+/// Frobenius norms of a learning controller's weight matrices (W: output layer, V: hidden layer).
+struct WeightNorms {
+  double w = 0.0;
+  double v = 0.0;
 };
 
 class DynamicController {
  public:
   virtual ~DynamicController() = default;
-  /// One control tick; may update internal state (NN weights). Must not allocate.
+  /// One control tick; may update internal state (NN weights). Should not allocate: it runs on
+  /// the per-tick hot path.
   virtual ControlOutput compute(const ControlInput& input) = 0;
-  /// Frobenius norms of the NN weights (W, V); zeros for controllers without a network.
-  virtual std::array<double, 2> weight_norms() const { return {0.0, 0.0}; }
+  /// Capability: true for a kinematic-level controller, whose robot has no dynamics (v = the
+  /// returned ControlOutput::velocity instantly, the idealised robot of kinematic simulators).
+  virtual bool sets_velocity() const { return false; }
+  /// Capability: the weight norms of a learning controller (recorded in nn.csv); nullopt for a
+  /// controller without weights.
+  virtual std::optional<WeightNorms> weight_norms() const { return std::nullopt; }
 };
 
+/// Builds one controller for one robot. `params` has passed the definition's checks; `seed` is
+/// the robot's own seed (derived from the scenario seed and the robot index).
 using ControllerFactory = std::function<std::unique_ptr<DynamicController>(
-    const DynamicControllerConfig&, const ControllerModel&, std::uint64_t seed)>;
+    const ControllerParams& params, const ControllerModel& model, std::uint64_t seed)>;
 
-/// The one registry of dynamic controllers: adding one is a file pair plus one line here.
-const std::vector<std::pair<std::string, ControllerFactory>>& controller_registry();
+/// Checks a controller's keys beyond their kind (which the registry checks against the
+/// defaults): appends {key, message} for each problem, e.g. {"k4", "must be > 0"}.
+using ControllerValidator = std::function<void(const ControllerParams& params, ConfigErrors&)>;
 
-/// Names of all registered controllers, in registry order.
+/// Everything the registry knows about one controller.
+struct ControllerDefinition {
+  std::string name;         // the name scenario files use: [a-z0-9_]+ (e.g. "my_lqr")
+  std::string description;  // one line, for `fleetform` listings and docs
+  /// Every configuration key with its default value, in the order they are written to the
+  /// resolved scenario. Numbers, true/false, text, lists of numbers, and nested maps.
+  ControllerParams defaults = ControllerParams::object();
+  ControllerValidator validate;  // optional
+  ControllerFactory factory;     // required
+};
+
+/// Adds a user controller to the registry; scenario files can then name it.
+/// @pre definition.name is non-empty, made of [a-z0-9_], and not yet registered;
+///      definition.factory is set; definition.defaults is a map (JSON object).
+/// @throws std::invalid_argument when a precondition does not hold.
+/// Thread-safe; registration normally happens once at program start.
+void register_controller(ControllerDefinition definition);
+/// Shorthand for a controller with its factory, keys and validator.
+void register_controller(std::string name, ControllerFactory factory,
+                         ControllerParams defaults = ControllerParams::object(),
+                         ControllerValidator validate = {});
+
+/// The registered controller named `name`, or nullptr.
+const ControllerDefinition* find_controller(std::string_view name);
+
+/// Names of all registered controllers: the built-ins first, then user ones in registration order.
 std::vector<std::string> controller_names();
 
-/// Builds the controller named config.type; throws std::invalid_argument for an unknown name or
-/// for a configuration that fails validate() (the message names the first offending key).
+/// The configuration of controller `type` with all its default keys.
+/// @throws std::invalid_argument if no controller of that name is registered.
+DynamicControllerConfig dynamic_controller_config(const std::string& type);
+
+/// Builds the controller named config.type.
+/// @throws std::invalid_argument for an unknown name or for a configuration that fails
+///         validate() (the message names the first offending key).
 std::unique_ptr<DynamicController> make_controller(const DynamicControllerConfig& config,
                                                    const ControllerModel& model,
                                                    std::uint64_t seed);

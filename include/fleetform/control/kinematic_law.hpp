@@ -5,6 +5,7 @@
 #include <string>
 
 #include "fleetform/common/config_error.hpp"
+#include "fleetform/common/named_enum.hpp"
 #include "fleetform/common/types.hpp"
 #include "fleetform/model/plant.hpp"
 #include "fleetform/reference/reference.hpp"
@@ -18,12 +19,25 @@ struct KinematicCommand {
   Vec2 acceleration = Vec2::Zero();  // (v_c', w_c') in m/s^2, rad/s^2
 };
 
+/// The kinematic tracking laws (scenario key `control.kinematic.type`).
+enum class KinematicLawType { lookahead, backstepping };
+}  // namespace fleetform::control
+
+template <>
+struct fleetform::EnumNames<fleetform::control::KinematicLawType> {
+  static constexpr std::array values = {
+      std::pair{control::KinematicLawType::lookahead, std::string_view("lookahead")},
+      std::pair{control::KinematicLawType::backstepping, std::string_view("backstepping")}};
+};
+
+namespace fleetform::control {
+
 struct KinematicLawConfig {
-  std::string type = "lookahead";  // lookahead | backstepping
-  double kp = 1.0;                 // 1/s, lookahead gain K_p (isotropic)
-  double k1 = 1.0;                 // 1/s, backstepping along-track gain
-  double k2 = 2.0;                 // 1/m^2, backstepping cross-track gain
-  double k3 = 2.0;                 // 1/m, backstepping heading gain
+  KinematicLawType type = KinematicLawType::lookahead;
+  double kp = 1.0;  // 1/s, lookahead gain K_p (isotropic)
+  double k1 = 1.0;  // 1/s, backstepping along-track gain
+  double k2 = 2.0;  // 1/m^2, backstepping cross-track gain
+  double k3 = 2.0;  // 1/m, backstepping heading gain
   /// Appends one error per invalid field (key = YAML key); never throws.
   void validate(ConfigErrors& errors) const;
 };

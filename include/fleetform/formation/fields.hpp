@@ -33,10 +33,7 @@ namespace fleetform::formation {
 
 inline constexpr double kCoincident_m = 1e-9;
 
-struct CircleObstacle {
-  Vec2 center = Vec2::Zero();
-  double radius_m = 0.0;
-};
+using fleetform::CircleObstacle;
 
 // ---- Elementary kernels (one term each) --------------------------------------------------------
 

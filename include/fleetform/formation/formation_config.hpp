@@ -4,6 +4,7 @@
 #include <string_view>
 
 #include "fleetform/common/config_error.hpp"
+#include "fleetform/common/named_enum.hpp"
 
 namespace fleetform::formation {
 
@@ -15,7 +16,16 @@ enum class ReferenceMode {
 
 /// "direct" / "virtual_point"; returns false (and leaves `out` alone) for anything else.
 bool parse_reference_mode(std::string_view text, ReferenceMode& out);
-std::string_view to_string(ReferenceMode mode);
+}  // namespace fleetform::formation
+
+template <>
+struct fleetform::EnumNames<fleetform::formation::ReferenceMode> {
+  static constexpr std::array values = {
+      std::pair{formation::ReferenceMode::direct, std::string_view("direct")},
+      std::pair{formation::ReferenceMode::virtual_point, std::string_view("virtual_point")}};
+};
+
+namespace fleetform::formation {
 
 /// Field and formation parameters. Keys are the scenario YAML keys under `formation:`.
 struct FormationConfig {

@@ -31,13 +31,29 @@
 #include <vector>
 
 #include "fleetform/common/config_error.hpp"
+#include "fleetform/common/named_enum.hpp"
 #include "fleetform/common/types.hpp"
 #include "fleetform/reference/reference.hpp"
 
 namespace fleetform::reference {
 
+/// The path shapes (scenario key `path.type`); see the list above.
+enum class PathType { hold, waypoints, circle, figure8 };
+}  // namespace fleetform::reference
+
+template <>
+struct fleetform::EnumNames<fleetform::reference::PathType> {
+  static constexpr std::array values = {
+      std::pair{reference::PathType::hold, std::string_view("hold")},
+      std::pair{reference::PathType::waypoints, std::string_view("waypoints")},
+      std::pair{reference::PathType::circle, std::string_view("circle")},
+      std::pair{reference::PathType::figure8, std::string_view("figure8")}};
+};
+
+namespace fleetform::reference {
+
 struct PathConfig {
-  std::string type = "hold";    // hold | waypoints | circle | figure8
+  PathType type = PathType::hold;
   std::vector<Vec2> waypoints;  // waypoints: polyline through these points (m)
   double speed = 0.3;           // m/s along the path (waypoints, circle; mean speed for figure8)
   bool loop = false;            // waypoints: close the polyline and repeat

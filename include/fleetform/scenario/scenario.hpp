@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fleetform/common/config_error.hpp"
+#include "fleetform/common/named_enum.hpp"
 #include "fleetform/common/types.hpp"
 #include "fleetform/control/dynamic_controller.hpp"
 #include "fleetform/control/kinematic_law.hpp"
@@ -43,16 +44,29 @@ struct RobotSpec {
   std::optional<reference::PathConfig> path;  // standalone robots and the leader; followers: none
 };
 
+/// What leads a formation (scenario key `leader.type`).
+enum class LeaderType {
+  robot,          // a physical robot with dynamics (and optionally EKF-SLAM)
+  virtual_point,  // a point moving along the path, with no body ("virtual" in scenario files)
+};
+}  // namespace fleetform::scenario
+
+template <>
+struct fleetform::EnumNames<fleetform::scenario::LeaderType> {
+  static constexpr std::array values = {
+      std::pair{scenario::LeaderType::robot, std::string_view("robot")},
+      std::pair{scenario::LeaderType::virtual_point, std::string_view("virtual")}};
+};
+
+namespace fleetform::scenario {
+
 struct LeaderSpec {
-  std::string type = "robot";  // robot | virtual
-  RobotSpec robot;             // for `virtual`, only start and path are used
+  LeaderType type = LeaderType::robot;
+  RobotSpec robot;  // for `virtual`, only start and path are used
   slam::SlamConfig slam;
 };
 
-struct Obstacle {
-  Vec2 center = Vec2::Zero();
-  double radius = 0.5;
-};
+using Obstacle = CircleObstacle;
 
 struct LandmarkField {  // seeded generation of landmarks in a rectangle (added to `landmarks`)
   int count = 0;
@@ -123,6 +137,10 @@ class ScenarioError : public std::runtime_error {
 Scenario parse_scenario(const std::string& yaml_text, const std::string& file);
 /// Reads a file, or a built-in scenario when `name_or_path` names one and no such file exists.
 Scenario load_scenario(const std::string& name_or_path);
+/// Every problem of a scenario however it was made (e.g. built or edited in code), with its key
+/// path (`followers[1].mass`) and message; `file` is the scenario's name and no line is known.
+/// Empty when the scenario is valid. load_scenario and parse_scenario apply the same checks.
+std::vector<Diagnostic> validate(const Scenario& scenario);
 /// Like parse_scenario but returns the diagnostics instead of throwing (empty = valid).
 std::vector<Diagnostic> check_scenario(const std::string& yaml_text, const std::string& file);
 

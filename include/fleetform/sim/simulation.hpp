@@ -1,31 +1,181 @@
 #pragma once
-// One run of a scenario: wires sense -> estimate -> reference -> track -> actuate -> physics ->
-// record (DESIGN.md section 1) and writes the run folder (docs/outputs.md).
-#include <filesystem>
-#include <nlohmann/json.hpp>
+// The simulation engine: one Simulation steps a whole fleet in memory, one control tick at a time,
+// through the stages sense -> estimate -> reference -> track -> actuate -> physics -> record
+// (docs/design.md §1). It writes nothing: observers attached to it see every tick and may write
+// files (RunFolderWriter writes the run folder of `fleetform run`), draw progress bars, or collect
+// data. See docs/library.md for a walk-through.
+#include <atomic>
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <span>
 #include <string>
+#include <vector>
 
+#include "fleetform/common/named_enum.hpp"
+#include "fleetform/common/types.hpp"
+#include "fleetform/control/dynamic_controller.hpp"
+#include "fleetform/model/plant.hpp"
 #include "fleetform/scenario/scenario.hpp"
+#include "fleetform/sim/metrics.hpp"
+#include "fleetform/slam/ekf_slam.hpp"
 
 namespace fleetform::sim {
 
-struct RunOptions {
-  std::filesystem::path output_dir;  // created if missing
-  bool quiet = false;                // no progress bar, no summary
-  bool progress = true;              // progress bar on stderr (only if stderr is a terminal)
-  bool figures = true;               // plots/ and replay.html (also needs scenario.output.*)
+/// Where a simulation stands after a call that advances it.
+enum class Status {
+  running,   // more ticks to go
+  finished,  // the scenario's duration was reached
+  diverged,  // a command or a state became non-finite (or absurdly large): see stop_reason()
+  stopped,   // request_stop() was called: see stop_reason()
 };
 
-struct RunResult {
-  bool diverged = false;
-  std::string message;        // why the run stopped early (empty on success)
-  double stopped_at_s = 0.0;  // simulated time reached
-  nlohmann::ordered_json metrics;
+/// What a robot is in the fleet.
+enum class Role { robot, leader, virtual_leader, follower };
+
+}  // namespace fleetform::sim
+
+template <>
+struct fleetform::EnumNames<fleetform::sim::Status> {
+  static constexpr std::array values = {
+      std::pair{sim::Status::running, std::string_view("running")},
+      std::pair{sim::Status::finished, std::string_view("finished")},
+      std::pair{sim::Status::diverged, std::string_view("diverged")},
+      std::pair{sim::Status::stopped, std::string_view("stopped")}};
+};
+template <>
+struct fleetform::EnumNames<fleetform::sim::Role> {
+  static constexpr std::array values = {
+      std::pair{sim::Role::robot, std::string_view("robot")},
+      std::pair{sim::Role::leader, std::string_view("leader")},
+      std::pair{sim::Role::virtual_leader, std::string_view("virtual_leader")},
+      std::pair{sim::Role::follower, std::string_view("follower")}};
 };
 
-/// Runs the scenario and writes scenario.yaml, robots.csv, metrics.json (and the optional files).
-/// Never throws for a diverging simulation: the result says so, and what was computed until then
-/// is written. Throws std::runtime_error for I/O failures.
-RunResult run_scenario(const scenario::Scenario& scenario, const RunOptions& options);
+namespace fleetform::sim {
+
+/// A read-only snapshot of one robot at the current time (SI units).
+struct RobotView {
+  std::string name;
+  Role role = Role::robot;
+  int group = -1;                     // index of its formation (leader and followers); -1 for none
+  std::string controller;             // dynamic controller type; "none" for a virtual leader
+  double body_radius_m = 0.0;         // 0 for a virtual leader
+  double lookahead_m = 0.0;           // d of the control point
+  model::RobotState state;            // truth: axle-centre pose (x, y, theta) and v, omega
+  Vec2 control_point = Vec2::Zero();  // P of the true state
+  Vec2 desired_point = Vec2::Zero();  // p_d at this tick
+  Vec2 desired_velocity = Vec2::Zero();  // p_d'
+  Vec2 torques = Vec2::Zero();           // N m, applied (saturated) (tau_R, tau_L)
+  /// Weight norms of a learning controller (its weight_norms() capability), else empty.
+  std::optional<control::WeightNorms> weight_norms;
+  /// The leader with SLAM: its EKF pose estimate (x, y, theta) and the 3x3 pose covariance.
+  /// Every other robot knows its own pose, and has_estimate is false.
+  bool has_estimate = false;
+  Vec3 estimate = Vec3::Zero();
+  Mat3 estimate_covariance = Mat3::Zero();
+};
+
+/// Per-log-tick quality of the formation (all groups), as formation.csv writes it.
+struct FormationTick {
+  double radius_error_rms_m = 0.0;
+  double radius_error_max_m = 0.0;
+  double spacing_error_max_m = 0.0;
+  double min_robot_distance_m = 0.0;  // +inf with fewer than two bodies
+  bool in_formation = false;
+};
+
+class Simulation;
+
+/// Sees a simulation advance. Callbacks run on the thread that steps the simulation, in the order
+/// observers were added; they must not step the simulation themselves. An exception thrown by a
+/// callback propagates out of step() / advance_to() / run().
+class Observer {
+ public:
+  virtual ~Observer() = default;
+  /// Once, before the first tick is computed (the state is the initial one, t = 0).
+  virtual void on_start(const Simulation&) {}
+  /// At every log tick (every dt.log of simulated time, t = 0 included), after the tick's
+  /// commands are computed: the robots' states, references and torques belong to time_s().
+  virtual void on_log(const Simulation&) {}
+  /// After every control tick (not called for t = 0).
+  virtual void on_tick(const Simulation&) {}
+  /// Once, when the simulation stops advancing: finished, diverged or stopped.
+  virtual void on_finish(const Simulation&, Status) {}
+};
+
+class Simulation {
+ public:
+  /// Builds the fleet, the controllers, SLAM and the formation of `scenario` and computes the
+  /// commands at t = 0.
+  /// @throws scenario::ScenarioError with every problem when scenario::validate() finds any (a
+  ///         scenario built in code gets the same checks as one read from a file);
+  ///         std::runtime_error when the world cannot be built (e.g. generated landmarks that do
+  ///         not fit their rectangle).
+  explicit Simulation(scenario::Scenario scenario);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+  Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
+
+  /// Advances one control tick (dt.control) for every robot. Does nothing once the status is not
+  /// `running`. The first call notifies observers' on_start and records t = 0.
+  Status step();
+  /// Steps until time_s() reaches t_s (rounded to the control grid) or the duration, whichever is
+  /// first. @pre t_s is finite. @throws std::invalid_argument otherwise.
+  Status advance_to(double t_s);
+  /// Steps to the scenario's duration (or until divergence or a stop request).
+  Status run();
+  /// Asks the simulation to stop before its next tick with Status::stopped and `reason` (observers
+  /// then get on_finish). Thread-safe: may be called while another thread steps. Not for signal
+  /// handlers (it allocates): set a flag there and call this from the stepping thread.
+  void request_stop(std::string reason = "stopped");
+
+  Status status() const;
+  /// Why the simulation diverged or stopped; empty while running or when finished.
+  const std::string& stop_reason() const;
+  /// Simulated time of the current state (s).
+  double time_s() const;
+  /// Number of control ticks done.
+  long long tick() const;
+  /// True when the current tick is a log tick (every dt.log).
+  bool is_log_tick() const;
+
+  /// The scenario, as validated (defaults resolved).
+  const scenario::Scenario& scenario() const;
+  /// One view per robot, in fleet order (standalone robots, then per squad the leader and its
+  /// followers). The reference stays valid for the life of the simulation; its contents are
+  /// refreshed to the current time by every call.
+  const std::vector<RobotView>& robots() const;
+  /// The leader's EKF-SLAM filter (its map, covariance, ...), or nullptr without SLAM.
+  const slam::EkfSlam* slam() const;
+  /// The true landmarks of the world (generated ones included).
+  std::span<const Vec2> true_landmarks() const;
+  /// Formation quality at the last log tick; nullopt without a formation or before the first step.
+  std::optional<FormationTick> formation_tick() const;
+  /// Pose NEES of the SLAM leader at the last log tick (+inf while P is singular); NaN without
+  /// SLAM or before the first step.
+  double slam_nees() const;
+
+  /// Metrics so far (final once the status is no longer `running`).
+  Metrics metrics() const;
+  /// The exact text of metrics.json for metrics().
+  std::string metrics_json() const;
+
+  /// Replaces one robot's dynamic controller (e.g. with a user's own), from the next control tick
+  /// on. `name` is what views and fleet.csv report as its controller.
+  /// @pre robot < robots().size(); that robot has a body (is not a virtual leader); controller is
+  ///      not null. @throws std::invalid_argument otherwise.
+  void set_controller(std::size_t robot, std::unique_ptr<control::DynamicController> controller,
+                      std::string name = "custom");
+  /// Attaches an observer (not owned; it must outlive the simulation's stepping).
+  /// @pre the simulation has not been stepped yet. @throws std::logic_error otherwise.
+  void add_observer(Observer& observer);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace fleetform::sim

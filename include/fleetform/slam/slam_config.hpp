@@ -4,6 +4,7 @@
 #include <string>
 
 #include "fleetform/common/config_error.hpp"
+#include "fleetform/common/named_enum.hpp"
 
 namespace fleetform::slam {
 
@@ -20,11 +21,27 @@ struct RangeBearingSensorConfig {
   void validate(ConfigErrors& errors) const;
 };
 
+/// How observations are matched to map entries (scenario key `leader.slam.association`).
+enum class DataAssociation {
+  known,    // the sensor reports true landmark ids
+  nearest,  // ids unknown: Mahalanobis nearest neighbour with a chi-square gate
+};
+}  // namespace fleetform::slam
+
+template <>
+struct fleetform::EnumNames<fleetform::slam::DataAssociation> {
+  static constexpr std::array values = {
+      std::pair{slam::DataAssociation::known, std::string_view("known")},
+      std::pair{slam::DataAssociation::nearest, std::string_view("nearest")}};
+};
+
+namespace fleetform::slam {
+
 struct SlamConfig {
   bool enabled = false;
   /// "known": the sensor reports true landmark ids; "nearest": ids unknown, Mahalanobis nearest
   /// neighbour with a chi-square gate.
-  std::string association = "known";
+  DataAssociation association = DataAssociation::known;
   RangeBearingSensorConfig sensor;
   /// Relative std of each wheel's measured speed: u_meas = u (1 + odometry_noise N(0,1)).
   double odometry_noise = 0.05;

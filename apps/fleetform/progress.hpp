@@ -1,23 +1,32 @@
 #pragma once
-// A progress bar on stderr for runs that take more than a moment (issue 5): drawn only when
-// enabled (stderr is a terminal and not --quiet), at most ~10 times a second, never for short runs.
+// A progress bar on stderr for runs that take more than a moment: an observer of the simulation,
+// drawn only when enabled (stderr is a terminal and not --quiet), at most ~10 times a second, and
+// never for runs shorter than half a second.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
-namespace fleetform::sim {
+#include "fleetform/sim/simulation.hpp"
 
-class Progress {
+namespace fleetform::cli {
+
+class ProgressBar final : public sim::Observer {
  public:
-  Progress(long long total, bool enabled)
-      : total_(total), enabled_(enabled), start_(std::chrono::steady_clock::now()), last_(start_) {}
-  void update(long long done) {
+  explicit ProgressBar(bool enabled) : enabled_(enabled) {}
+
+  void on_start(const sim::Simulation& sim) override {
+    const auto& sc = sim.scenario();
+    total_ = std::llround(sc.duration / sc.dt.control);
+    start_ = last_ = std::chrono::steady_clock::now();
+  }
+  void on_tick(const sim::Simulation& sim) override {
     if (!enabled_) return;
     const auto now = std::chrono::steady_clock::now();
     if (now - last_ < std::chrono::milliseconds(100)) return;
     if (!shown_ && now - start_ < std::chrono::milliseconds(500)) return;  // a moment: no bar
     last_ = now;
     shown_ = true;
-    const double fraction = total_ > 0 ? static_cast<double>(done) / total_ : 1.0;
+    const double fraction = total_ > 0 ? static_cast<double>(sim.tick()) / total_ : 1.0;
     const int width = 40;
     const int filled = static_cast<int>(fraction * width);
     const double elapsed = std::chrono::duration<double>(now - start_).count();
@@ -27,7 +36,7 @@ class Progress {
                  eta);
     std::fflush(stderr);
   }
-  void done() {
+  void on_finish(const sim::Simulation&, sim::Status) override {
     if (shown_) {
       std::fprintf(stderr, "\r%*s\r", 70, "");
       std::fflush(stderr);
@@ -35,10 +44,10 @@ class Progress {
   }
 
  private:
-  long long total_;
   bool enabled_;
   bool shown_ = false;
+  long long total_ = 0;
   std::chrono::steady_clock::time_point start_, last_;
 };
 
-}  // namespace fleetform::sim
+}  // namespace fleetform::cli

@@ -1,15 +1,16 @@
 #pragma once
-// The "record" stage: CSV rows at every log tick and the running sums behind metrics.json.
-#include <filesystem>
+// The "record" stage in memory: the running sums behind metrics.json, and the per-log-tick
+// formation and SLAM quality that observers (formation.csv, slam.csv) read. Writes nothing.
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "fleet.hpp"
 #include "fleetform/formation/metrics.hpp"
-#include "fleetform/io/csv_writer.hpp"
 #include "fleetform/scenario/scenario.hpp"
+#include "fleetform/sim/metrics.hpp"
+#include "fleetform/sim/simulation.hpp"
 #include "fleetform/slam/ekf_slam.hpp"
 
 namespace fleetform::sim {
@@ -22,29 +23,28 @@ struct SlamView {
   int observed_landmarks = 0;       // true landmarks seen at least once by the sensor
 };
 
-class Recorder {
+class MetricsRecorder {
  public:
-  Recorder(const scenario::Scenario& scenario, const Fleet& fleet, const std::filesystem::path& dir,
-           bool with_slam);
+  MetricsRecorder(const scenario::Scenario& scenario, const Fleet& fleet);
 
-  /// One log tick: robots.csv, nn.csv, formation.csv, slam.csv rows and the metric sums.
+  /// One log tick at time t_s: formation, tracking and SLAM sums.
   void log(double t_s, const Fleet& fleet, const std::optional<SlamView>& slam);
   /// Every control tick: torque statistics.
   void control_tick(const Fleet& fleet);
-  /// Writes landmarks.csv and assembles the metrics (without wall time).
-  nlohmann::ordered_json finish(double t_end_s, const Fleet& fleet,
-                                const std::optional<SlamView>& slam);
-  void flush();
+  /// The metrics so far, at simulated time t_end_s (wall time and divergence left to the caller).
+  Metrics metrics(double t_end_s, const Fleet& fleet, const std::optional<SlamView>& slam) const;
+
+  const std::optional<FormationTick>& last_formation() const { return last_formation_; }
+  double last_nees() const { return last_nees_; }
 
  private:
-  const scenario::Scenario& scenario_;
-  std::filesystem::path dir_;
-  std::unique_ptr<io::CsvWriter> robots_csv_, nn_csv_, formation_csv_, slam_csv_;
+  const scenario::Scenario* scenario_;
   // formation
   std::vector<formation::FormationTracker> trackers_;
   std::unique_ptr<formation::ContactMonitor> contacts_;
   std::vector<Vec2> scratch_points_, axles_;
   std::vector<double> body_radii_;
+  std::optional<FormationTick> last_formation_;
   // tracking: robots whose desired point is a genuine reference (not p_d = P)
   double track_sum_sq_ = 0.0, track_sum_sq_late_ = 0.0;
   long long track_count_ = 0, track_count_late_ = 0;
@@ -55,6 +55,7 @@ class Recorder {
   // slam
   double pose_sum_sq_ = 0.0, heading_sum_sq_ = 0.0, nees_sum_ = 0.0;
   long long slam_count_ = 0;
+  double last_nees_;
 };
 
 }  // namespace fleetform::sim

@@ -1,0 +1,25 @@
+#pragma once
+// The whole fleetform library in one include: scenarios, the simulation engine and its observers,
+// controllers (and their registry), and the stages' building blocks. Figures are a separate
+// library: #include "fleetform/plot/plot.hpp" and link fleetform::plot.
+#include "fleetform/common/config_error.hpp"
+#include "fleetform/common/named_enum.hpp"
+#include "fleetform/common/rng.hpp"
+#include "fleetform/common/types.hpp"
+#include "fleetform/control/controller_params.hpp"
+#include "fleetform/control/dynamic_controller.hpp"
+#include "fleetform/control/kinematic_law.hpp"
+#include "fleetform/control/neural_net.hpp"
+#include "fleetform/formation/fields.hpp"
+#include "fleetform/formation/formation_config.hpp"
+#include "fleetform/formation/metrics.hpp"
+#include "fleetform/model/plant.hpp"
+#include "fleetform/model/robot_params.hpp"
+#include "fleetform/reference/path.hpp"
+#include "fleetform/scenario/scenario.hpp"
+#include "fleetform/sim/metrics.hpp"
+#include "fleetform/sim/run.hpp"
+#include "fleetform/sim/run_folder_writer.hpp"
+#include "fleetform/sim/simulation.hpp"
+#include "fleetform/slam/ekf_slam.hpp"
+#include "fleetform/slam/map_match.hpp"

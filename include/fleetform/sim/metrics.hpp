@@ -1,0 +1,71 @@
+#pragma once
+// Typed results of a run: what metrics.json holds (docs/outputs.md), available in memory at any
+// time of a simulation ("so far") and at its end ("final").
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "fleetform/slam/slam_config.hpp"
+
+namespace fleetform::sim {
+
+/// Formation quality of all groups together (docs/design.md §6). Errors use true control points.
+struct FormationMetrics {
+  int followers = 0;
+  int groups = 0;
+  double target_radius_m = 0.0;  // rho of the first group
+  double spacing_m = 0.0;        // L
+  double radius_error_rms_m = 0.0;
+  double radius_error_final_max_m = 0.0;
+  double spacing_error_final_max_m = 0.0;
+  /// When "in formation" (radius errors < 5 % of rho, spacing errors < 5 % of L) started to hold
+  /// for good; empty if it does not hold at the last log tick.
+  std::optional<double> time_to_formation_s;
+  /// Smallest distance between two robots' axle centres over the run; empty with fewer than two.
+  std::optional<double> min_robot_distance_m;
+  int collisions = 0;  // contact events between bodies
+};
+
+struct TrackingMetrics {
+  double rms_m = 0.0;              // RMS of |P - p_d| over robots with a genuine reference
+  double final_max_m = 0.0;        // largest |P - p_d| at the last log tick
+  double rms_second_half_m = 0.0;  // RMS over the second half of the duration
+};
+
+struct SlamMetrics {
+  slam::DataAssociation association = slam::DataAssociation::known;
+  double pose_rmse_m = 0.0;
+  double heading_rmse_rad = 0.0;
+  double nees_mean = 0.0;  // average pose NEES (3 dof) over the ticks where P is invertible
+  long long nees_samples = 0;
+  int landmarks_true = 0;
+  int landmarks_observed = 0;  // true landmarks seen at least once
+  int landmarks_mapped = 0;    // true landmarks with a map entry
+  int map_entries = 0;
+  int duplicate_entries = 0;  // map entries that are a second copy or match no true landmark
+  double landmark_rmse_m = 0.0;
+};
+
+struct ControlMetrics {
+  double torque_rms_nm = 0.0;
+  double saturation_fraction = 0.0;  // share of wheel torques at the limit
+};
+
+struct Metrics {
+  std::string scenario;
+  std::uint64_t seed = 0;
+  double sim_time_s = 0.0;                    // simulated time reached
+  double wall_time_s = 0.0;                   // wall-clock time spent stepping
+  std::optional<FormationMetrics> formation;  // only with a formation
+  TrackingMetrics tracking;
+  std::optional<SlamMetrics> slam;  // only with a SLAM leader
+  ControlMetrics control;
+  bool diverged = false;
+  std::string divergence;  // the message, when diverged
+};
+
+/// The exact text of metrics.json (two-space indented JSON and a final newline). Values that are
+/// not finite and empty optionals are written as null.
+std::string to_json(const Metrics& metrics);
+
+}  // namespace fleetform::sim

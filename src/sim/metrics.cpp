@@ -1,0 +1,78 @@
+#include "fleetform/sim/metrics.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "fleetform/common/named_enum.hpp"
+
+namespace fleetform::sim {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json number_or_null(double value) {
+  return std::isfinite(value) ? Json(value) : Json(nullptr);
+}
+Json number_or_null(const std::optional<double>& value) {
+  return value ? number_or_null(*value) : Json(nullptr);
+}
+
+Json formation_json(const FormationMetrics& f) {
+  Json j;
+  j["followers"] = f.followers;
+  j["groups"] = f.groups;
+  j["target_radius_m"] = number_or_null(f.target_radius_m);
+  j["spacing_m"] = number_or_null(f.spacing_m);
+  j["radius_error_rms_m"] = number_or_null(f.radius_error_rms_m);
+  j["radius_error_final_max_m"] = number_or_null(f.radius_error_final_max_m);
+  j["spacing_error_final_max_m"] = number_or_null(f.spacing_error_final_max_m);
+  j["time_to_formation_s"] = number_or_null(f.time_to_formation_s);
+  j["min_robot_distance_m"] = number_or_null(f.min_robot_distance_m);
+  j["collisions"] = f.collisions;
+  return j;
+}
+
+Json slam_json(const SlamMetrics& s) {
+  Json j;
+  j["enabled"] = true;
+  j["association"] = std::string(to_string(s.association));
+  j["pose_rmse_m"] = number_or_null(s.pose_rmse_m);
+  j["heading_rmse_rad"] = number_or_null(s.heading_rmse_rad);
+  j["nees_mean"] = number_or_null(s.nees_mean);
+  j["nees_samples"] = s.nees_samples;
+  j["landmarks_true"] = s.landmarks_true;
+  j["landmarks_observed"] = s.landmarks_observed;
+  j["landmarks_mapped"] = s.landmarks_mapped;
+  j["map_entries"] = s.map_entries;
+  j["duplicate_entries"] = s.duplicate_entries;
+  j["landmark_rmse_m"] = number_or_null(s.landmark_rmse_m);
+  return j;
+}
+
+}  // namespace
+
+std::string to_json(const Metrics& m) {
+  Json j;
+  j["scenario"] = m.scenario;
+  j["seed"] = m.seed;
+  j["sim_time_s"] = number_or_null(m.sim_time_s);
+  j["wall_time_s"] = number_or_null(m.wall_time_s);
+  j["formation"] = m.formation ? formation_json(*m.formation) : Json(nullptr);
+  Json tracking;
+  tracking["rms_m"] = number_or_null(m.tracking.rms_m);
+  tracking["final_max_m"] = number_or_null(m.tracking.final_max_m);
+  tracking["rms_second_half_m"] = number_or_null(m.tracking.rms_second_half_m);
+  j["tracking"] = tracking;
+  j["slam"] = m.slam ? slam_json(*m.slam) : Json(nullptr);
+  Json control;
+  control["torque_rms_nm"] = number_or_null(m.control.torque_rms_nm);
+  control["saturation_fraction"] = number_or_null(m.control.saturation_fraction);
+  j["control"] = control;
+  if (m.diverged) {
+    j["diverged"] = true;
+    j["divergence"] = m.divergence;
+  }
+  return j.dump(2) + "\n";
+}
+
+}  // namespace fleetform::sim

@@ -1,0 +1,183 @@
+#include "metrics_recorder.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "fleetform/common/types.hpp"
+#include "fleetform/formation/formation_config.hpp"
+#include "fleetform/model/plant.hpp"
+#include "fleetform/slam/map_match.hpp"
+#include "fleetform/slam/models.hpp"
+
+namespace fleetform::sim {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::optional<double> finite_or_empty(double value) {
+  return std::isfinite(value) ? std::optional<double>(value) : std::nullopt;
+}
+
+/// Tracking counts only robots whose p_d is not their own P by construction (direct-mode
+/// followers have p_d = P, so their "error" is zero by definition and would dilute the metric).
+bool has_tracking_reference(const RobotRuntime& r, const scenario::Scenario& sc) {
+  if (!r.has_body()) return false;
+  if (r.role == Role::follower) {
+    return sc.formation.reference_mode == formation::ReferenceMode::virtual_point;
+  }
+  return true;
+}
+
+}  // namespace
+
+MetricsRecorder::MetricsRecorder(const scenario::Scenario& sc, const Fleet& fleet)
+    : scenario_(&sc), last_nees_(kNaN) {
+  double max_body = 0.0;
+  for (const RobotRuntime& r : fleet.robots) max_body = std::max(max_body, r.body_radius_m());
+  axles_.resize(fleet.robots.size());
+  body_radii_.resize(fleet.robots.size());
+  for (const Group& g : fleet.groups) {
+    trackers_.emplace_back(g.target_radius_m, sc.formation.spacing);
+  }
+  contacts_ =
+      std::make_unique<formation::ContactMonitor>(fleet.robots.size(), std::max(max_body, 1e-3));
+}
+
+void MetricsRecorder::control_tick(const Fleet& fleet) {
+  for (const RobotRuntime& r : fleet.robots) {
+    if (!r.has_body() || r.ideal_kinematic) continue;
+    torque_sum_sq_ += r.torques.squaredNorm();
+    torque_count_ += 2;
+    const double limit = r.params.max_wheel_torque * (1.0 - 1e-12);
+    saturated_count_ += (std::abs(r.torques.x()) >= limit) + (std::abs(r.torques.y()) >= limit);
+  }
+}
+
+void MetricsRecorder::log(double t, const Fleet& fleet, const std::optional<SlamView>& slam) {
+  const bool late = t >= 0.5 * scenario_->duration;
+  double tick_max = 0.0;
+  for (std::size_t i = 0; i < fleet.robots.size(); ++i) {
+    const RobotRuntime& r = fleet.robots[i];
+    if (has_tracking_reference(r, *scenario_)) {
+      const double e2 = (r.control_point() - r.reference.point).squaredNorm();
+      track_sum_sq_ += e2;
+      ++track_count_;
+      if (late) {
+        track_sum_sq_late_ += e2;
+        ++track_count_late_;
+      }
+      tick_max = std::max(tick_max, std::sqrt(e2));
+    }
+    axles_[i] = Vec2(r.state.x, r.state.y);
+    body_radii_[i] = r.body_radius_m();
+  }
+  track_final_max_ = tick_max;
+  const formation::ContactMonitor::Tick contact = contacts_->add(axles_, body_radii_);
+
+  if (!fleet.groups.empty()) {
+    double sum_sq = 0.0;
+    std::size_t n = 0;
+    FormationTick tick;
+    tick.in_formation = true;
+    for (std::size_t g = 0; g < fleet.groups.size(); ++g) {
+      const Group& group = fleet.groups[g];
+      scratch_points_.clear();
+      for (int f : group.followers) scratch_points_.push_back(fleet.robots[f].control_point());
+      const formation::FormationSample s =
+          trackers_[g].add(t, scratch_points_, fleet.robots[group.leader].control_point());
+      sum_sq += s.radius_error_rms_m * s.radius_error_rms_m * group.followers.size();
+      n += group.followers.size();
+      tick.radius_error_max_m = std::max(tick.radius_error_max_m, s.radius_error_max_m);
+      tick.spacing_error_max_m = std::max(tick.spacing_error_max_m, s.spacing_error_max_m);
+      tick.in_formation = tick.in_formation && s.in_formation;
+    }
+    tick.radius_error_rms_m = n ? std::sqrt(sum_sq / n) : 0.0;
+    tick.min_robot_distance_m = contact.min_distance_m;
+    last_formation_ = tick;
+  }
+
+  if (slam) {
+    const RobotRuntime& leader = *slam->leader;
+    const Vec3 truth(leader.state.x, leader.state.y, leader.state.theta);
+    const Vec3 est = slam->filter->pose();
+    const Vec3 err(truth.x() - est.x(), truth.y() - est.y(), wrap_angle(truth.z() - est.z()));
+    // Infinite while P is singular (the start pose is known exactly): such ticks are skipped.
+    last_nees_ = slam::pose_nees(truth, est, slam->filter->pose_covariance());
+    pose_sum_sq_ += err.head<2>().squaredNorm();
+    heading_sum_sq_ += err.z() * err.z();
+    if (std::isfinite(last_nees_)) {
+      nees_sum_ += last_nees_;
+      ++slam_count_;
+    }
+  }
+}
+
+Metrics MetricsRecorder::metrics(double t_end, const Fleet& fleet,
+                                 const std::optional<SlamView>& slam) const {
+  Metrics m;
+  m.scenario = scenario_->name;
+  m.seed = scenario_->seed;
+  m.sim_time_s = t_end;
+
+  if (!fleet.groups.empty()) {
+    FormationMetrics f;
+    double ttf = 0.0, sum_sq = 0.0;
+    std::size_t weight = 0;
+    for (std::size_t g = 0; g < fleet.groups.size(); ++g) {
+      const std::size_t n = fleet.groups[g].followers.size();
+      f.followers += static_cast<int>(n);
+      const double group_ttf = trackers_[g].time_to_formation_s();
+      ttf = std::isnan(ttf) || std::isnan(group_ttf) ? kNaN : std::max(ttf, group_ttf);
+      const double rms = trackers_[g].radius_error_rms_m();
+      sum_sq += rms * rms * n;
+      weight += n;
+      f.radius_error_final_max_m =
+          std::max(f.radius_error_final_max_m, trackers_[g].last().radius_error_max_m);
+      f.spacing_error_final_max_m =
+          std::max(f.spacing_error_final_max_m, trackers_[g].last().spacing_error_max_m);
+    }
+    f.groups = static_cast<int>(fleet.groups.size());
+    f.target_radius_m = fleet.groups.front().target_radius_m;
+    f.spacing_m = scenario_->formation.spacing;
+    f.radius_error_rms_m = weight ? std::sqrt(sum_sq / weight) : 0.0;
+    f.time_to_formation_s = finite_or_empty(ttf);
+    f.min_robot_distance_m = finite_or_empty(contacts_->min_distance_m());
+    f.collisions = contacts_->collisions();
+    m.formation = f;
+  }
+
+  m.tracking.rms_m = track_count_ ? std::sqrt(track_sum_sq_ / track_count_) : 0.0;
+  m.tracking.final_max_m = track_final_max_;
+  m.tracking.rms_second_half_m =
+      track_count_late_ ? std::sqrt(track_sum_sq_late_ / track_count_late_) : 0.0;
+
+  if (slam) {
+    const slam::EkfSlam& filter = *slam->filter;
+    SlamMetrics s;
+    s.association = filter.config().association;
+    s.pose_rmse_m = slam_count_ ? std::sqrt(pose_sum_sq_ / slam_count_) : 0.0;
+    s.heading_rmse_rad = slam_count_ ? std::sqrt(heading_sum_sq_ / slam_count_) : 0.0;
+    s.nees_mean = slam_count_ ? nees_sum_ / slam_count_ : 0.0;
+    s.nees_samples = slam_count_;
+    s.landmarks_true = static_cast<int>(slam->landmarks.size());
+    s.landmarks_observed = slam->observed_landmarks;
+    const slam::MapMatch match = slam::match_map(filter, slam->landmarks.size());
+    double lm_sum_sq = 0.0;
+    for (std::size_t id = 0; id < slam->landmarks.size(); ++id) {
+      const int k = match.entry_of_true[id];
+      if (k >= 0) lm_sum_sq += (filter.landmark(k) - slam->landmarks[id]).squaredNorm();
+    }
+    s.landmarks_mapped = match.mapped();
+    s.map_entries = filter.landmark_count();
+    s.duplicate_entries = static_cast<int>(match.extra_entries.size());
+    s.landmark_rmse_m = s.landmarks_mapped ? std::sqrt(lm_sum_sq / s.landmarks_mapped) : 0.0;
+    m.slam = s;
+  }
+
+  m.control.torque_rms_nm = torque_count_ ? std::sqrt(torque_sum_sq_ / torque_count_) : 0.0;
+  m.control.saturation_fraction =
+      torque_count_ ? static_cast<double>(saturated_count_) / torque_count_ : 0.0;
+  return m;
+}
+
+}  // namespace fleetform::sim

@@ -1,0 +1,162 @@
+// The observer that writes a run folder (docs/outputs.md), from the simulation's public views only.
+#include "fleetform/sim/run_folder_writer.hpp"
+
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+
+#include "fleetform/io/csv_writer.hpp"
+#include "fleetform/slam/map_match.hpp"
+
+namespace fleetform::sim {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// The names of every file a run may write: a folder reused for another run must not keep files
+/// this run does not write (e.g. the slam.csv of an earlier SLAM run).
+constexpr const char* kRunFiles[] = {"scenario.yaml", "robots.csv",    "fleet.csv",
+                                     "nn.csv",        "formation.csv", "slam.csv",
+                                     "landmarks.csv", "metrics.json",  "replay.html"};
+
+void write_text(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.flush();
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+}
+
+}  // namespace
+
+struct RunFolderWriter::Files {
+  std::unique_ptr<io::CsvWriter> robots, nn, formation, slam;
+};
+
+RunFolderWriter::RunFolderWriter(std::filesystem::path dir)
+    : dir_(std::move(dir)), files_(std::make_unique<Files>()) {}
+
+RunFolderWriter::~RunFolderWriter() = default;
+
+void RunFolderWriter::on_start(const Simulation& sim) {
+  std::filesystem::create_directories(dir_);
+  for (const char* name : kRunFiles) std::filesystem::remove(dir_ / name);
+  if (std::filesystem::is_directory(dir_ / "plots")) {
+    for (const auto& entry : std::filesystem::directory_iterator(dir_ / "plots")) {
+      const auto ext = entry.path().extension();
+      if (ext == ".png" || ext == ".svg") std::filesystem::remove(entry.path());
+    }
+  }
+  const scenario::Scenario& sc = sim.scenario();
+  write_text(dir_ / "scenario.yaml", scenario::to_yaml(sc));
+
+  const std::vector<RobotView>& robots = sim.robots();
+  {
+    io::CsvWriter csv(dir_ / "fleet.csv",
+                      "robot,name,role,group,body_radius_m,lookahead_m,controller");
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      const RobotView& r = robots[i];
+      csv.field(static_cast<int>(i)).field(r.name).field(to_string(r.role)).field(r.group);
+      csv.field(r.body_radius_m).field(r.lookahead_m).field(r.controller);
+      csv.end_row();
+    }
+  }
+  if (sc.output.robots_csv) {
+    files_->robots = std::make_unique<io::CsvWriter>(
+        dir_ / "robots.csv", "t,robot,role,x,y,theta,v,omega,px,py,pdx,pdy,tau_r,tau_l");
+  }
+  bool any_network = false;
+  for (const RobotView& r : robots) any_network = any_network || r.weight_norms.has_value();
+  if (any_network) {
+    files_->nn = std::make_unique<io::CsvWriter>(dir_ / "nn.csv", "t,robot,w_norm,v_norm");
+  }
+  bool any_group = false;
+  for (const RobotView& r : robots) any_group = any_group || r.group >= 0;
+  if (any_group) {
+    files_->formation = std::make_unique<io::CsvWriter>(
+        dir_ / "formation.csv",
+        "t,radius_error_rms_m,radius_error_max_m,spacing_error_max_m,min_robot_distance_m,"
+        "in_formation");
+  }
+  if (sim.slam()) {
+    files_->slam = std::make_unique<io::CsvWriter>(
+        dir_ / "slam.csv",
+        "t,x,y,theta,x_est,y_est,theta_est,cov_xx,cov_xy,cov_xtheta,cov_yy,cov_ytheta,"
+        "cov_thetatheta,nees,landmarks_mapped");
+  }
+}
+
+void RunFolderWriter::on_log(const Simulation& sim) {
+  const double t = sim.time_s();
+  const std::vector<RobotView>& robots = sim.robots();
+  const RobotView* slam_leader = nullptr;
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    const RobotView& r = robots[i];
+    if (io::CsvWriter* csv = files_->robots.get()) {
+      csv->field(t).field(static_cast<int>(i)).field(to_string(r.role));
+      csv->field(r.state.x).field(r.state.y).field(r.state.theta);
+      csv->field(r.state.v).field(r.state.omega).field(r.control_point.x());
+      csv->field(r.control_point.y()).field(r.desired_point.x()).field(r.desired_point.y());
+      csv->field(r.torques.x()).field(r.torques.y());
+      csv->end_row();
+    }
+    if (files_->nn && r.weight_norms) {
+      files_->nn->field(t).field(static_cast<int>(i)).field(r.weight_norms->w);
+      files_->nn->field(r.weight_norms->v).end_row();
+    }
+    if (r.has_estimate) slam_leader = &r;
+  }
+  if (files_->formation) {
+    if (const std::optional<FormationTick> f = sim.formation_tick()) {
+      files_->formation->field(t).field(f->radius_error_rms_m).field(f->radius_error_max_m);
+      files_->formation->field(f->spacing_error_max_m).field(f->min_robot_distance_m);
+      files_->formation->field(f->in_formation ? 1 : 0).end_row();
+    }
+  }
+  if (files_->slam && slam_leader) {
+    const RobotView& leader = *slam_leader;
+    const Vec3& est = leader.estimate;
+    const Mat3& cov = leader.estimate_covariance;
+    io::CsvWriter& csv = *files_->slam;
+    csv.field(t).field(leader.state.x).field(leader.state.y).field(leader.state.theta);
+    csv.field(est.x()).field(est.y()).field(est.z());
+    csv.field(cov(0, 0)).field(cov(0, 1)).field(cov(0, 2)).field(cov(1, 1));
+    csv.field(cov(1, 2)).field(cov(2, 2)).field(sim.slam_nees());
+    csv.field(sim.slam()->landmark_count());
+    csv.end_row();
+  }
+}
+
+void RunFolderWriter::on_finish(const Simulation& sim, Status) {
+  for (io::CsvWriter* w :
+       {files_->robots.get(), files_->nn.get(), files_->formation.get(), files_->slam.get()}) {
+    if (w) w->flush();
+  }
+  if (const slam::EkfSlam* filter = sim.slam()) {
+    // One row per true landmark (with its map entry) and one per extra entry.
+    const std::span<const Vec2> truth = sim.true_landmarks();
+    const slam::MapMatch match = slam::match_map(*filter, truth.size());
+    io::CsvWriter csv(dir_ / "landmarks.csv", "id,x_true,y_true,x_est,y_est,cov_xx,cov_xy,cov_yy");
+    for (std::size_t id = 0; id < truth.size(); ++id) {
+      csv.field(static_cast<int>(id)).field(truth[id].x()).field(truth[id].y());
+      const int k = match.entry_of_true[id];
+      if (k >= 0) {
+        const Vec2 est = filter->landmark(k);
+        const Mat2 c = filter->landmark_covariance(k);
+        csv.field(est.x()).field(est.y()).field(c(0, 0)).field(c(0, 1)).field(c(1, 1));
+      } else {
+        for (int j = 0; j < 5; ++j) csv.field(kNaN);
+      }
+      csv.end_row();
+    }
+    for (int k : match.extra_entries) {
+      const Vec2 est = filter->landmark(k);
+      const Mat2 c = filter->landmark_covariance(k);
+      csv.field(-1).field(kNaN).field(kNaN).field(est.x()).field(est.y());
+      csv.field(c(0, 0)).field(c(0, 1)).field(c(1, 1));
+      csv.end_row();
+    }
+  }
+  write_text(dir_ / "metrics.json", sim.metrics_json());
+}
+
+}  // namespace fleetform::sim
