@@ -336,7 +336,7 @@ void draw_obstacles(Page& page, const RunData& run, std::vector<LegendEntry>& le
   std::vector<double> cx, cy;
   for (const Obstacle& o : run.world.obstacles) {
     if (!finite(o.radius_m) || o.radius_m <= 0) continue;
-    circle_points(o.x, o.y, o.radius_m, 64, cx, cy);
+    circle_points(o.center.x(), o.center.y(), o.radius_m, 64, cx, cy);
     s.col0(kObstacleFill);
     s.fill(static_cast<PLINT>(cx.size()), cx.data(), cy.data());
     s.col0(kObstacleEdge);
@@ -1035,10 +1035,10 @@ MapWindow compute_map_window(const RunData& run) {
     }
   }
   for (const Obstacle& o : run.world.obstacles) {
-    xr.add(o.x - o.radius_m);
-    xr.add(o.x + o.radius_m);
-    yr.add(o.y - o.radius_m);
-    yr.add(o.y + o.radius_m);
+    xr.add(o.center.x() - o.radius_m);
+    xr.add(o.center.x() + o.radius_m);
+    yr.add(o.center.y() - o.radius_m);
+    yr.add(o.center.y() + o.radius_m);
   }
   for (const auto& [x, y] : run.world.landmarks) {
     xr.add(x);

@@ -190,7 +190,7 @@ void add_landmarks(json& d, const RunData& run) {
 json obstacles_json(const RunData& run) {
   json out = json::array();
   for (const Obstacle& o : run.world.obstacles)
-    out.push_back({round_to(o.x, 1e-3), round_to(o.y, 1e-3), round_to(o.radius_m, 1e-3)});
+    out.push_back({round_to(o.center.x(), 1e-3), round_to(o.center.y(), 1e-3), round_to(o.radius_m, 1e-3)});
   return out;
 }
 

@@ -172,8 +172,8 @@ WorldGeometry load_world(const fs::path& file) {
     if (const YAML::Node obs = world["obstacles"]; obs && obs.IsSequence())
       for (const auto& o : obs) {
         auto c = yaml_point(o["center"], "world.obstacles.center");
-        w.obstacles.push_back(
-            {c.first, c.second, yaml_number(o["radius"], "world.obstacles.radius")});
+        w.obstacles.push_back({fleetform::Vec2(c.first, c.second),
+                               yaml_number(o["radius"], "world.obstacles.radius")});
       }
     if (const YAML::Node lm = world["landmarks"]; lm && lm.IsSequence())
       for (const auto& l : lm) w.landmarks.push_back(yaml_point(l, "world.landmarks"));

@@ -1,5 +1,5 @@
 // Scenario loading: YAML -> resolved, validated Scenario, with every problem reported at its line
-// and column in one pass (DESIGN.md section 6).
+// and column in one pass (docs/scenario.md).
 #include "fleetform/scenario/scenario.hpp"
 
 #include <cmath>

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "fleetform/common/types.hpp"
+
 namespace fleetform::plot {
 
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -67,9 +69,7 @@ struct LandmarkRow {
   double cov_xx = kNaN, cov_xy = kNaN, cov_yy = kNaN;
 };
 
-struct Obstacle {
-  double x = 0.0, y = 0.0, radius_m = 0.0;
-};
+using Obstacle = CircleObstacle;  // the library's one obstacle type
 
 /// World geometry from scenario.yaml (docs/outputs.md, last paragraph).
 struct WorldGeometry {

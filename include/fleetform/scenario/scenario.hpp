@@ -1,5 +1,5 @@
 #pragma once
-// A scenario: everything one run needs, as plain data (DESIGN.md section 6). Loaded from YAML by
+// A scenario: everything one run needs, as plain data (docs/scenario.md). Loaded from YAML by
 // load_scenario(), which resolves defaults and per-robot overrides and validates every field.
 #include <cstdint>
 #include <optional>
@@ -26,7 +26,7 @@ struct TimeSteps {
   void validate(ConfigErrors& errors) const;
 };
 
-/// Cascade settings of one robot: kinematic law + dynamic controller (DESIGN.md section 3).
+/// Cascade settings of one robot: kinematic law + dynamic controller (docs/design.md §3).
 struct ControlConfig {
   control::KinematicLawConfig kinematic;
   control::DynamicControllerConfig dynamic;
