@@ -113,10 +113,10 @@ TEST(Figures, MapWindowCoversEveryTrajectoryLandmarkAndObstacle) {
   }
   ASSERT_EQ(run.world.obstacles.size(), 2u);
   for (const Obstacle& o : run.world.obstacles) {
-    EXPECT_LE(w.x_min, o.x - o.radius_m);
-    EXPECT_GE(w.x_max, o.x + o.radius_m);
-    EXPECT_LE(w.y_min, o.y - o.radius_m);
-    EXPECT_GE(w.y_max, o.y + o.radius_m);
+    EXPECT_LE(w.x_min, o.center.x() - o.radius_m);
+    EXPECT_GE(w.x_max, o.center.x() + o.radius_m);
+    EXPECT_LE(w.y_min, o.center.y() - o.radius_m);
+    EXPECT_GE(w.y_max, o.center.y() + o.radius_m);
   }
   // ... and is not absurdly larger than the data (margin ~4 %).
   EXPECT_LT(w.x_max - w.x_min, 1.3 * (25.0 + 2.0));
