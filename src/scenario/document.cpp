@@ -1,0 +1,239 @@
+// Key-path access to a scenario document (the YAML as written), see document.hpp.
+#include "fleetform/scenario/document.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <sstream>
+
+namespace fleetform::scenario {
+namespace {
+
+ScenarioError syntax_error(const std::string& file, const YAML::Exception& e,
+                           const std::string& what) {
+  Diagnostic d;
+  d.file = file;
+  d.line = e.mark.line >= 0 ? e.mark.line + 1 : 0;
+  d.column = e.mark.column >= 0 ? e.mark.column + 1 : 0;
+  d.message = what + ": YAML syntax error: " + e.msg;
+  return ScenarioError({d});
+}
+
+std::string flow_text(const YAML::Node& node) {
+  YAML::Emitter out;
+  out << YAML::Flow << node;
+  return out.c_str();
+}
+
+}  // namespace
+
+KeyPathError::KeyPathError(std::string key_path, const std::string& reason)
+    : std::invalid_argument("key path '" + key_path + "': " + reason),
+      key_path_(std::move(key_path)) {}
+
+std::vector<KeyPathPart> split_key_path(std::string_view path) {
+  const std::string text(path);
+  if (text.empty()) throw KeyPathError(text, "is empty");
+  std::vector<KeyPathPart> parts;
+  std::size_t i = 0;
+  while (i < text.size()) {
+    std::size_t end = i;
+    while (end < text.size() && text[end] != '.' && text[end] != '[') ++end;
+    if (end == i) throw KeyPathError(text, "has an empty key at position " + std::to_string(i));
+    parts.push_back({text.substr(i, end - i), -1});
+    i = end;
+    while (i < text.size() && text[i] == '[') {
+      const std::size_t close = text.find(']', i);
+      if (close == std::string::npos) throw KeyPathError(text, "has an unclosed '['");
+      const std::string digits = text.substr(i + 1, close - i - 1);
+      if (digits.empty() || digits.size() > 9 ||
+          !std::all_of(digits.begin(), digits.end(), [](char c) { return std::isdigit(c); })) {
+        throw KeyPathError(text, "list index '" + digits + "' is not a non-negative integer");
+      }
+      parts.push_back({"", std::stoll(digits)});
+      i = close + 1;
+    }
+    if (i < text.size()) {
+      if (text[i] != '.')
+        throw KeyPathError(text, "expected '.' or '[' at position " + std::to_string(i));
+      ++i;
+      if (i == text.size()) throw KeyPathError(text, "ends with '.'");
+    }
+  }
+  return parts;
+}
+
+struct ScenarioDocument::Tree {
+  YAML::Node root;
+};
+
+ScenarioDocument::ScenarioDocument() : tree_(std::make_unique<Tree>()) {
+  tree_->root = YAML::Node(YAML::NodeType::Map);
+}
+ScenarioDocument::~ScenarioDocument() = default;
+ScenarioDocument::ScenarioDocument(const ScenarioDocument& other)
+    : tree_(std::make_unique<Tree>()), file_(other.file_) {
+  tree_->root = YAML::Clone(other.tree_->root);
+}
+ScenarioDocument& ScenarioDocument::operator=(const ScenarioDocument& other) {
+  if (this != &other) {
+    tree_ = std::make_unique<Tree>();
+    tree_->root = YAML::Clone(other.tree_->root);
+    file_ = other.file_;
+  }
+  return *this;
+}
+ScenarioDocument::ScenarioDocument(ScenarioDocument&&) noexcept = default;
+ScenarioDocument& ScenarioDocument::operator=(ScenarioDocument&&) noexcept = default;
+
+ScenarioDocument ScenarioDocument::from_yaml(const std::string& yaml_text, std::string file) {
+  ScenarioDocument doc;
+  doc.file_ = std::move(file);
+  try {
+    YAML::Node root = YAML::Load(yaml_text);
+    if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+    if (!root.IsMap()) {
+      Diagnostic d;
+      d.file = doc.file_;
+      d.message = "a scenario must be a map of keys";
+      throw ScenarioError({d});
+    }
+    doc.tree_->root = root;
+  } catch (const YAML::Exception& e) {
+    throw syntax_error(doc.file_, e, "cannot read the scenario");
+  }
+  return doc;
+}
+
+ScenarioDocument ScenarioDocument::load(const std::string& name_or_path) {
+  std::ifstream in(name_or_path, std::ios::binary);
+  if (in) {
+    std::ostringstream text;
+    text << in.rdbuf();
+    return from_yaml(text.str(), name_or_path);
+  }
+  if (const BuiltinScenario* builtin = find_builtin(name_or_path)) {
+    return from_yaml(builtin->yaml, "builtin:" + builtin->name);
+  }
+  // Same message as load_scenario.
+  load_scenario(name_or_path);  // throws ScenarioError naming the problem
+  return ScenarioDocument();    // not reached
+}
+
+std::string ScenarioDocument::to_yaml() const {
+  YAML::Emitter out;
+  out << tree_->root;
+  return std::string(out.c_str()) + "\n";
+}
+
+namespace {
+
+/// The node at `parts` or an undefined node. Walks with reset(): assigning a YAML::Node with `=`
+/// would overwrite the node it refers to.
+YAML::Node find(const YAML::Node& root, const std::vector<KeyPathPart>& parts) {
+  YAML::Node current;
+  current.reset(root);
+  for (const KeyPathPart& part : parts) {
+    const YAML::Node& c = current;
+    YAML::Node next;
+    if (part.index >= 0) {
+      if (!c.IsSequence() || part.index >= static_cast<long long>(c.size())) {
+        return YAML::Node(YAML::NodeType::Undefined);
+      }
+      next.reset(c[static_cast<std::size_t>(part.index)]);
+    } else {
+      if (!c.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+      const YAML::Node child = c[part.key];
+      if (!child.IsDefined()) return YAML::Node(YAML::NodeType::Undefined);
+      next.reset(child);
+    }
+    current.reset(next);
+  }
+  return current;
+}
+
+}  // namespace
+
+bool ScenarioDocument::has(std::string_view key_path) const {
+  const YAML::Node node = find(tree_->root, split_key_path(key_path));
+  return node.IsDefined() && !node.IsNull();
+}
+
+std::string ScenarioDocument::get(std::string_view key_path) const {
+  const YAML::Node node = find(tree_->root, split_key_path(key_path));
+  if (!node.IsDefined() || node.IsNull()) {
+    throw KeyPathError(std::string(key_path), "not set in the document (it has its default)");
+  }
+  return flow_text(node);
+}
+
+void ScenarioDocument::set(std::string_view key_path, std::string_view yaml_value) {
+  const std::vector<KeyPathPart> parts = split_key_path(key_path);
+  const std::string path(key_path);
+  YAML::Node value;
+  try {
+    value = YAML::Load(std::string(yaml_value));
+  } catch (const YAML::Exception& e) {
+    throw syntax_error(path, e, "the value '" + std::string(yaml_value) + "'");
+  }
+  YAML::Node current;
+  current.reset(tree_->root);
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const KeyPathPart& part = parts[i];
+    const bool last = i + 1 == parts.size();
+    if (part.index >= 0) {
+      if (!current.IsSequence()) {
+        throw KeyPathError(path, "'[" + std::to_string(part.index) +
+                                     "]' indexes a value that "
+                                     "is not a list");
+      }
+      if (part.index >= static_cast<long long>(current.size())) {
+        throw KeyPathError(path, "index " + std::to_string(part.index) +
+                                     " is out of range (the "
+                                     "list has " +
+                                     std::to_string(current.size()) + " entries)");
+      }
+      if (last) {
+        current[static_cast<std::size_t>(part.index)] = value;
+        return;
+      }
+      YAML::Node next;
+      next.reset(current[static_cast<std::size_t>(part.index)]);
+      current.reset(next);
+      continue;
+    }
+    if (current.IsNull() || !current.IsDefined()) current = YAML::Node(YAML::NodeType::Map);
+    if (!current.IsMap()) {
+      throw KeyPathError(path, "'" + part.key + "' is under a value that is not a map");
+    }
+    if (last) {
+      current[part.key] = value;
+      return;
+    }
+    YAML::Node next;
+    next.reset(current[part.key]);  // created (null) when missing
+    if (next.IsNull() && parts[i + 1].index < 0) next = YAML::Node(YAML::NodeType::Map);
+    current.reset(next);
+  }
+}
+
+void ScenarioDocument::erase(std::string_view key_path) {
+  std::vector<KeyPathPart> parts = split_key_path(key_path);
+  const KeyPathPart last = parts.back();
+  parts.pop_back();
+  YAML::Node parent = find(tree_->root, parts);
+  if (!parent.IsDefined()) return;
+  if (last.index >= 0) {
+    if (parent.IsSequence()) parent.remove(static_cast<std::size_t>(last.index));
+  } else if (parent.IsMap()) {
+    parent.remove(last.key);
+  }
+}
+
+Scenario ScenarioDocument::resolve() const {
+  return parse_scenario(to_yaml(), file_);
+}
+
+}  // namespace fleetform::scenario
