@@ -16,6 +16,7 @@
 #include "fleetform/model/plant.hpp"
 #include "fleetform/model/robot_params.hpp"
 #include "fleetform/reference/path.hpp"
+#include "fleetform/scenario/document.hpp"
 #include "fleetform/scenario/scenario.hpp"
 #include "fleetform/sim/metrics.hpp"
 #include "fleetform/sim/run.hpp"
