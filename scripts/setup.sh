@@ -8,6 +8,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libplplot-dev plplot-driver-cairo libcairo2-dev
   chromium
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-pandas python3-matplotlib
+  python3-venv python3-setuptools python3-pip
 )
 missing=()
 for p in "${packages[@]}"; do
