@@ -10,6 +10,7 @@ packages=(
   chromium
   pybind11-dev python3-dev python3-numpy python3-pytest python3-pandas python3-matplotlib
   python3-venv python3-setuptools python3-pip
+  libopenmpi-dev openmpi-bin
 )
 missing=()
 for p in "${packages[@]}"; do
