@@ -10,6 +10,7 @@
 
 #include "fields.hpp"
 #include "fleetform/model/plant.hpp"
+#include "follower_generator.hpp"
 #include "validate.hpp"
 #include "yaml_archive.hpp"
 
@@ -48,18 +49,22 @@ void TimeSteps::validate(ConfigErrors& errors) const {
   positive(log, "log");
   // Each period must be a whole number of the finer one (torques are held over whole physics
   // steps, rows are written on control ticks).
+  // The ratios are step counts the engine holds in 64-bit integers (limits: docs/scenario.md).
   auto multiple = [&](double coarse, double fine, const char* key, const std::string& coarse_name,
-                      const std::string& fine_name) {
-    if (!(coarse > 0 && fine > 0)) return;
+                      const std::string& fine_name, double limit) {
+    if (!(std::isfinite(coarse) && coarse > 0 && std::isfinite(fine) && fine > 0)) return;
     const double ratio = coarse / fine;
     if (coarse < fine) {
       errors.push_back({key, coarse_name + " must be >= " + fine_name});
+    } else if (!(ratio <= limit)) {
+      errors.push_back({key, "too many steps: " + coarse_name + " / " + fine_name + " = " +
+                                 format_number(ratio) + "; the limit is " + format_number(limit)});
     } else if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
       errors.push_back({key, coarse_name + " must be an integer multiple of " + fine_name});
     }
   };
-  multiple(control, physics, "control", "dt.control", "dt.physics");
-  multiple(log, control, "log", "dt.log", "dt.control");
+  multiple(control, physics, "control", "dt.control", "dt.physics", kMaxPhysicsSteps);
+  multiple(log, control, "log", "dt.log", "dt.control", kMaxControlTicks);
 }
 
 namespace {
@@ -212,11 +217,20 @@ Scenario parse_checked(const std::string& yaml_text, DiagnosticSink& sink) {
   Scenario sc;
   YAML::Node root;
   try {
-    root = YAML::Load(yaml_text);
+    const std::vector<YAML::Node> documents = YAML::LoadAll(yaml_text);
+    if (!documents.empty()) root = documents.front();
+    // A scenario is one document: content after a `---` would be silently ignored.
+    for (std::size_t i = 1; i < documents.size(); ++i) {
+      if (documents[i].IsNull()) continue;  // a trailing `---` with nothing after it
+      sink.report(documents[i].Mark(), "",
+                  "a second YAML document (after '---'): a scenario file holds one document");
+      return sc;
+    }
   } catch (const YAML::Exception& e) {
-    sink.report(e.mark, "", "YAML syntax error: " + e.msg);
+    report_syntax_error(e, yaml_text, sink);
     return sc;
   }
+  if (report_unterminated_quote(root, yaml_text, sink)) return sc;
   if (root.IsNull()) {
     sink.report(YAML::Mark(), "", "the scenario is empty");
     return sc;
@@ -233,9 +247,36 @@ Scenario parse_checked(const std::string& yaml_text, DiagnosticSink& sink) {
   sc.robot = defaults.robot;
   sc.control = defaults.control;
   sc.leader = read_leader(top, root, defaults, sink);
-  sc.followers = read_entries(top, root, "followers", false, "follower", defaults, sink);
+  const YAML::Node follower_node = child_of(root, "followers");
+  std::optional<FollowerGenerator> generator;
+  if (follower_node.IsDefined() && follower_node.IsMap()) {  // a generator, not a list
+    top.skip("followers");
+    generator.emplace();
+    YamlReader reader(follower_node, "followers", sink);
+    fields(reader, *generator);
+    reader.finish();
+  } else {
+    sc.followers = read_entries(top, root, "followers", false, "follower", defaults, sink);
+  }
   sc.robots = read_entries(top, root, "robots", true, "robot", defaults, sink);
   top("formation", sc.formation);
+  if (generator) {
+    ConfigErrors errors;
+    generator->validate(errors);
+    for (const ConfigError& e : errors) {
+      sink.report(locate(follower_node, e.key), "followers." + e.key, e.message);
+    }
+    if (errors.empty()) {
+      RobotSpec entry;
+      entry.params = defaults.robot;
+      entry.control = defaults.control;
+      try {
+        sc.followers = generate_followers(*generator, sc, entry);
+      } catch (const std::exception& e) {
+        sink.report(follower_node.Mark(), "followers", e.what());
+      }
+    }
+  }
   top("squads", sc.squads);
   sc.world = read_world(top, root, sink);
   top("output", sc.output);
