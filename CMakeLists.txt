@@ -65,16 +65,41 @@ target_sources(fleetform_scenario PRIVATE ${builtin_scenarios_cpp})
 fleetform_area(io DEPS fleetform_common nlohmann_json::nlohmann_json fmt::fmt)
 fleetform_area(plot DEPS fleetform_common fleetform_slam nlohmann_json::nlohmann_json yaml-cpp fmt::fmt PkgConfig::PLPLOT)
 fleetform_area(sim DEPS fleetform_scenario fleetform_io nlohmann_json::nlohmann_json)
+# Studies (`fleetform sweep`): plans, a thread pool over Simulation, statistics, result files; the
+# built-in studies of studies/ are embedded like the scenarios.
+fleetform_area(study DEPS fleetform_sim yaml-cpp nlohmann_json::nlohmann_json)
+file(GLOB builtin_study_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/studies/*.yaml)
+set(builtin_studies_cpp ${PROJECT_BINARY_DIR}/generated/builtin_studies.cpp)
+add_custom_command(
+  OUTPUT ${builtin_studies_cpp}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${builtin_studies_cpp} -DSCENARIO_DIR=${PROJECT_SOURCE_DIR}/studies
+          -DFUNCTION=embedded_studies -DNAMESPACE=fleetform::study
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_scenarios.cmake
+  DEPENDS ${builtin_study_files} ${PROJECT_SOURCE_DIR}/cmake/embed_scenarios.cmake
+  COMMENT "Embedding built-in studies")
+target_sources(fleetform_study PRIVATE ${builtin_studies_cpp})
+# Studies over MPI ranks (`mpirun -n N fleetform sweep`), with Debian's OpenMPI when found.
+find_package(MPI COMPONENTS CXX QUIET)
+option(FLEETFORM_WITH_MPI "Build the MPI study driver (mpirun -n N fleetform sweep)" ${MPI_CXX_FOUND})
+if(FLEETFORM_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  fleetform_area(cluster DEPS fleetform_study MPI::MPI_CXX)
+endif()
+
 
 # The library users link: everything but the figures (fleetform::plot, which needs PLplot/cairo).
 add_library(fleetform INTERFACE)
-target_link_libraries(fleetform INTERFACE fleetform_sim)
+target_link_libraries(fleetform INTERFACE fleetform_sim fleetform_study)
 add_library(fleetform::fleetform ALIAS fleetform)
 add_library(fleetform::plot ALIAS fleetform_plot)
 
 add_executable(fleetform_cli apps/fleetform/main.cpp)
 set_target_properties(fleetform_cli PROPERTIES OUTPUT_NAME fleetform RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(fleetform_cli PRIVATE fleetform::fleetform fleetform::plot CLI11::CLI11 fmt::fmt fleetform_warnings)
+if(FLEETFORM_WITH_MPI)
+  target_link_libraries(fleetform_cli PRIVATE fleetform_cluster)
+  target_compile_definitions(fleetform_cli PRIVATE FLEETFORM_WITH_MPI=1)
+endif()
 
 if(FLEETFORM_BUILD_TESTS)
   enable_testing()
