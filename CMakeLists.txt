@@ -22,7 +22,10 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
 
 add_library(fleetform_warnings INTERFACE)
-target_compile_options(fleetform_warnings INTERFACE -Wall -Wextra -Wpedantic)
+target_compile_options(fleetform_warnings INTERFACE -Wall -Wextra -Wpedantic
+  # GCC 12 reports std::string concatenations ("a" + s) as overlapping memcpy in libstdc++'s own
+  # inlined code (GCC bug 105329, a false positive); the check is off for GCC only.
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 if(FLEETFORM_SANITIZE)
   target_compile_options(fleetform_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                       -fno-sanitize-recover=undefined)

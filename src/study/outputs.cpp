@@ -40,7 +40,7 @@ void write_atomically(const std::filesystem::path& path, const std::string& text
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) throw std::runtime_error("cannot write " + tmp.string() + ": " + std::strerror(errno));
   const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() &&
-                  std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
+                  std::fflush(f) == 0;
   const int saved = errno;
   const bool closed = std::fclose(f) == 0;
   if (!ok || !closed) {

@@ -1,0 +1,50 @@
+// Studies: the speed-up of 2 jobs over 1 on many short runs, and the overhead per run beyond the
+// simulation itself (planning, metrics flattening, the journal, the result files).
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+#include "fleetform/sim/simulation.hpp"
+#include "fleetform/study/study.hpp"
+
+namespace st = fleetform::study;
+
+namespace {
+
+/// 24 runs of a 2 s single-robot circle (a few ms each): overhead-dominated on purpose.
+const char* kStudy =
+    "name: bench\n"
+    "scenario: track-circle\n"
+    "duration: 2\n"
+    "overrides: {output: {robots_csv: false}}\n"
+    "seeds: 6\n"
+    "parameters: {control.dynamic.type: [pd, nn_velocity], robot.mass: [10, 20]}\n";
+
+void BM_Study(benchmark::State& state) {
+  const st::Study study = st::parse_study(kStudy, "bench.yaml");
+  st::StudyOptions options;
+  options.output_dir = std::filesystem::temp_directory_path() / "fleetform-bench-study";
+  options.jobs = static_cast<int>(state.range(0));
+  std::size_t runs = 0;
+  for (auto _ : state) runs += st::run_study(study, options).records.size();
+  state.counters["runs_per_s"] = benchmark::Counter(double(runs), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Study)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// The same runs one after the other with the bare engine: the difference to BM_Study/1 per run
+/// is the study's overhead.
+void BM_BareRuns(benchmark::State& state) {
+  const st::Plan plan = st::plan_study(st::parse_study(kStudy, "bench.yaml"));
+  for (auto _ : state) {
+    for (const st::PlannedRun& run : plan.runs) {
+      fleetform::sim::Simulation sim(run.scenario);
+      sim.run();
+      benchmark::DoNotOptimize(sim.metrics_json());
+    }
+  }
+  state.counters["runs_per_s"] =
+      benchmark::Counter(double(plan.runs.size() * state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_BareRuns)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
