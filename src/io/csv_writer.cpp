@@ -1,10 +1,11 @@
 #include "fleetform/io/csv_writer.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <stdexcept>
 
 namespace fleetform::io {
 namespace {
@@ -22,20 +23,17 @@ void append_number(std::string& out, double value) {
 }  // namespace
 
 CsvWriter::CsvWriter(const std::filesystem::path& path, std::string_view header) : path_(path) {
-  file_ = std::fopen(path.c_str(), "wb");
-  if (!file_) {
-    throw std::runtime_error("cannot write " + path.string() + ": " + std::strerror(errno));
-  }
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd_ < 0) throw WriteError(path, errno);
   buffer_.reserve(kFlushBytes + 4096);
   buffer_.append(header);
   buffer_.push_back('\n');
 }
 
 CsvWriter::~CsvWriter() {
-  if (file_) {
-    flush();
-    std::fclose(file_);
-  }
+  if (fd_ < 0) return;
+  if (error_ == 0) (void)write_all(fd_, buffer_.data(), buffer_.size());
+  ::close(fd_);
 }
 
 void CsvWriter::separator() {
@@ -68,13 +66,21 @@ void CsvWriter::end_row() {
 }
 
 void CsvWriter::flush() {
-  if (!buffer_.empty()) {
-    if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) {
-      throw std::runtime_error("write failed on " + path_.string());
-    }
-    buffer_.clear();
+  if (error_ == 0 && fd_ >= 0 && !buffer_.empty()) {
+    error_ = write_all(fd_, buffer_.data(), buffer_.size());
+    if (error_ == 0) buffer_.clear();
   }
-  std::fflush(file_);
+  if (error_ != 0) throw WriteError(path_, error_);
+}
+
+void CsvWriter::close() {
+  if (fd_ < 0) return;
+  if (error_ == 0) error_ = write_all(fd_, buffer_.data(), buffer_.size());
+  if (error_ == 0) error_ = sync_fd(fd_);
+  if (::close(fd_) != 0 && error_ == 0 && errno != EINTR) error_ = errno;
+  fd_ = -1;
+  buffer_.clear();
+  if (error_ != 0) throw WriteError(path_, error_);
 }
 
 std::string format_number(double value) {

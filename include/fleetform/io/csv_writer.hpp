@@ -1,18 +1,22 @@
 #pragma once
 // Buffered CSV writer: rows are formatted into a reusable buffer (no allocation per row once it
-// has grown) and flushed to the file in large blocks, so a run that stops early still leaves
-// every row written so far on disk after flush() or destruction.
-#include <cstdio>
+// has grown) and written to the file in large blocks. Every write is checked: a failure (a full
+// disk, an I/O error) throws io::WriteError naming the file, so a file is never silently cut short.
+// close() flushes the rows to the disk (fsync) and reports the last errors.
 #include <filesystem>
 #include <string>
 #include <string_view>
+
+#include "fleetform/io/files.hpp"
 
 namespace fleetform::io {
 
 class CsvWriter {
  public:
-  /// Creates (truncates) the file and writes the header line; throws std::runtime_error on failure.
+  /// Creates (truncates) the file and buffers the header line.
+  /// @throws WriteError when the file cannot be created.
   CsvWriter(const std::filesystem::path& path, std::string_view header);
+  /// Writes what is still buffered and closes the file, ignoring errors (call close() to see them).
   ~CsvWriter();
   CsvWriter(const CsvWriter&) = delete;
   CsvWriter& operator=(const CsvWriter&) = delete;
@@ -22,17 +26,23 @@ class CsvWriter {
   CsvWriter& field(long long value);
   CsvWriter& field(int value) { return field(static_cast<long long>(value)); }
   CsvWriter& field(std::string_view text);
-  /// Ends the row.
+  /// Ends the row (and writes the buffer to the file once it holds about 1 MiB).
+  /// @throws WriteError when that write fails.
   void end_row();
+  /// Writes the buffered rows to the file. @throws WriteError on failure.
   void flush();
+  /// flush(), then fsync and close the file. Later calls do nothing.
+  /// @throws WriteError on failure (the file is closed either way).
+  void close();
   const std::filesystem::path& path() const { return path_; }
 
  private:
   void separator();
   std::filesystem::path path_;
-  std::FILE* file_ = nullptr;
+  int fd_ = -1;
   std::string buffer_;
   bool row_started_ = false;
+  int error_ = 0;  // errno of the first failed write: later writes fail with it at once
 };
 
 /// Formats a double as the CSV files do ("%.9g", "nan", "inf", "-inf").
