@@ -72,6 +72,7 @@ std::string to_json(const Metrics& m) {
     j["diverged"] = true;
     j["divergence"] = m.divergence;
   }
+  if (!m.stopped.empty()) j["stopped"] = m.stopped;
   return j.dump(2) + "\n";
 }
 

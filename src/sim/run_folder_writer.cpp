@@ -1,11 +1,13 @@
 // The observer that writes a run folder (docs/outputs.md), from the simulation's public views only.
 #include "fleetform/sim/run_folder_writer.hpp"
 
-#include <fstream>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "fleetform/io/csv_writer.hpp"
+#include "fleetform/io/files.hpp"
+#include "fleetform/io/staged_folder.hpp"
 #include "fleetform/slam/map_match.hpp"
 
 namespace fleetform::sim {
@@ -13,45 +15,74 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-/// The names of every file a run may write: a folder reused for another run must not keep files
-/// this run does not write (e.g. the slam.csv of an earlier SLAM run).
-constexpr const char* kRunFiles[] = {"scenario.yaml", "robots.csv",    "fleet.csv",
-                                     "nn.csv",        "formation.csv", "slam.csv",
-                                     "landmarks.csv", "metrics.json",  "replay.html"};
+/// The files RunFolderWriter writes (metrics.json, written last, is also committed last).
+constexpr const char* kDataFiles[] = {"scenario.yaml", "robots.csv",    "fleet.csv",
+                                      "nn.csv",        "formation.csv", "slam.csv",
+                                      "landmarks.csv", "metrics.json"};
+/// The figures of fleetform::plot (render_figures), each as .png and .svg.
+constexpr const char* kFigures[] = {"map",        "formation_errors", "tracking_error", "torques",
+                                    "nn_weights", "slam_error",       "slam_nees"};
 
-void write_text(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  out.flush();
-  if (!out) throw std::runtime_error("cannot write " + path.string());
+std::vector<std::filesystem::path> make_figure_files() {
+  std::vector<std::filesystem::path> files = {"replay.html"};
+  for (const char* f : kFigures) {
+    for (const char* ext : {".png", ".svg"}) {
+      files.push_back(std::filesystem::path("plots") / (std::string(f) + ext));
+    }
+  }
+  return files;
 }
 
 }  // namespace
 
+const std::vector<std::filesystem::path>& figure_files() {
+  static const std::vector<std::filesystem::path> files = make_figure_files();
+  return files;
+}
+
+const std::vector<std::filesystem::path>& run_folder_files() {
+  static const std::vector<std::filesystem::path> files = [] {
+    std::vector<std::filesystem::path> all(std::begin(kDataFiles), std::end(kDataFiles));
+    for (const auto& f : figure_files()) all.push_back(f);
+    return all;
+  }();
+  return files;
+}
+
 struct RunFolderWriter::Files {
+  std::unique_ptr<io::StagedFolder> staged;
+  std::filesystem::path dir;  // the staging folder
   std::unique_ptr<io::CsvWriter> robots, nn, formation, slam;
+  bool finished = false;
 };
 
-RunFolderWriter::RunFolderWriter(std::filesystem::path dir)
-    : dir_(std::move(dir)), files_(std::make_unique<Files>()) {}
+RunFolderWriter::RunFolderWriter(std::filesystem::path dir, Commit commit)
+    : dir_(std::move(dir)), commit_(commit), files_(std::make_unique<Files>()) {}
 
 RunFolderWriter::~RunFolderWriter() = default;
 
+std::filesystem::path RunFolderWriter::staging_dir() const {
+  return files_->dir;
+}
+
+bool RunFolderWriter::committed() const {
+  return files_->staged && files_->staged->committed();
+}
+
+void RunFolderWriter::commit() {
+  if (!files_->finished) throw std::logic_error("RunFolderWriter::commit: the run has not ended");
+  files_->staged->commit(run_folder_files(), "metrics.json");
+}
+
 void RunFolderWriter::on_start(const Simulation& sim) {
-  std::filesystem::create_directories(dir_);
-  for (const char* name : kRunFiles) std::filesystem::remove(dir_ / name);
-  if (std::filesystem::is_directory(dir_ / "plots")) {
-    for (const auto& entry : std::filesystem::directory_iterator(dir_ / "plots")) {
-      const auto ext = entry.path().extension();
-      if (ext == ".png" || ext == ".svg") std::filesystem::remove(entry.path());
-    }
-  }
+  files_->staged = std::make_unique<io::StagedFolder>(dir_);
+  const std::filesystem::path& dir = files_->dir = files_->staged->staging();
   const scenario::Scenario& sc = sim.scenario();
-  write_text(dir_ / "scenario.yaml", scenario::to_yaml(sc));
+  io::write_file(dir / "scenario.yaml", scenario::to_yaml(sc));
 
   const std::vector<RobotView>& robots = sim.robots();
   {
-    io::CsvWriter csv(dir_ / "fleet.csv",
+    io::CsvWriter csv(dir / "fleet.csv",
                       "robot,name,role,group,body_radius_m,lookahead_m,controller");
     for (std::size_t i = 0; i < robots.size(); ++i) {
       const RobotView& r = robots[i];
@@ -59,27 +90,28 @@ void RunFolderWriter::on_start(const Simulation& sim) {
       csv.field(r.body_radius_m).field(r.lookahead_m).field(r.controller);
       csv.end_row();
     }
+    csv.close();
   }
   if (sc.output.robots_csv) {
     files_->robots = std::make_unique<io::CsvWriter>(
-        dir_ / "robots.csv", "t,robot,role,x,y,theta,v,omega,px,py,pdx,pdy,tau_r,tau_l");
+        dir / "robots.csv", "t,robot,role,x,y,theta,v,omega,px,py,pdx,pdy,tau_r,tau_l");
   }
   bool any_network = false;
   for (const RobotView& r : robots) any_network = any_network || r.weight_norms.has_value();
   if (any_network) {
-    files_->nn = std::make_unique<io::CsvWriter>(dir_ / "nn.csv", "t,robot,w_norm,v_norm");
+    files_->nn = std::make_unique<io::CsvWriter>(dir / "nn.csv", "t,robot,w_norm,v_norm");
   }
   bool any_group = false;
   for (const RobotView& r : robots) any_group = any_group || r.group >= 0;
   if (any_group) {
     files_->formation = std::make_unique<io::CsvWriter>(
-        dir_ / "formation.csv",
+        dir / "formation.csv",
         "t,radius_error_rms_m,radius_error_max_m,spacing_error_max_m,min_robot_distance_m,"
         "in_formation");
   }
   if (sim.slam()) {
     files_->slam = std::make_unique<io::CsvWriter>(
-        dir_ / "slam.csv",
+        dir / "slam.csv",
         "t,x,y,theta,x_est,y_est,theta_est,cov_xx,cov_xy,cov_xtheta,cov_yy,cov_ytheta,"
         "cov_thetatheta,nees,landmarks_mapped");
   }
@@ -129,13 +161,14 @@ void RunFolderWriter::on_log(const Simulation& sim) {
 void RunFolderWriter::on_finish(const Simulation& sim, Status) {
   for (io::CsvWriter* w :
        {files_->robots.get(), files_->nn.get(), files_->formation.get(), files_->slam.get()}) {
-    if (w) w->flush();
+    if (w) w->close();
   }
   if (const slam::EkfSlam* filter = sim.slam()) {
     // One row per true landmark (with its map entry) and one per extra entry.
     const std::span<const Vec2> truth = sim.true_landmarks();
     const slam::MapMatch match = slam::match_map(*filter, truth.size());
-    io::CsvWriter csv(dir_ / "landmarks.csv", "id,x_true,y_true,x_est,y_est,cov_xx,cov_xy,cov_yy");
+    io::CsvWriter csv(files_->dir / "landmarks.csv",
+                      "id,x_true,y_true,x_est,y_est,cov_xx,cov_xy,cov_yy");
     for (std::size_t id = 0; id < truth.size(); ++id) {
       csv.field(static_cast<int>(id)).field(truth[id].x()).field(truth[id].y());
       const int k = match.entry_of_true[id];
@@ -155,8 +188,11 @@ void RunFolderWriter::on_finish(const Simulation& sim, Status) {
       csv.field(c(0, 0)).field(c(0, 1)).field(c(1, 1));
       csv.end_row();
     }
+    csv.close();
   }
-  write_text(dir_ / "metrics.json", sim.metrics_json());
+  io::write_file(files_->dir / "metrics.json", sim.metrics_json());
+  files_->finished = true;
+  if (commit_ == Commit::on_finish) commit();
 }
 
 }  // namespace fleetform::sim

@@ -507,6 +507,7 @@ Metrics Simulation::metrics() const {
     m.diverged = true;
     m.divergence = s.stop_reason;
   }
+  if (s.status == Status::stopped) m.stopped = s.stop_reason.empty() ? "stopped" : s.stop_reason;
   return m;
 }
 

@@ -62,6 +62,7 @@ struct Metrics {
   ControlMetrics control;
   bool diverged = false;
   std::string divergence;  // the message, when diverged
+  std::string stopped;     // the reason, when stopped by request_stop() (e.g. "interrupted")
 };
 
 /// The exact text of metrics.json (two-space indented JSON and a final newline). Values that are

@@ -1,8 +1,10 @@
 #pragma once
 // One call that runs a scenario to its end and writes its run folder: a Simulation with a
 // RunFolderWriter attached (and the caller's own observers). Figures are not drawn here: they
-// are the separate fleetform::plot library (`fleetform run` draws them after the run).
+// are the separate fleetform::plot library (`fleetform run` draws them with before_commit).
+#include <atomic>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -15,6 +17,14 @@ namespace fleetform::sim {
 struct RunOptions {
   std::filesystem::path output_dir;  // created if missing
   std::vector<Observer*> observers;  // also attached (e.g. a progress bar), not owned
+  /// Checked after every log tick: once it is true the run stops there, with Status::stopped and
+  /// the reason "interrupted", so that every file ends on that tick. Not owned; may be set from a
+  /// signal handler or another thread (std::atomic<bool> is lock-free).
+  const std::atomic<bool>* stop = nullptr;
+  /// Called once the run has ended and its files are complete, with the staging folder that holds
+  /// them, before they are moved into output_dir (e.g. to draw figures into it). An exception
+  /// thrown here propagates and output_dir is left as it was.
+  std::function<void(const std::filesystem::path& staging_dir)> before_commit;
 };
 
 struct RunResult {
@@ -23,13 +33,17 @@ struct RunResult {
   double stopped_at_s = 0.0;  // simulated time reached
   Metrics metrics;
   bool diverged() const { return status == Status::diverged; }
+  bool stopped() const { return status == Status::stopped; }
 };
 
 /// Runs the scenario and writes scenario.yaml, fleet.csv, robots.csv, metrics.json and the other
-/// files of docs/outputs.md into options.output_dir.
+/// files of docs/outputs.md into options.output_dir. The files are written into a staging folder
+/// next to it and moved into output_dir when the run has ended (finished, diverged or stopped):
+/// until then, and whenever this throws, output_dir keeps its earlier contents.
 /// Never throws for a diverging simulation: the result says so, and what was computed until then
-/// is written. @throws scenario::ScenarioError for an invalid scenario, std::runtime_error for
-/// I/O failures.
+/// is written. @throws scenario::ScenarioError for an invalid scenario, io::WriteError (a
+/// std::runtime_error naming the file) when a file cannot be written, and what before_commit or an
+/// observer throws.
 RunResult run_scenario(const scenario::Scenario& scenario, const RunOptions& options);
 
 }  // namespace fleetform::sim

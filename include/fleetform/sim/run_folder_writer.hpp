@@ -2,8 +2,13 @@
 // The observer that writes a run folder (docs/outputs.md): scenario.yaml and fleet.csv at the
 // start, robots.csv, nn.csv, formation.csv and slam.csv rows at every log tick, landmarks.csv and
 // metrics.json at the end. Attach it to any Simulation to get the files `fleetform run` writes.
+//
+// The files are written into a staging folder next to dir() (io::StagedFolder) and moved into
+// dir() only when the run has ended (finished, diverged or stopped) and every file is complete:
+// a run that is killed or fails to write leaves dir() as it was.
 #include <filesystem>
 #include <memory>
+#include <vector>
 
 #include "fleetform/sim/simulation.hpp"
 
@@ -11,21 +16,46 @@ namespace fleetform::sim {
 
 class RunFolderWriter final : public Observer {
  public:
-  /// `dir` is created if missing. Files of an earlier fleetform run there that this run does not
-  /// write are removed at the start; other files are left alone.
-  explicit RunFolderWriter(std::filesystem::path dir);
+  /// When the finished files are moved into dir().
+  enum class Commit {
+    on_finish,  // at the end of on_finish
+    by_caller,  // when the caller calls commit() (e.g. after drawing figures into staging_dir())
+  };
+
+  /// Nothing is written before on_start. `dir` is created if missing; of its files only those of
+  /// run_folder_files() are replaced or, when this run does not write them, removed.
+  explicit RunFolderWriter(std::filesystem::path dir, Commit commit = Commit::on_finish);
+  /// Removes the staging folder if the files were not committed.
   ~RunFolderWriter() override;
 
+  /// @throws io::WriteError when the staging folder or a file cannot be written.
   void on_start(const Simulation& sim) override;
+  /// @throws io::WriteError
   void on_log(const Simulation& sim) override;
+  /// Completes, flushes (fsync) and closes every file. @throws io::WriteError
   void on_finish(const Simulation& sim, Status status) override;
 
+  /// Moves the files into dir() (see io::StagedFolder::commit; metrics.json is moved last).
+  /// @pre on_finish has run. @throws std::logic_error otherwise, io::WriteError on failure.
+  void commit();
+  bool committed() const;
+
   const std::filesystem::path& dir() const { return dir_; }
+  /// The folder the files are written into until commit(); empty before on_start.
+  std::filesystem::path staging_dir() const;
 
  private:
   struct Files;
   std::filesystem::path dir_;
+  Commit commit_;
   std::unique_ptr<Files> files_;
 };
+
+/// Every file of a run folder that fleetform writes, relative to the folder: the data files of
+/// RunFolderWriter, replay.html and plots/<figure>.png|svg. A new run replaces these and only
+/// these.
+const std::vector<std::filesystem::path>& run_folder_files();
+/// The part of run_folder_files() that fleetform::plot draws: replay.html and the figures.
+const std::vector<std::filesystem::path>& figure_files();
 
 }  // namespace fleetform::sim
