@@ -1,19 +1,28 @@
 // fleetform: the command-line program, one user of the library (docs/scenario.md, docs/outputs.md).
+// Exit status: 0 ok, 1 other error, 2 bad scenario or command line, 3 diverged, 4 an output file
+// could not be written, 130 / 143 stopped by SIGINT / SIGTERM (the results up to then are kept).
 //   fleetform run [SCENARIO] [-o DIR] [--seed N] [--duration S] [--quiet] [--no-figures]
 //   fleetform list | show NAME | validate FILE | plot DIR
 #include <fmt/format.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <charconv>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <optional>
 
 #include "fleetform/common/types.hpp"
+#include "fleetform/io/files.hpp"
+#include "fleetform/io/staged_folder.hpp"
 #include "fleetform/plot/plot.hpp"
 #include "fleetform/scenario/scenario.hpp"
 #include "fleetform/sim/run.hpp"
+#include "fleetform/sim/run_folder_writer.hpp"
 #include "progress.hpp"
 
 namespace fs = fleetform::scenario;
@@ -21,8 +30,68 @@ namespace sim = fleetform::sim;
 
 namespace {
 
-constexpr int kExitBadInput = 2;
+// Exit statuses (README.md): 128 + the signal number for a run stopped by SIGINT or SIGTERM.
+constexpr int kExitError = 1;
+constexpr int kExitBadInput = 2;  // a bad scenario or command line
 constexpr int kExitDiverged = 3;
+constexpr int kExitWriteFailed = 4;  // an output file could not be written
+
+// SIGINT / SIGTERM during `run`: the handler only records the signal; the run loop sees `g_stop`
+// after the next log tick and stops there (sim::RunOptions::stop).
+volatile std::sig_atomic_t g_signal = 0;
+std::atomic<bool> g_stop{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+
+void handle_stop_signal(int signal) {
+  if (g_signal == 0) g_signal = signal;
+  g_stop.store(true, std::memory_order_relaxed);
+}
+
+/// The first SIGINT or SIGTERM asks the run to stop; a second one (SA_RESETHAND) ends the program
+/// at once, leaving the output folder as it was. A signal ignored when the program started (e.g.
+/// SIGINT of a background job) stays ignored.
+void install_stop_handlers() {
+  for (const int signal : {SIGINT, SIGTERM}) {
+    struct sigaction old {};
+    if (sigaction(signal, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+    struct sigaction action {};
+    action.sa_handler = handle_stop_signal;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESTART | SA_RESETHAND;
+    sigaction(signal, &action, nullptr);
+  }
+}
+
+const char* signal_name(int signal) {
+  return signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "a signal";
+}
+
+/// `text` with control and non-ASCII bytes as \xNN, for messages.
+std::string printable(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u >= 0x7f || c == '"' || c == '\\') {
+      out += fmt::format("\\x{:02x}", u);
+    } else {
+      out.push_back(c);
+    }
+  }
+  return out;
+}
+
+/// A figure file that its writer left incomplete.
+struct IncompleteFile : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// A failure to write output (exit status 4): our own WriteError, a file-system error of a
+/// library (e.g. creating plots/), or an incomplete figure.
+bool is_write_failure(const std::exception& e) {
+  return dynamic_cast<const fleetform::io::WriteError*>(&e) ||
+         dynamic_cast<const std::filesystem::filesystem_error*>(&e) ||
+         dynamic_cast<const IncompleteFile*>(&e);
+}
 
 std::string format_value(const std::optional<double>& value, double scale = 1.0,
                          const char* unit = "") {
@@ -71,7 +140,7 @@ int print_diagnostics(const fs::ScenarioError& e) {
 struct RunArgs {
   std::string scenario = fs::kDefaultScenario;
   std::string output_dir;
-  std::optional<std::uint64_t> seed;
+  std::optional<std::string> seed;  // parsed by parse_seed (CLI11 would wrap "-1")
   std::optional<double> duration;
   bool quiet = false;
   bool no_figures = false;
@@ -104,45 +173,183 @@ int command_validate(const std::string& file) {
   }
 }
 
+/// True when `path` ends as a complete file of its kind does: a PNG with its IEND chunk, an SVG
+/// or HTML page with its closing tag. (The figures' writers do not report every failed write, e.g.
+/// on a full disk, so their files are checked before they are moved into the run folder.)
+bool looks_complete(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) return false;
+  const std::streamoff size = in.tellg();
+  const std::streamoff tail = std::min<std::streamoff>(size, 64);
+  std::string end(static_cast<std::size_t>(tail), '\0');
+  in.seekg(size - tail);
+  in.read(end.data(), tail);
+  if (!in) return false;
+  const std::string ext = path.extension().string();
+  if (ext == ".png") {
+    static constexpr char kIend[] = {'I', 'E', 'N', 'D', '\xae', '\x42', '\x60', '\x82'};
+    return end.size() >= sizeof kIend &&
+           end.compare(end.size() - sizeof kIend, sizeof kIend, kIend, sizeof kIend) == 0;
+  }
+  if (ext == ".svg") return end.find("</svg>") != std::string::npos;
+  if (ext == ".html") return end.find("</html>") != std::string::npos;
+  return size > 0;
+}
+
+/// Draws plots/ and replay.html of the run folder `run` (read from wherever it is) into `out_dir`,
+/// then checks and flushes (fsync) each file drawn. @throws std::runtime_error naming a file that
+/// is incomplete (IncompleteFile), io::WriteError.
+void draw_figures(fleetform::plot::RunData run, const std::filesystem::path& out_dir, bool plots,
+                  bool replay) {
+  run.dir = out_dir;
+  std::vector<std::filesystem::path> files;
+  if (plots) {
+    for (const std::string& name : fleetform::plot::render_figures(run)) {
+      for (const char* ext : {".png", ".svg"}) {
+        const std::filesystem::path file = out_dir / "plots" / (name + ext);
+        if (std::filesystem::exists(file)) files.push_back(file);
+      }
+    }
+  }
+  if (replay) {
+    fleetform::plot::write_replay(run);
+    files.push_back(out_dir / "replay.html");
+  }
+  for (const std::filesystem::path& file : files) {
+    if (!looks_complete(file)) {
+      throw IncompleteFile("cannot write " + file.string() +
+                           ": the file is incomplete (is the disk full?)");
+    }
+    fleetform::io::sync_file(file);
+  }
+}
+
 int command_plot(const std::string& dir) {
   const fleetform::plot::RunData run = fleetform::plot::load_run(dir);
-  fleetform::plot::render_figures(run);
-  fleetform::plot::write_replay(run);
+  // The figures are drawn next to the folder and moved in, each file complete, when all are done.
+  fleetform::io::StagedFolder staged(dir);
+  draw_figures(run, staged.staging(), true, true);
+  staged.commit(fleetform::sim::figure_files());
   std::cout << "wrote " << (std::filesystem::path(dir) / "plots").string() << " and replay.html\n";
   return 0;
 }
 
+std::optional<std::uint64_t> parse_seed(const std::string& text) {
+  std::uint64_t value = 0;
+  const char* end = text.data() + text.size();
+  if (text.empty() || text[0] < '0' || text[0] > '9') return std::nullopt;
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (ec != std::errc() || ptr != end) return std::nullopt;
+  return value;
+}
+
 int command_run(const RunArgs& args) {
+  std::optional<std::uint64_t> seed;
+  if (args.seed) {
+    seed = parse_seed(*args.seed);
+    if (!seed) {
+      std::cerr << "fleetform: --seed must be an integer in [0, 2^64-1], not '"
+                << printable(*args.seed) << "'\n";
+      return kExitBadInput;
+    }
+  }
+  if (args.duration && !(std::isfinite(*args.duration) && *args.duration > 0.0)) {
+    std::cerr << "fleetform: --duration must be a finite number of seconds > 0\n";
+    return kExitBadInput;
+  }
   fs::Scenario sc;
   try {
     sc = fs::load_scenario(args.scenario);
   } catch (const fs::ScenarioError& e) {
     return print_diagnostics(e);
   }
-  if (args.seed) sc.seed = *args.seed;
-  if (args.duration) {
-    if (!(std::isfinite(*args.duration) && *args.duration > 0.0)) {
-      std::cerr << "fleetform: --duration must be > 0 s\n";
+  if (seed) sc.seed = *seed;
+  if (args.duration) sc.duration = *args.duration;
+  std::filesystem::path dir = args.output_dir;
+  if (dir.empty()) {
+    const std::string folder = fleetform::io::safe_path_component(sc.name);
+    if (folder.empty()) {
+      std::cerr << fmt::format(
+          "fleetform: the scenario's `name` (\"{}\") leaves no usable folder name for out/<name>; "
+          "use letters, digits, '.', '_' or '-' in `name`, or choose the folder with -o DIR\n",
+          printable(sc.name));
       return kExitBadInput;
     }
-    sc.duration = *args.duration;
+    dir = std::filesystem::path("out") / folder;
   }
+
   sim::RunOptions options;
-  options.output_dir = args.output_dir.empty() ? std::filesystem::path("out") / sc.name
-                                               : std::filesystem::path(args.output_dir);
+  options.output_dir = dir;
   fleetform::cli::ProgressBar progress(!args.quiet && isatty(2));
   options.observers.push_back(&progress);
-  const sim::RunResult result = sim::run_scenario(sc, options);
-  if (!args.no_figures && (sc.output.plots || sc.output.replay) && sc.output.robots_csv) {
-    const fleetform::plot::RunData run = fleetform::plot::load_run(options.output_dir);
-    if (sc.output.plots) fleetform::plot::render_figures(run);
-    if (sc.output.replay) fleetform::plot::write_replay(run);
+  options.stop = &g_stop;
+  // Figures are drawn into the staging folder, before the swap. If they fail, the run's data
+  // files are still moved into place (without figures) and the failure is reported.
+  std::optional<std::string> figure_error;
+  bool figure_write_failure = false;
+  const bool figures =
+      !args.no_figures && (sc.output.plots || sc.output.replay) && sc.output.robots_csv;
+  if (figures) {
+    options.before_commit = [&](const std::filesystem::path& staging) {
+      try {
+        draw_figures(fleetform::plot::load_run(staging), staging, sc.output.plots,
+                     sc.output.replay);
+      } catch (const std::exception& e) {
+        figure_error = e.what();
+        figure_write_failure = is_write_failure(e);
+        std::error_code ec;
+        std::filesystem::remove_all(staging / "plots", ec);
+        std::filesystem::remove(staging / "replay.html", ec);
+      }
+    };
   }
-  if (!args.quiet) print_summary(sc, result.metrics, options.output_dir);
+  install_stop_handlers();
+  sim::RunResult result;
+  try {
+    result = sim::run_scenario(sc, options);
+  } catch (const fs::ScenarioError&) {
+    throw;
+  } catch (const std::exception& e) {
+    progress.clear();
+    // A failure before the swap (in the staging folder) leaves the run folder as it was.
+    const std::string staging_tag = ".tmp-" + std::to_string(getpid());
+    const auto* write_error = dynamic_cast<const fleetform::io::WriteError*>(&e);
+    const bool before_swap =
+        write_error && write_error->path().string().find(staging_tag) != std::string::npos;
+    std::string outcome;
+    if (before_swap) {
+      outcome = std::filesystem::exists(dir) ? "; " + dir.string() + " is unchanged"
+                                             : "; " + dir.string() + " was not created";
+    }
+    std::cerr << "fleetform: " << e.what() << outcome << "\n";
+    return is_write_failure(e) ? kExitWriteFailed : kExitError;
+  }
+  if (figure_error) {
+    std::cerr << "fleetform: cannot draw the figures: " << *figure_error
+              << "; the run's data files "
+              << "are in " << dir.string() << " without figures (`fleetform plot " << dir.string()
+              << "` draws them again)\n";
+    return figure_write_failure ? kExitWriteFailed : kExitError;
+  }
+  if (!args.quiet) print_summary(sc, result.metrics, dir);
+  const int signal = g_signal;
+  if (result.stopped()) {
+    std::cerr << fmt::format(
+        "fleetform: interrupted by {} at t = {:.2f} s; the results up to then are in {}\n",
+        signal_name(signal), result.stopped_at_s, dir.string());
+    return 128 + (signal != 0 ? signal : SIGINT);
+  }
   if (result.diverged()) {
-    std::cerr << "fleetform: " << result.message << " (results up to then are in "
-              << options.output_dir.string() << ")\n";
+    std::cerr << "fleetform: " << result.message << " (results up to then are in " << dir.string()
+              << ")\n";
     return kExitDiverged;
+  }
+  if (signal != 0) {
+    std::cerr << fmt::format(
+        "fleetform: interrupted by {} after the run had finished; the "
+        "complete results are in {}\n",
+        signal_name(signal), dir.string());
+    return 128 + signal;
   }
   return 0;
 }
@@ -159,7 +366,7 @@ int main(int argc, char** argv) {
       app.add_subcommand("run", "Run a scenario (file or built-in name; default paper-fig6)");
   run->add_option("scenario", run_args.scenario, "Scenario file or built-in name");
   run->add_option("-o,--output", run_args.output_dir, "Output folder (default out/<name>/)");
-  run->add_option("--seed", run_args.seed, "Override the scenario's seed");
+  run->add_option("--seed", run_args.seed, "Override the scenario's seed (0 to 2^64-1)");
   run->add_option("--duration", run_args.duration, "Override the scenario's duration (s)");
   run->add_flag("-q,--quiet", run_args.quiet, "No progress bar and no summary");
   run->add_flag("--no-figures", run_args.no_figures, "Skip plots/ and replay.html");
@@ -175,7 +382,13 @@ int main(int argc, char** argv) {
   CLI::App* plot = app.add_subcommand("plot", "Redraw plots/ and replay.html of a run folder");
   plot->add_option("dir", plot_dir, "Run folder")->required();
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version exit 0; every command-line error exits 2 with CLI11's message.
+    const int status = app.exit(e);
+    return status == 0 ? 0 : kExitBadInput;
+  }
 
   try {
     if (*list) return command_list();
@@ -187,7 +400,7 @@ int main(int argc, char** argv) {
     return print_diagnostics(e);
   } catch (const std::exception& e) {
     std::cerr << "fleetform: " << e.what() << "\n";
-    return 1;
+    return is_write_failure(e) ? kExitWriteFailed : kExitError;
   }
   return 0;
 }

@@ -36,10 +36,13 @@ class ProgressBar final : public sim::Observer {
                  eta);
     std::fflush(stderr);
   }
-  void on_finish(const sim::Simulation&, sim::Status) override {
+  void on_finish(const sim::Simulation&, sim::Status) override { clear(); }
+  /// Erases the bar (e.g. before an error message when the run failed mid-way).
+  void clear() {
     if (shown_) {
       std::fprintf(stderr, "\r%*s\r", 70, "");
       std::fflush(stderr);
+      shown_ = false;
     }
   }
 

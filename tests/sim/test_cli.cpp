@@ -1,8 +1,10 @@
 // The fleetform program as a user calls it (README.md "Using it", docs/design.md §6).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <vector>
 
 #include "sim_fixture.hpp"
 
@@ -13,9 +15,12 @@ struct Outcome {
   int status;
   std::string out, err;
 };
-Outcome run_cli(const std::string& args, const std::string& tag) {
-  const auto dir = ft::fresh_dir("cli-" + tag);
-  const std::string cmd = std::string(FLEETFORM_BINARY_DIR) + "/fleetform " + args + " >" +
+/// Runs the program with `args` (in the working folder `cwd` if given).
+Outcome run_cli(const std::string& args, const std::string& tag,
+                const std::filesystem::path& cwd = {}) {
+  const auto dir = ft::fresh_dir("cli-" + tag + "-log");
+  const std::string cmd = (cwd.empty() ? std::string() : "cd " + cwd.string() + " && ") +
+                          std::string(FLEETFORM_BINARY_DIR) + "/fleetform " + args + " >" +
                           (dir / "out.txt").string() + " 2>" + (dir / "err.txt").string();
   const int raw = std::system(cmd.c_str());
   return {WEXITSTATUS(raw), ft::read_file(dir / "out.txt"), ft::read_file(dir / "err.txt")};
@@ -68,4 +73,89 @@ TEST(Cli, ShowPrintsABuiltinThatValidates) {
   std::ofstream(dir / "square.yaml") << o.out;
   EXPECT_EQ(run_cli("validate " + (dir / "square.yaml").string(), "show-validate").status, 0);
   EXPECT_EQ(run_cli("show no-such-thing", "show-missing").status, 2);
+}
+
+TEST(Cli, EveryCommandLineErrorExits2WithAMessage) {
+  for (const char* args :
+       {"--bogus", "", "run --no-such-option", "show", "run --seed", "run --duration abc",
+        "run --duration nan", "run --duration inf", "run --duration -1", "run --duration 0",
+        "run --seed abc", "run --seed 1.5", "run --seed 18446744073709551616"}) {
+    const Outcome o = run_cli(args, "args");
+    EXPECT_EQ(o.status, 2) << args << ": " << o.err;
+    EXPECT_FALSE(o.err.empty()) << args;
+  }
+  const Outcome negative = run_cli("run --seed -1 -q --no-figures", "seed-negative");
+  EXPECT_EQ(negative.status, 2);
+  EXPECT_NE(negative.err.find("--seed must be an integer in [0, 2^64-1]"), std::string::npos)
+      << negative.err;
+  for (const char* args : {"--help", "run --help", "--version"}) {
+    EXPECT_EQ(run_cli(args, "help").status, 0) << args;
+  }
+}
+
+TEST(Cli, TheLargestSeedIsAccepted) {
+  const auto dir = ft::fresh_dir("cli-seed-max") / "out";
+  const Outcome o =
+      run_cli("run track-circle --seed 18446744073709551615 --duration 0.1 -q --no-figures -o " +
+                  dir.string(),
+              "seed-max");
+  ASSERT_EQ(o.status, 0) << o.err;
+  EXPECT_NE(ft::read_file(dir / "metrics.json").find("\"seed\": 18446744073709551615"),
+            std::string::npos);
+}
+
+namespace {
+/// Runs `fleetform run FILE` without -o in a fresh working folder, for a scenario file that is
+/// track-circle with `name_line` as its name line. Returns the outcome and the working folder.
+std::pair<Outcome, std::filesystem::path> run_named(const std::string& name_line,
+                                                    const std::string& tag) {
+  const auto cwd = ft::fresh_dir("cli-name-" + tag);
+  std::string yaml = fleetform::scenario::find_builtin("track-circle")->yaml;
+  yaml.replace(0, yaml.find('\n'), name_line);
+  std::ofstream(cwd / "s.yaml") << yaml;
+  const Outcome o = run_cli("run s.yaml --duration 0.2 -q --no-figures", tag, cwd);
+  return {o, cwd};
+}
+
+/// Every entry under `dir`, relative, but for the test's own files.
+std::vector<std::string> entries(const std::filesystem::path& dir) {
+  std::vector<std::string> found;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    const std::string rel = e.path().lexically_relative(dir).string();
+    if (rel != "s.yaml") found.push_back(rel);
+  }
+  std::sort(found.begin(), found.end());
+  return found;
+}
+}  // namespace
+
+TEST(Cli, TheDefaultFolderIsOneSafeNameInsideOut) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"name: /etc", "etc"},
+      {"name: a/../../b", "a-..-..-b"},
+      {"name: \"x\\x01\\ty\"", "x-y"},
+      {"name: .hidden run", "hidden-run"},
+      {"name: " + std::string(150, 'n'), std::string(100, 'n')},
+  };
+  int k = 0;
+  for (const auto& [line, folder] : cases) {
+    const auto [o, cwd] = run_named(line, "ok" + std::to_string(k++));
+    EXPECT_EQ(o.status, 0) << line << ": " << o.err;
+    EXPECT_TRUE(std::filesystem::exists(cwd / "out" / folder / "metrics.json")) << line;
+    // Nothing was written anywhere but out/<folder>/.
+    for (const std::string& e : entries(cwd)) {
+      EXPECT_TRUE(e == "out" || e.rfind("out/" + folder, 0) == 0) << line << ": " << e;
+    }
+  }
+}
+
+TEST(Cli, ANameWithNothingUsableExits2NamingTheKey) {
+  int k = 0;
+  for (const char* line :
+       {"name: ..", "name: \"\"", "name: /", "name: \"\\x01\\x02\"", "name: ."}) {
+    const auto [o, cwd] = run_named(line, "bad" + std::to_string(k++));
+    EXPECT_EQ(o.status, 2) << line;
+    EXPECT_NE(o.err.find("`name`"), std::string::npos) << line << ": " << o.err;
+    EXPECT_TRUE(entries(cwd).empty()) << line;
+  }
 }
