@@ -2,7 +2,8 @@
 // Exit status: 0 ok, 1 other error, 2 bad scenario or command line, 3 diverged, 4 an output file
 // could not be written, 130 / 143 stopped by SIGINT / SIGTERM (the results up to then are kept).
 //   fleetform run [SCENARIO] [-o DIR] [--seed N] [--duration S] [--quiet] [--no-figures]
-//   fleetform list | show NAME | validate FILE | plot DIR
+//   fleetform sweep STUDY [-o DIR] [--jobs N] [--resume] [--quiet] [--no-figures]
+//   fleetform list [--studies] | show NAME | validate FILE | plot DIR
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -23,7 +24,9 @@
 #include "fleetform/scenario/scenario.hpp"
 #include "fleetform/sim/run.hpp"
 #include "fleetform/sim/run_folder_writer.hpp"
+#include "fleetform/study/study.hpp"
 #include "progress.hpp"
+#include "sweep_command.hpp"
 
 namespace fs = fleetform::scenario;
 namespace sim = fleetform::sim;
@@ -146,21 +149,32 @@ struct RunArgs {
   bool no_figures = false;
 };
 
-int command_list() {
+int command_list(bool studies) {
+  if (studies) {
+    for (const fleetform::study::BuiltinStudy& b : fleetform::study::builtin_studies()) {
+      std::cout << fmt::format("{:<18} {}\n", b.name, b.description);
+    }
+    return 0;
+  }
   for (const fs::BuiltinScenario& b : fs::builtin_scenarios()) {
     std::cout << fmt::format("{:<16} {}\n", b.name, b.description);
   }
   return 0;
 }
 
+/// A built-in scenario, else a built-in study, as YAML.
 int command_show(const std::string& name) {
-  const fs::BuiltinScenario* b = fs::find_builtin(name);
-  if (!b) {
-    std::cerr << "fleetform: no built-in scenario '" << name << "' (see `fleetform list`)\n";
-    return kExitBadInput;
+  if (const fs::BuiltinScenario* b = fs::find_builtin(name)) {
+    std::cout << b->yaml;
+    return 0;
   }
-  std::cout << b->yaml;
-  return 0;
+  if (const fleetform::study::BuiltinStudy* b = fleetform::study::find_builtin_study(name)) {
+    std::cout << b->yaml;
+    return 0;
+  }
+  std::cerr << "fleetform: no built-in scenario or study '" << name
+            << "' (see `fleetform list` and `fleetform list --studies`)\n";
+  return kExitBadInput;
 }
 
 int command_validate(const std::string& file) {
@@ -371,9 +385,22 @@ int main(int argc, char** argv) {
   run->add_flag("-q,--quiet", run_args.quiet, "No progress bar and no summary");
   run->add_flag("--no-figures", run_args.no_figures, "Skip plots/ and replay.html");
 
-  CLI::App* list = app.add_subcommand("list", "List the built-in scenarios");
+  fleetform::cli::SweepArgs sweep_args;
+  CLI::App* sweep = app.add_subcommand(
+      "sweep", "Run a study: a scenario over parameter values and seeds, on every core");
+  sweep->add_option("study", sweep_args.study, "Study file or built-in study name")->required();
+  sweep->add_option("-o,--output", sweep_args.output_dir, "Output folder (default out/<name>/)");
+  sweep->add_option("-j,--jobs", sweep_args.jobs, "Runs in parallel (default: every core)")
+      ->check(CLI::Range(0, 4096));
+  sweep->add_flag("--resume", sweep_args.resume, "Skip the runs an interrupted study finished");
+  sweep->add_flag("-q,--quiet", sweep_args.quiet, "No progress and no summary");
+  sweep->add_flag("--no-figures", sweep_args.no_figures, "Skip plots/");
+
+  bool list_studies = false;
+  CLI::App* list = app.add_subcommand("list", "List the built-in scenarios (or studies)");
+  list->add_flag("--studies", list_studies, "List the built-in studies instead");
   std::string show_name;
-  CLI::App* show = app.add_subcommand("show", "Print a built-in scenario as YAML");
+  CLI::App* show = app.add_subcommand("show", "Print a built-in scenario or study as YAML");
   show->add_option("name", show_name, "Built-in scenario name")->required();
   std::string validate_file;
   CLI::App* validate = app.add_subcommand("validate", "Check a scenario file, print every problem");
@@ -391,7 +418,8 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*list) return command_list();
+    if (*list) return command_list(list_studies);
+    if (*sweep) return fleetform::cli::command_sweep(sweep_args);
     if (*show) return command_show(show_name);
     if (*validate) return command_validate(validate_file);
     if (*plot) return command_plot(plot_dir);
