@@ -13,6 +13,27 @@ option(FLEETFORM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 option(FLEETFORM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FLEETFORM_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 
+# --- Python package (python/): on by default when pybind11 and NumPy are found for the
+# interpreter (default /usr/bin/python3). The static libraries then need -fPIC to go into the
+# extension module.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
+if(Python3_FOUND)
+  find_package(pybind11 CONFIG)
+endif()
+if(Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND AND NOT FLEETFORM_SANITIZE)
+  set(fleetform_python_default ON)
+else()
+  set(fleetform_python_default OFF)
+endif()
+option(FLEETFORM_BUILD_PYTHON "Build the Python package (import fleetform)" ${fleetform_python_default})
+if(FLEETFORM_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+# --- end Python package
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -110,4 +131,8 @@ if(FLEETFORM_BUILD_TESTS)
 endif()
 if(FLEETFORM_BUILD_BENCHMARKS AND NOT FLEETFORM_SANITIZE)
   add_subdirectory(benchmarks)
+endif()
+# The Python package: <build>/python/fleetform (PYTHONPATH=<build>/python).
+if(FLEETFORM_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()

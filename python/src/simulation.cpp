@@ -1,0 +1,707 @@
+// fleetform.Simulation (a sim::Simulation stepped from Python), fleetform.run() and RunResult.
+// Stepping calls release the GIL and check for Ctrl-C every 50 ms of wall time (SignalWatch);
+// the per-log-tick rows of a run are collected in memory by the Recorder observer.
+#include <array>
+#include <optional>
+#include <thread>
+
+#include "common.hpp"
+#include "fleetform/scenario/document.hpp"
+#include "fleetform/sim/run.hpp"
+#include "fleetform/sim/run_folder_writer.hpp"
+#include "fleetform/sim/simulation.hpp"
+#include "session.hpp"
+
+namespace fleetform::python {
+namespace {
+
+namespace fs = fleetform::scenario;
+using sim::Status;
+
+constexpr std::array<const char*, 11> kStateFields = {
+    "x", "y", "theta", "v", "omega", "px", "py", "pdx", "pdy", "tau_r", "tau_l"};
+
+/// Columns of numbers collected row by row, handed to Python as a dict of NumPy arrays.
+struct Table {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> data;
+  std::vector<bool> integer;  // columns returned as int64
+  std::vector<bool> boolean;  // columns returned as bool
+
+  void add_column(std::string name, bool is_int = false, bool is_bool = false) {
+    columns.push_back(std::move(name));
+    data.emplace_back();
+    integer.push_back(is_int);
+    boolean.push_back(is_bool);
+  }
+  bool empty() const { return columns.empty(); }
+
+  py::dict to_python() const {
+    py::dict out;
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      const std::vector<double>& col = data[c];
+      const auto n = static_cast<py::ssize_t>(col.size());
+      if (integer[c]) {
+        py::array_t<long long> a(n);
+        auto w = a.mutable_unchecked<1>();
+        for (py::ssize_t i = 0; i < n; ++i) w(i) = static_cast<long long>(col[i]);
+        out[py::str(columns[c])] = a;
+      } else if (boolean[c]) {
+        py::array_t<bool> a(n);
+        auto w = a.mutable_unchecked<1>();
+        for (py::ssize_t i = 0; i < n; ++i) w(i) = col[i] != 0.0;
+        out[py::str(columns[c])] = a;
+      } else {
+        py::array_t<double> a(n);
+        std::copy(col.begin(), col.end(), a.mutable_data());
+        out[py::str(columns[c])] = a;
+      }
+    }
+    return out;
+  }
+};
+
+/// Collects what robots.csv, formation.csv and slam.csv hold, at every log tick, in memory.
+class Recorder final : public sim::Observer {
+ public:
+  void on_start(const sim::Simulation& s) override {
+    const auto& robots = s.robots();
+    bool any_group = false;
+    for (const sim::RobotView& r : robots) {
+      names_.push_back(r.name);
+      roles_.emplace_back(to_string(r.role));
+      any_group = any_group || r.group >= 0;
+    }
+    robots_.add_column("t");
+    robots_.add_column("robot", true);
+    for (const char* f : kStateFields) robots_.add_column(f);
+    if (any_group) {
+      for (const char* c : {"t", "radius_error_rms_m", "radius_error_max_m",
+                            "spacing_error_max_m", "min_robot_distance_m"}) {
+        formation_.add_column(c);
+      }
+      formation_.add_column("in_formation", false, true);
+    }
+    if (s.slam()) {
+      for (const char* c : {"t", "x", "y", "theta", "x_est", "y_est", "theta_est", "cov_xx",
+                            "cov_xy", "cov_xtheta", "cov_yy", "cov_ytheta", "cov_thetatheta",
+                            "nees"}) {
+        slam_.add_column(c);
+      }
+      slam_.add_column("landmarks_mapped", true);
+    }
+  }
+
+  void on_log(const sim::Simulation& s) override {
+    const double t = s.time_s();
+    const std::vector<sim::RobotView>& robots = s.robots();
+    const sim::RobotView* leader = nullptr;
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      const sim::RobotView& r = robots[i];
+      const double row[] = {t,
+                            static_cast<double>(i),
+                            r.state.x,
+                            r.state.y,
+                            r.state.theta,
+                            r.state.v,
+                            r.state.omega,
+                            r.control_point.x(),
+                            r.control_point.y(),
+                            r.desired_point.x(),
+                            r.desired_point.y(),
+                            r.torques.x(),
+                            r.torques.y()};
+      for (std::size_t c = 0; c < std::size(row); ++c) robots_.data[c].push_back(row[c]);
+      role_index_.push_back(static_cast<int>(i));
+      if (r.has_estimate) leader = &r;
+    }
+    if (!formation_.empty()) {
+      if (const std::optional<sim::FormationTick> f = s.formation_tick()) {
+        const double row[] = {t, f->radius_error_rms_m, f->radius_error_max_m,
+                              f->spacing_error_max_m, f->min_robot_distance_m,
+                              f->in_formation ? 1.0 : 0.0};
+        for (std::size_t c = 0; c < std::size(row); ++c) formation_.data[c].push_back(row[c]);
+      }
+    }
+    if (!slam_.empty() && leader) {
+      const Vec3& e = leader->estimate;
+      const Mat3& p = leader->estimate_covariance;
+      const double row[] = {t,       leader->state.x, leader->state.y, leader->state.theta,
+                            e.x(),   e.y(),           e.z(),           p(0, 0),
+                            p(0, 1), p(0, 2),         p(1, 1),         p(1, 2),
+                            p(2, 2), s.slam_nees(),   static_cast<double>(s.slam()->landmark_count())};
+      for (std::size_t c = 0; c < std::size(row); ++c) slam_.data[c].push_back(row[c]);
+    }
+  }
+
+  /// robots.csv as a dict of arrays (t, robot, role, x, ..., tau_l).
+  py::dict robots() const {
+    py::dict columns = robots_.to_python();
+    py::dict out;
+    for (auto kv : columns) {
+      out[kv.first] = kv.second;
+      if (kv.first.cast<std::string>() == "robot") {
+        py::list roles;
+        for (int i : role_index_) roles.append(roles_[static_cast<std::size_t>(i)]);
+        out["role"] = py::module_::import("numpy").attr("array")(roles, "U");
+      }
+    }
+    if (robots_.empty()) {  // never started
+      for (const char* c : {"t", "robot", "role", "x", "y", "theta", "v", "omega", "px", "py",
+                            "pdx", "pdy", "tau_r", "tau_l"}) {
+        out[c] = py::array_t<double>(0);
+      }
+    }
+    return out;
+  }
+  py::object formation() const {
+    if (formation_.empty()) return py::none();
+    return formation_.to_python();
+  }
+  py::object slam() const {
+    if (slam_.empty()) return py::none();
+    return slam_.to_python();
+  }
+  const std::vector<std::string>& names() const { return names_; }
+  const std::vector<std::string>& roles() const { return roles_; }
+
+ private:
+  Table robots_, formation_, slam_;
+  std::vector<int> role_index_;
+  std::vector<std::string> names_, roles_;
+};
+
+fs::ScenarioDocument as_document(py::handle scenario) {
+  if (py::isinstance<fs::ScenarioDocument>(scenario)) return scenario.cast<fs::ScenarioDocument>();
+  if (py::isinstance<py::str>(scenario) || py::hasattr(scenario, "__fspath__")) {
+    return fs::ScenarioDocument::load(fspath(scenario));
+  }
+  throw py::type_error("expected a fleetform.Scenario, a built-in scenario name or a path, got " +
+                       py::repr(scenario).cast<std::string>());
+}
+
+py::array_t<double> matrix(const Eigen::Ref<const Eigen::MatrixXd>& m) {
+  py::array_t<double> a({static_cast<py::ssize_t>(m.rows()), static_cast<py::ssize_t>(m.cols())});
+  auto w = a.mutable_unchecked<2>();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    for (Eigen::Index j = 0; j < m.cols(); ++j) w(i, j) = m(i, j);
+  }
+  return a;
+}
+py::array_t<double> vector(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.data(), v.data() + v.size(), a.mutable_data());
+  return a;
+}
+
+py::dict view_dict(const sim::RobotView& r) {
+  py::dict d;
+  d["name"] = r.name;
+  d["role"] = std::string(to_string(r.role));
+  d["group"] = r.group;
+  d["controller"] = r.controller;
+  d["body_radius_m"] = r.body_radius_m;
+  d["lookahead_m"] = r.lookahead_m;
+  d["state"] = py::make_tuple(r.state.x, r.state.y, r.state.theta, r.state.v, r.state.omega);
+  d["control_point"] = py::make_tuple(r.control_point.x(), r.control_point.y());
+  d["desired_point"] = py::make_tuple(r.desired_point.x(), r.desired_point.y());
+  d["desired_velocity"] = py::make_tuple(r.desired_velocity.x(), r.desired_velocity.y());
+  d["torques"] = py::make_tuple(r.torques.x(), r.torques.y());
+  if (r.weight_norms) {
+    d["weight_norms"] = py::make_tuple(r.weight_norms->w, r.weight_norms->v);
+  } else {
+    d["weight_norms"] = py::none();
+  }
+  if (r.has_estimate) {
+    d["estimate"] = vector(r.estimate);
+    d["estimate_covariance"] = matrix(r.estimate_covariance);
+  } else {
+    d["estimate"] = py::none();
+    d["estimate_covariance"] = py::none();
+  }
+  return d;
+}
+
+class PySimulation {
+ public:
+  PySimulation(py::handle scenario, bool record, py::object output_dir) {
+    fs::Scenario resolved = as_document(scenario).resolve();
+    sim_ = std::make_unique<sim::Simulation>(std::move(resolved));
+    session_->simulation = sim_.get();
+    if (!output_dir.is_none()) {
+      writer_ = std::make_unique<sim::RunFolderWriter>(fspath(output_dir));
+      sim_->add_observer(*writer_);
+      output_dir_ = fspath(output_dir);
+    }
+    if (record) {
+      recorder_ = std::make_unique<Recorder>();
+      sim_->add_observer(*recorder_);
+    }
+    watch_ = std::make_unique<SignalWatch>(session_);
+    sim_->add_observer(*watch_);
+  }
+
+  ~PySimulation() {
+    sim_.reset();  // first: its controllers may hold Python objects and refer to the session
+  }
+
+  std::string step() {
+    return advance([this] { return sim_->step(); });
+  }
+  std::string advance_to(double t_s) {
+    if (!std::isfinite(t_s)) throw py::value_error("advance_to: t must be finite");
+    return advance([this, t_s] { return sim_->advance_to(t_s); });
+  }
+  std::string run() {
+    return advance([this] { return sim_->run(); });
+  }
+  void request_stop(std::string reason) { sim_->request_stop(std::move(reason)); }
+
+  const sim::Simulation& sim() const {
+    if (busy_ && std::this_thread::get_id() != stepping_thread_) {
+      throw std::runtime_error(
+          "the simulation is being stepped by another thread; only request_stop() may be "
+          "called meanwhile");
+    }
+    return *sim_;
+  }
+
+  py::array_t<double> states() const {
+    const std::vector<sim::RobotView>& robots = sim().robots();
+    py::array_t<double> a({static_cast<py::ssize_t>(robots.size()),
+                           static_cast<py::ssize_t>(kStateFields.size())});
+    auto w = a.mutable_unchecked<2>();
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      const sim::RobotView& r = robots[i];
+      const double row[] = {r.state.x,           r.state.y,           r.state.theta,
+                            r.state.v,           r.state.omega,       r.control_point.x(),
+                            r.control_point.y(), r.desired_point.x(), r.desired_point.y(),
+                            r.torques.x(),       r.torques.y()};
+      for (std::size_t c = 0; c < kStateFields.size(); ++c) {
+        w(static_cast<py::ssize_t>(i), static_cast<py::ssize_t>(c)) = row[c];
+      }
+    }
+    return a;
+  }
+
+  template <class F>
+  std::vector<py::object> per_robot(F&& f) const {
+    std::vector<py::object> out;
+    for (const sim::RobotView& r : sim().robots()) out.push_back(f(r));
+    return out;
+  }
+
+  py::object slam_map() const {
+    const slam::EkfSlam* filter = sim().slam();
+    if (!filter) return py::none();
+    const int n = filter->landmark_count();
+    py::array_t<double> landmarks({static_cast<py::ssize_t>(n), py::ssize_t{2}});
+    py::array_t<double> covariances(
+        {static_cast<py::ssize_t>(n), py::ssize_t{2}, py::ssize_t{2}});
+    py::array_t<long long> ids(static_cast<py::ssize_t>(n));
+    auto l = landmarks.mutable_unchecked<2>();
+    auto c = covariances.mutable_unchecked<3>();
+    auto id = ids.mutable_unchecked<1>();
+    for (int k = 0; k < n; ++k) {
+      const Vec2 p = filter->landmark(k);
+      const Mat2 pk = filter->landmark_covariance(k);
+      l(k, 0) = p.x();
+      l(k, 1) = p.y();
+      for (int i = 0; i < 2; ++i) {
+        for (int j = 0; j < 2; ++j) c(k, i, j) = pk(i, j);
+      }
+      id(k) = filter->landmark_true_id(k);
+    }
+    py::dict out;
+    out["pose"] = vector(filter->pose());
+    out["pose_covariance"] = matrix(filter->pose_covariance());
+    out["landmarks"] = landmarks;
+    out["landmark_covariances"] = covariances;
+    out["landmark_true_ids"] = ids;
+    out["mean"] = vector(filter->mean());
+    out["covariance"] = matrix(filter->covariance());
+    return out;
+  }
+
+  py::array_t<double> true_landmarks() const {
+    const std::span<const Vec2> truth = sim().true_landmarks();
+    py::array_t<double> a({static_cast<py::ssize_t>(truth.size()), py::ssize_t{2}});
+    auto w = a.mutable_unchecked<2>();
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      w(static_cast<py::ssize_t>(i), 0) = truth[i].x();
+      w(static_cast<py::ssize_t>(i), 1) = truth[i].y();
+    }
+    return a;
+  }
+
+  py::object formation() const {
+    const std::optional<sim::FormationTick> f = sim().formation_tick();
+    if (!f) return py::none();
+    py::dict d;
+    d["radius_error_rms_m"] = f->radius_error_rms_m;
+    d["radius_error_max_m"] = f->radius_error_max_m;
+    d["spacing_error_max_m"] = f->spacing_error_max_m;
+    d["min_robot_distance_m"] = f->min_robot_distance_m;
+    d["in_formation"] = f->in_formation;
+    return d;
+  }
+
+  std::size_t robot_index(py::handle robot) const {
+    const std::vector<sim::RobotView>& robots = sim().robots();
+    if (py::isinstance<py::str>(robot)) {
+      const std::string name = robot.cast<std::string>();
+      for (std::size_t i = 0; i < robots.size(); ++i) {
+        if (robots[i].name == name) return i;
+      }
+      throw py::value_error("no robot is named '" + name + "'");
+    }
+    py::object index = py::reinterpret_steal<py::object>(PyNumber_Index(robot.ptr()));
+    if (!index) throw py::error_already_set();
+    const long long i = index.cast<long long>();
+    if (i < 0 || static_cast<std::size_t>(i) >= robots.size()) {
+      throw py::index_error("robot " + std::to_string(i) + " out of range (" +
+                            std::to_string(robots.size()) + " robots)");
+    }
+    return static_cast<std::size_t>(i);
+  }
+
+  void set_controller(py::handle robot, py::object fn, const std::string& kind,
+                      const std::string& name) {
+    if (busy_) throw std::runtime_error("set_controller: the simulation is being stepped");
+    if (!PyCallable_Check(fn.ptr())) {
+      throw py::type_error("set_controller: fn must be callable as fn(t, state, command)");
+    }
+    if (kind != "torque" && kind != "velocity") {
+      throw py::value_error("set_controller: kind must be 'torque' or 'velocity', not '" + kind +
+                            "'");
+    }
+    const std::size_t i = robot_index(robot);
+    sim_->set_controller(i,
+                         make_python_controller(std::move(fn), kind == "velocity", session_, i,
+                                                sim_->robots()[i].name),
+                         name);
+  }
+
+  py::dict history() const {
+    if (!recorder_) {
+      throw std::runtime_error("history() needs Simulation(..., record=True)");
+    }
+    py::dict out;
+    out["robots"] = recorder_->robots();
+    out["formation"] = recorder_->formation();
+    out["slam"] = recorder_->slam();
+    return out;
+  }
+
+  const std::string& output_dir() const { return output_dir_; }
+  bool recording() const { return recorder_ != nullptr; }
+
+ private:
+  template <class F>
+  std::string advance(F&& f) {
+    if (busy_) {
+      throw std::runtime_error(
+          "the simulation is already being stepped (a Python controller or another thread "
+          "cannot step it)");
+    }
+    busy_ = true;
+    stepping_thread_ = std::this_thread::get_id();
+    struct Reset {
+      bool& busy;
+      ~Reset() { busy = false; }
+    } reset{busy_};
+    session_->error = py::object();
+    Status status;
+    {
+      py::gil_scoped_release release;
+      status = f();
+    }
+    if (session_->error) {
+      // The stop was requested during the last tick: let it take effect now, so that the
+      // simulation reads "stopped" (with its reason) when the exception reaches the caller.
+      if (sim_->status() == Status::running) status = sim_->step();
+      session_->raise_if_failed();
+    }
+    return std::string(to_string(status));
+  }
+
+  std::shared_ptr<Session> session_ = std::make_shared<Session>();
+  std::unique_ptr<sim::RunFolderWriter> writer_;
+  std::unique_ptr<Recorder> recorder_;
+  std::unique_ptr<SignalWatch> watch_;
+  std::unique_ptr<sim::Simulation> sim_;  // last: destroyed first (it refers to the observers)
+  std::string output_dir_;
+  bool busy_ = false;  // read and written with the GIL held
+  std::thread::id stepping_thread_;
+};
+
+struct RunResult {
+  std::string status;
+  std::string stop_reason;
+  double time = 0.0;
+  py::object metrics;
+  py::object robots;
+  py::object formation;
+  py::object slam;
+  std::vector<std::string> robot_names;
+  std::vector<std::string> roles;
+  py::object output_dir;
+};
+
+RunResult run(py::handle scenario, py::object output_dir, py::object duration, py::object seed) {
+  fs::ScenarioDocument doc = as_document(scenario);
+  if (!duration.is_none()) doc.set("duration", to_yaml_text(py::float_(duration)));
+  if (!seed.is_none()) doc.set("seed", to_yaml_text(py::int_(seed)));
+  const fs::Scenario resolved = doc.resolve();
+
+  auto session = std::make_shared<Session>();
+  Recorder recorder;
+  SignalWatch watch(session);
+  RunResult result;
+  std::string metrics_json;
+  if (!output_dir.is_none()) {
+    std::atomic<bool> stop{false};
+    session->stop_flag = &stop;
+    sim::RunOptions options;
+    options.output_dir = fspath(output_dir);
+    options.observers = {&recorder, &watch};
+    options.stop = &stop;
+    sim::RunResult r;
+    {
+      py::gil_scoped_release release;
+      r = sim::run_scenario(resolved, options);
+    }
+    result.status = to_string(r.status);
+    result.stop_reason = r.message;
+    result.time = r.stopped_at_s;
+    metrics_json = sim::to_json(r.metrics);
+    result.output_dir = py::str(options.output_dir.string());
+  } else {
+    sim::Simulation simulation(resolved);
+    session->simulation = &simulation;
+    simulation.add_observer(recorder);
+    simulation.add_observer(watch);
+    {
+      py::gil_scoped_release release;
+      simulation.run();
+    }
+    result.status = to_string(simulation.status());
+    result.stop_reason = simulation.stop_reason();
+    result.time = simulation.time_s();
+    metrics_json = simulation.metrics_json();
+    result.output_dir = py::none();
+  }
+  session->raise_if_failed();  // KeyboardInterrupt: the files (if any) end where it stopped
+  result.metrics = json_loads(metrics_json);
+  result.robots = recorder.robots();
+  result.formation = recorder.formation();
+  result.slam = recorder.slam();
+  result.robot_names = recorder.names();
+  result.roles = recorder.roles();
+  return result;
+}
+
+}  // namespace
+
+void bind_simulation(py::module_& m) {
+  py::tuple fields(kStateFields.size());
+  for (std::size_t i = 0; i < kStateFields.size(); ++i) fields[i] = py::str(kStateFields[i]);
+
+  py::class_<PySimulation> cls(m, "Simulation", R"doc(
+A fleet simulation stepped from Python, one control tick (dt.control) at a time.
+
+    sim = fleetform.Simulation(fleetform.load("paper-fig5a"))
+    sim.advance_to(10.0)
+    print(sim.time, sim.states()[:, :3])
+    sim.run()
+    print(sim.status, sim.metrics()["tracking"])
+
+``scenario`` is a :class:`Scenario`, a built-in scenario name or a scenario file. Building it
+applies every check of a scenario file (ScenarioError lists every problem) and computes the
+commands at t = 0. With ``record=True`` every log tick is kept in memory (see :meth:`history`);
+with ``output_dir`` the run folder of ``fleetform run`` is written there when the run ends.
+
+Long calls (:meth:`run`, :meth:`advance_to`) release the GIL and check for Ctrl-C every 50 ms: a
+KeyboardInterrupt stops the simulation (status ``"stopped"``, reason ``"interrupted"``) and is
+raised; the simulation stays readable. An exception raised by a Python controller (see
+:meth:`set_controller`) stops it the same way and is raised again by the stepping call, with its
+traceback; ``stop_reason`` holds the traceback text.
+)doc");
+  cls.def(py::init<py::handle, bool, py::object>(), py::arg("scenario"), py::kw_only(),
+          py::arg("record") = false, py::arg("output_dir") = py::none(),
+          "Builds the fleet of ``scenario`` (a Scenario, a built-in name or a path).")
+      .def("step", &PySimulation::step,
+           "Advances one control tick; returns the status (``\"running\"``, ``\"finished\"``, "
+           "``\"diverged\"`` or ``\"stopped\"``). Does nothing once the status is not running.")
+      .def("advance_to", &PySimulation::advance_to, py::arg("t"),
+           "Steps until the simulated time reaches ``t`` seconds (rounded to the control grid) "
+           "or the duration, whichever is first; returns the status. Raises ValueError for a "
+           "non-finite ``t``.")
+      .def("run", &PySimulation::run,
+           "Steps to the scenario's duration (or until divergence or a stop); returns the "
+           "status.")
+      .def("request_stop", &PySimulation::request_stop, py::arg("reason") = "stopped",
+           "Asks the simulation to stop before its next tick with status ``\"stopped\"`` and "
+           "``reason``. May be called from another thread while one steps.")
+      .def_property_readonly("time", [](const PySimulation& s) { return s.sim().time_s(); },
+                             "Simulated time of the current state (s).")
+      .def_property_readonly("tick", [](const PySimulation& s) { return s.sim().tick(); },
+                             "Number of control ticks done.")
+      .def_property_readonly("is_log_tick",
+                             [](const PySimulation& s) { return s.sim().is_log_tick(); },
+                             "True when the current tick is a log tick (every dt.log).")
+      .def_property_readonly(
+          "status", [](const PySimulation& s) { return std::string(to_string(s.sim().status())); },
+          "``\"running\"``, ``\"finished\"``, ``\"diverged\"`` or ``\"stopped\"``.")
+      .def_property_readonly("stop_reason",
+                             [](const PySimulation& s) { return s.sim().stop_reason(); },
+                             "Why the simulation diverged or stopped; empty while running or "
+                             "when finished.")
+      .def_property_readonly("duration",
+                             [](const PySimulation& s) { return s.sim().scenario().duration; },
+                             "The scenario's duration (s).")
+      .def_property_readonly(
+          "dt",
+          [](const PySimulation& s) {
+            const auto& dt = s.sim().scenario().dt;
+            py::dict d;
+            d["physics"] = dt.physics;
+            d["control"] = dt.control;
+            d["log"] = dt.log;
+            return d;
+          },
+          "The time steps (s): ``{\"physics\": ..., \"control\": ..., \"log\": ...}``.")
+      .def_property_readonly(
+          "name", [](const PySimulation& s) { return s.sim().scenario().name; },
+          "The scenario's name.")
+      .def_property_readonly(
+          "seed", [](const PySimulation& s) { return s.sim().scenario().seed; },
+          "The scenario's seed.")
+      .def("scenario_yaml",
+           [](const PySimulation& s) { return fs::to_yaml(s.sim().scenario()); },
+           "The resolved scenario as YAML (what scenario.yaml of a run folder holds).")
+      .def_property_readonly_static(
+          "state_fields", [fields](py::handle) { return fields; },
+          "Column names of :meth:`states`: x, y, theta, v, omega (true state), px, py (control "
+          "point P), pdx, pdy (reference p_d), tau_r, tau_l (applied torques, N m).")
+      .def("states", &PySimulation::states,
+           "The robots' current values as a float64 array of shape (robots, 11); columns as "
+           "in :attr:`state_fields`, rows in fleet order (:attr:`robot_names`).")
+      .def_property_readonly(
+          "robot_names",
+          [](const PySimulation& s) {
+            return s.per_robot([](const sim::RobotView& r) { return py::str(r.name); });
+          },
+          "The robots' names in fleet order.")
+      .def_property_readonly(
+          "roles",
+          [](const PySimulation& s) {
+            return s.per_robot(
+                [](const sim::RobotView& r) { return py::str(std::string(to_string(r.role))); });
+          },
+          "The robots' roles in fleet order: robot, leader, virtual_leader or follower.")
+      .def_property_readonly(
+          "groups",
+          [](const PySimulation& s) {
+            return s.per_robot([](const sim::RobotView& r) { return py::int_(r.group); });
+          },
+          "Each robot's formation index (-1 for none).")
+      .def_property_readonly(
+          "controllers",
+          [](const PySimulation& s) {
+            return s.per_robot([](const sim::RobotView& r) { return py::str(r.controller); });
+          },
+          "Each robot's dynamic controller name (``\"none\"`` for a virtual leader).")
+      .def("robots",
+           [](const PySimulation& s) {
+             return s.per_robot([](const sim::RobotView& r) -> py::object { return view_dict(r); });
+           },
+           "Every robot's full view as a list of dicts (name, role, group, controller, state, "
+           "control_point, desired_point, desired_velocity, torques, weight_norms, estimate, "
+           "estimate_covariance, body_radius_m, lookahead_m).")
+      .def("slam_map", &PySimulation::slam_map,
+           "The SLAM leader's map, or None without SLAM: a dict with ``pose`` (3,), "
+           "``pose_covariance`` (3, 3), ``landmarks`` (n, 2), ``landmark_covariances`` (n, 2, 2), "
+           "``landmark_true_ids`` (n,), ``mean`` (3 + 2n,) and ``covariance`` (the full state "
+           "covariance, (3 + 2n, 3 + 2n)).")
+      .def("true_landmarks", &PySimulation::true_landmarks,
+           "The true landmarks of the world (generated ones included) as an (n, 2) array.")
+      .def("formation", &PySimulation::formation,
+           "Formation quality at the last log tick as a dict, or None without a formation.")
+      .def_property_readonly("slam_nees",
+                             [](const PySimulation& s) { return s.sim().slam_nees(); },
+                             "Pose NEES of the SLAM leader at the last log tick (NaN without "
+                             "SLAM).")
+      .def("metrics",
+           [](const PySimulation& s) { return json_loads(s.sim().metrics_json()); },
+           "The metrics so far (final once the status is not running), exactly "
+           "``json.loads(metrics_json())``.")
+      .def("metrics_json", [](const PySimulation& s) { return s.sim().metrics_json(); },
+           "The exact text of metrics.json for the metrics so far.")
+      .def("set_controller", &PySimulation::set_controller, py::arg("robot"), py::arg("fn"),
+           py::kw_only(), py::arg("kind") = "torque", py::arg("name") = "python",
+           R"doc(Replaces one robot's dynamic controller with a Python function, from the next control tick on.
+
+``robot`` is an index or a name. ``fn(t, state, command)`` is called every control tick with the
+time (s), a :class:`ControllerState` ``(x, y, theta, v, omega)`` and a :class:`Command`
+``(v_c, w_c, v_c_dot, w_c_dot)``, and returns two numbers: the wheel torques ``(tau_r, tau_l)``
+in N m, or with ``kind="velocity"`` the body velocity ``(v, omega)`` the ideal robot takes at
+once (a kinematic-level controller). ``name`` is what :attr:`controllers` and fleet.csv report.
+The simulation keeps a reference to ``fn``. An exception raised by ``fn`` stops the run and is
+raised by the stepping call; a non-finite result makes the run diverge. Raises ValueError for a
+virtual leader or an unknown kind, IndexError for an index out of range.)doc")
+      .def("history", &PySimulation::history,
+           "The log ticks so far (needs ``record=True``): a dict with ``robots`` (dict of arrays "
+           "t, robot, role, x, y, theta, v, omega, px, py, pdx, pdy, tau_r, tau_l: one entry "
+           "per robot and log tick, as robots.csv), ``formation`` and ``slam`` (as "
+           "formation.csv and slam.csv, or None).")
+      .def_property_readonly("recording", &PySimulation::recording,
+                             "True when built with ``record=True``.")
+      .def("__repr__", [](const PySimulation& s) {
+        const sim::Simulation& x = s.sim();
+        char t[32];
+        std::snprintf(t, sizeof t, "%g", x.time_s());
+        return "<fleetform.Simulation " + py::repr(py::str(x.scenario().name)).cast<std::string>() +
+               " t=" + t + " status=" + std::string(to_string(x.status())) + " robots=" +
+               std::to_string(x.robots().size()) + ">";
+      });
+
+  py::class_<RunResult>(m, "RunResult", "What :func:`run` returns.")
+      .def_readonly("status", &RunResult::status,
+                    "``\"finished\"``, ``\"diverged\"`` or ``\"stopped\"``.")
+      .def_readonly("stop_reason", &RunResult::stop_reason,
+                    "Why the run ended early (empty when finished).")
+      .def_readonly("time", &RunResult::time, "Simulated time reached (s).")
+      .def_readonly("metrics", &RunResult::metrics, "metrics.json as a dict.")
+      .def_readonly("robots", &RunResult::robots,
+                    "robots.csv as a dict of NumPy arrays: t, robot, role, x, y, theta, v, omega, "
+                    "px, py, pdx, pdy, tau_r, tau_l (one entry per robot and log tick).")
+      .def_readonly("formation", &RunResult::formation,
+                    "formation.csv as a dict of arrays, or None without a formation.")
+      .def_readonly("slam", &RunResult::slam,
+                    "slam.csv as a dict of arrays, or None without SLAM.")
+      .def_readonly("robot_names", &RunResult::robot_names, "The robots' names in fleet order.")
+      .def_readonly("roles", &RunResult::roles, "The robots' roles in fleet order.")
+      .def_readonly("output_dir", &RunResult::output_dir,
+                    "The run folder written, or None.")
+      .def("robots_frame",
+           [](const RunResult& r) { return py::module_::import("pandas").attr("DataFrame")(r.robots); },
+           "``robots`` as a pandas DataFrame (needs pandas).")
+      .def("__repr__", [](const RunResult& r) {
+        char t[32];
+        std::snprintf(t, sizeof t, "%g", r.time);
+        return "<fleetform.RunResult status=" + r.status + " time=" + t + ">";
+      });
+
+  m.def("run", &run, py::arg("scenario"), py::arg("output_dir") = py::none(), py::kw_only(),
+        py::arg("duration") = py::none(), py::arg("seed") = py::none(),
+        R"doc(Runs a scenario to its end and returns a :class:`RunResult`.
+
+``scenario`` is a :class:`Scenario`, a built-in name or a path; ``duration`` (s) and ``seed``
+override the scenario's. Every log tick is collected in memory (``result.robots``, ...). With
+``output_dir`` the run folder of ``fleetform run`` (scenario.yaml, robots.csv, metrics.json, ...;
+no figures) is written there too. The GIL is released while it runs; Ctrl-C stops it at the next
+log tick and raises KeyboardInterrupt.)doc");
+}
+
+}  // namespace fleetform::python
