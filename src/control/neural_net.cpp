@@ -30,7 +30,8 @@ const NeuralNetConfig& checked_shape(const NeuralNetConfig& config, int inputs, 
 }  // namespace
 
 void NeuralNetConfig::validate(ConfigErrors& errors) const {
-  require(errors, hidden >= 1, "hidden", "must be >= 1 hidden unit");
+  // The weights are allocated when the controller is made: bounded so that no size overflows.
+  require(errors, hidden >= 1 && hidden <= 10000, "hidden", "must be in [1, 10000] hidden units");
   require(errors, std::isfinite(f_gain) && f_gain > 0.0, "f_gain",
           "must be > 0 (output-layer learning rate F)");
   // docs/design.md §3.3: with explicit Euler updates at a 10 ms control period the network

@@ -1,10 +1,35 @@
 #pragma once
 // Validation shared by the YAML reader (which places each error at its line and column) and the
-// public scenario::validate (for scenarios built in code).
+// public scenario::validate (for scenarios built in code). The limits below are documented in
+// docs/scenario.md ("Limits").
+#include <string>
+
 #include "fleetform/common/config_error.hpp"
 #include "fleetform/scenario/scenario.hpp"
 
 namespace fleetform::scenario {
+
+/// Any number of the scenario (gains, masses, noise, ...): finite and |x| <= this. Far beyond any
+/// physical value (1e12 N m is "no torque limit"), and far enough from overflow that sums and
+/// squares of such values stay finite.
+inline constexpr double kMaxMagnitude = 1e12;
+/// Positions and lengths in the world (m): starts (and their heading, rad), waypoints, path
+/// centres and radii, landmarks, obstacles, landmark rectangles, squad offsets and the farthest
+/// squad copy.
+inline constexpr double kMaxPosition = 1e6;
+/// duration / dt.control, dt.log / dt.control and the control ticks between two SLAM scans.
+inline constexpr double kMaxControlTicks = 1e10;
+/// duration / dt.physics, and with it dt.control / dt.physics.
+inline constexpr double kMaxPhysicsSteps = 1e12;
+/// Robots of the fleet: squads.count * (followers + 1) + robots.
+inline constexpr int kMaxRobots = 200000;
+/// world.generate_landmarks.count.
+inline constexpr int kMaxGeneratedLandmarks = 10000;
+/// Hidden units of every robot's network together (~160 bytes each).
+inline constexpr double kMaxFleetHiddenUnits = 1e7;
+
+/// A number for a message: "1e19" for large ones, "3.33" or "120" otherwise.
+std::string format_number(double value);
 
 /// Every problem of the scenario, keyed by its full key path ("followers[1].mass").
 ConfigErrors validation_errors(const Scenario& scenario);

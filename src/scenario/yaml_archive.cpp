@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <sstream>
 
 namespace fleetform::scenario {
@@ -45,6 +46,16 @@ bool parse_double(const std::string& text, double& out) {
   return result.ec == std::errc() && result.ptr == end && begin != end;
 }
 
+/// A number in the right syntax whose magnitude a double cannot hold (1e400).
+bool out_of_double_range(const std::string& text) {
+  const char* begin = text.data();
+  const char* end = text.data() + text.size();
+  if (begin != end && *begin == '+') ++begin;
+  double value = 0.0;
+  const auto result = std::from_chars(begin, end, value);
+  return result.ec == std::errc::result_out_of_range && result.ptr == end;
+}
+
 }  // namespace
 
 void report_type_error(const YAML::Node& node, const std::string& key, DiagnosticSink& sink,
@@ -73,6 +84,10 @@ void DiagnosticSink::report(const YAML::Mark& mark, const std::string& key,
 void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& sink, double& out) {
   double value = 0.0;
   if (!node.IsScalar() || !parse_double(node.Scalar(), value)) {
+    if (node.IsScalar() && out_of_double_range(node.Scalar())) {
+      sink.report(node.Mark(), key, "'" + node.Scalar() + "' is beyond the range of a number");
+      return;
+    }
     type_error(node, key, sink, "a number");
     return;
   }
@@ -86,8 +101,15 @@ void read_integer(const YAML::Node& node, const std::string& key, DiagnosticSink
   Integer value = 0;
   const std::string text = node.IsScalar() ? node.Scalar() : std::string();
   const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (!node.IsScalar() || result.ec != std::errc() || result.ptr != text.data() + text.size() ||
-      text.empty()) {
+  const bool whole = result.ptr == text.data() + text.size() && !text.empty();
+  if (node.IsScalar() && whole && result.ec == std::errc::result_out_of_range) {
+    sink.report(node.Mark(), key,
+                "'" + text + "' is out of range (" + expected + " from " +
+                    std::to_string(std::numeric_limits<Integer>::min()) + " to " +
+                    std::to_string(std::numeric_limits<Integer>::max()) + ")");
+    return;
+  }
+  if (!node.IsScalar() || result.ec != std::errc() || !whole) {
     type_error(node, key, sink, expected);
     return;
   }
@@ -174,6 +196,52 @@ void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& 
   if (sink.diagnostics().size() == before) out = std::move(points);
 }
 
+void report_null_value(const YAML::Node& key_node, const std::string& key, DiagnosticSink& sink) {
+  sink.report(key_node.Mark(), key, "no value given (remove the key to use the default)");
+}
+
+std::map<std::string, std::pair<YAML::Node, YAML::Node>> map_entries(const YAML::Node& map,
+                                                                     const std::string& key_path,
+                                                                     DiagnosticSink& sink) {
+  std::map<std::string, std::pair<YAML::Node, YAML::Node>> entries;
+  if (!map.IsMap()) return entries;
+  const auto path_of = [&](const std::string& key) {
+    return key_path.empty() ? key : key_path + "." + key;
+  };
+  for (const auto& entry : map) {
+    if (!entry.first.IsScalar()) {
+      sink.report(entry.first.Mark(), key_path.empty() ? "(top level)" : key_path,
+                  "a key must be a text, got " + type_name(entry.first));
+      continue;
+    }
+    const std::string key = entry.first.Scalar();
+    const auto [it, inserted] = entries.try_emplace(key, entry.first, entry.second);
+    if (!inserted) {
+      sink.report(entry.first.Mark(), path_of(key),
+                  "duplicate key '" + key + "' (first at line " +
+                      std::to_string(it->second.first.Mark().line + 1) + ")");
+    }
+  }
+  return entries;
+}
+
+namespace {
+
+/// Calls fn(key, value) for the first occurrence of every text key of `map`, in file order
+/// (duplicates and other keys are reported by map_entries).
+template <class Fn>
+void for_each_entry(const YAML::Node& map, const std::string& key_path, DiagnosticSink& sink,
+                    Fn&& fn) {
+  const auto entries = map_entries(map, key_path, sink);
+  for (const auto& entry : map) {
+    if (!entry.first.IsScalar()) continue;
+    if (!entries.at(entry.first.Scalar()).first.is(entry.first)) continue;
+    fn(entry.first, entry.second);
+  }
+}
+
+}  // namespace
+
 namespace {
 
 using control::ControllerParams;
@@ -219,16 +287,17 @@ void read_param(const YAML::Node& node, const std::string& key, DiagnosticSink& 
       type_error(node, key, sink, "a map of keys");
       return;
     }
-    for (const auto& entry : node) {
-      const std::string k = entry.first.Scalar();
+    for_each_entry(node, key, sink, [&](const YAML::Node& key_node, const YAML::Node& item) {
+      const std::string k = key_node.Scalar();
       const std::string path = key + "." + k;
       if (!value.contains(k)) {
-        unknown_param_key(entry.first, path, value, false, sink);
-        continue;
+        unknown_param_key(key_node, path, value, false, sink);
+      } else if (item.IsNull()) {
+        if (!value[k].is_object()) report_null_value(key_node, path, sink);
+      } else {
+        read_param(item, path, sink, value[k]);
       }
-      if (entry.second.IsNull()) continue;
-      read_param(entry.second, path, sink, value[k]);
-    }
+    });
   } else if (value.is_boolean()) {
     bool b = value.get<bool>();
     read_value(node, key, sink, b);
@@ -270,9 +339,13 @@ void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& 
     type_error(node, key, sink, "a map of keys");
     return;
   }
-  const YAML::Node& map = node;
-  const YAML::Node type_node = map["type"];
-  if (type_node.IsDefined() && !type_node.IsNull()) {
+  const auto entries = map_entries(node, key, sink);
+  const auto type_entry = entries.find("type");
+  const YAML::Node type_node = type_entry != entries.end() ? type_entry->second.second
+                                                           : YAML::Node(YAML::NodeType::Undefined);
+  if (type_node.IsDefined() && type_node.IsNull()) {
+    report_null_value(type_entry->second.first, key + ".type", sink);
+  } else if (type_node.IsDefined()) {
     std::string type = out.type;
     read_value(type_node, key + ".type", sink, type);
     if (type != out.type) {
@@ -293,15 +366,17 @@ void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& 
     }
   }
   for (const auto& entry : node) {
+    if (!entry.first.IsScalar()) continue;  // reported by map_entries
     const std::string k = entry.first.Scalar();
-    if (k == "type") continue;
+    if (k == "type" || !entries.at(k).first.is(entry.first)) continue;  // type, or a duplicate
     const std::string path = key + "." + k;
     if (!out.params.contains(k)) {
       unknown_param_key(entry.first, path, out.params, true, sink);
-      continue;
+    } else if (entry.second.IsNull()) {
+      if (!out.params[k].is_object()) report_null_value(entry.first, path, sink);
+    } else {
+      read_param(entry.second, path, sink, out.params[k]);
     }
-    if (entry.second.IsNull()) continue;
-    read_param(entry.second, path, sink, out.params[k]);
   }
 }
 
@@ -311,14 +386,17 @@ YamlReader::YamlReader(const YAML::Node& map, std::string key_path, DiagnosticSi
     ok_ = false;
     sink_.report(node_.Mark(), key_path_.empty() ? "(top level)" : key_path_,
                  "expected a map of keys, got " + type_name(node_));
+    return;
   }
+  entries_ = map_entries(node_, key_path_, sink_);
 }
 
 void YamlReader::finish() {
   if (!ok_) return;
   for (const auto& entry : node_) {
+    if (!entry.first.IsScalar()) continue;  // reported when the reader was made
     const std::string key = entry.first.Scalar();
-    if (known_.count(key)) continue;
+    if (known_.count(key) || !entries_.at(key).first.is(entry.first)) continue;
     const std::string best =
         closest_spelling(key, std::vector<std::string>(known_.begin(), known_.end()));
     std::string message = "unknown key '" + key + "'";
@@ -392,6 +470,138 @@ void YamlWriter::write(const std::vector<Vec2>& value) {
   out_ << YAML::EndSeq;
 }
 
+namespace {
+
+/// Offset just past the quote that closes the quoted scalar opening at `open` (a ' or "), or
+/// npos when it is never closed. In '...' a doubled '' is a quote; in "..." a backslash escapes.
+std::size_t closing_quote(const std::string& text, std::size_t open) {
+  const char quote = text[open];
+  for (std::size_t i = open + 1; i < text.size(); ++i) {
+    if (quote == '"' && text[i] == '\\') {
+      ++i;
+    } else if (text[i] == quote) {
+      if (quote == '\'' && i + 1 < text.size() && text[i + 1] == '\'') {
+        ++i;
+      } else {
+        return i + 1;
+      }
+    }
+  }
+  return std::string::npos;
+}
+
+/// The mark (0-based line and column) of byte `offset` of `text`.
+YAML::Mark mark_at(const std::string& text, std::size_t offset) {
+  YAML::Mark mark;
+  mark.pos = static_cast<int>(offset);
+  mark.line = 0;
+  mark.column = 0;
+  for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++mark.line;
+      mark.column = 0;
+    } else {
+      ++mark.column;
+    }
+  }
+  return mark;
+}
+
+/// Offset of yaml-cpp's mark in `text`: its positions count from after a byte order mark.
+std::size_t offset_of(const YAML::Mark& mark, const std::string& text) {
+  const std::size_t bom = text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;
+  return mark.pos < 0 ? std::string::npos : static_cast<std::size_t>(mark.pos) + bom;
+}
+
+struct QuoteProblem {
+  std::size_t open = std::string::npos;
+  std::string key;
+};
+
+/// First quoted scalar under `node` (keys included) that runs to the end of the text.
+void find_unterminated(const YAML::Node& node, const std::string& text, const std::string& path,
+                       QuoteProblem& found) {
+  if (found.open != std::string::npos) return;
+  if (node.IsScalar()) {
+    const std::size_t open = offset_of(node.Mark(), text);
+    if (node.Tag() == "!" && open < text.size() && (text[open] == '"' || text[open] == '\'') &&
+        closing_quote(text, open) == std::string::npos) {
+      found.open = open;
+      found.key = path;
+    }
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      find_unterminated(node[i], text, path + "[" + std::to_string(i) + "]", found);
+    }
+  } else if (node.IsMap()) {
+    for (const auto& entry : node) {
+      const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : std::string();
+      const std::string child = path.empty() ? key : path + "." + key;
+      find_unterminated(entry.first, text, child, found);
+      find_unterminated(entry.second, text, child, found);
+    }
+  }
+}
+
+/// The first quote in `text` that opens a quoted scalar (at the start of a line's content, or
+/// after ": ", "- ", "[", "{" or ",") and is never closed; npos if none. Comments are skipped. A
+/// lexical approximation, used only to place an error yaml-cpp reports at the end of the file.
+std::size_t unclosed_quote(const std::string& text) {
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '#' && (i == 0 || text[i - 1] == ' ' || text[i - 1] == '\t' || text[i - 1] == '\n')) {
+      while (i < text.size() && text[i] != '\n') ++i;
+      continue;
+    }
+    if (c != '"' && c != '\'') continue;
+    // What precedes the quote on its line, ignoring blanks.
+    std::size_t p = i;
+    while (p > 0 && (text[p - 1] == ' ' || text[p - 1] == '\t')) --p;
+    const bool blank_before = p < i;
+    const char before = p == 0 ? '\n' : text[p - 1];
+    const bool opens = before == '\n' || before == '[' || before == '{' || before == ',' ||
+                       (blank_before && (before == ':' || before == '-' || before == '?'));
+    if (!opens) continue;
+    const std::size_t close = closing_quote(text, i);
+    if (close == std::string::npos) return i;
+    i = close - 1;
+  }
+  return std::string::npos;
+}
+
+}  // namespace
+
+bool report_unterminated_quote(const YAML::Node& root, const std::string& text,
+                               DiagnosticSink& sink) {
+  QuoteProblem found;
+  find_unterminated(root, text, "", found);
+  if (found.open == std::string::npos) return false;
+  sink.report(mark_at(text, found.open), found.key,
+              std::string("unterminated quoted string: the ") +
+                  (text[found.open] == '"' ? "\"" : "'") +
+                  " opened here is never closed, so the rest of the file was read as its text");
+  return true;
+}
+
+void report_syntax_error(const YAML::Exception& e, const std::string& text, DiagnosticSink& sink) {
+  std::string message = "YAML syntax error: " + e.msg;
+  const std::size_t at = offset_of(e.mark, text);
+  const bool at_end =
+      at != std::string::npos &&
+      (at >= text.size() || text.find_first_not_of(" \t\r\n", at) == std::string::npos);
+  if (!at_end) {
+    sink.report(e.mark, "", message);
+    return;
+  }
+  const std::size_t quote = unclosed_quote(text);
+  if (quote != std::string::npos) {
+    sink.report(mark_at(text, quote), "",
+                message + " at the end of the file: the quote opened here is never closed");
+    return;
+  }
+  sink.report(e.mark, "", message + " (at the end of the file: an unterminated quote or bracket?)");
+}
+
 YAML::Mark locate(const YAML::Node& map, const std::string& dotted_key) {
   // Walks "a.b[2].c" from `map`; stops at the deepest part that exists, so a problem with a key
   // the file does not hold (a default) is placed at the map that would hold it.
@@ -410,18 +620,20 @@ YAML::Mark locate(const YAML::Node& map, const std::string& dotted_key) {
       index = std::atoll(part.c_str() + bracket + 1);
       part.resize(bracket);
     }
-    const YAML::Node& const_current = current;
+    // Found by iterating: operator[] of a missing key gives an invalid node that reset() rejects.
     YAML::Node child;
-    child.reset(const_current[part]);
-    if (!child.IsDefined()) break;
+    bool found = false;
     const bool last = dot == std::string::npos;
-    // Point at the key itself when it is the last part (values of maps have no useful mark).
     for (const auto& entry : current) {
-      if (entry.first.Scalar() == part) {
+      if (entry.first.IsScalar() && entry.first.Scalar() == part) {
+        // The value when it is the last part (a problem with the value), else the key.
         mark = last && index < 0 ? entry.second.Mark() : entry.first.Mark();
+        child.reset(entry.second);
+        found = true;
         break;
       }
     }
+    if (!found) break;
     if (index >= 0) {
       if (!child.IsSequence() || index >= static_cast<long long>(child.size())) break;
       const YAML::Node& const_child = child;

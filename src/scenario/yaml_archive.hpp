@@ -5,9 +5,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "fleetform/common/named_enum.hpp"
@@ -69,8 +72,38 @@ concept HasFields = requires(YamlReader& reader, T& value) {
   fields(reader, value);
 };
 
+/// A key whose value is a section (a map of keys): `key:` with nothing reads as the section with
+/// every default, as if absent. For any other key an empty value is an error.
+template <class T>
+struct IsSection : std::bool_constant<HasFields<T>> {};
+template <class T>
+struct IsSection<std::optional<T>> : IsSection<T> {};
+template <>
+struct IsSection<control::DynamicControllerConfig> : std::true_type {};
+
+/// Reports "no value given (remove the key to use the default)" at the key.
+void report_null_value(const YAML::Node& key_node, const std::string& key, DiagnosticSink& sink);
+
+/// Reports every key that occurs twice in the map (yaml-cpp keeps both and finds the first) at its
+/// second occurrence, and keys that are not a text. Returns the first occurrence of each key.
+std::map<std::string, std::pair<YAML::Node, YAML::Node>> map_entries(const YAML::Node& map,
+                                                                     const std::string& key_path,
+                                                                     DiagnosticSink& sink);
+
+/// yaml-cpp reads a quoted scalar whose closing quote is missing to the end of the file without
+/// an error. Reports the first such quote under `root` (keys included) at its opening quote and
+/// returns true; `text` is what `root` was parsed from.
+bool report_unterminated_quote(const YAML::Node& root, const std::string& text,
+                               DiagnosticSink& sink);
+
+/// The YAML syntax error of `e` (thrown while parsing `text`), placed at the mark; when the mark is
+/// at the end of the file, at an opening quote that is never closed if there is one, else with the
+/// hint that a quote or bracket is unterminated.
+void report_syntax_error(const YAML::Exception& e, const std::string& text, DiagnosticSink& sink);
+
 /// Reads the keys of one YAML map. Several field lists may read from the same map (a robot entry
-/// holds entry keys and robot keys); finish() then reports the keys none of them knew.
+/// holds entry keys and robot keys); finish() then reports the keys none of them knew. Duplicate
+/// keys are reported when the reader is made; the first occurrence is the one read.
 class YamlReader {
  public:
   YamlReader(const YAML::Node& map, std::string key_path, DiagnosticSink& sink);
@@ -85,9 +118,13 @@ class YamlReader {
   void operator()(const char* key, T& value) {
     known_.insert(key);
     if (!ok_) return;
-    const YAML::Node& map = node_;  // const: a non-const operator[] would insert the key
-    const YAML::Node child = map[key];
-    if (!child.IsDefined() || child.IsNull()) return;
+    const auto it = entries_.find(key);
+    if (it == entries_.end()) return;
+    const YAML::Node& child = it->second.second;
+    if (child.IsNull()) {
+      if constexpr (!IsSection<T>::value) report_null_value(it->second.first, join(key), sink_);
+      return;
+    }
     read_into(child, join(key), value);
   }
 
@@ -122,6 +159,7 @@ class YamlReader {
   std::string key_path_;
   DiagnosticSink& sink_;
   std::set<std::string> known_;
+  std::map<std::string, std::pair<YAML::Node, YAML::Node>> entries_;  // key -> (key, value) nodes
   bool ok_ = true;
 };
 
