@@ -68,6 +68,10 @@ std::string to_json(const Metrics& m) {
   control["torque_rms_nm"] = number_or_null(m.control.torque_rms_nm);
   control["saturation_fraction"] = number_or_null(m.control.saturation_fraction);
   j["control"] = control;
+  Json safety;
+  safety["obstacle_collisions"] = m.safety.obstacle_collisions;
+  safety["min_obstacle_clearance_m"] = number_or_null(m.safety.min_obstacle_clearance_m);
+  j["safety"] = safety;
   if (m.diverged) {
     j["diverged"] = true;
     j["divergence"] = m.divergence;

@@ -31,7 +31,9 @@ bool has_tracking_reference(const RobotRuntime& r, const scenario::Scenario& sc)
 }  // namespace
 
 MetricsRecorder::MetricsRecorder(const scenario::Scenario& sc, const Fleet& fleet)
-    : scenario_(&sc), last_nees_(kNaN) {
+    : scenario_(&sc),
+      min_obstacle_clearance_(std::numeric_limits<double>::infinity()),
+      last_nees_(kNaN) {
   double max_body = 0.0;
   for (const RobotRuntime& r : fleet.robots) max_body = std::max(max_body, r.body_radius_m());
   axles_.resize(fleet.robots.size());
@@ -43,7 +45,34 @@ MetricsRecorder::MetricsRecorder(const scenario::Scenario& sc, const Fleet& flee
       std::make_unique<formation::ContactMonitor>(fleet.robots.size(), std::max(max_body, 1e-3));
 }
 
+void MetricsRecorder::check_obstacles(const Fleet& fleet) {
+  const std::vector<scenario::Obstacle>& obstacles = scenario_->world.obstacles;
+  if (obstacles.empty()) return;
+  std::swap(prev_obstacle_contacts_, obstacle_contacts_);
+  obstacle_contacts_.clear();
+  for (std::size_t i = 0; i < fleet.robots.size(); ++i) {
+    const RobotRuntime& r = fleet.robots[i];
+    if (!r.has_body()) continue;
+    const Vec2 axle(r.state.x, r.state.y);
+    for (std::size_t k = 0; k < obstacles.size(); ++k) {
+      const double gap =
+          (axle - obstacles[k].center).norm() - obstacles[k].radius_m - r.body_radius_m();
+      min_obstacle_clearance_ = std::min(min_obstacle_clearance_, gap);
+      if (gap < 0.0) obstacle_contacts_.emplace_back(static_cast<int>(i), static_cast<int>(k));
+    }
+  }
+  // New contacts: pairs overlapping now that did not at the last check (both lists sorted).
+  std::size_t p = 0;
+  for (const auto& pair : obstacle_contacts_) {
+    while (p < prev_obstacle_contacts_.size() && prev_obstacle_contacts_[p] < pair) ++p;
+    if (p == prev_obstacle_contacts_.size() || prev_obstacle_contacts_[p] != pair) {
+      ++obstacle_collisions_;
+    }
+  }
+}
+
 void MetricsRecorder::control_tick(const Fleet& fleet) {
+  check_obstacles(fleet);
   for (const RobotRuntime& r : fleet.robots) {
     if (!r.has_body() || r.ideal_kinematic) continue;
     torque_sum_sq_ += r.torques.squaredNorm();
@@ -73,6 +102,7 @@ void MetricsRecorder::log(double t, const Fleet& fleet, const std::optional<Slam
   }
   track_final_max_ = tick_max;
   const formation::ContactMonitor::Tick contact = contacts_->add(axles_, body_radii_);
+  check_obstacles(fleet);  // also here: no control tick sees the final state
 
   if (!fleet.groups.empty()) {
     double sum_sq = 0.0;
@@ -177,6 +207,8 @@ Metrics MetricsRecorder::metrics(double t_end, const Fleet& fleet,
   m.control.torque_rms_nm = torque_count_ ? std::sqrt(torque_sum_sq_ / torque_count_) : 0.0;
   m.control.saturation_fraction =
       torque_count_ ? static_cast<double>(saturated_count_) / torque_count_ : 0.0;
+  m.safety.obstacle_collisions = obstacle_collisions_;
+  m.safety.min_obstacle_clearance_m = finite_or_empty(min_obstacle_clearance_);
   return m;
 }
 

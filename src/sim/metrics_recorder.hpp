@@ -4,6 +4,7 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "fleet.hpp"
@@ -49,6 +50,11 @@ class MetricsRecorder {
   double track_sum_sq_ = 0.0, track_sum_sq_late_ = 0.0;
   long long track_count_ = 0, track_count_late_ = 0;
   double track_final_max_ = 0.0;
+  // safety: robot-obstacle overlaps, sorted (robot, obstacle) pairs of this and the last check
+  void check_obstacles(const Fleet& fleet);
+  std::vector<std::pair<int, int>> obstacle_contacts_, prev_obstacle_contacts_;
+  int obstacle_collisions_ = 0;
+  double min_obstacle_clearance_;
   // control
   double torque_sum_sq_ = 0.0;
   long long torque_count_ = 0, saturated_count_ = 0;

@@ -51,6 +51,16 @@ struct ControlMetrics {
   double saturation_fraction = 0.0;  // share of wheel torques at the limit
 };
 
+/// Robot bodies against the world's obstacles, in every run (with or without a formation),
+/// checked every control tick. A collision is a body disc overlapping an obstacle disc, counted
+/// once per contact event (a robot-obstacle pair that newly overlaps), as for robot pairs.
+struct SafetyMetrics {
+  int obstacle_collisions = 0;
+  /// Smallest gap between a body and an obstacle's surface over the run (m, negative while they
+  /// overlap); empty without obstacles or without bodies.
+  std::optional<double> min_obstacle_clearance_m;
+};
+
 struct Metrics {
   std::string scenario;
   std::uint64_t seed = 0;
@@ -60,6 +70,7 @@ struct Metrics {
   TrackingMetrics tracking;
   std::optional<SlamMetrics> slam;  // only with a SLAM leader
   ControlMetrics control;
+  SafetyMetrics safety;
   bool diverged = false;
   std::string divergence;  // the message, when diverged
   std::string stopped;     // the reason, when stopped by request_stop() (e.g. "interrupted")
