@@ -55,19 +55,29 @@ endif()
 
 # One static library per stage of the data flow (docs/design.md §1); each is built from
 # every source in src/<area>/ so that adding a component is adding a file pair.
+# Public headers come from include/ in the build tree and <prefix>/include once installed; src/
+# stays private, and so do the warning flags (build tree only: they are not exported).
+include(GNUInstallDirs)
 function(fleetform_area area)
   cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${area}/*.cpp)
+  set(public_includes $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   if(NOT sources)  # header-only so far
     add_library(fleetform_${area} INTERFACE)
-    target_include_directories(fleetform_${area} INTERFACE ${PROJECT_SOURCE_DIR}/include)
+    target_include_directories(fleetform_${area} INTERFACE ${public_includes})
+    target_compile_features(fleetform_${area} INTERFACE cxx_std_20)
     target_link_libraries(fleetform_${area} INTERFACE Eigen3::Eigen ${ARG_DEPS})
-    return()
+  else()
+    add_library(fleetform_${area} STATIC ${sources})
+    target_include_directories(fleetform_${area} PUBLIC ${public_includes}
+                                                  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+    target_compile_features(fleetform_${area} PUBLIC cxx_std_20)
+    target_link_libraries(fleetform_${area} PUBLIC Eigen3::Eigen ${ARG_DEPS}
+                                            PRIVATE $<BUILD_INTERFACE:fleetform_warnings>)
   endif()
-  add_library(fleetform_${area} STATIC ${sources})
-  target_include_directories(fleetform_${area} PUBLIC ${PROJECT_SOURCE_DIR}/include
-                                                PRIVATE ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(fleetform_${area} PUBLIC Eigen3::Eigen ${ARG_DEPS} PRIVATE fleetform_warnings)
+  # Installed as fleetform::<area> (fleetform::plot, fleetform::sim, ...).
+  set_target_properties(fleetform_${area} PROPERTIES EXPORT_NAME ${area})
 endfunction()
 
 fleetform_area(common)
@@ -136,3 +146,6 @@ endif()
 if(FLEETFORM_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
+
+# Installation: headers, libraries, the program and the CMake package (find_package(fleetform)).
+include(cmake/install.cmake)

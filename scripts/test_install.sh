@@ -1,0 +1,125 @@
+#!/usr/bin/env bash
+# Installs fleetform into a temporary prefix and uses it the way another project would:
+# builds examples/cpp against the installed CMake package, runs the example in an empty folder
+# and checks what it prints and that it wrote nothing; checks that the `plot` component links and
+# that the package works without PLplot; runs the installed program. Exits non-zero when any step fails.
+#
+#   scripts/test_install.sh                  # uses the Release build in build/ (configured and
+#   BUILD_DIR=build-x scripts/test_install.sh   built first if it does not exist yet)
+#   scripts/test_install.sh build-x
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+build_dir=${1:-${BUILD_DIR:-build}}
+jobs=${JOBS:-$(nproc 2>/dev/null || echo 2)}
+
+fail() {
+  echo "test_install: $*" >&2
+  exit 1
+}
+
+if [ ! -f "$build_dir/CMakeCache.txt" ]; then
+  cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build "$build_dir" -j "$jobs"
+fi
+cxx=$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$build_dir/CMakeCache.txt")
+
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/fleetform-install.XXXXXX")
+trap 'rm -rf "$tmp"' EXIT
+prefix=$tmp/prefix
+
+# 1. Install.
+cmake --install "$build_dir" --prefix "$prefix" >"$tmp/install.log" ||
+  { cat "$tmp/install.log" >&2; fail "cmake --install $build_dir failed"; }
+config_dir=$(dirname "$(find "$prefix" -name fleetformConfig.cmake | head -n 1)")
+[ -f "$config_dir/fleetformConfig.cmake" ] ||
+  fail "no fleetformConfig.cmake installed (is $build_dir configured from this CMakeLists.txt?)"
+for f in fleetformConfigVersion.cmake fleetformTargets.cmake fleetformPlotTargets.cmake; do
+  [ -f "$config_dir/$f" ] || fail "missing $f in $config_dir"
+done
+[ -f "$prefix/include/fleetform/fleetform.hpp" ] || fail "public headers not installed"
+[ -x "$prefix/bin/fleetform" ] || fail "program not installed"
+# The package must stand on its own: nothing may point back into the source or build tree.
+if grep -rlF -e "$root/" "$config_dir" >&2; then
+  fail "the installed package refers to the source tree $root"
+fi
+
+# 2. The example, built against the installed package only.
+example_build=$tmp/example-build
+cmake -S examples/cpp -B "$example_build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_PREFIX_PATH="$prefix" >"$tmp/example-configure.log" ||
+  { cat "$tmp/example-configure.log" >&2; fail "configuring examples/cpp failed"; }
+cmake --build "$example_build" -j "$jobs" >"$tmp/example-build.log" ||
+  { cat "$tmp/example-build.log" >&2; fail "building examples/cpp failed"; }
+
+# 3. Run it in an empty folder: it prints states and metrics and writes nothing.
+run_dir=$tmp/run
+mkdir "$run_dir"
+status=0
+(cd "$run_dir" && "$example_build/step_fleet") >"$tmp/example.out" || status=$?
+if [ "$status" -ne 0 ]; then
+  cat "$tmp/example.out" >&2
+  fail "step_fleet exited with status $status"
+fi
+for expected in "t = 10.0 s (running)" "t = 40.0 s (finished)" "saturated_pd" \
+  "time to formation: " "radius error (rms): " "collisions: "; do
+  grep -qF -e "$expected" "$tmp/example.out" ||
+    { cat "$tmp/example.out" >&2; fail "step_fleet did not print '$expected'"; }
+done
+if [ -n "$(ls -A "$run_dir")" ]; then
+  ls -A "$run_dir" >&2
+  fail "step_fleet wrote files into its working directory"
+fi
+
+# 4. The optional `plot` component resolves (PLplot via pkg-config) and links.
+plot_src=$tmp/plot-check
+mkdir "$plot_src"
+cat >"$plot_src/CMakeLists.txt" <<'CMAKE'
+cmake_minimum_required(VERSION 3.20)
+project(fleetform_plot_check LANGUAGES CXX)
+find_package(fleetform CONFIG REQUIRED COMPONENTS plot)
+add_executable(plot_check main.cpp)
+target_link_libraries(plot_check PRIVATE fleetform::fleetform fleetform::plot)
+CMAKE
+cat >"$plot_src/main.cpp" <<'CPP'
+#include "fleetform/plot/plot.hpp"
+int main() { return fleetform::plot::confidence_ellipse_95(4.0, 0.0, 1.0).a > 0.0 ? 0 : 1; }
+CPP
+if ! { cmake -S "$plot_src" -B "$tmp/plot-build" -G Ninja -DCMAKE_CXX_COMPILER="$cxx" \
+  -DCMAKE_PREFIX_PATH="$prefix" && cmake --build "$tmp/plot-build" &&
+  "$tmp/plot-build/plot_check"; } >"$tmp/plot.log" 2>&1; then
+  cat "$tmp/plot.log" >&2
+  fail "the plot component did not configure, build or run"
+fi
+
+# 5. Without PLplot (pkg-config finds nothing) the package still gives fleetform::fleetform, and
+# only a request for the `plot` component fails.
+noplot_src=$tmp/noplot-check
+mkdir "$noplot_src" "$tmp/empty-pkgconfig"
+cat >"$noplot_src/CMakeLists.txt" <<'CMAKE'
+cmake_minimum_required(VERSION 3.20)
+project(fleetform_noplot_check LANGUAGES CXX)
+if(WANT_PLOT)
+  find_package(fleetform CONFIG REQUIRED COMPONENTS plot)
+else()
+  find_package(fleetform CONFIG REQUIRED)
+endif()
+if(NOT TARGET fleetform::fleetform OR TARGET fleetform::plot)
+  message(FATAL_ERROR "expected fleetform::fleetform and no fleetform::plot")
+endif()
+CMAKE
+PKG_CONFIG_LIBDIR=$tmp/empty-pkgconfig cmake -S "$noplot_src" -B "$tmp/noplot-build" \
+  -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_PREFIX_PATH="$prefix" >"$tmp/noplot.log" 2>&1 ||
+  { cat "$tmp/noplot.log" >&2; fail "without PLplot, find_package(fleetform) failed"; }
+if PKG_CONFIG_LIBDIR=$tmp/empty-pkgconfig cmake -S "$noplot_src" -B "$tmp/noplot-build-2" \
+  -DWANT_PLOT=ON -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_PREFIX_PATH="$prefix" >"$tmp/noplot.log" 2>&1; then
+  fail "without PLplot, find_package(fleetform COMPONENTS plot) should have failed"
+fi
+
+# 6. The installed program works from anywhere.
+(cd "$run_dir" && "$prefix/bin/fleetform" list) >"$tmp/list.out" ||
+  fail "the installed fleetform program failed"
+grep -qF "paper-fig5a" "$tmp/list.out" ||
+  fail "the installed fleetform program does not list the built-in scenarios"
+
+echo "test_install: installed package, examples/cpp and the plot component OK ($build_dir)"
