@@ -16,6 +16,7 @@ from ._fleetform import ScenarioError as ScenarioError
 from ._fleetform import Simulation as Simulation
 from ._fleetform import __version__ as __version__
 from ._fleetform import builtin_descriptions as builtin_descriptions
+from ._fleetform import builtin_studies as builtin_studies
 from ._fleetform import builtins as builtins
 from ._fleetform import load as load
 from ._fleetform import run as run
@@ -25,5 +26,6 @@ def tracking_errors(
 ) -> Dict[int, Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]]: ...
 def wheel_torques(force: float, moment: float, wheel_radius: float = 0.05,
                   half_track: float = 0.5) -> Tuple[float, float]: ...
-def sweep(study: Union[str, "os.PathLike[str]"], jobs: int = 0,
-          output_dir: Optional[Union[str, "os.PathLike[str]"]] = None) -> Any: ...
+def sweep(study: Union[str, "os.PathLike[str]", Mapping[str, Any]], jobs: int = 0,
+          output_dir: Optional[Union[str, "os.PathLike[str]"]] = None, *, resume: bool = False,
+          frame: bool = True) -> Any: ...

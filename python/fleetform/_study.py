@@ -2,21 +2,88 @@
 
 from __future__ import annotations
 
+import csv
 import os
-from typing import Any, Optional, Union
+import shutil
+import tempfile
+from typing import Any, Dict, Mapping, Optional, Union
+
+import numpy as np
 
 from . import _fleetform
 
+StudyLike = Union[str, "os.PathLike[str]", Mapping[str, Any]]
 
-def sweep(study: Union[str, "os.PathLike[str]"], jobs: int = 0,
-          output_dir: Optional[Union[str, "os.PathLike[str]"]] = None) -> Any:
-    """Runs a study file and returns its results.csv as a pandas DataFrame.
 
-    Not available yet: the C++ study library is not part of this build. Raises
-    NotImplementedError.
+def sweep(study: StudyLike, jobs: int = 0,
+          output_dir: Optional[Union[str, "os.PathLike[str]"]] = None, *,
+          resume: bool = False, frame: bool = True) -> Any:
+    """Runs a study and returns its results.csv: one row per run.
+
+    ``study`` is a study file, a built-in study name (``fleetform.builtin_studies()``) or a dict
+    with the keys of a study file (docs/studies.md)::
+
+        df = fleetform.sweep("nn-vs-pd", jobs=2)
+        df.groupby(["control.dynamic.type", "robot.mass"])["tracking.rms_m"].mean()
+
+    The runs go on ``jobs`` threads (0: every core) with the GIL released; the results do not
+    depend on ``jobs``. With ``output_dir`` the study's files (study.yaml, results.csv,
+    summary.csv, summary.json; no figures) are kept there and ``resume=True`` finishes an
+    interrupted study; without it they go to a temporary folder that is removed.
+
+    Returns a pandas DataFrame (columns: run, seed, the parameter key paths, status, message,
+    the metrics flattened with dots, wall_time_s), or a dict of NumPy arrays when pandas is not
+    installed or ``frame=False``. ``df.attrs`` holds the study's name, counts and output_dir.
+    Raises ScenarioError for an invalid study (every problem, placed in the study file), and
+    KeyboardInterrupt on Ctrl-C, after the finished runs are written.
     """
-    if not getattr(_fleetform, "HAVE_STUDY", False):
-        raise NotImplementedError(
-            "fleetform.sweep: the study library is not bound in this build yet; "
-            "run `fleetform sweep` from the command line instead")
-    raise NotImplementedError("fleetform.sweep")
+    temporary = output_dir is None
+    folder = tempfile.mkdtemp(prefix="fleetform-sweep-") if temporary else os.fspath(output_dir)
+    try:
+        info = _fleetform._sweep(study, folder, jobs, resume)
+        results = os.path.join(folder, "results.csv")
+        table = _read_results(results, frame)
+    finally:
+        if temporary:
+            shutil.rmtree(folder, ignore_errors=True)
+    if temporary:
+        info["output_dir"] = None
+    if hasattr(table, "attrs"):
+        table.attrs.update(info)
+    return table
+
+
+def _read_results(path: str, frame: bool) -> Any:
+    if frame:
+        try:
+            import pandas
+        except ImportError:
+            pandas = None
+        if pandas is not None:
+            # Parameter values and messages stay text where they are not numbers.
+            return pandas.read_csv(path, keep_default_na=False, na_values=[""])
+    return _read_csv_arrays(path)
+
+
+def _read_csv_arrays(path: str) -> Dict[str, np.ndarray]:
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        header = next(reader)
+        rows = list(reader)
+    out: Dict[str, np.ndarray] = {}
+    for c, name in enumerate(header):
+        cells = [r[c] if c < len(r) else "" for r in rows]
+        out[name] = _column(cells)
+    return out
+
+
+def _column(cells: list) -> np.ndarray:
+    try:
+        ints = [int(x) for x in cells]
+        return np.array(ints, dtype=np.int64)
+    except ValueError:
+        pass
+    try:
+        return np.array([float(x) if x != "" else np.nan for x in cells], dtype=np.float64)
+    except ValueError:
+        return np.array(cells, dtype=str)

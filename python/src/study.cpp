@@ -1,11 +1,81 @@
-// Studies (fleetform.sweep) are bound once the C++ study library is part of the build; until
-// then the package's sweep() raises NotImplementedError (python/fleetform/_study.py).
+// Studies: fleetform._fleetform._sweep runs a study (study::run_study) into a folder; the package's
+// sweep() (python/fleetform/_study.py) reads its results.csv. The study runs on its own threads
+// while the calling thread, without the GIL, checks for Ctrl-C every 50 ms.
+#include <chrono>
+#include <future>
+
 #include "common.hpp"
+#include "fleetform/study/study.hpp"
 
 namespace fleetform::python {
+namespace {
+
+namespace st = fleetform::study;
+
+st::Study as_study(py::handle study) {
+  if (PyDict_Check(study.ptr()) || (!PyUnicode_Check(study.ptr()) && py::hasattr(study, "items"))) {
+    return st::parse_study(to_yaml_text(study), "<dict>");
+  }
+  return st::load_study(fspath(study));
+}
+
+py::dict sweep(py::handle study_arg, py::handle output_dir, int jobs, bool resume) {
+  if (jobs < 0) throw py::value_error("sweep: jobs must be >= 0 (0: every core)");
+  const st::Study study = as_study(study_arg);
+  std::atomic<bool> stop{false};
+  st::StudyOptions options;
+  options.output_dir = fspath(output_dir);
+  options.jobs = jobs;
+  options.resume = resume;
+  options.stop = &stop;
+
+  py::object interrupt;
+  st::StudyResult result;
+  {
+    py::gil_scoped_release release;
+    std::future<st::StudyResult> running =
+        std::async(std::launch::async, [&] { return st::run_study(study, options); });
+    while (running.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
+      py::gil_scoped_acquire gil;
+      if (!interrupt && PyErr_CheckSignals() != 0) {
+        interrupt = fetch_error();
+        stop.store(true);
+      }
+    }
+    result = running.get();  // rethrows what run_study threw (with the GIL back, on unwinding)
+  }
+  if (interrupt) raise_exception(std::move(interrupt));
+
+  py::dict out;
+  out["output_dir"] = options.output_dir.string();
+  out["name"] = study.name;
+  out["runs"] = result.plan.runs.size();
+  out["finished"] = result.records.size();
+  out["failed"] = result.failed;
+  out["resumed"] = result.resumed;
+  out["interrupted"] = result.interrupted;
+  out["parameter_keys"] = result.plan.parameter_keys;
+  return out;
+}
+
+}  // namespace
 
 void bind_study(py::module_& m) {
-  m.attr("HAVE_STUDY") = false;
+  m.attr("HAVE_STUDY") = true;
+  m.def("_sweep", &sweep, py::arg("study"), py::arg("output_dir"), py::arg("jobs") = 0,
+        py::arg("resume") = false,
+        "Runs a study (file, built-in name or dict) into output_dir: study.yaml, results.csv, "
+        "summary.csv, summary.json (no figures). Returns a dict: output_dir, name, runs, "
+        "finished, failed, resumed, interrupted, parameter_keys. Use fleetform.sweep().");
+  m.def(
+      "builtin_studies",
+      [] {
+        py::dict out;
+        for (const st::BuiltinStudy& b : st::builtin_studies()) out[py::str(b.name)] = b.description;
+        return out;
+      },
+      "The built-in studies as a dict: name -> one-line description (fleetform.sweep(name) runs "
+      "one).");
 }
 
 }  // namespace fleetform::python
