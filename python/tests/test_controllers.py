@@ -1,0 +1,183 @@
+"""Controllers written in Python: equal to the built-in ones, errors, references."""
+
+import gc
+import math
+import sys
+import weakref
+
+import numpy as np
+import pytest
+
+import fleetform as ff
+from conftest import short
+
+
+def make_pd(k4=(100.0, 50.0), wheel_radius=0.05, half_track=0.5):
+    """The built-in `pd`: tau = B^-1 K4 (v_c - v), written in Python."""
+    b00 = 0.5 * wheel_radius
+    b01 = 0.5 * wheel_radius / half_track
+
+    def pd(t, state, command):
+        ev = k4[0] * (command[0] - state[3])
+        ew = k4[1] * (command[1] - state[4])
+        return (b00 * ev + b01 * ew, b00 * ev - b01 * ew)
+
+    return pd
+
+
+def without_wall_time(metrics):
+    m = dict(metrics)
+    m.pop("wall_time_s")
+    return m
+
+
+def test_python_pd_equals_the_builtin_pd():
+    sc = short("track-circle", 5.0)
+    sc["control.dynamic"] = {"type": "pd"}
+    builtin = ff.Simulation(sc)
+    builtin.run()
+
+    python = ff.Simulation(sc)
+    python.set_controller(0, make_pd(), name="python_pd")
+    assert python.controllers == ["python_pd"]
+    python.run()
+    assert python.status == "finished"
+    np.testing.assert_allclose(python.states(), builtin.states(), rtol=1e-9, atol=1e-9)
+    a, b = without_wall_time(python.metrics()), without_wall_time(builtin.metrics())
+    assert a["tracking"] == pytest.approx(b["tracking"], rel=1e-9, abs=1e-12)
+
+
+def test_state_and_command_arguments():
+    seen = []
+
+    def controller(t, state, command):
+        seen.append((t, state, command))
+        return np.array([0.0, 0.0])  # any two numbers
+
+    sim = ff.Simulation(short("track-circle", 0.05))
+    sim.set_controller("tracker", controller)
+    sim.run()
+    assert len(seen) == round(0.05 / sim.dt["control"])
+    t, state, command = seen[-1]
+    assert isinstance(state, ff.ControllerState) and isinstance(command, ff.Command)
+    x, y, theta, v, omega = state
+    assert state.x == x and state.omega == omega
+    assert len(command) == 4 and command.v_c == command[0] and command.w_c_dot == command[3]
+    assert t == pytest.approx(0.05)
+
+
+def test_velocity_controller_sets_the_body_velocity():
+    sim = ff.Simulation(short("track-circle", 1.0))
+    sim.set_controller(0, lambda t, s, c: (0.3, 0.1), kind="velocity")
+    sim.run()
+    assert sim.status == "finished"
+    state = sim.states()[0]
+    assert state[3] == pytest.approx(0.3) and state[4] == pytest.approx(0.1)
+    with pytest.raises(ValueError):
+        sim.set_controller(0, lambda t, s, c: (0, 0), kind="wheels")
+
+
+def test_nan_makes_the_run_diverge():
+    sim = ff.Simulation(short("paper-fig5a", 5.0))
+    sim.set_controller(2, lambda t, s, c: (math.nan, 0.0) if t > 1.0 else (0.0, 0.0))
+    assert sim.run() == "diverged"
+    assert "follower2" in sim.stop_reason and "non-finite" in sim.stop_reason
+    assert sim.time == pytest.approx(1.0, abs=0.02)
+    assert sim.metrics()["diverged"] is True
+
+
+def test_a_raising_controller_stops_the_run_and_reraises():
+    def exploding_controller(t, state, command):
+        if t > 0.5:
+            raise ZeroDivisionError("gain schedule broke")
+        return (0.0, 0.0)
+
+    sim = ff.Simulation(short("paper-fig5a", 5.0))
+    sim.set_controller(1, exploding_controller)
+    with pytest.raises(ZeroDivisionError, match="gain schedule broke") as err:
+        sim.run()
+    # The original traceback reaches the caller, and the stop reason carries its text.
+    frames = [f.name for f in __import__("traceback").extract_tb(err.value.__traceback__)]
+    assert "exploding_controller" in frames
+    assert sim.status == "stopped"
+    assert "Traceback (most recent call last)" in sim.stop_reason
+    assert "exploding_controller" in sim.stop_reason
+    assert "ZeroDivisionError: gain schedule broke" in sim.stop_reason
+    assert "robot 1 ('follower1')" in sim.stop_reason
+    assert sim.time == pytest.approx(0.51, abs=0.011)
+    assert sim.metrics()["sim_time_s"] == pytest.approx(sim.time)
+    assert sim.step() == "stopped"  # stays stopped, still readable
+    assert sim.states().shape == (4, 11)
+
+
+def test_a_raising_controller_in_step():
+    sim = ff.Simulation(short("track-circle", 1.0))
+    sim.set_controller(0, lambda t, s, c: 1 / 0)
+    with pytest.raises(ZeroDivisionError):
+        sim.step()
+    assert sim.status == "stopped" and "ZeroDivisionError" in sim.stop_reason
+
+
+def test_a_wrong_return_value_is_a_type_error():
+    sim = ff.Simulation(short("track-circle", 1.0))
+    sim.set_controller(0, lambda t, s, c: "fast")
+    with pytest.raises(TypeError, match="expected two numbers"):
+        sim.run()
+    assert sim.status == "stopped"
+    sim = ff.Simulation(short("track-circle", 1.0))
+    sim.set_controller(0, lambda t, s, c: (1.0, 2.0, 3.0))
+    with pytest.raises(TypeError):
+        sim.run()
+
+
+def test_bad_set_controller_calls():
+    sim = ff.Simulation("virtual-leader")
+    with pytest.raises(ValueError):
+        sim.set_controller(0, make_pd())  # a virtual leader has no body
+    with pytest.raises(IndexError):
+        sim.set_controller(99, make_pd())
+    with pytest.raises(ValueError):
+        sim.set_controller("nobody", make_pd())
+    with pytest.raises(TypeError):
+        sim.set_controller(1, 42)
+
+
+def test_a_controller_cannot_step_its_own_simulation():
+    sim = ff.Simulation(short("track-circle", 1.0))
+
+    def reentrant(t, state, command):
+        sim.states()  # reading is fine
+        sim.step()
+        return (0.0, 0.0)
+
+    sim.set_controller(0, reentrant)
+    with pytest.raises(RuntimeError, match="already being stepped"):
+        sim.run()
+
+
+def test_the_simulation_keeps_the_callable_alive_and_releases_it():
+    class Pd:
+        def __call__(self, t, state, command):
+            return (0.0, 0.0)
+
+    fn = Pd()
+    ref = weakref.ref(fn)
+    before = sys.getrefcount(fn)
+    sim = ff.Simulation(short("track-circle", 0.2))
+    sim.set_controller(0, fn)
+    assert sys.getrefcount(fn) == before + 1
+    del fn
+    gc.collect()
+    assert ref() is not None  # alive through the simulation
+    sim.run()
+    sim.set_controller(0, make_pd())  # replaced: released
+    assert ref() is None
+
+    fn = Pd()
+    ref = weakref.ref(fn)
+    sim = ff.Simulation(short("track-circle", 0.2))
+    sim.set_controller(0, fn)
+    del fn
+    sim.run()
+    del sim
+    assert ref() is None
