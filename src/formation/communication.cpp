@@ -1,10 +1,10 @@
-#include "fleetform/sim/communication.hpp"
+#include "fleetform/formation/communication.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-namespace fleetform::sim {
+namespace fleetform::formation {
 
 void CommunicationConfig::validate(ConfigErrors& errors) const {
   require(errors, std::isfinite(latency) && latency >= 0.0 && latency <= 3600.0, "latency",
@@ -56,4 +56,4 @@ LeaderBelief BroadcastChannel::belief(double t_s) {
   return b;
 }
 
-}  // namespace fleetform::sim
+}  // namespace fleetform::formation

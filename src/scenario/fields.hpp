@@ -82,6 +82,7 @@ void fields(A& a, RangeBearingSensorConfig& s) {
   a("range_noise", s.range_noise);
   a("bearing_noise_deg", s.bearing_noise_deg);
   a("rate", s.rate);
+  a("outages", s.outages);
 }
 template <class A>
 void fields(A& a, SlamConfig& s) {
@@ -99,6 +100,14 @@ void fields(A& a, SlamConfig& s) {
 }  // namespace fleetform::slam
 
 namespace fleetform::formation {
+template <class A>
+void fields(A& a, CommunicationConfig& c) {
+  a("latency", c.latency);
+  a("rate", c.rate);
+  a("loss", c.loss);
+  a("timeout", c.timeout);
+  a("seed_offset", c.seed_offset);
+}
 template <class A>
 void fields(A& a, FormationConfig& f) {
   a("spacing", f.spacing);
@@ -137,6 +146,13 @@ void fields(A& a, LandmarkField& f) {
   a("min_corner", f.min_corner);
   a("max_corner", f.max_corner);
   a("min_separation", f.min_separation);
+}
+template <class A>
+void fields(A& a, Fault& f) {
+  a("robot", f.robot);
+  a("at", f.at);
+  a("kind", f.kind);
+  a("successor", f.successor);
 }
 template <class A>
 void fields(A& a, Squads& s) {

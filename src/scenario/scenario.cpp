@@ -280,6 +280,20 @@ Scenario parse_checked(const std::string& yaml_text, DiagnosticSink& sink) {
   top("squads", sc.squads);
   sc.world = read_world(top, root, sink);
   top("output", sc.output);
+  top("communication", sc.communication);
+  top.skip("faults");
+  const YAML::Node faults = child_of(root, "faults");
+  if (faults.IsDefined() && !faults.IsNull()) {
+    if (!faults.IsSequence()) {
+      sink.report(faults.Mark(), "faults", "expected a list of {robot, at, kind}");
+    } else {
+      for (std::size_t i = 0; i < faults.size(); ++i) {
+        Fault f;
+        top.read_into(faults[i], "faults[" + std::to_string(i) + "]", f);
+        sc.faults.push_back(f);
+      }
+    }
+  }
   top.finish();
 
   // The values are read: the same checks as for a scenario built in code, placed in the file.
@@ -380,6 +394,10 @@ std::string to_yaml(const Scenario& sc) {
   for (const Obstacle& o : sc.world.obstacles) w.write(o);
   out << YAML::EndSeq << YAML::EndMap;
   w("output", sc.output);
+  w("communication", sc.communication);
+  out << YAML::Key << "faults" << YAML::Value << YAML::BeginSeq;
+  for (const Fault& f : sc.faults) w.write(f);
+  out << YAML::EndSeq;
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }

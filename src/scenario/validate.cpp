@@ -363,6 +363,84 @@ void validate_sizes(const Scenario& sc, ConfigErrors& errors) {
 
 }  // namespace
 
+namespace {
+
+/// Faults name robots that exist, at times inside the run; a successor is a follower of the same
+/// formation; a robot joins at most once and before any other fault of its own.
+void validate_faults(const Scenario& sc, ConfigErrors& errors) {
+  std::vector<std::string> names;
+  if (sc.leader) names.push_back(sc.leader->robot.name);
+  for (const RobotSpec& f : sc.followers) names.push_back(f.name);
+  for (const RobotSpec& r : sc.robots) names.push_back(r.name);
+  auto exists = [&](const std::string& name) {
+    return std::find(names.begin(), names.end(), name) != names.end();
+  };
+  auto is_follower = [&](const std::string& name) {
+    return std::any_of(sc.followers.begin(), sc.followers.end(),
+                       [&](const RobotSpec& f) { return f.name == name; });
+  };
+  if (!sc.faults.empty() && sc.squads.count > 1) {
+    errors.push_back({"faults", "faults are not supported with squads (squads.count > 1) yet"});
+    return;
+  }
+  std::vector<std::string> gone;  // robots already stopped or removed
+  std::vector<const Fault*> sorted;
+  for (const Fault& f : sc.faults) sorted.push_back(&f);
+  std::stable_sort(sorted.begin(), sorted.end(),
+                   [](const Fault* a, const Fault* b) { return a->at < b->at; });
+  for (std::size_t i = 0; i < sc.faults.size(); ++i) {
+    const Fault& f = sc.faults[i];
+    const std::string key = "faults[" + std::to_string(i) + "]";
+    if (!exists(f.robot)) {
+      const std::string hint = closest_spelling(f.robot, names);
+      errors.push_back(
+          {key + ".robot", "no robot named '" + f.robot + "'" +
+                               (hint.empty() ? "" : " (did you mean '" + hint + "'?)")});
+      continue;
+    }
+    require(errors, std::isfinite(f.at) && f.at >= 0.0 && f.at <= sc.duration, key + ".at",
+            "must be a time within the run, 0 to duration s");
+    require(errors, to_string(f.kind).size() > 0, key + ".kind",
+            "must be " + enum_choices<FaultKind>());
+    const bool leader = sc.leader && f.robot == sc.leader->robot.name;
+    if (!f.successor.empty()) {
+      require(errors, leader, key + ".successor", "only a leader's fault has a successor");
+      require(errors, is_follower(f.successor), key + ".successor",
+              "must name a follower (got '" + f.successor + "')");
+      require(errors, f.kind != FaultKind::join, key + ".successor",
+              "a joining robot has no successor");
+    }
+    if (f.kind == FaultKind::join) {
+      require(errors, is_follower(f.robot), key + ".kind", "only followers can join");
+    }
+    if (leader) {
+      require(errors, sc.leader->type == LeaderType::robot || f.kind != FaultKind::stop,
+              key + ".kind", "a virtual leader cannot stop; remove it instead");
+    }
+  }
+  for (const Fault* f : sorted) {
+    if (std::find(gone.begin(), gone.end(), f->robot) != gone.end()) {
+      errors.push_back({"faults", "robot '" + f->robot + "' has a fault after it was already " +
+                                      "stopped or removed"});
+      continue;
+    }
+    if (f->kind != FaultKind::join) gone.push_back(f->robot);
+  }
+  for (const Fault* f : sorted) {
+    if (f->kind != FaultKind::join) continue;
+    const bool first =
+        std::find_if(sorted.begin(), sorted.end(),
+                     [&](const Fault* g) { return g->robot == f->robot; }) != sorted.end() &&
+        (*std::find_if(sorted.begin(), sorted.end(),
+                       [&](const Fault* g) { return g->robot == f->robot; })) == f;
+    if (!first) {
+      errors.push_back({"faults", "robot '" + f->robot + "' joins after another fault of its own"});
+    }
+  }
+}
+
+}  // namespace
+
 ConfigErrors validation_errors(const Scenario& sc) {
   ConfigErrors errors;
   require(errors, std::isfinite(sc.duration) && sc.duration > 0.0, "duration", "must be > 0 s");
@@ -396,6 +474,8 @@ ConfigErrors validation_errors(const Scenario& sc) {
   }
   validate_under(sc.formation, "formation", errors);
   validate_world(sc, errors);
+  validate_under(sc.communication, "communication", errors);
+  validate_faults(sc, errors);
   validate_sizes(sc, errors);
 
   // Checks across components.

@@ -1,9 +1,22 @@
 #include "fleetform/slam/slam_config.hpp"
 
 #include <cmath>
+#include <string>
 
 namespace fleetform::slam {
+bool RangeBearingSensorConfig::in_outage(double t_s) const {
+  for (const Vec2& o : outages) {
+    if (t_s >= o.x() && t_s <= o.y()) return true;
+  }
+  return false;
+}
+
 void RangeBearingSensorConfig::validate(ConfigErrors& errors) const {
+  for (std::size_t k = 0; k < outages.size(); ++k) {
+    const Vec2& o = outages[k];
+    require(errors, o.allFinite() && o.x() >= 0.0 && o.x() < o.y(),
+            "outages[" + std::to_string(k) + "]", "must be [t0, t1] with 0 <= t0 < t1 (s)");
+  }
   require(errors, std::isfinite(range) && range > 0.0, "range", "must be > 0 m");
   require(errors, std::isfinite(fov_deg) && fov_deg > 0.0 && fov_deg <= 360.0, "fov_deg",
           "must be in (0, 360] degrees");

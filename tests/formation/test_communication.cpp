@@ -3,9 +3,9 @@
 
 #include <cmath>
 
-#include "fleetform/sim/communication.hpp"
+#include "fleetform/formation/communication.hpp"
 
-namespace fsim = fleetform::sim;
+namespace fsim = fleetform::formation;
 using fleetform::Vec2;
 
 namespace {

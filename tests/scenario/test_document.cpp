@@ -76,3 +76,54 @@ TEST(ScenarioDocument, CopiesAreIndependent) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Faults, AreReadWrittenAndChecked) {
+  const std::string base = fs::find_builtin("paper-fig5b")->yaml;
+  const fs::Scenario sc =
+      fs::parse_scenario(base +
+                             "faults:\n"
+                             "  - {robot: follower2, at: 40.0, kind: stop}\n"
+                             "  - {robot: leader, at: 60.0, kind: remove, successor: follower1}\n"
+                             "communication: {latency: 0.2, rate: 10.0, loss: 0.3}\n",
+                         "f.yaml");
+  ASSERT_EQ(sc.faults.size(), 2u);
+  EXPECT_EQ(sc.faults[1].kind, fs::FaultKind::remove);
+  EXPECT_EQ(sc.faults[1].successor, "follower1");
+  EXPECT_EQ(sc.communication.loss, 0.3);
+  EXPECT_EQ(fs::to_yaml(fs::parse_scenario(fs::to_yaml(sc), "again")), fs::to_yaml(sc));
+
+  auto keys = [&](const std::string& extra) {
+    std::vector<std::string> out;
+    for (const auto& d : fs::check_scenario(base + extra, "f.yaml")) out.push_back(d.key);
+    return out;
+  };
+  using Keys = std::vector<std::string>;
+  EXPECT_EQ(keys("faults: [{robot: folower2, at: 1, kind: stop}]\n"), Keys{"faults[0].robot"});
+  EXPECT_EQ(keys("faults: [{robot: follower2, at: -1, kind: stop}]\n"), Keys{"faults[0].at"});
+  EXPECT_EQ(keys("faults: [{robot: follower2, at: 1, kind: explode}]\n"), Keys{"faults[0].kind"});
+  EXPECT_EQ(keys("faults: [{robot: follower2, at: 1, kind: stop, successor: follower1}]\n"),
+            Keys{"faults[0].successor"});
+  EXPECT_EQ(keys("faults: [{robot: leader, at: 1, kind: stop, successor: leader}]\n"),
+            Keys{"faults[0].successor"});
+  EXPECT_EQ(keys("faults: [{robot: follower2, at: 1, kind: remove}, {robot: follower2, at: 2, "
+                 "kind: stop}]\n"),
+            Keys{"faults"});
+  EXPECT_EQ(keys("communication: {loss: 1.0, latency: -1}\n"),
+            (Keys{"communication.latency", "communication.loss"}));
+  EXPECT_EQ(keys("faults: [{robot: follower2, at: 1, kind: stop, color: red}]\n"),
+            Keys{"faults[0].color"});
+}
+
+TEST(SensorOutages, AreIntervalsInsideTheRun) {
+  fs::ScenarioDocument doc = fs::ScenarioDocument::load("paper-fig6");
+  doc.set("leader.slam.sensor.outages", "[[30, 45], [60, 61]]");
+  const fs::Scenario sc = doc.resolve();
+  EXPECT_TRUE(sc.leader->slam.sensor.in_outage(31.0));
+  EXPECT_FALSE(sc.leader->slam.sensor.in_outage(50.0));
+  doc.set("leader.slam.sensor.outages", "[[45, 30]]");
+  EXPECT_THROW(doc.resolve(), fs::ScenarioError);
+}
+
+}  // namespace

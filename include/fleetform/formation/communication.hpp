@@ -11,7 +11,7 @@
 #include "fleetform/common/rng.hpp"
 #include "fleetform/common/types.hpp"
 
-namespace fleetform::sim {
+namespace fleetform::formation {
 
 struct CommunicationConfig {
   double latency = 0.0;           // s, from sending to arrival (>= 0)
@@ -66,4 +66,4 @@ class BroadcastChannel {
   long long sent_ = 0, lost_ = 0;
 };
 
-}  // namespace fleetform::sim
+}  // namespace fleetform::formation

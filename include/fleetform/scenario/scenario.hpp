@@ -12,6 +12,7 @@
 #include "fleetform/common/types.hpp"
 #include "fleetform/control/dynamic_controller.hpp"
 #include "fleetform/control/kinematic_law.hpp"
+#include "fleetform/formation/communication.hpp"
 #include "fleetform/formation/formation_config.hpp"
 #include "fleetform/model/robot_params.hpp"
 #include "fleetform/reference/path.hpp"
@@ -95,6 +96,32 @@ struct OutputOptions {
   bool robots_csv = true;
 };
 
+/// What happens to a robot at a fault (scenario key `faults[i].kind`).
+enum class FaultKind {
+  stop,    // halts where it is and stays a body the others avoid
+  remove,  // leaves the world
+  join,    // enters the world at its start pose (absent until then)
+};
+}  // namespace fleetform::scenario
+
+template <>
+struct fleetform::EnumNames<fleetform::scenario::FaultKind> {
+  static constexpr std::array values = {
+      std::pair{scenario::FaultKind::stop, std::string_view("stop")},
+      std::pair{scenario::FaultKind::remove, std::string_view("remove")},
+      std::pair{scenario::FaultKind::join, std::string_view("join")}};
+};
+
+namespace fleetform::scenario {
+
+/// A robot fault at a given time (docs/scenario.md, "Faults").
+struct Fault {
+  std::string robot;  // a robot's name (leader, follower1, ...; squads: follower1-2, ...)
+  double at = 0.0;    // s
+  FaultKind kind = FaultKind::stop;
+  std::string successor;  // leader faults: the follower that takes over the leader's path
+};
+
 struct Scenario {
   std::string name = "unnamed";
   std::string description;
@@ -110,6 +137,9 @@ struct Scenario {
   Squads squads;
   World world;
   OutputOptions output;
+  std::vector<Fault> faults;
+  /// The leader's broadcast to its followers (ideal by default).
+  formation::CommunicationConfig communication;
 };
 
 /// A problem found while loading, with its place in the file.

@@ -2,9 +2,11 @@
 // Configuration of the leader's EKF-SLAM (docs/design.md §5) and of its two sensors. Field names
 // are the scenario YAML keys under `leader.slam` (and `leader.slam.sensor`).
 #include <string>
+#include <vector>
 
 #include "fleetform/common/config_error.hpp"
 #include "fleetform/common/named_enum.hpp"
+#include "fleetform/common/types.hpp"
 
 namespace fleetform::slam {
 
@@ -16,6 +18,11 @@ struct RangeBearingSensorConfig {
   double range_noise = 0.05;       // m, std of the range
   double bearing_noise_deg = 1.0;  // deg, std of the bearing
   double rate = 10.0;              // Hz, scans per second (the simulation loop schedules scans)
+  /// Time intervals [t0, t1] (s) in which the sensor sees nothing (a blind stretch): the filter
+  /// keeps predicting from odometry alone.
+  std::vector<Vec2> outages;
+  /// True when t_s lies in one of the outages.
+  bool in_outage(double t_s) const;
 
   /// Appends one error per invalid field (key = YAML key); never throws.
   void validate(ConfigErrors& errors) const;
