@@ -6,10 +6,12 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "fleetform/control/dynamic_controller.hpp"
 #include "fleetform/control/kinematic_law.hpp"
 #include "fleetform/model/plant.hpp"
+#include "fleetform/model/plant_batch.hpp"
 
 namespace {
 using namespace fleetform;
@@ -140,5 +142,47 @@ void BM_PlantRk4Step(benchmark::State& bench) {
   bench.SetItemsProcessed(bench.iterations());
 }
 BENCHMARK(BM_PlantRk4Step);
+
+/// The same step with the disturbance's sines given (shared by robots of one frequency).
+void BM_PlantRk4StepSharedTrig(benchmark::State& bench) {
+  const model::RobotParams plant = plant_params();
+  const model::DisturbancePhases phases{0.0, 1.0};
+  model::RobotState state{3.0, -0.8, kPi / 2.0, 0.1, 0.05};
+  const Vec2 tau(0.3, 0.2);
+  const model::DisturbanceTrig trig =
+      model::disturbance_trig(plant.disturbance.frequency, 0.0, kPhysicsDt);
+  for (auto _ : bench) {
+    state = model::rk4_step(plant, phases, state, tau, 0.0, kPhysicsDt, trig);
+    benchmark::DoNotOptimize(state);
+  }
+  bench.SetItemsProcessed(bench.iterations());
+}
+BENCHMARK(BM_PlantRk4StepSharedTrig);
+
+/// model::kPlantLanes robots stepped together (plant_batch.hpp), 10 sub-steps per call; items =
+/// robot RK4 steps. Argument: 0 = the CPU's widest kernel, 1 = SSE2.
+void BM_PlantBatchRk4Step(benchmark::State& bench) {
+  const model::RobotParams plant = plant_params();
+  const int substeps = 10;
+  std::vector<model::DisturbanceTrig> trig;
+  for (int s = 0; s < substeps; ++s) {
+    trig.push_back(
+        model::disturbance_trig(plant.disturbance.frequency, s * kPhysicsDt, kPhysicsDt));
+  }
+  model::PlantBatch batch;
+  for (int lane = 0; lane < model::kPlantLanes; ++lane) {
+    batch.set_lane(lane, plant, model::DisturbancePhases{0.1 * lane, 1.0},
+                   model::RobotState{3.0, -0.8, kPi / 2.0 + lane, 0.1, 0.05}, Vec2(0.3, 0.2),
+                   trig.data());
+  }
+  const char* isa = bench.range(0) ? "sse2" : nullptr;
+  for (auto _ : bench) {
+    model::rk4_substeps(batch, 0.0, kPhysicsDt, substeps, isa);
+    benchmark::DoNotOptimize(batch);
+  }
+  bench.SetItemsProcessed(bench.iterations() * model::kPlantLanes * substeps);
+  bench.SetLabel(isa ? isa : model::plant_batch_isa());
+}
+BENCHMARK(BM_PlantBatchRk4Step)->Arg(0)->Arg(1);
 
 }  // namespace

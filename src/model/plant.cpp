@@ -18,13 +18,38 @@ double friction(const FrictionParams& f, double speed) {
   return f.viscous * speed + f.coulomb * std::tanh(speed / f.coulomb_smoothing);
 }
 
-Vec2 disturbance(const DisturbanceParams& params, const DisturbancePhases& phases, double t_s) {
+namespace {
+
+/// The disturbance from sin a and cos a of its common phase a:
+/// sin(a + phi) = sin a cos phi + cos a sin phi.
+Vec2 disturbance_from(const DisturbanceParams& params, const DisturbancePhases& phases, double sa,
+                      double ca) {
   if (params.amplitude == 0.0) return Vec2::Zero();
-  // sin(a + phi) = sin a cos phi + cos a sin phi: one sin/cos pair of the common phase a.
-  const double phase = 2.0 * kPi * params.frequency * t_s;
-  const double sa = std::sin(phase), ca = std::cos(phase);
   return params.amplitude * Vec2(sa * phases.cos_forward + ca * phases.sin_forward,
                                  sa * phases.cos_rotation + ca * phases.sin_rotation);
+}
+
+double disturbance_phase(double frequency_hz, double t_s) {
+  return 2.0 * kPi * frequency_hz * t_s;
+}
+
+}  // namespace
+
+Vec2 disturbance(const DisturbanceParams& params, const DisturbancePhases& phases, double t_s) {
+  if (params.amplitude == 0.0) return Vec2::Zero();
+  const double phase = disturbance_phase(params.frequency, t_s);
+  return disturbance_from(params, phases, std::sin(phase), std::cos(phase));
+}
+
+DisturbanceTrig disturbance_trig(double frequency_hz, double t_s, double dt_s) {
+  const double times[3] = {t_s, t_s + 0.5 * dt_s, t_s + dt_s};  // as rk4_step forms them
+  DisturbanceTrig trig;
+  for (int k = 0; k < 3; ++k) {
+    const double phase = disturbance_phase(frequency_hz, times[k]);
+    trig.sin_a[k] = std::sin(phase);
+    trig.cos_a[k] = std::cos(phase);
+  }
+  return trig;
 }
 
 Vec2 saturate_torques(const Vec2& wheel_torques, double max_wheel_torque) {
@@ -122,15 +147,14 @@ StateDerivative plant_derivative(const RobotParams& params, const DisturbancePha
                          disturbance(params.disturbance, phases, t_s), s, wheel_torques);
 }
 
-RobotState rk4_step(const RobotParams& params, const DisturbancePhases& phases, const RobotState& s,
-                    const Vec2& tau, double t_s, double dt_s) {
+namespace {
+
+RobotState rk4_step_with(const RobotParams& params, const RobotState& s, const Vec2& tau,
+                         double t_s, double dt_s, const Vec2& d0, const Vec2& d1, const Vec2& d2) {
   const double h = dt_s;
   const MassProperties m0 = mass_properties(params, t_s);
   const MassProperties m1 = mass_properties(params, t_s + 0.5 * h);
   const MassProperties m2 = mass_properties(params, t_s + h);
-  const Vec2 d0 = disturbance(params.disturbance, phases, t_s);
-  const Vec2 d1 = disturbance(params.disturbance, phases, t_s + 0.5 * h);
-  const Vec2 d2 = disturbance(params.disturbance, phases, t_s + h);
   const StateDerivative k1 = derivative_with(params, m0, d0, s, tau);
   const StateDerivative k2 = derivative_with(params, m1, d1, advance(s, k1, 0.5 * h), tau);
   const StateDerivative k3 = derivative_with(params, m1, d1, advance(s, k2, 0.5 * h), tau);
@@ -142,6 +166,26 @@ RobotState rk4_step(const RobotParams& params, const DisturbancePhases& phases, 
   out.v = s.v + h / 6.0 * (k1.v + 2.0 * k2.v + 2.0 * k3.v + k4.v);
   out.omega = s.omega + h / 6.0 * (k1.omega + 2.0 * k2.omega + 2.0 * k3.omega + k4.omega);
   return out;
+}
+
+}  // namespace
+
+RobotState rk4_step(const RobotParams& params, const DisturbancePhases& phases, const RobotState& s,
+                    const Vec2& tau, double t_s, double dt_s) {
+  const double h = dt_s;
+  const Vec2 d0 = disturbance(params.disturbance, phases, t_s);
+  const Vec2 d1 = disturbance(params.disturbance, phases, t_s + 0.5 * h);
+  const Vec2 d2 = disturbance(params.disturbance, phases, t_s + h);
+  return rk4_step_with(params, s, tau, t_s, dt_s, d0, d1, d2);
+}
+
+RobotState rk4_step(const RobotParams& params, const DisturbancePhases& phases, const RobotState& s,
+                    const Vec2& tau, double t_s, double dt_s, const DisturbanceTrig& trig) {
+  const DisturbanceParams& d = params.disturbance;
+  return rk4_step_with(params, s, tau, t_s, dt_s,
+                       disturbance_from(d, phases, trig.sin_a[0], trig.cos_a[0]),
+                       disturbance_from(d, phases, trig.sin_a[1], trig.cos_a[1]),
+                       disturbance_from(d, phases, trig.sin_a[2], trig.cos_a[2]));
 }
 
 double kinetic_energy(const RobotParams& params, const RobotState& s, double t_s) {

@@ -95,6 +95,24 @@ StateDerivative plant_derivative(const RobotParams& params, const DisturbancePha
 RobotState rk4_step(const RobotParams& params, const DisturbancePhases& phases,
                     const RobotState& state, const Vec2& wheel_torques, double t_s, double dt_s);
 
+/// sin a and cos a of the disturbance's common phase a = 2 pi f t at the three times an RK4 step
+/// from t_s evaluates it (t_s, t_s + dt_s/2, t_s + dt_s), computed exactly as rk4_step does. The
+/// phase depends only on the frequency f (Hz) and the time, so robots that share f share these.
+struct DisturbanceTrig {
+  double sin_a[3] = {0.0, 0.0, 0.0};
+  double cos_a[3] = {1.0, 1.0, 1.0};
+};
+DisturbanceTrig disturbance_trig(double frequency_hz, double t_s, double dt_s);
+
+/// rk4_step with the disturbance's sines and cosines given: bit for bit the result of
+/// rk4_step(params, phases, state, wheel_torques, t_s, dt_s) when
+/// trig == disturbance_trig(params.disturbance.frequency, t_s, dt_s) (trig is unused when the
+/// amplitude is 0). The fleet steppers compute trig once per sub-step and frequency.
+/// @pre as plant_derivative.
+RobotState rk4_step(const RobotParams& params, const DisturbancePhases& phases,
+                    const RobotState& state, const Vec2& wheel_torques, double t_s, double dt_s,
+                    const DisturbanceTrig& trig);
+
 /// Kinetic energy 1/2 m v^2 + 1/2 (I + m b^2) w^2 in J (conserved without torque and friction).
 double kinetic_energy(const RobotParams& params, const RobotState& state, double t_s);
 

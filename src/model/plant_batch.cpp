@@ -1,0 +1,480 @@
+// Batched plant (plant_batch.hpp): GCC vector extensions over kPlantLanes doubles, one kernel body
+// compiled for SSE2 (the baseline), AVX2 and AVX-512F, the widest the CPU has chosen once. No
+// a * b + c is contracted into an FMA (SSE2 and AVX2 have none, AVX-512F has it switched off), so
+// all three give the same bits on every lane.
+#include "fleetform/model/plant_batch.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+// 64-byte vectors are passed in registers only inside the (always inlined) kernel.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+namespace fleetform::model {
+namespace {
+
+static_assert(kPlantLanes == 8, "the kernel's vector types hold 8 doubles");
+using vd = double __attribute__((vector_size(64)));
+using vu = std::uint64_t __attribute__((vector_size(64)));
+
+#define FLEETFORM_INLINE inline __attribute__((always_inline))
+
+FLEETFORM_INLINE vd load(const double* p) {
+  vd v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+FLEETFORM_INLINE void store(double* p, const vd& v) {
+  std::memcpy(p, &v, sizeof v);
+}
+FLEETFORM_INLINE vd splat(double a) {
+  return vd{a, a, a, a, a, a, a, a};
+}
+FLEETFORM_INLINE vd as_double(const vu& u) {
+  return reinterpret_cast<const vd&>(u);
+}
+FLEETFORM_INLINE vu as_bits(const vd& d) {
+  return reinterpret_cast<const vu&>(d);
+}
+
+constexpr std::uint64_t kSignBit = 0x8000000000000000ULL;
+// Adding 1.5 * 2^52 rounds |v| < 2^51 to the nearest integer (ties to even) and leaves that
+// integer in the low bits of the sum's mantissa.
+constexpr double kRoundMagic = 0x1.8p52;
+
+FLEETFORM_INLINE vd abs_v(const vd& x) {
+  return as_double(as_bits(x) & ~kSignBit);
+}
+
+// ---- sin and cos ---------------------------------------------------------------------------
+// x = k pi/2 + r with |r| <= pi/4 (Cody-Waite: pi/2 split into two 32-bit parts and a rest, so
+// k * part is exact for |k| < 2^21), then Taylor polynomials of sin r (to r^17) and cos r (to
+// r^18), whose truncation errors (< 1e-19) are far below an ulp. Arguments with |x| > 1e5 (and
+// NaN) take the C library's sin and cos, lane by lane.
+constexpr double kTwoOverPi = 0x1.45f306dc9c883p-1;
+constexpr double kPiOver2Part1 = 0x1.921fb544p+0;
+constexpr double kPiOver2Part2 = 0x1.0b4611a6p-34;
+constexpr double kPiOver2Part3 = 0x1.3198a2e037073p-69;
+constexpr double kReduceLimit = 1e5;
+
+constexpr double inverse_factorial(int n) {
+  double f = 1.0;
+  for (int k = 2; k <= n; ++k) f *= k;
+  return 1.0 / f;
+}
+
+FLEETFORM_INLINE void sin_cos_v(const vd& x, vd& sin_out, vd& cos_out) {
+  const vd shifted = x * splat(kTwoOverPi) + splat(kRoundMagic);
+  const vd k = shifted - splat(kRoundMagic);
+  const vu quadrant = as_bits(shifted) & 3u;
+  const vd r =
+      ((x - k * splat(kPiOver2Part1)) - k * splat(kPiOver2Part2)) - k * splat(kPiOver2Part3);
+  const vd z = r * r;
+  // sin r = r + r z (-1/3! + z (1/5! - ...)), cos r = 1 - z/2 + z^2 (1/4! - z (1/6! ...)).
+  vd ps = splat(inverse_factorial(17));
+  ps = ps * z - splat(inverse_factorial(15));
+  ps = ps * z + splat(inverse_factorial(13));
+  ps = ps * z - splat(inverse_factorial(11));
+  ps = ps * z + splat(inverse_factorial(9));
+  ps = ps * z - splat(inverse_factorial(7));
+  ps = ps * z + splat(inverse_factorial(5));
+  ps = ps * z - splat(inverse_factorial(3));
+  const vd sin_r = r + (r * z) * ps;
+  vd pc = splat(-inverse_factorial(18));
+  pc = pc * z + splat(inverse_factorial(16));
+  pc = pc * z - splat(inverse_factorial(14));
+  pc = pc * z + splat(inverse_factorial(12));
+  pc = pc * z - splat(inverse_factorial(10));
+  pc = pc * z + splat(inverse_factorial(8));
+  pc = pc * z - splat(inverse_factorial(6));
+  pc = pc * z + splat(inverse_factorial(4));
+  const vd cos_r = (splat(1.0) - splat(0.5) * z) + (z * z) * pc;
+  // Quadrant q = k mod 4: sin x = (s, c, -s, -c)[q], cos x = (c, -s, -c, s)[q].
+  const auto odd = (quadrant & 1u) != 0u;
+  const vd sin_base = odd ? cos_r : sin_r;
+  const vd cos_base = odd ? sin_r : cos_r;
+  const vu sin_sign = (quadrant & 2u) << 62;
+  const vu cos_sign = ((quadrant + 1u) & 2u) << 62;
+  sin_out = as_double(as_bits(sin_base) ^ sin_sign);
+  cos_out = as_double(as_bits(cos_base) ^ cos_sign);
+  const auto outside = !(abs_v(x) <= splat(kReduceLimit));
+  bool any_outside = false;
+  for (int i = 0; i < kPlantLanes; ++i) any_outside = any_outside || outside[i] != 0;
+  if (any_outside) {
+    for (int i = 0; i < kPlantLanes; ++i) {
+      if (outside[i] != 0) {
+        sin_out[i] = std::sin(x[i]);
+        cos_out[i] = std::cos(x[i]);
+      }
+    }
+  }
+}
+
+// ---- tanh ----------------------------------------------------------------------------------
+// tanh |x| = e / (e + 2) with e = expm1(2 |x|) = 2^k expm1(r) + (2^k - 1), 2 |x| = k ln 2 + r,
+// |r| <= ln2 / 2, expm1 r by its Taylor polynomial to r^14 (truncation < 1e-18 relative); 1 for
+// |x| >= 22 (as the C library: tanh rounds to 1 there); the sign of x restored. NaN stays NaN.
+constexpr double kInvLn2 = 0x1.71547652b82fep+0;
+constexpr double kLn2Part1 = 0x1.62e42feep-1;
+constexpr double kLn2Part2 = 0x1.a39ef35793c76p-33;
+
+FLEETFORM_INLINE vd tanh_v(const vd& x) {
+  const vd a = abs_v(x);
+  const vd y = a + a;
+  const vd shifted = y * splat(kInvLn2) + splat(kRoundMagic);
+  const vd k = shifted - splat(kRoundMagic);
+  const vd r = (y - k * splat(kLn2Part1)) - k * splat(kLn2Part2);
+  vd p = splat(inverse_factorial(14));
+  p = p * r + splat(inverse_factorial(13));
+  p = p * r + splat(inverse_factorial(12));
+  p = p * r + splat(inverse_factorial(11));
+  p = p * r + splat(inverse_factorial(10));
+  p = p * r + splat(inverse_factorial(9));
+  p = p * r + splat(inverse_factorial(8));
+  p = p * r + splat(inverse_factorial(7));
+  p = p * r + splat(inverse_factorial(6));
+  p = p * r + splat(inverse_factorial(5));
+  p = p * r + splat(inverse_factorial(4));
+  p = p * r + splat(inverse_factorial(3));
+  p = p * r + splat(inverse_factorial(2));
+  const vd expm1_r = r + (r * r) * p;
+  // 2^k from its exponent bits (k = bits(shifted) - bits(magic) for |k| < 2^51); garbage in the
+  // lanes with |x| >= 22, which are replaced below.
+  const vu k_bits = as_bits(shifted) - as_bits(splat(kRoundMagic));
+  const vd two_k = as_double((k_bits + 1023u) << 52);
+  const vd e = two_k * expm1_r + (two_k - splat(1.0));
+  const vd t = e / (e + splat(2.0));
+  const vd magnitude = a >= splat(22.0) ? splat(1.0) : t;
+  return as_double(as_bits(magnitude) | (as_bits(x) & kSignBit));
+}
+
+// ---- the RK4 kernel ------------------------------------------------------------------------
+
+struct Derivative {
+  vd x, y, theta, v, omega;
+};
+
+/// Time-dependent inputs at one time: mass properties (payload step) and the disturbance.
+struct AtTime {
+  vd mb, inv_mass, inv_inertia_total, dist_v, dist_omega;
+};
+
+/// One mass configuration (without or with the payload): m, m b and the reciprocals of m and of
+/// I + m b^2 (the divisions of the scalar step become multiplications: round-off only).
+struct MassSet {
+  vd mb, inv_mass, inv_inertia_total;
+};
+
+struct Params {
+  vd force, torque, com_offset, payload_time, viscous, coulomb, inv_smoothing;
+  vd amplitude, cos_forward, sin_forward, cos_rotation, sin_rotation;
+  MassSet empty, loaded;
+  // Disturbance table shared by every lane with a disturbance (the usual case: one frequency),
+  // else null and the lanes' own tables are gathered.
+  const DisturbanceTrig* common_trig;
+  bool any_trig;  // some lane has a disturbance
+};
+
+FLEETFORM_INLINE MassSet mass_set(const vd& mass, const vd& inertia_com, const vd& b) {
+  MassSet m;
+  m.mb = mass * b;
+  m.inv_mass = splat(1.0) / mass;
+  m.inv_inertia_total = splat(1.0) / (inertia_com + mass * b * b);
+  return m;
+}
+
+FLEETFORM_INLINE AtTime at_time(const Params& p, const PlantBatch& b, int substep, int which,
+                                double t_s) {
+  // mass_properties(): the payload is added once t >= payload.time (when payload.time >= 0).
+  const vd t = splat(t_s);
+  const auto loaded = (p.payload_time >= splat(0.0)) & (t >= p.payload_time);
+  AtTime a;
+  a.mb = loaded ? p.loaded.mb : p.empty.mb;
+  a.inv_mass = loaded ? p.loaded.inv_mass : p.empty.inv_mass;
+  a.inv_inertia_total = loaded ? p.loaded.inv_inertia_total : p.empty.inv_inertia_total;
+  // disturbance(): amplitude * (sin a cos phi + cos a sin phi) per channel, a from the table.
+  vd sa, ca;
+  if (p.common_trig) {
+    sa = splat(p.common_trig[substep].sin_a[which]);
+    ca = splat(p.common_trig[substep].cos_a[which]);
+  } else if (!p.any_trig) {
+    return a.dist_v = a.dist_omega = splat(0.0), a;
+  } else {
+    sa = splat(0.0);
+    ca = splat(1.0);
+    for (int i = 0; i < kPlantLanes; ++i) {
+      if (const DisturbanceTrig* trig = b.trig[i]) {
+        sa[i] = trig[substep].sin_a[which];
+        ca[i] = trig[substep].cos_a[which];
+      }
+    }
+  }
+  const auto still = p.amplitude == splat(0.0);
+  a.dist_v = still ? splat(0.0) : p.amplitude * (sa * p.cos_forward + ca * p.sin_forward);
+  a.dist_omega = still ? splat(0.0) : p.amplitude * (sa * p.cos_rotation + ca * p.sin_rotation);
+  return a;
+}
+
+FLEETFORM_INLINE vd friction_v(const Params& p, const vd& speed) {
+  return p.viscous * speed + p.coulomb * tanh_v(speed * p.inv_smoothing);
+}
+
+FLEETFORM_INLINE Derivative derivative(const Params& p, const AtTime& a, const vd& theta,
+                                       const vd& v, const vd& omega) {
+  vd s, c;
+  sin_cos_v(theta, s, c);
+  Derivative d;
+  d.x = v * c;
+  d.y = v * s;
+  d.theta = omega;
+  d.v = (p.force - friction_v(p, v) - a.dist_v + a.mb * omega * omega) * a.inv_mass;
+  d.omega =
+      (p.torque - friction_v(p, omega) - a.dist_omega - a.mb * v * omega) * a.inv_inertia_total;
+  return d;
+}
+
+FLEETFORM_INLINE void substeps_body(PlantBatch& b, double t_s, double dt_s, int substeps) {
+  Params p;
+  p.force = load(b.force.data());
+  p.torque = load(b.torque.data());
+  p.com_offset = load(b.com_offset.data());
+  p.payload_time = load(b.payload_time.data());
+  p.viscous = load(b.viscous.data());
+  p.coulomb = load(b.coulomb.data());
+  p.inv_smoothing = splat(1.0) / load(b.smoothing.data());
+  const vd mass = load(b.mass.data()), inertia = load(b.inertia.data());
+  p.empty = mass_set(mass, inertia, p.com_offset);
+  p.loaded = mass_set(mass + load(b.payload_mass.data()), inertia + load(b.payload_inertia.data()),
+                      p.com_offset);
+  p.common_trig = nullptr;
+  bool uniform = true;
+  for (int i = 0; i < kPlantLanes; ++i) {
+    if (!b.trig[i]) continue;
+    if (!p.common_trig) p.common_trig = b.trig[i];
+    uniform = uniform && b.trig[i] == p.common_trig;
+  }
+  p.any_trig = p.common_trig != nullptr;
+  if (!uniform) p.common_trig = nullptr;
+  p.amplitude = load(b.amplitude.data());
+  p.cos_forward = load(b.cos_forward.data());
+  p.sin_forward = load(b.sin_forward.data());
+  p.cos_rotation = load(b.cos_rotation.data());
+  p.sin_rotation = load(b.sin_rotation.data());
+  vd x = load(b.x.data()), y = load(b.y.data()), theta = load(b.theta.data());
+  vd v = load(b.v.data()), omega = load(b.omega.data());
+  vd v_sum = splat(0.0), omega_sum = splat(0.0);
+  const double h = dt_s;
+  const vd half_h = splat(0.5 * h), full_h = splat(h), sixth_h = splat(h / 6.0);
+  const vd two = splat(2.0);
+  for (int s = 0; s < substeps; ++s) {
+    const double ts = t_s + s * h;  // as the simulation forms the start of each sub-step
+    const AtTime a0 = at_time(p, b, s, 0, ts);
+    const AtTime a1 = at_time(p, b, s, 1, ts + 0.5 * h);
+    const AtTime a2 = at_time(p, b, s, 2, ts + h);
+    const Derivative k1 = derivative(p, a0, theta, v, omega);
+    const Derivative k2 =
+        derivative(p, a1, theta + half_h * k1.theta, v + half_h * k1.v, omega + half_h * k1.omega);
+    const Derivative k3 =
+        derivative(p, a1, theta + half_h * k2.theta, v + half_h * k2.v, omega + half_h * k2.omega);
+    const Derivative k4 =
+        derivative(p, a2, theta + full_h * k3.theta, v + full_h * k3.v, omega + full_h * k3.omega);
+    x = x + sixth_h * (k1.x + two * k2.x + two * k3.x + k4.x);
+    y = y + sixth_h * (k1.y + two * k2.y + two * k3.y + k4.y);
+    theta = theta + sixth_h * (k1.theta + two * k2.theta + two * k3.theta + k4.theta);
+    v = v + sixth_h * (k1.v + two * k2.v + two * k3.v + k4.v);
+    omega = omega + sixth_h * (k1.omega + two * k2.omega + two * k3.omega + k4.omega);
+    v_sum = v_sum + v;
+    omega_sum = omega_sum + omega;
+  }
+  store(b.x.data(), x);
+  store(b.y.data(), y);
+  store(b.theta.data(), theta);
+  store(b.v.data(), v);
+  store(b.omega.data(), omega);
+  store(b.v_sum.data(), v_sum);
+  store(b.omega_sum.data(), omega_sum);
+}
+
+FLEETFORM_INLINE void sin_cos_body(const double* x, double* s, double* c) {
+  vd sv, cv;
+  sin_cos_v(load(x), sv, cv);
+  store(s, sv);
+  store(c, cv);
+}
+FLEETFORM_INLINE void tanh_body(const double* x, double* out) {
+  store(out, tanh_v(load(x)));
+}
+
+// One entry point per instruction set; `flatten` inlines the whole kernel into each.
+struct Kernels {
+  void (*substeps)(PlantBatch&, double, double, int);
+  void (*sin_cos)(const double*, double*, double*);
+  void (*tanh)(const double*, double*);
+  const char* isa;
+};
+
+__attribute__((flatten)) void substeps_sse2(PlantBatch& b, double t, double h, int n) {
+  substeps_body(b, t, h, n);
+}
+__attribute__((flatten)) void sin_cos_sse2(const double* x, double* s, double* c) {
+  sin_cos_body(x, s, c);
+}
+__attribute__((flatten)) void tanh_sse2(const double* x, double* out) {
+  tanh_body(x, out);
+}
+#define FLEETFORM_KERNELS(isa, attributes)                                   \
+  attributes void substeps_##isa(PlantBatch& b, double t, double h, int n) { \
+    substeps_body(b, t, h, n);                                               \
+  }                                                                          \
+  attributes void sin_cos_##isa(const double* x, double* s, double* c) {     \
+    sin_cos_body(x, s, c);                                                   \
+  }                                                                          \
+  attributes void tanh_##isa(const double* x, double* out) {                 \
+    tanh_body(x, out);                                                       \
+  }
+
+FLEETFORM_KERNELS(avx2, __attribute__((target("avx2"), flatten)))
+// AVX-512F has FMA instructions: contraction is switched off so that the bits stay those of SSE2.
+FLEETFORM_KERNELS(avx512f, __attribute__((target("avx512f"), optimize("fp-contract=off"), flatten)))
+#undef FLEETFORM_KERNELS
+
+constexpr Kernels kAllKernels[] = {
+    {substeps_sse2, sin_cos_sse2, tanh_sse2, "sse2"},
+    {substeps_avx2, sin_cos_avx2, tanh_avx2, "avx2"},
+    {substeps_avx512f, sin_cos_avx512f, tanh_avx512f, "avx512f"},
+};
+
+bool supported(const Kernels& k) {
+  __builtin_cpu_init();
+  const std::string_view isa = k.isa;
+  if (isa == "avx512f") return __builtin_cpu_supports("avx512f");
+  if (isa == "avx2") return __builtin_cpu_supports("avx2");
+  return true;  // SSE2 is part of x86-64
+}
+
+const Kernels& kernels() {
+  static const Kernels* best = [] {
+    const Kernels* k = &kAllKernels[0];
+    for (const Kernels& candidate : kAllKernels) {
+      if (supported(candidate)) k = &candidate;
+    }
+    return k;
+  }();
+  return *best;
+}
+
+/// Applies an 8-lane function to spans of any length (the tail padded with zeros).
+template <class F>
+void by_chunks(std::span<const double> x, F&& f) {
+  for (std::size_t i = 0; i < x.size(); i += kPlantLanes) {
+    double in[kPlantLanes] = {};
+    const std::size_t n = std::min<std::size_t>(kPlantLanes, x.size() - i);
+    std::memcpy(in, x.data() + i, n * sizeof(double));
+    f(in, i, n);
+  }
+}
+
+}  // namespace
+
+void PlantBatch::clear() {
+  for (int lane = 0; lane < kPlantLanes; ++lane) {
+    x[lane] = y[lane] = theta[lane] = v[lane] = omega[lane] = 0.0;
+    force[lane] = torque[lane] = 0.0;
+    mass[lane] = inertia[lane] = 1.0;
+    com_offset[lane] = 0.0;
+    payload_time[lane] = -1.0;
+    payload_mass[lane] = payload_inertia[lane] = 0.0;
+    viscous[lane] = coulomb[lane] = 0.0;
+    smoothing[lane] = 1.0;
+    amplitude[lane] = 0.0;
+    cos_forward[lane] = cos_rotation[lane] = 1.0;
+    sin_forward[lane] = sin_rotation[lane] = 0.0;
+    trig[lane] = nullptr;
+    v_sum[lane] = omega_sum[lane] = 0.0;
+  }
+}
+
+void PlantBatch::set_lane(int lane, const RobotParams& params, const DisturbancePhases& phases,
+                          const RobotState& state, const Vec2& tau,
+                          const DisturbanceTrig* lane_trig) {
+  x[lane] = state.x;
+  y[lane] = state.y;
+  theta[lane] = state.theta;
+  v[lane] = state.v;
+  omega[lane] = state.omega;
+  // As plant.cpp's derivative: the body force and torque of the held wheel torques.
+  const double r = params.wheel_radius;
+  force[lane] = (tau.x() + tau.y()) / r;
+  torque[lane] = params.half_track * (tau.x() - tau.y()) / r;
+  mass[lane] = params.mass;
+  inertia[lane] = params.inertia;
+  com_offset[lane] = params.com_offset;
+  payload_time[lane] = params.payload.time;
+  payload_mass[lane] = params.payload.mass;
+  payload_inertia[lane] = params.payload.inertia;
+  viscous[lane] = params.friction.viscous;
+  coulomb[lane] = params.friction.coulomb;
+  smoothing[lane] = params.friction.coulomb_smoothing;
+  amplitude[lane] = params.disturbance.amplitude;
+  cos_forward[lane] = phases.cos_forward;
+  sin_forward[lane] = phases.sin_forward;
+  cos_rotation[lane] = phases.cos_rotation;
+  sin_rotation[lane] = phases.sin_rotation;
+  trig[lane] = params.disturbance.amplitude == 0.0 ? nullptr : lane_trig;
+  v_sum[lane] = omega_sum[lane] = 0.0;
+}
+
+RobotState PlantBatch::state(int lane) const {
+  return RobotState{x[lane], y[lane], theta[lane], v[lane], omega[lane]};
+}
+
+void rk4_substeps(PlantBatch& batch, double t_s, double dt_s, int substeps, const char* isa) {
+  if (!isa) {
+    kernels().substeps(batch, t_s, dt_s, substeps);
+    return;
+  }
+  for (const Kernels& k : kAllKernels) {
+    if (std::string_view(k.isa) == isa && supported(k)) {
+      k.substeps(batch, t_s, dt_s, substeps);
+      return;
+    }
+  }
+  throw std::invalid_argument(std::string("rk4_substeps: instruction set '") + isa +
+                              "' is not available on this CPU");
+}
+
+void batch_sin_cos(std::span<const double> x, std::span<double> sin_out,
+                   std::span<double> cos_out) {
+  by_chunks(x, [&](const double* in, std::size_t i, std::size_t n) {
+    double s[kPlantLanes], c[kPlantLanes];
+    kernels().sin_cos(in, s, c);
+    std::memcpy(sin_out.data() + i, s, n * sizeof(double));
+    std::memcpy(cos_out.data() + i, c, n * sizeof(double));
+  });
+}
+
+void batch_tanh(std::span<const double> x, std::span<double> out) {
+  by_chunks(x, [&](const double* in, std::size_t i, std::size_t n) {
+    double t[kPlantLanes];
+    kernels().tanh(in, t);
+    std::memcpy(out.data() + i, t, n * sizeof(double));
+  });
+}
+
+const char* plant_batch_isa() {
+  return kernels().isa;
+}
+
+std::vector<std::string> plant_batch_isas() {
+  std::vector<std::string> isas;
+  for (const Kernels& k : kAllKernels) {
+    if (supported(k)) isas.emplace_back(k.isa);
+  }
+  return isas;
+}
+
+}  // namespace fleetform::model
