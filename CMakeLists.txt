@@ -39,6 +39,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(TBB REQUIRED)  # oneTBB: the parallel tick of fleetform_sim
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
 
@@ -98,7 +99,7 @@ add_custom_command(
 target_sources(fleetform_scenario PRIVATE ${builtin_scenarios_cpp})
 fleetform_area(io DEPS fleetform_common nlohmann_json::nlohmann_json fmt::fmt)
 fleetform_area(plot DEPS fleetform_common fleetform_slam nlohmann_json::nlohmann_json yaml-cpp fmt::fmt PkgConfig::PLPLOT)
-fleetform_area(sim DEPS fleetform_scenario fleetform_io nlohmann_json::nlohmann_json)
+fleetform_area(sim DEPS fleetform_scenario fleetform_io nlohmann_json::nlohmann_json TBB::tbb)
 # Studies (`fleetform sweep`): plans, a thread pool over Simulation, statistics, result files; the
 # built-in studies of studies/ are embedded like the scenarios.
 fleetform_area(study DEPS fleetform_sim yaml-cpp nlohmann_json::nlohmann_json)

@@ -1,15 +1,24 @@
-// Whole-system cost against fleet size (targets in docs/benchmarks.md): squads of a leader and
-// four followers (full dynamics, NN control, potential fields, spatial-grid neighbour search),
-// reported as robot-seconds simulated per wall-second and as the real-time factor.
+// Whole-system cost against fleet size, threads and plant kernel (docs/benchmarks.md): squads of
+// a leader and four followers (full dynamics, NN control, potential fields, spatial-grid neighbour
+// search), reported as robot-seconds simulated per wall-second and as the real-time factor.
+//
+//   BM_Fleet/followers:F/control_us:C/physics_us:P/threads:T/batched:B/csv:W
+//     T threads (SimulationOptions::threads), B = 1: the batched plant, W = 1: the run folder is
+//     written (robots.csv every log tick, 0.1 s) into a scratch folder, W = 0: in memory.
+// cpu_util is the process's CPU time over the wall time (2 = both cores busy all along).
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include <cmath>
 #include <filesystem>
+#include <string>
 
 #include "fleetform/scenario/scenario.hpp"
+#include "fleetform/sim/run_folder_writer.hpp"
 #include "fleetform/sim/simulation.hpp"
 
 namespace fs = fleetform::scenario;
+namespace fsim = fleetform::sim;
 
 namespace {
 
@@ -20,67 +29,90 @@ fs::Scenario fleet(int followers, double control_s, double physics_s) {
   sc.dt.control = control_s;
   sc.dt.physics = physics_s;
   sc.dt.log = 0.1;
-  sc.output = {false, false, false};  // no robots.csv: measure the simulation, not the disk
+  sc.output = {false, false, false};  // no figures; robots.csv only when asked
   return sc;
 }
 
-/// One in-memory run: the engine with no observer, so nothing touches the disk.
-fleetform::sim::Metrics simulate(const fs::Scenario& sc) {
-  fleetform::sim::Simulation simulation(sc);
+double process_cpu_s() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+/// One run: the engine alone (nothing touches the disk), or with the run folder writer attached.
+fsim::Metrics simulate(const fs::Scenario& sc, const fsim::SimulationOptions& options,
+                       bool write_folder) {
+  fsim::Simulation simulation(sc, options);
+  if (!write_folder) {
+    simulation.run();
+    return simulation.metrics();
+  }
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "fleetform-bench-sim";
+  fsim::RunFolderWriter writer(dir);
+  simulation.add_observer(writer);
   simulation.run();
   return simulation.metrics();
 }
 
-void run(benchmark::State& state, double control_s, double physics_s) {
+void BM_Fleet(benchmark::State& state) {
   const int followers = static_cast<int>(state.range(0));
+  const double control_s = 1e-6 * static_cast<double>(state.range(1));
+  const double physics_s = 1e-6 * static_cast<double>(state.range(2));
+  fsim::SimulationOptions options;
+  options.threads = static_cast<int>(state.range(3));
+  options.batched_plant = state.range(4) != 0;
+  const bool write_folder = state.range(5) != 0;
   fs::Scenario sc = fleet(followers, control_s, physics_s);
-  sc.duration = followers >= 10000 ? 0.5 : 2.0;
+  sc.output.robots_csv = write_folder;
+  // About a second of wall time per run on one core (1 ms control: one sub-step per tick).
+  const double robot_ticks = physics_s < control_s ? 4e5 : 1.5e6;
+  sc.duration =
+      std::clamp(std::round(robot_ticks * control_s / followers * 10.0) / 10.0, 0.2, 10.0);
   const int robots = followers + sc.squads.count;
-  for (auto _ : state) benchmark::DoNotOptimize(simulate(sc));
-  const double sim_seconds = sc.duration * state.iterations();
+  const double cpu0 = process_cpu_s();
+  const auto wall0 = std::chrono::steady_clock::now();
+  for (auto _ : state) benchmark::DoNotOptimize(simulate(sc, options, write_folder));
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double sim_seconds = sc.duration * static_cast<double>(state.iterations());
   state.counters["robots"] = robots;
   state.counters["robot_s_per_wall_s"] =
       benchmark::Counter(robots * sim_seconds, benchmark::Counter::kIsRate);
   state.counters["realtime_factor"] = benchmark::Counter(sim_seconds, benchmark::Counter::kIsRate);
+  state.counters["cpu_util"] = (process_cpu_s() - cpu0) / wall;
 }
 
-void BM_Fleet_Control10ms_Physics1ms(benchmark::State& state) {
-  run(state, 0.01, 0.001);
-}
-void BM_Fleet_Control10ms_Physics10ms(benchmark::State& state) {
-  run(state, 0.01, 0.01);
-}
-void BM_Fleet_Control1ms_Physics1ms(benchmark::State& state) {
-  run(state, 0.001, 0.001);
+/// followers x {10 ms / 1 ms, 1 ms / 1 ms} x threads {1, 2} x plant {scalar, batched} x csv.
+void fleet_arguments(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"followers", "control_us", "physics_us", "threads", "batched", "csv"});
+  for (int csv : {0, 1}) {
+    for (int batched : {0, 1}) {
+      for (int threads : {1, 2}) {
+        for (int followers : {100, 1000, 10000}) {
+          b->Args({followers, 10000, 1000, threads, batched, csv});
+        }
+        for (int followers : {100, 1000}) b->Args({followers, 1000, 1000, threads, batched, csv});
+      }
+    }
+  }
 }
 
 void BM_PaperFig6(benchmark::State& state) {
   fs::Scenario sc = fs::parse_scenario(fs::find_builtin("paper-fig6")->yaml, "paper-fig6");
   sc.output = {false, false, false};
-  for (auto _ : state) benchmark::DoNotOptimize(simulate(sc));
+  fsim::SimulationOptions options;
+  options.threads = static_cast<int>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(simulate(sc, options, false));
   state.counters["realtime_factor"] =
       benchmark::Counter(sc.duration * state.iterations(), benchmark::Counter::kIsRate);
 }
 
 }  // namespace
 
-BENCHMARK(BM_Fleet_Control10ms_Physics1ms)
-    ->Arg(12)
-    ->Arg(100)
-    ->Arg(1000)
-    ->Arg(10000)
+BENCHMARK(BM_Fleet)->Apply(fleet_arguments)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PaperFig6)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK(BM_Fleet_Control10ms_Physics10ms)
-    ->Arg(12)
-    ->Arg(100)
-    ->Arg(1000)
-    ->Arg(10000)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK(BM_Fleet_Control1ms_Physics1ms)
-    ->Arg(100)
-    ->Arg(1000)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK(BM_PaperFig6)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -1,6 +1,12 @@
 // The simulation engine: it only wires the stages of docs/design.md §1 together, in memory.
 #include "fleetform/sim/simulation.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -11,6 +17,7 @@
 #include "fleetform/formation/fields.hpp"
 #include "fleetform/formation/neighbor_grid.hpp"
 #include "fleetform/model/plant.hpp"
+#include "fleetform/model/plant_batch.hpp"
 #include "fleetform/slam/ekf_slam.hpp"
 #include "fleetform/slam/sensors.hpp"
 #include "metrics_recorder.hpp"
@@ -43,12 +50,35 @@ struct SlamRuntime {
   int observed_count = 0;
 };
 
+/// What the followers of one group read of it, built once per tick (docs/design.md §4).
+struct GroupField {
+  Vec2 broadcast_point = Vec2::Zero();     // the leader's own estimate of its control point
+  Vec2 broadcast_velocity = Vec2::Zero();  // ... and of its velocity
+  Vec2 true_centre = Vec2::Zero();         // its true control point (relative sensing)
+};
+
+// Robots per parallel task (at least): a task should cost tens of microseconds, so that the
+// scheduling (about a microsecond per task) stays small next to it. The physics goes by blocks of
+// model::kPlantLanes consecutive robots (the batches of the batched plant).
+constexpr std::size_t kPrepareGrain = 256;      // estimate copy, paths, control points
+constexpr std::size_t kControlGrain = 16;       // field + controller: about 1 us per robot
+constexpr std::size_t kPhysicsBlockSteps = 32;  // block sub-steps (RK4 step: 0.05-0.2 us)
+
+/// The divergence test of the state after the physics.
+bool state_failed(const model::RobotState& s) {
+  return !model::is_finite(s) || std::abs(s.v) > kAbsurdSpeed || std::abs(s.omega) > kAbsurdSpeed;
+}
+
 }  // namespace
 
 struct Simulation::Impl {
   scenario::Scenario sc;
+  SimulationOptions options;
+  std::unique_ptr<tbb::task_arena> arena;  // null when serial
   Fleet fleet;
-  Rng noise_rng;
+  // Sensing noise of the followers: one stream per robot (index = robot), so that the draws do
+  // not depend on the order in which robots are computed. Empty without noise.
+  std::vector<Rng> noise_rngs;
   SlamRuntime slam;
   std::vector<Vec2> control_points, axles;
   std::vector<double> body_radii;
@@ -56,6 +86,16 @@ struct Simulation::Impl {
   std::vector<formation::CircleObstacle> obstacles;
   double max_lookahead = 0.0;
   formation::NeighborGrid grid;
+  std::vector<GroupField> group_fields;
+  // Per robot: set by the parallel stages when the robot's state or command is not finite; read
+  // in robot order, so the first divergence reported is the lowest index's.
+  std::vector<std::uint8_t> failed;
+  // Disturbance: robots with the same frequency share the sines of its phase (index -1: no
+  // disturbance); trig[slot * substeps + s] for sub-step s of the current tick.
+  std::vector<double> frequencies;
+  std::vector<int> frequency_slot;
+  std::vector<model::DisturbanceTrig> trig;
+  double slam_v_sum = 0.0, slam_w_sum = 0.0;  // the SLAM leader's sums over the sub-steps
   long long substeps = 1;
   long long log_every = 1;
   long long total_ticks = 0;
@@ -77,25 +117,43 @@ struct Simulation::Impl {
   mutable long long views_version = -1;
   long long version = 0;
 
-  explicit Impl(scenario::Scenario scenario)
-      : sc(std::move(scenario)),
-        fleet(build_fleet(sc)),
-        noise_rng(Rng::derive_seed(sc.seed, 1u << 20)) {
+  Impl(scenario::Scenario scenario, SimulationOptions opts)
+      : sc(std::move(scenario)), options(opts), fleet(build_fleet(sc)) {
+    // More threads than the cores oneTBB may use would only be refused (with a warning on
+    // stderr): the count is capped there.
+    const int cores = std::max(1, tbb::info::default_concurrency());
+    options.threads = options.threads == 0 ? cores : std::min(options.threads, cores);
+    if (options.threads > 1) arena = std::make_unique<tbb::task_arena>(options.threads);
     const std::size_t n = fleet.robots.size();
     control_points.resize(n);
     axles.resize(n);
     body_radii.resize(n);
     pair_repulsive.resize(n);
+    failed.assign(n, 0);
     obstacles = sc.world.obstacles;
+    if (sc.formation.sensing_noise > 0.0) {
+      noise_rngs.reserve(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        noise_rngs.emplace_back(Rng::derive_seed(sc.seed, (std::uint64_t{1} << 24) + i));
+      }
+    }
+    frequency_slot.assign(n, -1);
     for (std::size_t i = 0; i < n; ++i) {
       const RobotRuntime& r = fleet.robots[i];
       body_radii[i] = r.body_radius_m();
       pair_repulsive[i] = r.role == Role::follower ? 1 : 0;
       max_lookahead = std::max(max_lookahead, r.params.lookahead);
+      const model::DisturbanceParams& d = r.params.disturbance;
+      if (!r.has_body() || d.amplitude == 0.0) continue;
+      const auto same = std::find(frequencies.begin(), frequencies.end(), d.frequency);
+      frequency_slot[i] = static_cast<int>(same - frequencies.begin());
+      if (same == frequencies.end()) frequencies.push_back(d.frequency);
     }
     grid.set_cell_size(sc.formation.sensing_range);
     grid.reserve(n);
+    group_fields.resize(fleet.groups.size());
     substeps = std::lround(sc.dt.control / sc.dt.physics);
+    trig.resize(frequencies.size() * static_cast<std::size_t>(substeps));
     log_every = std::lround(sc.dt.log / sc.dt.control);
     total_ticks = std::llround(sc.duration / sc.dt.control);
     setup_slam();
@@ -173,148 +231,263 @@ struct Simulation::Impl {
                     slam.observed_count};
   }
 
+  /// Runs f(begin, end) over [0, count): in parallel chunks of at least `grain` in the arena,
+  /// or at once on this thread when serial or when there is too little work to share.
+  /// The grain of a stage: its own, or the one of the options.
+  std::size_t grain_or(std::size_t stage_grain) const {
+    return options.grain > 0 ? static_cast<std::size_t>(options.grain) : stage_grain;
+  }
+
+  template <class F>
+  void for_ranges(std::size_t count, std::size_t grain, F&& f) const {
+    if (!arena || count <= grain) {
+      if (count > 0) f(std::size_t{0}, count);
+      return;
+    }
+    arena->execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, grain),
+                        [&](const tbb::blocked_range<std::size_t>& r) { f(r.begin(), r.end()); });
+    });
+  }
+
+  /// The lowest robot index flagged in `failed`, or -1.
+  int first_failed() const {
+    const auto it = std::find(failed.begin(), failed.end(), std::uint8_t{1});
+    return it == failed.end() ? -1 : static_cast<int>(it - failed.begin());
+  }
+
   /// Sense + estimate + reference + track + actuate at time t. False if the run must stop.
   bool control_stage(double t_s) {
-    for (RobotRuntime& r : fleet.robots) {
-      if (r.role == Role::virtual_leader) update_virtual_leader(r, t_s);
-    }
-    for (std::size_t i = 0; i < fleet.robots.size(); ++i) {
-      const RobotRuntime& r = fleet.robots[i];
-      control_points[i] = r.control_point();
-      axles[i] = Vec2(r.state.x, r.state.y);
-    }
-    // References of robots with a path (leaders, standalone robots).
-    for (RobotRuntime& r : fleet.robots) {
-      if (r.path && r.role != Role::virtual_leader) r.reference = r.path->sample(t_s);
-    }
-    if (!fleet.groups.empty()) follower_references();
-    // Track + actuate.
-    for (RobotRuntime& r : fleet.robots) {
-      if (!r.has_body()) continue;
-      const control::KinematicCommand command =
-          control::kinematic_command(r.kinematic, r.params.lookahead, r.estimate, r.reference);
-      control::ControlInput input;
-      input.t_s = t_s;
-      input.dt_s = sc.dt.control;
-      input.state = r.estimate;
-      input.command = command;
-      input.reference = r.reference;
-      const control::ControlOutput out = r.controller->compute(input);
-      if (r.ideal_kinematic) {
-        r.velocity_command = out.velocity;
-        r.torques = Vec2::Zero();
-      } else {
-        r.torques = model::saturate_torques(out.wheel_torques, r.params.max_wheel_torque);
+    // Per robot: the estimate of every robot that knows its own pose (the SLAM leader's comes
+    // from its filter), the virtual leaders' and path references, the points the field reads.
+    for_ranges(fleet.robots.size(), grain_or(kPrepareGrain),
+               [&](std::size_t begin, std::size_t end) {
+                 for (std::size_t i = begin; i < end; ++i) {
+                   RobotRuntime& r = fleet.robots[i];
+                   if (static_cast<int>(i) != slam.leader) r.estimate = r.state;
+                   if (r.role == Role::virtual_leader) {
+                     update_virtual_leader(r, t_s);
+                   } else if (r.path) {
+                     r.reference = r.path->sample(t_s);  // leaders, standalone robots
+                   }
+                   control_points[i] = r.control_point();
+                   axles[i] = Vec2(r.state.x, r.state.y);
+                 }
+               });
+    // Shared inputs of the followers, built once and then only read.
+    if (!fleet.groups.empty()) {
+      grid.build(control_points);
+      for (std::size_t g = 0; g < fleet.groups.size(); ++g) {
+        const RobotRuntime& leader = fleet.robots[fleet.groups[g].leader];
+        GroupField& field = group_fields[g];
+        // Broadcast: the leader's own estimate of its control point and of its velocity.
+        if (leader.role == Role::virtual_leader) {
+          field.broadcast_point = leader.reference.point;
+          field.broadcast_velocity = leader.reference.point_velocity;
+        } else {
+          field.broadcast_point = model::control_point(leader.estimate, leader.params.lookahead);
+          field.broadcast_velocity =
+              model::control_point_velocity(leader.estimate, leader.params.lookahead);
+        }
+        field.true_centre = control_points[fleet.groups[g].leader];
       }
-      if (!finite(r.torques) || !finite(r.velocity_command) || !finite(command.velocity)) {
-        diverge(t_s, r, "produced a non-finite command");
-        return false;
-      }
+    }
+    // Reference (followers) + track + actuate, every robot on its own.
+    for_ranges(fleet.robots.size(), grain_or(kControlGrain),
+               [&](std::size_t begin, std::size_t end) {
+                 for (std::size_t i = begin; i < end; ++i) {
+                   RobotRuntime& r = fleet.robots[i];
+                   failed[i] = 0;
+                   if (r.role == Role::follower) follower_reference(r, static_cast<int>(i));
+                   if (r.has_body()) failed[i] = track_and_actuate(r, t_s) ? 0 : 1;
+                 }
+               });
+    const int bad = first_failed();
+    if (bad >= 0) {
+      diverge(t_s, fleet.robots[bad], "produced a non-finite command");
+      return false;
     }
     return true;
   }
 
-  /// Reference stage of the followers: potential field + leader feed-forward (docs/design.md §4).
-  void follower_references() {
-    grid.build(control_points);
+  /// Kinematic law + dynamic controller + saturation of one robot. False if not finite.
+  bool track_and_actuate(RobotRuntime& r, double t_s) {
+    const control::KinematicCommand command =
+        control::kinematic_command(r.kinematic, r.params.lookahead, r.estimate, r.reference);
+    control::ControlInput input;
+    input.t_s = t_s;
+    input.dt_s = sc.dt.control;
+    input.state = r.estimate;
+    input.command = command;
+    input.reference = r.reference;
+    const control::ControlOutput out = r.controller->compute(input);
+    if (r.ideal_kinematic) {
+      r.velocity_command = out.velocity;
+      r.torques = Vec2::Zero();
+    } else {
+      r.torques = model::saturate_torques(out.wheel_torques, r.params.max_wheel_torque);
+    }
+    return finite(r.torques) && finite(r.velocity_command) && finite(command.velocity);
+  }
+
+  /// Reference stage of follower f: potential field + leader feed-forward (docs/design.md §4).
+  /// Reads the shared inputs of the tick (grid, control points, axles, group fields) only.
+  void follower_reference(RobotRuntime& r, int f) {
     const double dt = sc.dt.control;
-    for (const Group& g : fleet.groups) {
-      const RobotRuntime& leader = fleet.robots[g.leader];
-      // Broadcast: the leader's own estimate of its control point and of its velocity.
-      Vec2 broadcast_point, broadcast_velocity;
-      if (leader.role == Role::virtual_leader) {
-        broadcast_point = leader.reference.point;
-        broadcast_velocity = leader.reference.point_velocity;
-      } else {
-        broadcast_point = model::control_point(leader.estimate, leader.params.lookahead);
-        broadcast_velocity =
-            model::control_point_velocity(leader.estimate, leader.params.lookahead);
-      }
-      const Vec2 true_centre = control_points[g.leader];
-      formation::FieldContext ctx;
-      ctx.config = &sc.formation;
-      ctx.target_radius_m = g.target_radius_m;
-      ctx.group_size = static_cast<int>(g.followers.size());
-      ctx.centre_velocity = broadcast_velocity;
-      ctx.control_points = control_points;
-      ctx.axles = axles;
-      ctx.body_radii_m = body_radii;
-      ctx.pair_repulsive = pair_repulsive;
-      ctx.grid = &grid;
-      ctx.obstacles = obstacles;
-      ctx.max_lookahead_m = max_lookahead;
-      Rng* noise = sc.formation.sensing_noise > 0.0 ? &noise_rng : nullptr;
-      for (int f : g.followers) {
-        RobotRuntime& r = fleet.robots[f];
-        const Vec2 own = control_points[f];
-        // Relative sensing of the leader when it is within S_r, else its broadcast.
-        const bool sees_leader = (true_centre - own).norm() <= sc.formation.sensing_range;
-        ctx.centre = sees_leader ? true_centre : broadcast_point;
-        const bool virtual_mode =
-            sc.formation.reference_mode == formation::ReferenceMode::virtual_point;
-        if (virtual_mode && !r.reference_started) r.virtual_point = own;
-        const Vec2 eval = virtual_mode ? r.virtual_point : own;
-        const Vec2 velocity =
-            formation::desired_point_velocity(ctx, f, eval, axles[f], r.slot, noise);
-        if (r.reference_started) {
-          const Vec2 raw = (velocity - r.previous_desired_velocity) / dt;
-          r.filtered_acceleration +=
-              (dt / (kAccelerationFilter_s + dt)) * (raw - r.filtered_acceleration);
+    const Group& g = fleet.groups[static_cast<std::size_t>(r.group)];
+    const GroupField& field = group_fields[static_cast<std::size_t>(r.group)];
+    formation::FieldContext ctx;
+    ctx.config = &sc.formation;
+    ctx.target_radius_m = g.target_radius_m;
+    ctx.group_size = static_cast<int>(g.followers.size());
+    ctx.centre_velocity = field.broadcast_velocity;
+    ctx.control_points = control_points;
+    ctx.axles = axles;
+    ctx.body_radii_m = body_radii;
+    ctx.pair_repulsive = pair_repulsive;
+    ctx.grid = &grid;
+    ctx.obstacles = obstacles;
+    ctx.max_lookahead_m = max_lookahead;
+    Rng* noise = noise_rngs.empty() ? nullptr : &noise_rngs[static_cast<std::size_t>(f)];
+    const Vec2 own = control_points[f];
+    // Relative sensing of the leader when it is within S_r, else its broadcast.
+    const bool sees_leader = (field.true_centre - own).norm() <= sc.formation.sensing_range;
+    ctx.centre = sees_leader ? field.true_centre : field.broadcast_point;
+    const bool virtual_mode =
+        sc.formation.reference_mode == formation::ReferenceMode::virtual_point;
+    if (virtual_mode && !r.reference_started) r.virtual_point = own;
+    const Vec2 eval = virtual_mode ? r.virtual_point : own;
+    const Vec2 velocity = formation::desired_point_velocity(ctx, f, eval, axles[f], r.slot, noise);
+    if (r.reference_started) {
+      const Vec2 raw = (velocity - r.previous_desired_velocity) / dt;
+      r.filtered_acceleration +=
+          (dt / (kAccelerationFilter_s + dt)) * (raw - r.filtered_acceleration);
+    }
+    r.previous_desired_velocity = velocity;
+    r.reference_started = true;
+    r.reference.point = eval;
+    r.reference.point_velocity = velocity;
+    r.reference.point_acceleration = r.filtered_acceleration;
+    r.reference.point_jerk = Vec2::Zero();
+    if (virtual_mode) r.virtual_point += dt * velocity;  // holonomic point under the field
+  }
+
+  /// RK4 over the physics sub-steps with the torques held (docs/design.md §2), every robot on
+  /// its own; flags the robots whose new state diverged.
+  void physics(double t_s) {
+    const double h = sc.dt.physics;
+    const std::size_t n = fleet.robots.size();
+    const auto steps = static_cast<std::size_t>(substeps);
+    // The disturbance's sines of every frequency at every sub-step, shared by the robots.
+    for_ranges(frequencies.size(), std::max<std::size_t>(1, 256 / steps),
+               [&](std::size_t begin, std::size_t end) {
+                 for (std::size_t f = begin; f < end; ++f) {
+                   for (std::size_t s = 0; s < steps; ++s) {
+                     trig[f * steps + s] = model::disturbance_trig(
+                         frequencies[f], t_s + static_cast<double>(s) * h, h);
+                   }
+                 }
+               });
+    const std::size_t lanes = model::kPlantLanes;
+    const std::size_t blocks = (n + lanes - 1) / lanes;
+    const std::size_t grain = options.grain > 0
+                                  ? (static_cast<std::size_t>(options.grain) + lanes - 1) / lanes
+                                  : std::max<std::size_t>(1, kPhysicsBlockSteps / steps);
+    for_ranges(blocks, grain, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t b = begin; b < end; ++b) {
+        const std::size_t first = b * lanes, last = std::min(n, first + lanes);
+        if (options.batched_plant) {
+          physics_batched(t_s, first, last);
+        } else {
+          for (std::size_t i = first; i < last; ++i) physics_scalar(t_s, i);
         }
-        r.previous_desired_velocity = velocity;
-        r.reference_started = true;
-        r.reference.point = eval;
-        r.reference.point_velocity = velocity;
-        r.reference.point_acceleration = r.filtered_acceleration;
-        r.reference.point_jerk = Vec2::Zero();
-        if (virtual_mode) r.virtual_point += dt * velocity;  // holonomic point under the field
+        for (std::size_t i = first; i < last; ++i) failed[i] = state_failed(fleet.robots[i].state);
       }
+    });
+    if (slam.leader >= 0) {
+      // Encoder increments over the control period give the mean body velocities.
+      const RobotRuntime& leader = fleet.robots[slam.leader];
+      slam.last_odometry = slam::measure_odometry(slam_v_sum / substeps, slam_w_sum / substeps,
+                                                  leader.params.half_track, slam.config, slam.rng);
     }
   }
 
-  /// RK4 over the physics sub-steps with the torques held (docs/design.md §2).
-  void physics(double t_s) {
+  const model::DisturbanceTrig* trig_of(std::size_t i) const {
+    const int slot = frequency_slot[i];
+    return slot < 0 ? nullptr : &trig[static_cast<std::size_t>(slot * substeps)];
+  }
+
+  /// One robot's sub-steps: the idealised robot's exact arc or the plant's RK4 (model::rk4_step,
+  /// with the shared disturbance sines: the same bits).
+  void physics_scalar(double t_s, std::size_t i) {
+    RobotRuntime& r = fleet.robots[i];
+    if (!r.has_body()) return;
     const double h = sc.dt.physics;
-    for (std::size_t i = 0; i < fleet.robots.size(); ++i) {
-      RobotRuntime& r = fleet.robots[i];
-      if (!r.has_body()) continue;
-      double v_sum = 0.0, w_sum = 0.0;
+    double v_sum = 0.0, w_sum = 0.0;
+    if (r.ideal_kinematic) {
+      // The idealised robot: v = v_c instantly, pose integrated exactly along the arc.
+      r.state.v = r.velocity_command.x();
+      r.state.omega = r.velocity_command.y();
+    }
+    const model::DisturbanceTrig* trig_i = trig_of(i);
+    static const model::DisturbanceTrig kNoTrig;
+    for (long long s = 0; s < substeps; ++s) {
+      const double ts = t_s + s * h;
       if (r.ideal_kinematic) {
-        // The idealised robot: v = v_c instantly, pose integrated exactly along the arc.
-        r.state.v = r.velocity_command.x();
-        r.state.omega = r.velocity_command.y();
+        const double dtheta = r.state.omega * h;
+        const double mid = r.state.theta + 0.5 * dtheta;
+        const double chord = std::abs(dtheta) > 1e-12 ? 2.0 * std::sin(0.5 * dtheta) / dtheta : 1.0;
+        r.state.x += r.state.v * h * chord * std::cos(mid);
+        r.state.y += r.state.v * h * chord * std::sin(mid);
+        r.state.theta += dtheta;
+      } else {
+        r.state = model::rk4_step(r.params, r.phases, r.state, r.torques, ts, h,
+                                  trig_i ? trig_i[s] : kNoTrig);
       }
-      for (long long s = 0; s < substeps; ++s) {
-        const double ts = t_s + s * h;
-        if (r.ideal_kinematic) {
-          const double dtheta = r.state.omega * h;
-          const double mid = r.state.theta + 0.5 * dtheta;
-          const double chord =
-              std::abs(dtheta) > 1e-12 ? 2.0 * std::sin(0.5 * dtheta) / dtheta : 1.0;
-          r.state.x += r.state.v * h * chord * std::cos(mid);
-          r.state.y += r.state.v * h * chord * std::sin(mid);
-          r.state.theta += dtheta;
-        } else {
-          r.state = model::rk4_step(r.params, r.phases, r.state, r.torques, ts, h);
-        }
-        v_sum += r.state.v;
-        w_sum += r.state.omega;
+      v_sum += r.state.v;
+      w_sum += r.state.omega;
+    }
+    if (static_cast<int>(i) == slam.leader) {
+      slam_v_sum = v_sum;
+      slam_w_sum = w_sum;
+    }
+  }
+
+  /// Robots [first, last) (at most kPlantLanes): the plants in one PlantBatch, the idealised
+  /// robots as in physics_scalar.
+  void physics_batched(double t_s, std::size_t first, std::size_t last) {
+    model::PlantBatch batch;
+    int lane_of[model::kPlantLanes];
+    int lanes = 0;
+    for (std::size_t i = first; i < last; ++i) {
+      RobotRuntime& r = fleet.robots[i];
+      lane_of[i - first] = -1;
+      if (!r.has_body()) continue;
+      if (r.ideal_kinematic) {
+        physics_scalar(t_s, i);
+        continue;
       }
+      lane_of[i - first] = lanes;
+      batch.set_lane(lanes++, r.params, r.phases, r.state, r.torques, trig_of(i));
+    }
+    if (lanes == 0) return;
+    model::rk4_substeps(batch, t_s, sc.dt.physics, static_cast<int>(substeps));
+    for (std::size_t i = first; i < last; ++i) {
+      const int lane = lane_of[i - first];
+      if (lane < 0) continue;
+      fleet.robots[i].state = batch.state(lane);
       if (static_cast<int>(i) == slam.leader) {
-        // Encoder increments over the control period give the mean body velocities.
-        slam.last_odometry = slam::measure_odometry(v_sum / substeps, w_sum / substeps,
-                                                    r.params.half_track, slam.config, slam.rng);
+        slam_v_sum = batch.v_sum[lane];
+        slam_w_sum = batch.omega_sum[lane];
       }
     }
   }
 
   bool check_finite(double t_s) {
-    for (const RobotRuntime& r : fleet.robots) {
-      if (!model::is_finite(r.state) || std::abs(r.state.v) > kAbsurdSpeed ||
-          std::abs(r.state.omega) > kAbsurdSpeed) {
-        diverge(t_s, r, "state is not finite");
-        return false;
-      }
+    const int bad = first_failed();
+    if (bad >= 0) {
+      diverge(t_s, fleet.robots[bad], "state is not finite");
+      return false;
     }
     return true;
   }
@@ -333,20 +506,16 @@ struct Simulation::Impl {
   }
 
   /// Estimate stage after the physics: the SLAM leader predicts with its odometry and fuses a
-  /// scan when one is due; every other robot knows its own pose (docs/design.md §1).
+  /// scan when one is due (serial: one filter); every other robot knows its own pose, which
+  /// control_stage copies in parallel (docs/design.md §1).
   void estimate(long long next_tick) {
-    for (std::size_t i = 0; i < fleet.robots.size(); ++i) {
-      RobotRuntime& r = fleet.robots[i];
-      if (static_cast<int>(i) != slam.leader) {
-        r.estimate = r.state;
-        continue;
-      }
-      slam.filter->predict(slam.last_odometry, sc.dt.control);
-      if (next_tick % slam.ticks_per_scan == 0) scan();
-      const Vec3 pose = slam.filter->pose();
-      r.estimate = model::RobotState{pose.x(), pose.y(), pose.z(), slam.last_odometry.v,
-                                     slam.last_odometry.omega};
-    }
+    if (slam.leader < 0) return;
+    RobotRuntime& r = fleet.robots[slam.leader];
+    slam.filter->predict(slam.last_odometry, sc.dt.control);
+    if (next_tick % slam.ticks_per_scan == 0) scan();
+    const Vec3 pose = slam.filter->pose();
+    r.estimate = model::RobotState{pose.x(), pose.y(), pose.z(), slam.last_odometry.v,
+                                   slam.last_odometry.omega};
   }
 
   void record_log(const Simulation& self) {
@@ -367,10 +536,18 @@ struct Simulation::Impl {
   }
 };
 
-Simulation::Simulation(scenario::Scenario scenario) {
+Simulation::Simulation(scenario::Scenario scenario, SimulationOptions options) {
+  if (options.threads < 0) {
+    throw std::invalid_argument("Simulation: options.threads must be >= 0 (0 = every core), got " +
+                                std::to_string(options.threads));
+  }
+  if (options.grain < 0) {
+    throw std::invalid_argument("Simulation: options.grain must be >= 0 (0 = automatic), got " +
+                                std::to_string(options.grain));
+  }
   const std::vector<scenario::Diagnostic> problems = scenario::validate(scenario);
   if (!problems.empty()) throw scenario::ScenarioError(problems);
-  impl_ = std::make_unique<Impl>(std::move(scenario));
+  impl_ = std::make_unique<Impl>(std::move(scenario), options);
 }
 
 Simulation::~Simulation() = default;
@@ -458,27 +635,34 @@ bool Simulation::is_log_tick() const {
 const scenario::Scenario& Simulation::scenario() const {
   return impl_->sc;
 }
+const SimulationOptions& Simulation::options() const {
+  return impl_->options;
+}
 
 const std::vector<RobotView>& Simulation::robots() const {
   const Impl& s = *impl_;
   if (s.views_version == s.version) return s.views;
   const slam::EkfSlam* filter = s.slam.filter.get();
-  for (std::size_t i = 0; i < s.fleet.robots.size(); ++i) {
-    const RobotRuntime& r = s.fleet.robots[i];
-    RobotView& v = s.views[i];
-    v.controller = r.has_body() ? r.controller_name : "none";
-    v.state = r.state;
-    v.control_point = r.control_point();
-    v.desired_point = r.reference.point;
-    v.desired_velocity = r.reference.point_velocity;
-    v.torques = r.torques;
-    v.weight_norms = r.controller ? r.controller->weight_norms() : std::nullopt;
-    v.has_estimate = filter && static_cast<int>(i) == s.slam.leader;
-    if (v.has_estimate) {
-      v.estimate = filter->pose();
-      v.estimate_covariance = filter->pose_covariance();
-    }
-  }
+  // Every view on its own (in parallel for a large fleet, as the ticks are).
+  s.for_ranges(s.fleet.robots.size(), s.grain_or(kPrepareGrain),
+               [&](std::size_t begin, std::size_t end) {
+                 for (std::size_t i = begin; i < end; ++i) {
+                   const RobotRuntime& r = s.fleet.robots[i];
+                   RobotView& v = s.views[i];
+                   v.controller = r.has_body() ? r.controller_name : "none";
+                   v.state = r.state;
+                   v.control_point = r.control_point();
+                   v.desired_point = r.reference.point;
+                   v.desired_velocity = r.reference.point_velocity;
+                   v.torques = r.torques;
+                   v.weight_norms = r.controller ? r.controller->weight_norms() : std::nullopt;
+                   v.has_estimate = filter && static_cast<int>(i) == s.slam.leader;
+                   if (v.has_estimate) {
+                     v.estimate = filter->pose();
+                     v.estimate_covariance = filter->pose_covariance();
+                   }
+                 }
+               });
   s.views_version = s.version;
   return s.views;
 }

@@ -104,15 +104,39 @@ class Observer {
   virtual void on_finish(const Simulation&, Status) {}
 };
 
+/// How a Simulation computes its ticks; none of these changes what a scenario means.
+struct SimulationOptions {
+  /// Threads that step the robots within one tick (references, controllers and plants run in
+  /// parallel over robots; SLAM, the neighbour grid and the metrics stay serial): 0 = one per core
+  /// (the default), 1 = serial, on the calling thread only; N > 1 = a oneTBB arena of N threads,
+  /// at most one per core (oneTBB's default concurrency: the cores this process may run on).
+  /// The outputs are byte-identical for every value: each robot owns its state and random
+  /// streams, and the reductions (divergence, metrics) run in robot order.
+  int threads = 0;
+  /// Steps the plants model::kPlantLanes robots at a time with vectorised sin/cos/tanh
+  /// (fleetform/model/plant_batch.hpp): a faster robot step (docs/benchmarks.md), but the plant
+  /// agrees with model::rk4_step only to round-off, so the outputs differ from the default run's in
+  /// the last digits (more where the closed loop amplifies them). Off by default: the default run
+  /// is bit for bit the scalar reference. Its outputs, too, are the same for every thread count.
+  bool batched_plant = false;
+  /// Robots per parallel task, at least: 0 = chosen per stage so that a task costs tens of
+  /// microseconds (a fleet of a few robots then runs serially); a small value shares even a few
+  /// robots out (the tests use 1). The plants go in blocks of model::kPlantLanes robots whatever
+  /// the value. Never changes the outputs. @pre >= 0.
+  int grain = 0;
+};
+
 class Simulation {
  public:
   /// Builds the fleet, the controllers, SLAM and the formation of `scenario` and computes the
   /// commands at t = 0.
-  /// @throws scenario::ScenarioError with every problem when scenario::validate() finds any (a
+  /// @pre options.threads >= 0 and options.grain >= 0.
+  /// @throws std::invalid_argument when options.threads or options.grain is negative;
+  ///         scenario::ScenarioError with every problem when scenario::validate() finds any (a
   ///         scenario built in code gets the same checks as one read from a file);
   ///         std::runtime_error when the world cannot be built (e.g. generated landmarks that do
   ///         not fit their rectangle).
-  explicit Simulation(scenario::Scenario scenario);
+  explicit Simulation(scenario::Scenario scenario, SimulationOptions options = {});
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
@@ -144,6 +168,9 @@ class Simulation {
 
   /// The scenario, as validated (defaults resolved).
   const scenario::Scenario& scenario() const;
+  /// The options it was built with, `threads` resolved (0 and counts above the number of cores
+  /// replaced by the number of cores).
+  const SimulationOptions& options() const;
   /// One view per robot, in fleet order (standalone robots, then per squad the leader and its
   /// followers). The reference stays valid for the life of the simulation; its contents are
   /// refreshed to the current time by every call.

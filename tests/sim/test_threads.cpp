@@ -1,0 +1,280 @@
+// The parallel tick (SimulationOptions::threads): the same bytes for every thread count, the first
+// divergence reported for the lowest robot index, the batched plant close to the scalar one, and
+// no allocation in the parallel stages.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "fleetform/fleetform.hpp"
+#include "fleetform/model/plant_batch.hpp"
+#include "sim_fixture.hpp"
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define FLEETFORM_COUNT_MALLOC 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define FLEETFORM_COUNT_MALLOC 0
+#endif
+#endif
+#if !defined(FLEETFORM_COUNT_MALLOC) && defined(__GLIBC__)
+#define FLEETFORM_COUNT_MALLOC 1
+#endif
+#ifndef FLEETFORM_COUNT_MALLOC
+#define FLEETFORM_COUNT_MALLOC 0
+#endif
+
+#if FLEETFORM_COUNT_MALLOC
+// Every malloc of the process (operator new and Eigen's dynamic matrices use it on glibc), on any
+// thread: the worker threads of the arena are counted too.
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_mallocs{0};
+}  // namespace
+extern "C" void* __libc_malloc(std::size_t size);
+extern "C" void* malloc(std::size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1);
+  return __libc_malloc(size);
+}
+#endif
+
+namespace fs = fleetform::scenario;
+namespace fsim = fleetform::sim;
+namespace fc = fleetform::control;
+namespace ft = fleetform::testing;
+using fleetform::Vec2;
+
+namespace {
+
+fs::Scenario builtin(const std::string& name) {
+  return fs::parse_scenario(fs::find_builtin(name)->yaml, name);
+}
+
+/// Everything observable of a run, as bytes: at every log tick every robot view and the
+/// formation and SLAM quality; at the end the metrics (wall time aside) and the stop reason.
+class Capture final : public fsim::Observer {
+ public:
+  void on_log(const fsim::Simulation& sim) override {
+    put(sim.time_s());
+    for (const fsim::RobotView& v : sim.robots()) {
+      bytes += v.name + v.controller;
+      put(v.state.x, v.state.y, v.state.theta, v.state.v, v.state.omega);
+      put(v.control_point.x(), v.control_point.y(), v.desired_point.x(), v.desired_point.y());
+      put(v.desired_velocity.x(), v.desired_velocity.y(), v.torques.x(), v.torques.y());
+      if (v.weight_norms) put(v.weight_norms->w, v.weight_norms->v);
+      if (v.has_estimate) {
+        put(v.estimate.x(), v.estimate.y(), v.estimate.z());
+        for (int k = 0; k < 9; ++k) put(v.estimate_covariance(k));
+      }
+    }
+    if (const auto f = sim.formation_tick()) {
+      put(f->radius_error_rms_m, f->radius_error_max_m, f->spacing_error_max_m,
+          f->min_robot_distance_m);
+    }
+    put(sim.slam_nees());
+  }
+  std::string bytes;
+
+ private:
+  template <class... D>
+  void put(D... values) {
+    for (double d : {static_cast<double>(values)...}) {
+      char raw[sizeof d];
+      std::memcpy(raw, &d, sizeof d);
+      bytes.append(raw, sizeof raw);
+    }
+  }
+};
+
+std::string run_bytes(const fs::Scenario& sc, const fsim::SimulationOptions& options) {
+  fsim::Simulation sim(sc, options);
+  Capture capture;
+  sim.add_observer(capture);
+  sim.run();
+  fsim::Metrics m = sim.metrics();
+  m.wall_time_s = 0.0;
+  return capture.bytes + fsim::to_json(m) + sim.stop_reason();
+}
+
+fsim::SimulationOptions with(int threads, int grain = 0, bool batched = false) {
+  fsim::SimulationOptions o;
+  o.threads = threads;
+  o.grain = grain;
+  o.batched_plant = batched;
+  return o;
+}
+
+/// A few squads of fleet-1000 (250 robots), short.
+fs::Scenario squads(int count, double duration) {
+  fs::Scenario sc = builtin("fleet-1000");
+  sc.squads.count = count;
+  sc.squads.columns = 5;
+  sc.duration = duration;
+  return sc;
+}
+
+void expect_same_for_every_thread_count(const fs::Scenario& sc, int grain, bool batched = false) {
+  const std::string serial = run_bytes(sc, with(1, grain, batched));
+  ASSERT_GT(serial.size(), 1000u);
+  for (int threads : {2, 3}) {
+    EXPECT_TRUE(run_bytes(sc, with(threads, grain, batched)) == serial) << threads << " threads";
+  }
+}
+
+}  // namespace
+
+TEST(Threads, OptionsAreCheckedAndResolved) {
+  const fs::Scenario sc = builtin("paper-fig5b");
+  EXPECT_THROW(fsim::Simulation(sc, with(-1)), std::invalid_argument);
+  EXPECT_THROW(fsim::Simulation(sc, with(1, -2)), std::invalid_argument);
+  fsim::Simulation every_core(sc);
+  const int cores = every_core.options().threads;  // 0 resolved to the number of cores
+  EXPECT_GE(cores, 1);
+  fsim::Simulation one(sc, with(1)), many(sc, with(1000));
+  EXPECT_EQ(one.options().threads, 1);
+  EXPECT_EQ(many.options().threads, cores);  // capped: no more threads than cores
+}
+
+TEST(Threads, FormationGivesTheSameBytesForOneTwoAndThreeThreads) {
+  fs::Scenario sc = builtin("paper-fig5b");
+  sc.duration = 20.0;
+  expect_same_for_every_thread_count(sc, /*grain=*/1);  // a few robots, shared out all the same
+}
+
+TEST(Threads, SensingNoiseDrawsDoNotDependOnTheThreads) {
+  fs::Scenario sc = builtin("paper-fig5b");
+  sc.duration = 10.0;
+  sc.formation.sensing_noise = 0.02;  // every follower draws from its own stream
+  expect_same_for_every_thread_count(sc, 1);
+  fs::Scenario quiet = sc;
+  quiet.formation.sensing_noise = 0.0;
+  EXPECT_NE(run_bytes(sc, with(1)), run_bytes(quiet, with(1)));  // the noise is really drawn
+}
+
+TEST(Threads, SlamRunGivesTheSameRunFolderForOneTwoAndThreeThreads) {
+  fs::Scenario sc = builtin("paper-fig6");
+  sc.duration = 10.0;
+  expect_same_for_every_thread_count(sc, 1);
+  // The files themselves, through run_scenario's writer (metrics.json without its wall time).
+  auto folder = [&](int threads) {
+    const auto dir = ft::fresh_dir("threads-fig6-" + std::to_string(threads));
+    fsim::Simulation sim(sc, with(threads, 1));
+    fsim::RunFolderWriter writer(dir);
+    sim.add_observer(writer);
+    sim.run();
+    std::string all;
+    for (const char* name :
+         {"robots.csv", "nn.csv", "formation.csv", "slam.csv", "landmarks.csv", "fleet.csv"}) {
+      all += ft::read_file(dir / name);
+    }
+    const auto json = nlohmann::json::parse(ft::read_file(dir / "metrics.json"));
+    nlohmann::json kept = json;
+    kept.erase("wall_time_s");
+    return all + kept.dump();
+  };
+  const std::string one = folder(1);
+  EXPECT_EQ(folder(2), one);
+  EXPECT_EQ(folder(3), one);
+}
+
+TEST(Threads, SquadFleetGivesTheSameBytesForOneTwoAndThreeThreads) {
+  expect_same_for_every_thread_count(squads(50, 1.0), 0);  // the stages' own grains
+  expect_same_for_every_thread_count(squads(50, 0.5), 3);  // odd chunks across blocks
+}
+
+TEST(Threads, BatchedPlantGivesTheSameBytesForEveryThreadCount) {
+  expect_same_for_every_thread_count(squads(50, 1.0), 0, /*batched=*/true);
+  fs::Scenario sc = builtin("paper-fig6");  // the SLAM leader's odometry from its lane
+  sc.duration = 5.0;
+  expect_same_for_every_thread_count(sc, 1, true);
+}
+
+TEST(Threads, BatchedPlantStaysCloseToTheScalarReference) {
+  const fs::Scenario sc = squads(20, 2.0);
+  fsim::Simulation scalar(sc, with(2)), batched(sc, with(2, 0, true));
+  scalar.run();
+  batched.run();
+  const auto& a = scalar.robots();
+  const auto& b = batched.robots();
+  ASSERT_EQ(a.size(), b.size());
+  double worst = 0.0;
+  bool any_difference = false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    worst = std::max({worst, std::abs(a[i].state.x - b[i].state.x),
+                      std::abs(a[i].state.y - b[i].state.y),
+                      std::abs(a[i].state.theta - b[i].state.theta)});
+    any_difference = any_difference || a[i].state.x != b[i].state.x;
+  }
+  // Round-off of the plant, carried for 200 control ticks through NN controllers and fields.
+  EXPECT_LT(worst, 1e-8);
+  EXPECT_TRUE(any_difference);  // not bit-identical: the option really changes the kernel
+  fsim::Metrics ma = scalar.metrics(), mb = batched.metrics();
+  ASSERT_TRUE(ma.formation && mb.formation);
+  EXPECT_NEAR(ma.formation->radius_error_rms_m, mb.formation->radius_error_rms_m, 1e-8);
+  EXPECT_NEAR(ma.control.torque_rms_nm, mb.control.torque_rms_nm, 1e-6);
+}
+
+namespace {
+/// Wheel torques that become NaN from t_nan on.
+class FailingController final : public fc::DynamicController {
+ public:
+  explicit FailingController(double t_nan) : t_nan_(t_nan) {}
+  fc::ControlOutput compute(const fc::ControlInput& in) override {
+    fc::ControlOutput out;
+    out.wheel_torques = in.t_s >= t_nan_ ? Vec2(std::nan(""), 0.0) : Vec2(0.1, 0.1);
+    return out;
+  }
+
+ private:
+  double t_nan_;
+};
+}  // namespace
+
+TEST(Threads, TheFirstDivergenceReportedIsTheLowestRobotIndex) {
+  const fs::Scenario sc = squads(30, 2.0);
+  std::string first_reason;
+  for (int threads : {1, 2, 3}) {
+    for (int grain : {0, 1}) {
+      fsim::Simulation sim(sc, with(threads, grain));
+      // Robots 97 and 41 fail at the same tick; 120 later.
+      sim.set_controller(97, std::make_unique<FailingController>(0.5), "failing");
+      sim.set_controller(41, std::make_unique<FailingController>(0.5), "failing");
+      sim.set_controller(120, std::make_unique<FailingController>(0.3 + 0.5), "failing");
+      EXPECT_EQ(sim.run(), fsim::Status::diverged);
+      EXPECT_NE(sim.stop_reason().find("'" + sim.robots()[41].name + "'"), std::string::npos)
+          << sim.stop_reason();
+      if (first_reason.empty()) first_reason = sim.stop_reason();
+      EXPECT_EQ(sim.stop_reason(), first_reason);
+      EXPECT_NEAR(sim.time_s(), 0.5, 1e-9);
+    }
+  }
+}
+
+TEST(Threads, TheParallelStagesDoNotAllocate) {
+#if !FLEETFORM_COUNT_MALLOC
+  GTEST_SKIP() << "malloc is owned by the sanitizer runtime";
+#else
+  for (bool batched : {false, true}) {
+    SCOPED_TRACE(batched ? "batched plant" : "scalar plant");
+    fs::Scenario sc = squads(50, 5.0);
+    sc.formation.sensing_noise = 0.01;  // the per-robot noise streams too
+    fsim::Simulation sim(sc, with(2, 0, batched));
+    for (int k = 0; k < 25; ++k) sim.step();  // warm-up: first ticks, first log ticks
+    g_mallocs = 0;
+    g_counting = true;
+    for (int k = 0; k < 40; ++k) sim.step();  // four log ticks among them
+    g_counting = false;
+    EXPECT_EQ(g_mallocs.load(), 0);
+    EXPECT_EQ(sim.status(), fsim::Status::running);
+  }
+  // The counter itself sees allocations.
+  g_mallocs = 0;
+  g_counting = true;
+  auto* leak_check = new std::vector<double>(100);
+  g_counting = false;
+  delete leak_check;
+  EXPECT_GT(g_mallocs.load(), 0);
+#endif
+}
