@@ -8,6 +8,7 @@ scripts/build.sh
 ctest --test-dir build --output-on-failure -j "$jobs"
 PYTHONPATH=build/python /usr/bin/python3 -m pytest -q python/tests
 scripts/test_install.sh build
+scripts/fuzz.sh 30
 scripts/build.sh --sanitize
 export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 FLEETFORM_SANITIZER_BUILD=1 ctest --test-dir build-asan --output-on-failure -j "$jobs" -LE slow

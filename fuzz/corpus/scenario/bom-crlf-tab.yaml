@@ -1,0 +1,3 @@
+﻿name: bom
+robots:
+	- start: [0, 0, 0]

@@ -1,0 +1,7 @@
+name: ~
+duration:
+dt: ~
+robot:
+leader: ~
+followers: null
+control: {dynamic: {type: ~}}

@@ -1,0 +1,3 @@
+name: bracket
+robots:
+  - start: [0, 0, 0
