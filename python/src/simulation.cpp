@@ -224,9 +224,14 @@ py::dict view_dict(const sim::RobotView& r) {
 
 class PySimulation {
  public:
-  PySimulation(py::handle scenario, bool record, py::object output_dir) {
+  PySimulation(py::handle scenario, bool record, py::object output_dir, int threads,
+               bool batched_plant, int grain) {
     fs::Scenario resolved = as_document(scenario).resolve();
-    sim_ = std::make_unique<sim::Simulation>(std::move(resolved));
+    sim::SimulationOptions options;
+    options.threads = threads;
+    options.batched_plant = batched_plant;
+    options.grain = grain;
+    sim_ = std::make_unique<sim::Simulation>(std::move(resolved), options);
     session_->simulation = sim_.get();
     if (!output_dir.is_none()) {
       writer_ = std::make_unique<sim::RunFolderWriter>(fspath(output_dir));
@@ -520,6 +525,9 @@ A fleet simulation stepped from Python, one control tick (dt.control) at a time.
 applies every check of a scenario file (ScenarioError lists every problem) and computes the
 commands at t = 0. With ``record=True`` every log tick is kept in memory (see :meth:`history`);
 with ``output_dir`` the run folder of ``fleetform run`` is written there when the run ends.
+With ``threads`` other than 1 a large fleet's robots (their controllers included) are stepped on
+several threads within a tick; Python controllers then run on those threads, one at a time (the
+GIL), and must not depend on the order in which different robots' controllers are called.
 
 Long calls (:meth:`run`, :meth:`advance_to`) release the GIL and check for Ctrl-C every 50 ms: a
 KeyboardInterrupt stops the simulation (status ``"stopped"``, reason ``"interrupted"``) and is
@@ -527,9 +535,15 @@ raised; the simulation stays readable. An exception raised by a Python controlle
 :meth:`set_controller`) stops it the same way and is raised again by the stepping call, with its
 traceback; ``stop_reason`` holds the traceback text.
 )doc");
-  cls.def(py::init<py::handle, bool, py::object>(), py::arg("scenario"), py::kw_only(),
-          py::arg("record") = false, py::arg("output_dir") = py::none(),
-          "Builds the fleet of ``scenario`` (a Scenario, a built-in name or a path).")
+  cls.def(py::init<py::handle, bool, py::object, int, bool, int>(), py::arg("scenario"),
+          py::kw_only(), py::arg("record") = false, py::arg("output_dir") = py::none(),
+          py::arg("threads") = 0, py::arg("batched_plant") = false, py::arg("grain") = 0,
+          "Builds the fleet of ``scenario`` (a Scenario, a built-in name or a path). "
+          "``threads``, ``batched_plant`` and ``grain`` are the C++ SimulationOptions: threads "
+          "that step the robots within a tick (0: one per core, 1: serial; the outputs are the "
+          "same for every value), the vectorised plant (outputs differ in the last digits), "
+          "robots per parallel task (0: chosen per stage). Raises ValueError for negative "
+          "threads or grain.")
       .def("step", &PySimulation::step,
            "Advances one control tick; returns the status (``\"running\"``, ``\"finished\"``, "
            "``\"diverged\"`` or ``\"stopped\"``). Does nothing once the status is not running.")

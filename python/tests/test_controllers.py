@@ -181,3 +181,33 @@ def test_the_simulation_keeps_the_callable_alive_and_releases_it():
     sim.run()
     del sim
     assert ref() is None
+
+
+def test_python_controllers_on_the_simulation_threads():
+    # grain=1 shares even four robots out over the threads: the Python controllers then run on
+    # the arena's threads (taking the GIL); the outputs do not depend on the thread count.
+    sc = short("paper-fig5a", 2.0)
+    sc["control.dynamic"] = {"type": "pd"}
+    results = []
+    for threads in (1, 2):
+        sim = ff.Simulation(sc, threads=threads, grain=1)
+        for i in range(4):
+            sim.set_controller(i, make_pd())
+        assert sim.run() == "finished"
+        results.append((sim.states(), without_wall_time(sim.metrics())))
+    np.testing.assert_array_equal(results[0][0], results[1][0])
+    assert results[0][1] == results[1][1]
+
+    def raising(t, state, command):
+        if t > 0.5:
+            raise ArithmeticError("from a worker thread, maybe")
+        return (0.0, 0.0)
+
+    sim = ff.Simulation(sc, threads=2, grain=1)
+    for i in range(4):
+        sim.set_controller(i, raising)
+    with pytest.raises(ArithmeticError):
+        sim.run()
+    assert sim.status == "stopped" and "ArithmeticError" in sim.stop_reason
+    with pytest.raises(ValueError):
+        ff.Simulation(sc, threads=-1)
