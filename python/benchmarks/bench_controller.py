@@ -1,9 +1,9 @@
 """Cost of a controller written in Python: one run with the built-in `pd` against the same run
 with the same PD law in Python on every robot, and the difference per controller call.
 
-    PYTHONPATH=build/python /usr/bin/python3 python/benchmarks/bench_controller.py [--repeat 5]
+    PYTHONPATH=build/python /usr/bin/python3 python/benchmarks/bench_controller.py [--repeat 10]
 
-Prints the wall time of both runs (best of --repeat) and the overhead per Python call
+Prints the CPU time of both runs (best of --repeat, interleaved) and the overhead per Python call
 (microseconds), i.e. (t_python - t_builtin) / calls. docs/python.md quotes the result.
 """
 
@@ -34,13 +34,15 @@ def scenario(name, duration):
     return sc
 
 
-def timed(sc, python_robots):
-    sim = ff.Simulation(sc)
+def timed(sc, python_robots, threads):
+    sim = ff.Simulation(sc, threads=threads)
     for i in python_robots:
         sim.set_controller(i, make_pd())
-    start = time.perf_counter()
+    # CPU time of this thread: with threads=1 the whole run happens on it, and it does not count
+    # the time other processes of a busy machine take the core away.
+    start = time.thread_time()
     status = sim.run()
-    elapsed = time.perf_counter() - start
+    elapsed = time.thread_time() - start
     assert status == "finished", (status, sim.stop_reason)
     return elapsed, sim.tick
 
@@ -49,7 +51,9 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scenario", default="paper-fig5a")
     parser.add_argument("--duration", type=float, default=60.0)
-    parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--repeat", type=int, default=10)
+    parser.add_argument("--threads", type=int, default=1,
+                        help="SimulationOptions::threads (default 1: serial, the call cost alone)")
     args = parser.parse_args()
 
     sc = scenario(args.scenario, args.duration)
@@ -57,13 +61,18 @@ def main():
     robots = [i for i, c in enumerate(probe.controllers) if c != "none"]
     for i in robots:  # only robots that really run `pd` (none overrides the default here)
         assert probe.controllers[i] == "pd", probe.controllers
-    builtin = min(timed(sc, [])[0] for _ in range(args.repeat))
-    python, ticks = min(timed(sc, robots) for _ in range(args.repeat))
+    # Interleaved, best of --repeat each: the minimum is the least disturbed by other processes.
+    builtin_times, python_times = [], []
+    for _ in range(args.repeat):
+        builtin_times.append(timed(sc, [], args.threads)[0])
+        elapsed, ticks = timed(sc, robots, args.threads)
+        python_times.append(elapsed)
+    builtin, python = min(builtin_times), min(python_times)
     calls = ticks * len(robots)
     print(f"scenario {args.scenario}, {args.duration:g} s simulated, {len(robots)} robots, "
           f"{ticks} control ticks ({calls} controller calls)")
-    print(f"built-in pd : {builtin * 1e3:8.1f} ms")
-    print(f"Python PD   : {python * 1e3:8.1f} ms")
+    print(f"built-in pd : {builtin * 1e3:8.1f} ms CPU")
+    print(f"Python PD   : {python * 1e3:8.1f} ms CPU")
     print(f"overhead    : {(python - builtin) / calls * 1e6:8.2f} us per Python controller call")
 
 
