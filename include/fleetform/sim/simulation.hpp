@@ -111,7 +111,8 @@ struct SimulationOptions {
   /// (the default), 1 = serial, on the calling thread only; N > 1 = a oneTBB arena of N threads,
   /// at most one per core (oneTBB's default concurrency: the cores this process may run on).
   /// The outputs are byte-identical for every value: each robot owns its state and random
-  /// streams, and the reductions (divergence, metrics) run in robot order.
+  /// streams, and the reductions (divergence, metrics) run in robot order. Observers are called
+  /// on the stepping thread only; controllers may run on any thread of the arena.
   int threads = 0;
   /// Steps the plants model::kPlantLanes robots at a time with vectorised sin/cos/tanh
   /// (fleetform/model/plant_batch.hpp): a faster robot step (docs/benchmarks.md), but the plant
@@ -191,7 +192,10 @@ class Simulation {
   std::string metrics_json() const;
 
   /// Replaces one robot's dynamic controller (e.g. with a user's own), from the next control tick
-  /// on. `name` is what views and fleet.csv report as its controller.
+  /// on. `name` is what views and fleet.csv report as its controller. With options().threads > 1
+  /// the controllers of different robots are called concurrently, from the arena's threads: a
+  /// controller must not share mutable state with another robot's (or lock it, and then its
+  /// results may depend on the order of the calls).
   /// @pre robot < robots().size(); that robot has a body (is not a virtual leader); controller is
   ///      not null. @throws std::invalid_argument otherwise.
   void set_controller(std::size_t robot, std::unique_ptr<control::DynamicController> controller,
