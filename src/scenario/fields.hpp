@@ -165,5 +165,6 @@ void fields(A& a, OutputOptions& o) {
   a("plots", o.plots);
   a("replay", o.replay);
   a("robots_csv", o.robots_csv);
+  a("robots_every", o.robots_every);
 }
 }  // namespace fleetform::scenario

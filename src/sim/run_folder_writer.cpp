@@ -121,9 +121,13 @@ void RunFolderWriter::on_log(const Simulation& sim) {
   const double t = sim.time_s();
   const std::vector<RobotView>& robots = sim.robots();
   const RobotView* slam_leader = nullptr;
+  // robots.csv at every output.robots_every-th log tick (counted from t = 0) only.
+  const int every = sim.scenario().output.robots_every;
+  const bool robots_row =
+      every <= 1 || static_cast<long long>(t / sim.scenario().dt.log + 0.5) % every == 0;
   for (std::size_t i = 0; i < robots.size(); ++i) {
     const RobotView& r = robots[i];
-    if (io::CsvWriter* csv = files_->robots.get()) {
+    if (io::CsvWriter* csv = robots_row ? files_->robots.get() : nullptr) {
       csv->field(t).field(static_cast<int>(i)).field(to_string(r.role));
       csv->field(r.state.x).field(r.state.y).field(r.state.theta);
       csv->field(r.state.v).field(r.state.omega).field(r.control_point.x());

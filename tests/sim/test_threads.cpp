@@ -3,6 +3,7 @@
 // no allocation in the parallel stages.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstring>
@@ -277,4 +278,29 @@ TEST(Threads, TheParallelStagesDoNotAllocate) {
   delete leak_check;
   EXPECT_GT(g_mallocs.load(), 0);
 #endif
+}
+
+// Logging that keeps up with a large fleet: output.robots_every = k writes robots.csv at every
+// k-th log tick only (t = 0 first); the other files keep every log tick.
+TEST(Threads, RobotsEveryThinsOutRobotsCsvOnly) {
+  fs::Scenario sc = squads(4, 2.0);  // 20 robots, log every 0.1 s: 21 log ticks
+  auto rows = [](const std::filesystem::path& file) {
+    const std::string text = ft::read_file(file);
+    return std::count(text.begin(), text.end(), '\n') - 1;  // without the header
+  };
+  const auto every_tick = ft::fresh_dir("threads-robots-every-1");
+  ft::run_quiet(sc, every_tick);
+  sc.output.robots_every = 5;
+  EXPECT_NE(fs::to_yaml(sc).find("robots_every: 5"), std::string::npos);
+  const auto thinned = ft::fresh_dir("threads-robots-every-5");
+  ft::run_quiet(sc, thinned);
+  EXPECT_EQ(rows(every_tick / "robots.csv"), 21 * 20);
+  EXPECT_EQ(rows(thinned / "robots.csv"), 5 * 20);  // t = 0, 0.5, 1.0, 1.5, 2.0
+  EXPECT_EQ(rows(thinned / "nn.csv"), rows(every_tick / "nn.csv"));
+  EXPECT_EQ(ft::read_file(thinned / "formation.csv"), ft::read_file(every_tick / "formation.csv"));
+  // The rows kept are those of the full file.
+  const std::string full = ft::read_file(every_tick / "robots.csv");
+  const std::string part = ft::read_file(thinned / "robots.csv");
+  const std::size_t last_row = part.rfind('\n', part.size() - 2);
+  EXPECT_NE(full.find(part.substr(last_row + 1)), std::string::npos);
 }
