@@ -40,6 +40,13 @@ FormationSample FormationMeasure::measure(std::span<const Vec2> follower_points,
   return s;
 }
 
+void FormationTracker::set_target_radius(double target_radius_m) {
+  measure_.target_radius_m = target_radius_m;
+  streak_start_s_ = std::numeric_limits<double>::quiet_NaN();
+  sum_sq_streak_ = 0.0;
+  count_streak_ = 0;
+}
+
 FormationTracker::FormationTracker(double target_radius_m, double spacing_m,
                                    double tolerance_fraction) {
   measure_.target_radius_m = target_radius_m;

@@ -39,12 +39,17 @@ struct RobotRuntime {
   Vec2 filtered_acceleration = Vec2::Zero();
   bool reference_started = false;
   int slot = -1;
+  // Faults: a halted robot keeps its pose and applies no torque; an inactive one is not in the
+  // world (removed, or not joined yet): no body, no neighbour, no contact.
+  bool halted = false;
+  bool active = true;
+  model::RobotState halt_state;
 
   bool has_body() const { return role != Role::virtual_leader; }
   /// Control point P of the true state; a virtual leader is a point, its P is its position.
   Vec2 control_point() const;
   /// Radius of the body disc; 0 for a virtual leader, which has no body.
-  double body_radius_m() const { return has_body() ? params.body_radius : 0.0; }
+  double body_radius_m() const { return has_body() && active ? params.body_radius : 0.0; }
 };
 
 struct Group {

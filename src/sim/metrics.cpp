@@ -72,6 +72,19 @@ std::string to_json(const Metrics& m) {
   safety["obstacle_collisions"] = m.safety.obstacle_collisions;
   safety["min_obstacle_clearance_m"] = number_or_null(m.safety.min_obstacle_clearance_m);
   j["safety"] = safety;
+  if (m.has_faults) {
+    Json faults = Json::array();
+    for (const FaultMetrics& f : m.faults) {
+      Json e;
+      e["robot"] = f.robot;
+      e["at"] = number_or_null(f.at_s);
+      e["kind"] = f.kind;
+      if (!f.successor.empty()) e["successor"] = f.successor;
+      e["reformation_time_s"] = number_or_null(f.reformation_time_s);
+      faults.push_back(e);
+    }
+    j["faults"] = faults;
+  }
   if (m.diverged) {
     j["diverged"] = true;
     j["divergence"] = m.divergence;

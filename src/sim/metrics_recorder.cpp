@@ -71,6 +71,15 @@ void MetricsRecorder::check_obstacles(const Fleet& fleet) {
   }
 }
 
+void MetricsRecorder::set_target_radius(std::size_t g, double target_radius_m) {
+  if (g < trackers_.size()) trackers_[g].set_target_radius(target_radius_m);
+}
+
+void MetricsRecorder::add_fault(double t_s, const scenario::Fault& fault) {
+  for (FaultRecord& f : faults_) f.watching = false;  // a later fault starts a new recovery
+  faults_.push_back({fault, t_s, kNaN, true});
+}
+
 void MetricsRecorder::control_tick(const Fleet& fleet) {
   check_obstacles(fleet);
   for (const RobotRuntime& r : fleet.robots) {
@@ -122,6 +131,14 @@ void MetricsRecorder::log(double t, const Fleet& fleet, const std::optional<Slam
       tick.in_formation = tick.in_formation && s.in_formation;
     }
     tick.radius_error_rms_m = n ? std::sqrt(sum_sq / n) : 0.0;
+    for (FaultRecord& f : faults_) {
+      if (!f.watching || t < f.at_s) continue;
+      if (!tick.in_formation) {
+        f.recovered_s = kNaN;
+      } else if (std::isnan(f.recovered_s)) {
+        f.recovered_s = t;
+      }
+    }
     tick.min_robot_distance_m = contact.min_distance_m;
     last_formation_ = tick;
   }
@@ -175,6 +192,19 @@ Metrics MetricsRecorder::metrics(double t_end, const Fleet& fleet,
     f.collisions = contacts_->collisions();
     m.formation = f;
   }
+
+  for (const FaultRecord& f : faults_) {
+    FaultMetrics fm;
+    fm.robot = f.fault.robot;
+    fm.at_s = f.at_s;
+    fm.kind = std::string(to_string(f.fault.kind));
+    fm.successor = f.fault.successor;
+    if (!fleet.groups.empty() && std::isfinite(f.recovered_s)) {
+      fm.reformation_time_s = f.recovered_s - f.at_s;
+    }
+    m.faults.push_back(fm);
+  }
+  m.has_faults = !scenario_->faults.empty();
 
   m.tracking.rms_m = track_count_ ? std::sqrt(track_sum_sq_ / track_count_) : 0.0;
   m.tracking.final_max_m = track_final_max_;

@@ -35,6 +35,11 @@ class MetricsRecorder {
   /// The metrics so far, at simulated time t_end_s (wall time and divergence left to the caller).
   Metrics metrics(double t_end_s, const Fleet& fleet, const std::optional<SlamView>& slam) const;
 
+  /// The polygon of group g changed (a fault): measure against the new radius from now on.
+  void set_target_radius(std::size_t g, double target_radius_m);
+  /// A fault took effect at t_s: from now on its recovery is watched (see FaultMetrics).
+  void add_fault(double t_s, const scenario::Fault& fault);
+
   const std::optional<FormationTick>& last_formation() const { return last_formation_; }
   double last_nees() const { return last_nees_; }
 
@@ -62,6 +67,14 @@ class MetricsRecorder {
   double pose_sum_sq_ = 0.0, heading_sum_sq_ = 0.0, nees_sum_ = 0.0;
   long long slam_count_ = 0;
   double last_nees_;
+  // faults: when "in formation" started to hold again after each (NaN: not yet / not now)
+  struct FaultRecord {
+    scenario::Fault fault;
+    double at_s = 0.0;
+    double recovered_s = 0.0;
+    bool watching = true;  // until the next fault
+  };
+  std::vector<FaultRecord> faults_;
 };
 
 }  // namespace fleetform::sim

@@ -14,7 +14,9 @@
 #include <stdexcept>
 
 #include "fleet.hpp"
+#include "fleetform/formation/communication.hpp"
 #include "fleetform/formation/fields.hpp"
+#include "fleetform/formation/formation_config.hpp"
 #include "fleetform/formation/neighbor_grid.hpp"
 #include "fleetform/model/plant.hpp"
 #include "fleetform/model/plant_batch.hpp"
@@ -87,6 +89,17 @@ struct Simulation::Impl {
   double max_lookahead = 0.0;
   formation::NeighborGrid grid;
   std::vector<GroupField> group_fields;
+  // The leader's broadcast over the radio, one channel per group; empty when the radio is ideal.
+  std::vector<formation::BroadcastChannel> channels;
+  // Faults in time order: the control tick they take effect at, the robot, a successor (-1).
+  struct ScheduledFault {
+    long long tick = 0;
+    scenario::Fault fault;
+    int robot = -1;
+    int successor = -1;
+  };
+  std::vector<ScheduledFault> faults;
+  std::size_t next_fault = 0;
   // Per robot: set by the parallel stages when the robot's state or command is not finite; read
   // in robot order, so the first divergence reported is the lowest index's.
   std::vector<std::uint8_t> failed;
@@ -159,6 +172,8 @@ struct Simulation::Impl {
     setup_slam();
     setup_slots();
     recorder = std::make_unique<MetricsRecorder>(sc, fleet);
+    setup_communication();
+    setup_faults();
     views.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       const RobotRuntime& r = fleet.robots[i];
@@ -174,6 +189,133 @@ struct Simulation::Impl {
   }
 
   double t() const { return tick * sc.dt.control; }
+
+  void setup_communication() {
+    if (sc.communication.ideal()) return;
+    for (std::size_t g = 0; g < fleet.groups.size(); ++g) {
+      channels.emplace_back(
+          sc.communication,
+          Rng::derive_seed(sc.seed + sc.communication.seed_offset, (std::uint64_t{1} << 25) + g));
+    }
+  }
+
+  int robot_index(const std::string& name) const {
+    for (std::size_t i = 0; i < fleet.robots.size(); ++i) {
+      if (fleet.robots[i].name == name) return static_cast<int>(i);
+    }
+    return -1;
+  }
+
+  /// The faults of the scenario in time order; robots that join later leave the world first.
+  void setup_faults() {
+    for (const scenario::Fault& f : sc.faults) {
+      ScheduledFault s;
+      s.fault = f;
+      s.tick = static_cast<long long>(std::ceil(f.at / sc.dt.control - 1e-9));
+      s.robot = robot_index(f.robot);
+      s.successor = f.successor.empty() ? -1 : robot_index(f.successor);
+      if (s.robot < 0) continue;  // validated: cannot happen
+      faults.push_back(s);
+    }
+    std::stable_sort(
+        faults.begin(), faults.end(),
+        [](const ScheduledFault& a, const ScheduledFault& b) { return a.tick < b.tick; });
+    for (const ScheduledFault& s : faults) {
+      if (s.fault.kind == scenario::FaultKind::join) leave_world(s.robot);
+    }
+  }
+
+  /// The polygon in force for group g: n followers, spacing L (paper eq. 13).
+  void reform(std::size_t g) {
+    Group& group = fleet.groups[g];
+    group.target_radius_m = formation::target_radius(
+        sc.formation.spacing, std::max<int>(2, static_cast<int>(group.followers.size())));
+    recorder->set_target_radius(g, group.target_radius_m);
+  }
+
+  void leave_group(int i) {
+    RobotRuntime& r = fleet.robots[i];
+    if (r.group < 0) return;
+    auto& followers = fleet.groups[r.group].followers;
+    const auto it = std::find(followers.begin(), followers.end(), i);
+    if (it == followers.end()) return;
+    followers.erase(it);
+    reform(static_cast<std::size_t>(r.group));
+  }
+
+  void halt(int i) {
+    RobotRuntime& r = fleet.robots[i];
+    r.halted = true;
+    r.halt_state = r.state;
+    r.halt_state.v = r.halt_state.omega = 0.0;
+    r.state = r.halt_state;
+    r.torques = Vec2::Zero();
+    r.velocity_command = Vec2::Zero();
+    leave_group(i);
+  }
+
+  /// Removed, or not joined yet: no body, no neighbour, no contact; its last pose is kept.
+  void leave_world(int i) {
+    halt(i);
+    fleet.robots[i].active = false;
+    body_radii[i] = 0.0;
+    pair_repulsive[i] = 0;
+  }
+
+  void join(int i) {
+    RobotRuntime& r = fleet.robots[i];
+    r.active = true;
+    r.halted = false;
+    body_radii[i] = r.params.body_radius;
+    pair_repulsive[i] = 1;
+    auto& followers = fleet.groups[r.group].followers;
+    followers.insert(std::upper_bound(followers.begin(), followers.end(), i), i);
+    reform(static_cast<std::size_t>(r.group));
+  }
+
+  /// A follower takes over its fallen leader's path; the others re-form around it.
+  void promote(int successor, int old_leader) {
+    RobotRuntime& s = fleet.robots[successor];
+    const RobotRuntime& old = fleet.robots[old_leader];
+    leave_group(successor);
+    Group& group = fleet.groups[s.group];
+    group.leader = successor;
+    s.role = Role::leader;
+    pair_repulsive[successor] = 0;
+    if (old.path) {
+      // The same path, shifted so that it passes through the successor's control point now:
+      // the successor drives parallel to the route and never through the fallen leader.
+      const Vec2 offset = s.control_point() - old.reference.point;
+      reference::PathConfig shifted = old.path->config();
+      for (Vec2& w : shifted.waypoints) w += offset;
+      shifted.center += offset;
+      s.path.emplace(shifted);
+    }
+    reform(static_cast<std::size_t>(s.group));
+  }
+
+  /// Faults due at this tick, in time order (serial: they change the groups).
+  void apply_faults(double t_s) {
+    while (next_fault < faults.size() && faults[next_fault].tick <= tick) {
+      const ScheduledFault& f = faults[next_fault++];
+      const bool leader = fleet.robots[f.robot].role == Role::leader ||
+                          fleet.robots[f.robot].role == Role::virtual_leader;
+      switch (f.fault.kind) {
+        case scenario::FaultKind::stop:
+          halt(f.robot);
+          break;
+        case scenario::FaultKind::remove:
+          leave_world(f.robot);
+          break;
+        case scenario::FaultKind::join:
+          join(f.robot);
+          break;
+      }
+      if (leader && f.successor >= 0) promote(f.successor, f.robot);
+      recorder->add_fault(t_s, f.fault);
+      ++version;
+    }
+  }
 
   void diverge(double t_s, const RobotRuntime& r, const char* what) {
     status = Status::diverged;
@@ -258,12 +400,14 @@ struct Simulation::Impl {
 
   /// Sense + estimate + reference + track + actuate at time t. False if the run must stop.
   bool control_stage(double t_s) {
+    if (next_fault < faults.size()) apply_faults(t_s);
     // Per robot: the estimate of every robot that knows its own pose (the SLAM leader's comes
     // from its filter), the virtual leaders' and path references, the points the field reads.
     for_ranges(fleet.robots.size(), grain_or(kPrepareGrain),
                [&](std::size_t begin, std::size_t end) {
                  for (std::size_t i = begin; i < end; ++i) {
                    RobotRuntime& r = fleet.robots[i];
+                   if (r.halted) r.state = r.halt_state;  // halts where it is
                    if (static_cast<int>(i) != slam.leader) r.estimate = r.state;
                    if (r.role == Role::virtual_leader) {
                      update_virtual_leader(r, t_s);
@@ -290,6 +434,12 @@ struct Simulation::Impl {
               model::control_point_velocity(leader.estimate, leader.params.lookahead);
         }
         field.true_centre = control_points[fleet.groups[g].leader];
+        if (!channels.empty()) {  // the followers hear the leader over an imperfect radio
+          channels[g].offer(t_s, field.broadcast_point, field.broadcast_velocity);
+          const formation::LeaderBelief belief = channels[g].belief(t_s);
+          field.broadcast_point = belief.point;
+          field.broadcast_velocity = belief.velocity;
+        }
       }
     }
     // Reference (followers) + track + actuate, every robot on its own.
@@ -298,6 +448,7 @@ struct Simulation::Impl {
                  for (std::size_t i = begin; i < end; ++i) {
                    RobotRuntime& r = fleet.robots[i];
                    failed[i] = 0;
+                   if (r.halted) continue;  // no reference, no torque
                    if (r.role == Role::follower) follower_reference(r, static_cast<int>(i));
                    if (r.has_body()) failed[i] = track_and_actuate(r, t_s) ? 0 : 1;
                  }
@@ -512,7 +663,12 @@ struct Simulation::Impl {
     if (slam.leader < 0) return;
     RobotRuntime& r = fleet.robots[slam.leader];
     slam.filter->predict(slam.last_odometry, sc.dt.control);
-    if (next_tick % slam.ticks_per_scan == 0) scan();
+    // During a sensor outage the filter only predicts: its covariance grows until the landmarks
+    // are seen again.
+    if (next_tick % slam.ticks_per_scan == 0 &&
+        !slam.config.sensor.in_outage(next_tick * sc.dt.control)) {
+      scan();
+    }
     const Vec3 pose = slam.filter->pose();
     r.estimate = model::RobotState{pose.x(), pose.y(), pose.z(), slam.last_odometry.v,
                                    slam.last_odometry.omega};
@@ -650,6 +806,10 @@ const std::vector<RobotView>& Simulation::robots() const {
                    const RobotRuntime& r = s.fleet.robots[i];
                    RobotView& v = s.views[i];
                    v.controller = r.has_body() ? r.controller_name : "none";
+                   v.role = r.role;  // a successor becomes a leader
+                   v.body_radius_m = r.body_radius_m();
+                   v.halted = r.halted;
+                   v.in_world = r.active;
                    v.state = r.state;
                    v.control_point = r.control_point();
                    v.desired_point = r.reference.point;

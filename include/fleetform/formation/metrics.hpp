@@ -63,6 +63,10 @@ class FormationTracker {
   double radius_error_rms_m() const;
   /// RMS over every tick of the run.
   double radius_error_rms_whole_run_m() const;
+  /// The polygon changes (a robot failed or joined): later ticks are measured against the new
+  /// radius, and the in-formation stretch starts afresh. @pre target_radius_m > 0.
+  void set_target_radius(double target_radius_m);
+  double target_radius_m() const { return measure_.target_radius_m; }
   /// Values at the last tick (0 before any tick).
   const FormationSample& last() const { return last_; }
   std::size_t ticks() const { return ticks_; }

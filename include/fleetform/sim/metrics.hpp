@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "fleetform/slam/slam_config.hpp"
 
@@ -61,6 +62,17 @@ struct SafetyMetrics {
   std::optional<double> min_obstacle_clearance_m;
 };
 
+/// One fault and the formation's recovery from it.
+struct FaultMetrics {
+  std::string robot;
+  double at_s = 0.0;      // when it took effect (the first control tick at or after `at`)
+  std::string kind;       // stop | remove | join
+  std::string successor;  // leader faults with a successor
+  /// Time from the fault until "in formation" (5 % rule, against the polygon in force) held again
+  /// and kept holding until the next fault or the end; empty if it never did.
+  std::optional<double> reformation_time_s;
+};
+
 struct Metrics {
   std::string scenario;
   std::uint64_t seed = 0;
@@ -70,6 +82,8 @@ struct Metrics {
   TrackingMetrics tracking;
   std::optional<SlamMetrics> slam;  // only with a SLAM leader
   ControlMetrics control;
+  bool has_faults = false;  // the scenario has faults: metrics.json then lists them
+  std::vector<FaultMetrics> faults;
   SafetyMetrics safety;
   bool diverged = false;
   std::string divergence;  // the message, when diverged

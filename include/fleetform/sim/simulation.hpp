@@ -60,7 +60,9 @@ struct RobotView {
   Role role = Role::robot;
   int group = -1;                     // index of its formation (leader and followers); -1 for none
   std::string controller;             // dynamic controller type; "none" for a virtual leader
-  double body_radius_m = 0.0;         // 0 for a virtual leader
+  double body_radius_m = 0.0;         // 0 for a virtual leader (and a robot not in the world)
+  bool halted = false;                // stopped or removed by a fault (scenario key `faults`)
+  bool in_world = true;               // false once removed, or before it joins
   double lookahead_m = 0.0;           // d of the control point
   model::RobotState state;            // truth: axle-centre pose (x, y, theta) and v, omega
   Vec2 control_point = Vec2::Zero();  // P of the true state

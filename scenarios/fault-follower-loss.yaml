@@ -1,0 +1,25 @@
+name: fault-follower-loss
+description: "A pentagon loses one follower at 40 s (it stops and stays an obstacle) and another at 70 s (removed): the rest re-form with the same spacing"
+duration: 100.0
+seed: 1
+dt: {physics: 0.001, control: 0.01, log: 0.05}
+robot:
+  friction: {viscous: 2.0, coulomb: 1.0}
+  disturbance: {amplitude: 1.0, frequency: 0.5}
+control:
+  kinematic: {type: lookahead, kp: 1.0}
+  dynamic: {type: nn_velocity}
+leader:
+  type: robot
+  start: [1.2, 2.0, 0.0]
+  path: {type: waypoints, waypoints: [[2.0, 2.0], [14.0, 2.0], [14.0, 10.0], [24.0, 10.0]], speed: 0.3, corner_radius: 2.0}
+followers:
+  - start: [-1.0, 0.4, 0.0]
+  - start: [-1.0, 3.6, 0.0]
+  - start: [-2.4, 1.2, 0.0]
+  - start: [-2.4, 2.8, 0.0]
+  - start: [-3.8, 2.0, 0.0]
+formation: {spacing: 2.1, sensing_range: 4.0, attraction_gain: 4.0, repulsion_gain: 4.0}
+faults:
+  - {robot: follower3, at: 40.0, kind: stop}
+  - {robot: follower5, at: 70.0, kind: remove}
