@@ -147,6 +147,7 @@ struct RunArgs {
   std::optional<double> duration;
   bool quiet = false;
   bool no_figures = false;
+  int threads = 0;  // sim::RunOptions::threads: 0 = every core, 1 = serial
 };
 
 int command_list(bool studies) {
@@ -294,6 +295,7 @@ int command_run(const RunArgs& args) {
 
   sim::RunOptions options;
   options.output_dir = dir;
+  options.threads = args.threads;
   fleetform::cli::ProgressBar progress(!args.quiet && isatty(2));
   options.observers.push_back(&progress);
   options.stop = &g_stop;
@@ -384,6 +386,8 @@ int main(int argc, char** argv) {
   run->add_option("--duration", run_args.duration, "Override the scenario's duration (s)");
   run->add_flag("-q,--quiet", run_args.quiet, "No progress bar and no summary");
   run->add_flag("--no-figures", run_args.no_figures, "Skip plots/ and replay.html");
+  run->add_option("--threads", run_args.threads, "Threads per tick (0, the default: every core)")
+      ->check(CLI::Range(0, 65536));
 
   fleetform::cli::SweepArgs sweep_args;
   CLI::App* sweep = app.add_subcommand(
