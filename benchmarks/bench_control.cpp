@@ -160,7 +160,7 @@ void BM_PlantRk4StepSharedTrig(benchmark::State& bench) {
 BENCHMARK(BM_PlantRk4StepSharedTrig);
 
 /// model::kPlantLanes robots stepped together (plant_batch.hpp), 10 sub-steps per call; items =
-/// robot RK4 steps. Argument: 0 = the CPU's widest kernel, 1 = SSE2.
+/// robot RK4 steps. Argument: 0 = the CPU's widest kernel, 1 = SSE2, 2 = AVX2, 3 = AVX-512F.
 void BM_PlantBatchRk4Step(benchmark::State& bench) {
   const model::RobotParams plant = plant_params();
   const int substeps = 10;
@@ -175,7 +175,8 @@ void BM_PlantBatchRk4Step(benchmark::State& bench) {
                    model::RobotState{3.0, -0.8, kPi / 2.0 + lane, 0.1, 0.05}, Vec2(0.3, 0.2),
                    trig.data());
   }
-  const char* isa = bench.range(0) ? "sse2" : nullptr;
+  const char* isas[] = {nullptr, "sse2", "avx2", "avx512f"};
+  const char* isa = isas[bench.range(0)];
   for (auto _ : bench) {
     model::rk4_substeps(batch, 0.0, kPhysicsDt, substeps, isa);
     benchmark::DoNotOptimize(batch);
@@ -183,6 +184,6 @@ void BM_PlantBatchRk4Step(benchmark::State& bench) {
   bench.SetItemsProcessed(bench.iterations() * model::kPlantLanes * substeps);
   bench.SetLabel(isa ? isa : model::plant_batch_isa());
 }
-BENCHMARK(BM_PlantBatchRk4Step)->Arg(0)->Arg(1);
+BENCHMARK(BM_PlantBatchRk4Step)->DenseRange(0, 3);
 
 }  // namespace

@@ -5,12 +5,16 @@
 //   BM_Fleet/followers:F/control_us:C/physics_us:P/threads:T/batched:B/csv:W
 //     T threads (SimulationOptions::threads), B = 1: the batched plant, W = 1: the run folder is
 //     written (robots.csv every log tick, 0.1 s) into a scratch folder, W = 0: in memory.
-// cpu_util is the process's CPU time over the wall time (2 = both cores busy all along).
+// Only run() is timed (building the fleet, about 15 us per robot, is not). cpu_util is the
+// process's CPU time over that wall time: 2 = both cores busy all along; below the thread count
+// when other processes had the cores.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include "fleetform/scenario/scenario.hpp"
@@ -39,19 +43,42 @@ double process_cpu_s() {
   return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
-/// One run: the engine alone (nothing touches the disk), or with the run folder writer attached.
-fsim::Metrics simulate(const fs::Scenario& sc, const fsim::SimulationOptions& options,
-                       bool write_folder) {
-  fsim::Simulation simulation(sc, options);
-  if (!write_folder) {
-    simulation.run();
-    return simulation.metrics();
+/// Wall and process CPU seconds of the timed parts of a benchmark.
+struct Clock {
+  double wall_s = 0.0, cpu_s = 0.0;
+  std::chrono::steady_clock::time_point wall0;
+  double cpu0 = 0.0;
+  void start() {
+    wall0 = std::chrono::steady_clock::now();
+    cpu0 = process_cpu_s();
   }
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "fleetform-bench-sim";
-  fsim::RunFolderWriter writer(dir);
-  simulation.add_observer(writer);
-  simulation.run();
-  return simulation.metrics();
+  void stop() {
+    wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    cpu_s += process_cpu_s() - cpu0;
+  }
+};
+
+/// One run: the engine alone (nothing touches the disk), or with the run folder writer attached
+/// (its files written, fsync'ed and moved into place at the end, as by `fleetform run`).
+void simulate(benchmark::State& state, Clock& clock, const fs::Scenario& sc,
+              const fsim::SimulationOptions& options, bool write_folder) {
+  state.PauseTiming();
+  auto simulation = std::make_unique<fsim::Simulation>(sc, options);
+  std::unique_ptr<fsim::RunFolderWriter> writer;
+  if (write_folder) {
+    writer = std::make_unique<fsim::RunFolderWriter>(std::filesystem::temp_directory_path() /
+                                                     "fleetform-bench-sim");
+    simulation->add_observer(*writer);
+  }
+  clock.start();
+  state.ResumeTiming();
+  simulation->run();
+  state.PauseTiming();
+  clock.stop();
+  benchmark::DoNotOptimize(simulation->metrics());
+  simulation.reset();
+  writer.reset();
+  state.ResumeTiming();
 }
 
 void BM_Fleet(benchmark::State& state) {
@@ -69,17 +96,14 @@ void BM_Fleet(benchmark::State& state) {
   sc.duration =
       std::clamp(std::round(robot_ticks * control_s / followers * 10.0) / 10.0, 0.2, 10.0);
   const int robots = followers + sc.squads.count;
-  const double cpu0 = process_cpu_s();
-  const auto wall0 = std::chrono::steady_clock::now();
-  for (auto _ : state) benchmark::DoNotOptimize(simulate(sc, options, write_folder));
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  Clock clock;
+  for (auto _ : state) simulate(state, clock, sc, options, write_folder);
   const double sim_seconds = sc.duration * static_cast<double>(state.iterations());
   state.counters["robots"] = robots;
   state.counters["robot_s_per_wall_s"] =
       benchmark::Counter(robots * sim_seconds, benchmark::Counter::kIsRate);
   state.counters["realtime_factor"] = benchmark::Counter(sim_seconds, benchmark::Counter::kIsRate);
-  state.counters["cpu_util"] = (process_cpu_s() - cpu0) / wall;
+  state.counters["cpu_util"] = clock.cpu_s / clock.wall_s;
 }
 
 /// followers x {10 ms / 1 ms, 1 ms / 1 ms} x threads {1, 2} x plant {scalar, batched} x csv.
@@ -102,7 +126,8 @@ void BM_PaperFig6(benchmark::State& state) {
   sc.output = {false, false, false};
   fsim::SimulationOptions options;
   options.threads = static_cast<int>(state.range(0));
-  for (auto _ : state) benchmark::DoNotOptimize(simulate(sc, options, false));
+  Clock clock;
+  for (auto _ : state) simulate(state, clock, sc, options, false);
   state.counters["realtime_factor"] =
       benchmark::Counter(sc.duration * state.iterations(), benchmark::Counter::kIsRate);
 }

@@ -124,6 +124,13 @@ constexpr double kLn2Part2 = 0x1.a39ef35793c76p-33;
 
 FLEETFORM_INLINE vd tanh_v(const vd& x) {
   const vd a = abs_v(x);
+  const vd sign = as_double(as_bits(x) & kSignBit);
+  // Friction of a moving robot: |v| / smoothing is mostly far beyond 22, every lane 1 (and NaN
+  // fails the test, so it still goes through the formula).
+  const auto saturated = a >= splat(22.0);
+  bool all_saturated = true;
+  for (int i = 0; i < kPlantLanes; ++i) all_saturated = all_saturated && saturated[i] != 0;
+  if (all_saturated) return as_double(as_bits(splat(1.0)) | as_bits(sign));
   const vd y = a + a;
   const vd shifted = y * splat(kInvLn2) + splat(kRoundMagic);
   const vd k = shifted - splat(kRoundMagic);
@@ -148,8 +155,8 @@ FLEETFORM_INLINE vd tanh_v(const vd& x) {
   const vd two_k = as_double((k_bits + 1023u) << 52);
   const vd e = two_k * expm1_r + (two_k - splat(1.0));
   const vd t = e / (e + splat(2.0));
-  const vd magnitude = a >= splat(22.0) ? splat(1.0) : t;
-  return as_double(as_bits(magnitude) | (as_bits(x) & kSignBit));
+  const vd magnitude = saturated ? splat(1.0) : t;
+  return as_double(as_bits(magnitude) | as_bits(sign));
 }
 
 // ---- the RK4 kernel ------------------------------------------------------------------------
