@@ -201,6 +201,8 @@ py::dict view_dict(const sim::RobotView& r) {
   d["group"] = r.group;
   d["controller"] = r.controller;
   d["body_radius_m"] = r.body_radius_m;
+  d["halted"] = r.halted;
+  d["in_world"] = r.in_world;
   d["lookahead_m"] = r.lookahead_m;
   d["state"] = py::make_tuple(r.state.x, r.state.y, r.state.theta, r.state.v, r.state.omega);
   d["control_point"] = py::make_tuple(r.control_point.x(), r.control_point.y());
@@ -453,7 +455,9 @@ struct RunResult {
   py::object output_dir;
 };
 
-RunResult run(py::handle scenario, py::object output_dir, py::object duration, py::object seed) {
+RunResult run(py::handle scenario, py::object output_dir, py::object duration, py::object seed,
+              int threads) {
+  if (threads < 0) throw py::value_error("run: threads must be >= 0 (0: every core, 1: serial)");
   fs::ScenarioDocument doc = as_document(scenario);
   if (!duration.is_none()) doc.set("duration", to_yaml_text(py::float_(duration)));
   if (!seed.is_none()) doc.set("seed", to_yaml_text(py::int_(seed)));
@@ -471,6 +475,7 @@ RunResult run(py::handle scenario, py::object output_dir, py::object duration, p
     options.output_dir = fspath(output_dir);
     options.observers = {&recorder, &watch};
     options.stop = &stop;
+    options.threads = threads;
     sim::RunResult r;
     {
       py::gil_scoped_release release;
@@ -482,7 +487,9 @@ RunResult run(py::handle scenario, py::object output_dir, py::object duration, p
     metrics_json = sim::to_json(r.metrics);
     result.output_dir = py::str(options.output_dir.string());
   } else {
-    sim::Simulation simulation(resolved);
+    sim::SimulationOptions sim_options;
+    sim_options.threads = threads;
+    sim::Simulation simulation(resolved, sim_options);
     session->simulation = &simulation;
     simulation.add_observer(recorder);
     simulation.add_observer(watch);
@@ -630,7 +637,8 @@ traceback; ``stop_reason`` holds the traceback text.
            [](const PySimulation& s) {
              return s.per_robot([](const sim::RobotView& r) -> py::object { return view_dict(r); });
            },
-           "Every robot's full view as a list of dicts (name, role, group, controller, state, "
+           "Every robot's full view as a list of dicts (name, role, group, controller, halted, "
+           "in_world, state, "
            "control_point, desired_point, desired_velocity, torques, weight_norms, estimate, "
            "estimate_covariance, body_radius_m, lookahead_m).")
       .def("slam_map", &PySimulation::slam_map,
@@ -708,13 +716,15 @@ virtual leader or an unknown kind, IndexError for an index out of range.)doc")
       });
 
   m.def("run", &run, py::arg("scenario"), py::arg("output_dir") = py::none(), py::kw_only(),
-        py::arg("duration") = py::none(), py::arg("seed") = py::none(),
+        py::arg("duration") = py::none(), py::arg("seed") = py::none(), py::arg("threads") = 0,
         R"doc(Runs a scenario to its end and returns a :class:`RunResult`.
 
 ``scenario`` is a :class:`Scenario`, a built-in name or a path; ``duration`` (s) and ``seed``
-override the scenario's. Every log tick is collected in memory (``result.robots``, ...). With
+override the scenario's; ``threads`` steps the robots on that many threads (0: every core, 1:
+serial; the results are the same for every value). Every log tick is collected in memory (``result.robots``, ...). With
 ``output_dir`` the run folder of ``fleetform run`` (scenario.yaml, robots.csv, metrics.json, ...;
-no figures) is written there too. The GIL is released while it runs; Ctrl-C stops it at the next
+no figures) is written there too. ``robots`` holds every log tick, whatever the scenario's
+``output.robots_every``. The GIL is released while it runs; Ctrl-C stops it at the next
 log tick and raises KeyboardInterrupt.)doc");
 }
 

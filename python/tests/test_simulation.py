@@ -122,6 +122,15 @@ def test_run_result():
     assert a == b
 
 
+def test_threads_do_not_change_a_run(tmp_path):
+    a = ff.run("paper-fig5a", duration=1.0, threads=1)
+    b = ff.run("paper-fig5a", tmp_path / "run", duration=1.0, threads=2)
+    for key in a.robots:
+        assert np.array_equal(a.robots[key], b.robots[key]), key
+    with pytest.raises(ValueError):
+        ff.run("paper-fig5a", threads=-1)
+
+
 def test_seed_override_changes_the_run():
     a = ff.run("paper-fig5b", duration=1.0, seed=1)
     b = ff.run("paper-fig5b", duration=1.0, seed=2)
