@@ -36,6 +36,11 @@ foreach(area common model reference control formation slam scenario)
   file(GLOB_RECURSE area_sources CONFIGURE_DEPENDS ${FLEETFORM_ROOT}/src/${area}/*.cpp)
   list(APPEND library_sources ${area_sources})
 endforeach()
+# Sources that only the simulation uses (SLAM filter and sensors, formation fields and metrics,
+# the batched plant): not linked into any target, so not compiled (a quarter of the build time).
+# Should a reader come to need one, the link fails and names it.
+list(FILTER library_sources EXCLUDE REGEX
+     "/src/(slam/(chi2|ekf_slam|map_match|models|sensors)|formation/(fields|metrics|neighbor_grid)|model/plant_batch)\\.cpp$")
 list(APPEND library_sources ${FLEETFORM_ROOT}/src/study/study_file.cpp
                             ${FLEETFORM_ROOT}/src/study/plan.cpp
                             ${FLEETFORM_ROOT}/src/study/builtin.cpp)
