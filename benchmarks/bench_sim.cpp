@@ -3,8 +3,9 @@
 // search), reported as robot-seconds simulated per wall-second and as the real-time factor.
 //
 //   BM_Fleet/followers:F/control_us:C/physics_us:P/threads:T/batched:B/csv:W
-//     T threads (SimulationOptions::threads), B = 1: the batched plant, W = 1: the run folder is
-//     written (robots.csv every log tick, 0.1 s) into a scratch folder, W = 0: in memory.
+//     T threads (SimulationOptions::threads), B = 1: the batched plant, W = 0: in memory,
+//     W >= 1: the run folder is written into a scratch folder with robots.csv at every W-th log
+//     tick (output.robots_every = W; log every 0.1 s).
 // Only run() is timed (building the fleet, about 15 us per robot, is not). cpu_util is the
 // process's CPU time over that wall time: 2 = both cores busy all along; below the thread count
 // when other processes had the cores.
@@ -13,6 +14,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -91,6 +93,7 @@ void BM_Fleet(benchmark::State& state) {
   const bool write_folder = state.range(5) != 0;
   fs::Scenario sc = fleet(followers, control_s, physics_s);
   sc.output.robots_csv = write_folder;
+  sc.output.robots_every = static_cast<int>(std::max<std::int64_t>(1, state.range(5)));
   // About a second of wall time per run on one core (1 ms control: one sub-step per tick).
   const double robot_ticks = physics_s < control_s ? 4e5 : 1.5e6;
   sc.duration =
@@ -106,9 +109,17 @@ void BM_Fleet(benchmark::State& state) {
   state.counters["cpu_util"] = clock.cpu_s / clock.wall_s;
 }
 
-/// followers x {10 ms / 1 ms, 1 ms / 1 ms} x threads {1, 2} x plant {scalar, batched} x csv.
+/// followers x {10 ms / 1 ms, 1 ms / 1 ms} x threads {1, 2} x plant {scalar, batched} x csv
+/// {none, every log tick}; and robots.csv every 10th log tick for the large fleets.
 void fleet_arguments(benchmark::internal::Benchmark* b) {
   b->ArgNames({"followers", "control_us", "physics_us", "threads", "batched", "csv"});
+  for (int batched : {0, 1}) {
+    for (int threads : {1, 2}) {
+      for (int followers : {1000, 10000}) {
+        b->Args({followers, 10000, 1000, threads, batched, 10});
+      }
+    }
+  }
   for (int csv : {0, 1}) {
     for (int batched : {0, 1}) {
       for (int threads : {1, 2}) {
