@@ -147,7 +147,8 @@ struct RunArgs {
   std::optional<double> duration;
   bool quiet = false;
   bool no_figures = false;
-  int threads = 0;  // sim::RunOptions::threads: 0 = every core, 1 = serial
+  int threads = 0;                // sim::SimulationOptions::threads: 0 = every core, 1 = serial
+  std::string plant = "batched";  // sim::SimulationOptions::batched_plant: batched | scalar
 };
 
 int command_list(bool studies) {
@@ -295,7 +296,8 @@ int command_run(const RunArgs& args) {
 
   sim::RunOptions options;
   options.output_dir = dir;
-  options.threads = args.threads;
+  options.simulation.threads = args.threads;
+  options.simulation.batched_plant = args.plant == "batched";
   fleetform::cli::ProgressBar progress(!args.quiet && isatty(2));
   options.observers.push_back(&progress);
   options.stop = &g_stop;
@@ -388,6 +390,9 @@ int main(int argc, char** argv) {
   run->add_flag("--no-figures", run_args.no_figures, "Skip plots/ and replay.html");
   run->add_option("--threads", run_args.threads, "Threads per tick (0, the default: every core)")
       ->check(CLI::Range(0, 65536));
+  run->add_option("--plant", run_args.plant,
+                  "Plant kernel: batched (default, 8 robots at once) or scalar (the reference)")
+      ->check(CLI::IsMember({"batched", "scalar"}));
 
   fleetform::cli::SweepArgs sweep_args;
   CLI::App* sweep = app.add_subcommand(

@@ -475,7 +475,7 @@ RunResult run(py::handle scenario, py::object output_dir, py::object duration, p
     options.output_dir = fspath(output_dir);
     options.observers = {&recorder, &watch};
     options.stop = &stop;
-    options.threads = threads;
+    options.simulation.threads = threads;
     sim::RunResult r;
     {
       py::gil_scoped_release release;
@@ -544,11 +544,12 @@ traceback; ``stop_reason`` holds the traceback text.
 )doc");
   cls.def(py::init<py::handle, bool, py::object, int, bool, int>(), py::arg("scenario"),
           py::kw_only(), py::arg("record") = false, py::arg("output_dir") = py::none(),
-          py::arg("threads") = 0, py::arg("batched_plant") = false, py::arg("grain") = 0,
+          py::arg("threads") = 0, py::arg("batched_plant") = true, py::arg("grain") = 0,
           "Builds the fleet of ``scenario`` (a Scenario, a built-in name or a path). "
           "``threads``, ``batched_plant`` and ``grain`` are the C++ SimulationOptions: threads "
           "that step the robots within a tick (0: one per core, 1: serial; the outputs are the "
-          "same for every value), the vectorised plant (outputs differ in the last digits), "
+          "same for every value), the vectorised plant (the default; False: the scalar reference, "
+          "whose outputs differ in the last digits), "
           "robots per parallel task (0: chosen per stage). Raises ValueError for negative "
           "threads or grain.")
       .def("step", &PySimulation::step,

@@ -5,7 +5,7 @@
 namespace fleetform::sim {
 
 RunResult run_scenario(const scenario::Scenario& scenario, const RunOptions& options) {
-  Simulation simulation(scenario, {.threads = options.threads});
+  Simulation simulation(scenario, options.simulation);
   RunFolderWriter writer(options.output_dir, RunFolderWriter::Commit::by_caller);
   simulation.add_observer(writer);
   for (Observer* o : options.observers) simulation.add_observer(*o);

@@ -28,9 +28,11 @@ struct TestRun {
   nlohmann::ordered_json metrics;  // parsed from the metrics.json file the run wrote
 };
 
-inline TestRun run_quiet(const scenario::Scenario& sc, const std::filesystem::path& dir) {
+inline TestRun run_quiet(const scenario::Scenario& sc, const std::filesystem::path& dir,
+                         const sim::SimulationOptions& simulation = {}) {
   sim::RunOptions options;
   options.output_dir = dir;
+  options.simulation = simulation;
   TestRun run;
   run.result = sim::run_scenario(sc, options);
   run.diverged = run.result.diverged();

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -287,36 +288,40 @@ TEST(Library, SameScenarioTwiceGivesTheSameMetrics) {
   EXPECT_EQ(fsim::to_json(ma), fsim::to_json(mb));
 }
 
-// The run folder of every built-in is byte for byte what the program wrote before the engine
-// became a library (scenario.yaml aside: it now lists only the chosen controller's keys).
-TEST(Library, RunFoldersMatchTheRecordedOutputsOfEveryBuiltIn) {
-  std::ifstream golden(std::filesystem::path(FLEETFORM_SOURCE_DIR) /
-                       "tests/sim/golden_outputs.txt");
-  ASSERT_TRUE(golden);
-  std::map<std::string, std::map<std::string, std::pair<std::size_t, std::string>>> expected;
+using GoldenFiles =
+    std::map<std::string, std::map<std::string, std::pair<std::size_t, std::string>>>;
+
+GoldenFiles read_golden(const std::string& file) {
+  std::ifstream golden(std::filesystem::path(FLEETFORM_SOURCE_DIR) / "tests/sim" / file);
+  EXPECT_TRUE(golden) << file;
+  GoldenFiles expected;
   std::string line;
   while (std::getline(golden, line)) {
     if (line.empty() || line[0] == '#') continue;
     std::istringstream in(line);
-    std::string scenario, file, hash;
+    std::string scenario, name, hash;
     std::size_t size = 0;
-    in >> scenario >> file >> size >> hash;
-    expected[scenario][file] = {size, hash};
+    in >> scenario >> name >> size >> hash;
+    expected[scenario][name] = {size, hash};
   }
-  // Every recorded scenario is still built in (scenarios added since have no recording).
-  ASSERT_EQ(expected.size(), 13u);
+  return expected;
+}
+
+/// Size and FNV-1a of every file of the run folders of the recorded built-ins (5 s; fleet-1000:
+/// 1 s), metrics.json without its wall_time_s line; scenario.yaml aside.
+GoldenFiles record_builtins(const GoldenFiles& names, bool batched_plant) {
+  GoldenFiles got;
   for (const fs::BuiltinScenario& b : fs::builtin_scenarios()) {
-    if (!expected.count(b.name)) continue;
-    SCOPED_TRACE(b.name);
+    if (!names.count(b.name)) continue;
     fs::Scenario sc = builtin(b.name);
     sc.duration = b.name == "fleet-1000" ? 1.0 : 5.0;
-    const auto dir = ft::fresh_dir("golden-" + b.name);
-    ft::run_quiet(sc, dir);
-    std::size_t files = 0;
+    const auto dir = ft::fresh_dir((batched_plant ? "golden-batched-" : "golden-scalar-") + b.name);
+    fsim::SimulationOptions options;
+    options.batched_plant = batched_plant;
+    ft::run_quiet(sc, dir, options);
     for (const auto& entry : std::filesystem::directory_iterator(dir)) {
       const std::string name = entry.path().filename().string();
       if (name == "scenario.yaml") continue;
-      ++files;
       std::string bytes = ft::read_file(entry.path());
       if (name == "metrics.json") {
         std::istringstream in(bytes);
@@ -326,14 +331,55 @@ TEST(Library, RunFoldersMatchTheRecordedOutputsOfEveryBuiltIn) {
         }
         bytes = kept;
       }
-      ASSERT_TRUE(expected[b.name].count(name)) << name << " is new";
       char hex[17];
       std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a(bytes)));
-      EXPECT_EQ(bytes.size(), expected[b.name][name].first) << name;
-      EXPECT_EQ(std::string(hex), expected[b.name][name].second) << name;
+      got[b.name][name] = {bytes.size(), hex};
     }
-    EXPECT_EQ(files, expected[b.name].size());
   }
+  return got;
+}
+
+void expect_same_files(const GoldenFiles& expected, const GoldenFiles& got) {
+  for (const auto& [scenario, files] : expected) {
+    SCOPED_TRACE(scenario);
+    ASSERT_TRUE(got.count(scenario)) << "not built in any more";
+    for (const auto& [name, file] : got.at(scenario)) {
+      ASSERT_TRUE(files.count(name)) << name << " is new";
+      EXPECT_EQ(file.first, files.at(name).first) << name;
+      EXPECT_EQ(file.second, files.at(name).second) << name;
+    }
+    EXPECT_EQ(got.at(scenario).size(), files.size());
+  }
+}
+
+// With the scalar plant (the reference), the run folder of every built-in is byte for byte what
+// the program wrote before the engine became a library (scenario.yaml aside: it now lists only
+// the chosen controller's keys; metrics.json since gained its safety block).
+TEST(Library, ScalarPlantRunFoldersMatchTheRecordedOutputsOfEveryBuiltIn) {
+  const GoldenFiles expected = read_golden("golden_outputs.txt");
+  ASSERT_EQ(expected.size(), 13u);  // scenarios added since have no recording
+  expect_same_files(expected, record_builtins(expected, /*batched_plant=*/false));
+}
+
+// The default (batched) plant's run folders, recorded when it became the default: a change to
+// what a default run writes shows up here. FLEETFORM_RECORD_GOLDEN=<file> rewrites the record
+// instead (after a deliberate change; say why in the commit).
+TEST(Library, BatchedPlantRunFoldersMatchTheirRecording) {
+  const GoldenFiles names = read_golden("golden_outputs.txt");
+  const GoldenFiles got = record_builtins(names, /*batched_plant=*/true);
+  if (const char* out = std::getenv("FLEETFORM_RECORD_GOLDEN")) {
+    std::ofstream file(out);
+    file
+        << "# fleetform run NAME --duration D (5 s; fleet-1000: 1 s) with the batched plant: size\n"
+           "# and FNV-1a 64 of every output file (metrics.json without its wall_time_s line).\n";
+    for (const auto& [scenario, files] : got) {
+      for (const auto& [name, f] : files) {
+        file << scenario << ' ' << name << ' ' << f.first << ' ' << f.second << '\n';
+      }
+    }
+    GTEST_SKIP() << "recorded into " << out;
+  }
+  expect_same_files(read_golden("golden_outputs_batched.txt"), got);
 }
 
 }  // namespace

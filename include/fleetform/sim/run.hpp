@@ -25,9 +25,10 @@ struct RunOptions {
   /// them, before they are moved into output_dir (e.g. to draw figures into it). An exception
   /// thrown here propagates and output_dir is left as it was.
   std::function<void(const std::filesystem::path& staging_dir)> before_commit;
-  /// Threads that step the robots (SimulationOptions::threads): 0 = every core, 1 = serial; the
-  /// files are the same for every value. @pre >= 0 (else std::invalid_argument).
-  int threads = 0;
+  /// How the engine computes its ticks (threads, plant kernel): the files are the same for every
+  /// thread count. @pre simulation.threads >= 0 and simulation.grain >= 0 (else
+  /// std::invalid_argument).
+  SimulationOptions simulation;
 };
 
 struct RunResult {

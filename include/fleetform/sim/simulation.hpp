@@ -117,11 +117,13 @@ struct SimulationOptions {
   /// on the stepping thread only; controllers may run on any thread of the arena.
   int threads = 0;
   /// Steps the plants model::kPlantLanes robots at a time with vectorised sin/cos/tanh
-  /// (fleetform/model/plant_batch.hpp): a faster robot step (docs/benchmarks.md), but the plant
-  /// agrees with model::rk4_step only to round-off, so the outputs differ from the default run's in
-  /// the last digits (more where the closed loop amplifies them). Off by default: the default run
-  /// is bit for bit the scalar reference. Its outputs, too, are the same for every thread count.
-  bool batched_plant = false;
+  /// (fleetform/model/plant_batch.hpp): 2-3x faster per robot (docs/benchmarks.md), and the
+  /// default. false steps each robot with model::rk4_step, the scalar reference, which uses the C
+  /// library's sin, cos and expm1: the batched plant agrees with it to round-off (about 1e-15
+  /// relative per step, tested on random states), so the two give outputs that differ in the last
+  /// digits (more where the closed loop amplifies them). Either way the outputs are the same for
+  /// every thread count: a batch is always the same 8 consecutive robots.
+  bool batched_plant = true;
   /// Robots per parallel task, at least: 0 = chosen per stage so that a task costs tens of
   /// microseconds (a fleet of a few robots then runs serially); a small value shares even a few
   /// robots out (the tests use 1). The plants go in blocks of model::kPlantLanes robots whatever
