@@ -1,12 +1,12 @@
 #include "fleetform/io/csv_writer.hpp"
 
 #include <fcntl.h>
-#include <fmt/format.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <stdexcept>
 
 namespace fleetform::io {
 namespace {
@@ -28,52 +28,102 @@ void append_number(std::string& out, double value) {
 }
 }  // namespace
 
+CsvRows& CsvRows::field(double value) {
+  separator();
+  append_number(text_, value);
+  return *this;
+}
+
+CsvRows& CsvRows::field(long long value) {
+  separator();
+  char digits[24];
+  const std::to_chars_result r = std::to_chars(digits, digits + sizeof digits, value);
+  text_.append(digits, r.ptr);
+  return *this;
+}
+
+CsvRows& CsvRows::field(std::string_view text) {
+  separator();
+  text_.append(text);
+  return *this;
+}
+
+void CsvRows::end_row() {
+  text_.push_back('\n');
+  row_started_ = false;
+}
+
+void CsvRows::append(const CsvRows& rows) {
+  if (row_started_) throw std::logic_error("CsvRows::append: a row is started");
+  text_.append(rows.text_);
+}
+
+void CsvRows::clear() {
+  text_.clear();
+  row_started_ = false;
+}
+
+void CsvRows::separator() {
+  if (row_started_) text_.push_back(',');
+  row_started_ = true;
+}
+
 CsvWriter::CsvWriter(const std::filesystem::path& path, std::string_view header) : path_(path) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd_ < 0) throw WriteError(path, errno);
   buffer_.reserve(kFlushBytes + 4096);
-  buffer_.append(header);
-  buffer_.push_back('\n');
+  buffer_.field(header);
+  buffer_.end_row();
 }
 
 CsvWriter::~CsvWriter() {
   if (fd_ < 0) return;
-  if (error_ == 0) (void)write_all(fd_, buffer_.data(), buffer_.size());
+  if (error_ == 0) (void)write_all(fd_, buffer_.text().data(), buffer_.size());
   ::close(fd_);
 }
 
-void CsvWriter::separator() {
-  if (row_started_) buffer_.push_back(',');
-  row_started_ = true;
-}
-
 CsvWriter& CsvWriter::field(double value) {
-  separator();
-  append_number(buffer_, value);
+  buffer_.field(value);
   return *this;
 }
 
 CsvWriter& CsvWriter::field(long long value) {
-  separator();
-  fmt::format_to(std::back_inserter(buffer_), "{}", value);
+  buffer_.field(value);
   return *this;
 }
 
 CsvWriter& CsvWriter::field(std::string_view text) {
-  separator();
-  buffer_.append(text);
+  buffer_.field(text);
   return *this;
 }
 
 void CsvWriter::end_row() {
-  buffer_.push_back('\n');
-  row_started_ = false;
+  buffer_.end_row();
+  flush_if_full();
+}
+
+void CsvWriter::append(const CsvRows& rows) {
+  if (buffer_.row_started()) {
+    throw std::logic_error("CsvWriter::append: a row of " + path_.string() + " is not ended");
+  }
+  // Large blocks go straight to the file (after what is buffered), small ones into the buffer.
+  if (rows.size() >= kFlushBytes) {
+    flush();
+    error_ = write_all(fd_, rows.text().data(), rows.size());
+    if (error_ != 0) throw WriteError(path_, error_);
+    return;
+  }
+  buffer_.append(rows);
+  flush_if_full();
+}
+
+void CsvWriter::flush_if_full() {
   if (buffer_.size() >= kFlushBytes) flush();
 }
 
 void CsvWriter::flush() {
-  if (error_ == 0 && fd_ >= 0 && !buffer_.empty()) {
-    error_ = write_all(fd_, buffer_.data(), buffer_.size());
+  if (error_ == 0 && fd_ >= 0 && buffer_.size() > 0) {
+    error_ = write_all(fd_, buffer_.text().data(), buffer_.size());
     if (error_ == 0) buffer_.clear();
   }
   if (error_ != 0) throw WriteError(path_, error_);
@@ -81,7 +131,7 @@ void CsvWriter::flush() {
 
 void CsvWriter::close() {
   if (fd_ < 0) return;
-  if (error_ == 0) error_ = write_all(fd_, buffer_.data(), buffer_.size());
+  if (error_ == 0) error_ = write_all(fd_, buffer_.text().data(), buffer_.size());
   if (error_ == 0) error_ = sync_fd(fd_);
   if (::close(fd_) != 0 && error_ == 0 && errno != EINTR) error_ = errno;
   fd_ = -1;

@@ -1,6 +1,11 @@
 // The observer that writes a run folder (docs/outputs.md), from the simulation's public views only.
 #include "fleetform/sim/run_folder_writer.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -49,10 +54,18 @@ const std::vector<std::filesystem::path>& run_folder_files() {
   return files;
 }
 
+/// Robots whose robots.csv and nn.csv rows one task formats: the rows of a large fleet are
+/// formatted in chunks on the simulation's threads and appended in robot order (the same bytes
+/// for any thread count); about 1 us per robot, so a chunk is a task of ~0.1 ms.
+constexpr std::size_t kRowChunk = 128;
+
 struct RunFolderWriter::Files {
   std::unique_ptr<io::StagedFolder> staged;
   std::filesystem::path dir;  // the staging folder
   std::unique_ptr<io::CsvWriter> robots, nn, formation, slam;
+  // Per chunk of kRowChunk robots: its rows of the current log tick (kept: no allocation).
+  std::vector<io::CsvRows> robot_rows, nn_rows;
+  std::unique_ptr<tbb::task_arena> arena;  // null when the simulation is serial
   bool finished = false;
 };
 
@@ -96,6 +109,12 @@ void RunFolderWriter::on_start(const Simulation& sim) {
     files_->robots = std::make_unique<io::CsvWriter>(
         dir / "robots.csv", "t,robot,role,x,y,theta,v,omega,px,py,pdx,pdy,tau_r,tau_l");
   }
+  const std::size_t chunks = (robots.size() + kRowChunk - 1) / kRowChunk;
+  files_->robot_rows.resize(chunks);
+  files_->nn_rows.resize(chunks);
+  if (sim.options().threads > 1 && chunks > 1) {
+    files_->arena = std::make_unique<tbb::task_arena>(sim.options().threads);
+  }
   bool any_network = false;
   for (const RobotView& r : robots) any_network = any_network || r.weight_norms.has_value();
   if (any_network) {
@@ -125,20 +144,46 @@ void RunFolderWriter::on_log(const Simulation& sim) {
   const int every = sim.scenario().output.robots_every;
   const bool robots_row =
       every <= 1 || static_cast<long long>(t / sim.scenario().dt.log + 0.5) % every == 0;
-  for (std::size_t i = 0; i < robots.size(); ++i) {
-    const RobotView& r = robots[i];
-    if (io::CsvWriter* csv = robots_row ? files_->robots.get() : nullptr) {
-      csv->field(t).field(static_cast<int>(i)).field(to_string(r.role));
-      csv->field(r.state.x).field(r.state.y).field(r.state.theta);
-      csv->field(r.state.v).field(r.state.omega).field(r.control_point.x());
-      csv->field(r.control_point.y()).field(r.desired_point.x()).field(r.desired_point.y());
-      csv->field(r.torques.x()).field(r.torques.y());
-      csv->end_row();
+  const bool robot_rows = robots_row && files_->robots;
+  const bool nn_rows = static_cast<bool>(files_->nn);
+  auto format_chunk = [&](std::size_t c) {
+    io::CsvRows& out = files_->robot_rows[c];
+    io::CsvRows& nn = files_->nn_rows[c];
+    out.clear();
+    nn.clear();
+    const std::size_t end = std::min(robots.size(), (c + 1) * kRowChunk);
+    for (std::size_t i = c * kRowChunk; i < end; ++i) {
+      const RobotView& r = robots[i];
+      if (robot_rows) {
+        out.field(t).field(static_cast<int>(i)).field(to_string(r.role));
+        out.field(r.state.x).field(r.state.y).field(r.state.theta);
+        out.field(r.state.v).field(r.state.omega).field(r.control_point.x());
+        out.field(r.control_point.y()).field(r.desired_point.x()).field(r.desired_point.y());
+        out.field(r.torques.x()).field(r.torques.y());
+        out.end_row();
+      }
+      if (nn_rows && r.weight_norms) {
+        nn.field(t).field(static_cast<int>(i)).field(r.weight_norms->w);
+        nn.field(r.weight_norms->v).end_row();
+      }
     }
-    if (files_->nn && r.weight_norms) {
-      files_->nn->field(t).field(static_cast<int>(i)).field(r.weight_norms->w);
-      files_->nn->field(r.weight_norms->v).end_row();
-    }
+  };
+  const std::size_t chunks = files_->robot_rows.size();
+  if (files_->arena && (robot_rows || nn_rows)) {
+    files_->arena->execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1),
+                        [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t c = r.begin(); c < r.end(); ++c) format_chunk(c);
+                        });
+    });
+  } else if (robot_rows || nn_rows) {
+    for (std::size_t c = 0; c < chunks; ++c) format_chunk(c);
+  }
+  for (std::size_t c = 0; c < chunks; ++c) {
+    if (robot_rows) files_->robots->append(files_->robot_rows[c]);
+    if (nn_rows) files_->nn->append(files_->nn_rows[c]);
+  }
+  for (const RobotView& r : robots) {
     if (r.has_estimate) slam_leader = &r;
   }
   if (files_->formation) {

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -105,6 +106,69 @@ TEST(CsvWriter, AFullDiskThrowsFromEndRowOnceTheBufferIsLarge) {
         for (int i = 0; i < 10000; ++i) csv.field(wide).end_row();
       },
       io::WriteError);
+}
+
+TEST(CsvWriter, AppendedRowsAreTheSameBytesAsRowsWrittenFieldByField) {
+  const fsys::path dir = fresh_dir("csv-append");
+  auto row = [](auto& out, int i) {
+    out.field(0.1 * i).field(i).field("r").field(1e-300 * i).field(-1.0 / 3.0);
+    out.end_row();
+  };
+  {
+    io::CsvWriter direct(dir / "direct.csv", "a,b,c,d,e");
+    io::CsvWriter appended(dir / "appended.csv", "a,b,c,d,e");
+    io::CsvRows chunk;
+    for (int i = 0; i < 2000; ++i) {
+      row(direct, i);
+      row(chunk, i);
+      if (i % 300 == 299) {  // chunks of different sizes, the last one short
+        appended.append(chunk);
+        chunk.clear();
+      }
+    }
+    appended.append(chunk);
+    direct.close();
+    appended.close();
+  }
+  const std::string text = read(dir / "direct.csv");
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 2001);
+  EXPECT_EQ(read(dir / "appended.csv"), text);
+}
+
+TEST(CsvWriter, AppendingRowsBeyondTheBufferGoesStraightToTheFile) {
+  const fsys::path file = fresh_dir("csv-append-large") / "a.csv";
+  io::CsvRows big;
+  const std::string wide(1000, 'y');
+  for (int i = 0; i < 3000; ++i) big.field(i).field(wide).end_row();  // 3 MB > the 1 MiB buffer
+  {
+    io::CsvWriter csv(file, "i,w");
+    csv.field(-1).field("first").end_row();
+    csv.append(big);
+    csv.field(-2).field("last").end_row();
+    csv.close();
+  }
+  EXPECT_EQ(read(file), "i,w\n-1,first\n" + std::string(big.text()) + "-2,last\n");
+}
+
+TEST(CsvWriter, AppendInsideAnUnfinishedRowIsALogicError) {
+  const fsys::path file = fresh_dir("csv-append-open") / "a.csv";
+  io::CsvWriter csv(file, "a,b");
+  io::CsvRows rows;
+  rows.field(1).field(2).end_row();
+  csv.field(0);
+  EXPECT_THROW(csv.append(rows), std::logic_error);
+  rows.field(3);
+  io::CsvRows more;
+  EXPECT_THROW(rows.append(more), std::logic_error);
+}
+
+TEST(CsvWriter, AppendToAFullDiskThrows) {
+  if (!fsys::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  io::CsvWriter csv("/dev/full", "a");
+  io::CsvRows big;
+  const std::string wide(1000, 'z');
+  for (int i = 0; i < 2000; ++i) big.field(wide).end_row();
+  EXPECT_THROW(csv.append(big), io::WriteError);
 }
 
 TEST(CsvWriter, CloseReportsAFullDisk) {

@@ -185,6 +185,26 @@ TEST(Threads, SquadFleetGivesTheSameBytesForOneTwoAndThreeThreads) {
   expect_same_for_every_thread_count(squads(50, 0.5), 3);  // odd chunks across blocks
 }
 
+// robots.csv and nn.csv of a fleet of more than one chunk of rows (128 robots) are formatted on
+// the simulation's threads: the files must not depend on how many.
+TEST(Threads, LargeFleetRunFolderIsTheSameForOneTwoAndThreeThreads) {
+  const fs::Scenario sc = squads(50, 0.5);  // 250 robots: two chunks
+  auto folder = [&](int threads) {
+    const auto dir = ft::fresh_dir("threads-squads-" + std::to_string(threads));
+    fsim::Simulation sim(sc, with(threads));
+    fsim::RunFolderWriter writer(dir);
+    sim.add_observer(writer);
+    sim.run();
+    return ft::read_file(dir / "robots.csv") + ft::read_file(dir / "nn.csv") +
+           ft::read_file(dir / "formation.csv");
+  };
+  const std::string one = folder(1);
+  // Every robot at every log tick (t = 0, 0.1, ..., 0.5): 6 x 250 rows and the header.
+  EXPECT_EQ(std::count(one.begin(), one.end(), '\n'), 2 * (1 + 6 * 250) + 1 + 6);
+  EXPECT_EQ(folder(2), one);
+  EXPECT_EQ(folder(3), one);
+}
+
 TEST(Threads, BatchedPlantGivesTheSameBytesForEveryThreadCount) {
   expect_same_for_every_thread_count(squads(50, 1.0), 0, /*batched=*/true);
   fs::Scenario sc = builtin("paper-fig6");  // the SLAM leader's odometry from its lane

@@ -11,6 +11,30 @@
 
 namespace fleetform::io {
 
+/// CSV rows formatted in memory, in the files' format: for formatting parts of a large file on
+/// several threads at once, then appending them in order (CsvWriter::append). The buffer is kept
+/// by clear(): no allocation per row once it has grown.
+class CsvRows {
+ public:
+  CsvRows& field(double value);  // up to 9 significant digits ("%.9g"), "nan" for NaN
+  CsvRows& field(long long value);
+  CsvRows& field(int value) { return field(static_cast<long long>(value)); }
+  CsvRows& field(std::string_view text);
+  void end_row();
+  /// Appends the complete rows of `rows`. @pre no row is started here (else std::logic_error).
+  void append(const CsvRows& rows);
+  bool row_started() const { return row_started_; }
+  void clear();
+  void reserve(std::size_t bytes) { text_.reserve(bytes); }
+  std::string_view text() const { return text_; }
+  std::size_t size() const { return text_.size(); }
+
+ private:
+  void separator();
+  std::string text_;
+  bool row_started_ = false;
+};
+
 class CsvWriter {
  public:
   /// Creates (truncates) the file and buffers the header line.
@@ -29,6 +53,9 @@ class CsvWriter {
   /// Ends the row (and writes the buffer to the file once it holds about 1 MiB).
   /// @throws WriteError when that write fails.
   void end_row();
+  /// Appends complete rows formatted elsewhere. @pre no row is started (else std::logic_error).
+  /// @throws WriteError when writing the buffer fails.
+  void append(const CsvRows& rows);
   /// Writes the buffered rows to the file. @throws WriteError on failure.
   void flush();
   /// flush(), then fsync and close the file. Later calls do nothing.
@@ -37,11 +64,10 @@ class CsvWriter {
   const std::filesystem::path& path() const { return path_; }
 
  private:
-  void separator();
+  void flush_if_full();
   std::filesystem::path path_;
   int fd_ = -1;
-  std::string buffer_;
-  bool row_started_ = false;
+  CsvRows buffer_;
   int error_ = 0;  // errno of the first failed write: later writes fail with it at once
 };
 
