@@ -77,12 +77,27 @@ double query_radius(const FieldContext& ctx, const Vec2& q, const Vec2& axle, do
   return std::max(cfg.sensing_range, own_radius > 0.0 ? reach : 0.0);
 }
 
-void add_contact(FieldTerms& terms, const Vec2& own, const Vec2& other, const Vec2& tie) {
+/// The tie direction (a hash and a sin/cos) matters only when two points coincide, which almost
+/// never happens: the loops over neighbours and obstacles pass it as a function, called only
+/// then (computing it for every pair cost a tenth of the field). Same values as passing it.
+template <class Tie>
+void add_contact(FieldTerms& terms, const Vec2& own, const Vec2& other, const Tie& tie) {
   if (terms.contacts >= kMaxBodyContacts) return;
   const Vec2 d = own - other;
   const double r = d.norm();
   terms.contact_normals[static_cast<std::size_t>(terms.contacts++)] =
-      r < kCoincident_m ? tie : Vec2(d / r);
+      r < kCoincident_m ? tie() : Vec2(d / r);
+}
+
+/// shell_field with a lazy tie (see add_contact).
+template <class Tie>
+Vec2 shell_field_lazy(const Vec2& p, const Vec2& c, double r0, double k, const Tie& tie) {
+  const Vec2 d = p - c;
+  const double r = d.norm();
+  if (r >= r0) return Vec2::Zero();
+  if (r < kCoincident_m) return k * r0 * tie();
+  // Corrected eq. 25: one term, pointing away from c ((p - c) . u > 0).
+  return k * (r0 - r) / r * d;
 }
 
 Vec2 attraction_target_field(const FieldContext& ctx, int self_id, const Vec2& q,
@@ -167,12 +182,7 @@ double shell_potential(const Vec2& p, const Vec2& c, double r0, double k) {
 }
 
 Vec2 shell_field(const Vec2& p, const Vec2& c, double r0, double k, const Vec2& tie) {
-  const Vec2 d = p - c;
-  const double r = d.norm();
-  if (r >= r0) return Vec2::Zero();
-  if (r < kCoincident_m) return k * r0 * tie;
-  // Corrected eq. 25: one term, pointing away from c ((p - c) . u > 0).
-  return k * (r0 - r) / r * d;
+  return shell_field_lazy(p, c, r0, k, [&] { return tie; });
 }
 
 double slot_potential(const Vec2& p, const Vec2& s, double k) {
@@ -232,14 +242,14 @@ FieldTerms follower_field(const FieldContext& ctx, int self_id, const Vec2& q, c
   // and the body disc kept body_margin off it.
   for (std::size_t k = 0; k < ctx.obstacles.size(); ++k) {
     const CircleObstacle& o = ctx.obstacles[k];
-    terms.obstacle += shell_field(q, o.center, o.radius_m + cfg.obstacle_safety_distance,
-                                  cfg.obstacle_repulsion_gain, self_tie(self_id, k + 1));
+    const auto tie = [&] { return self_tie(self_id, k + 1); };
+    terms.obstacle += shell_field_lazy(q, o.center, o.radius_m + cfg.obstacle_safety_distance,
+                                       cfg.obstacle_repulsion_gain, tie);
     if (own_radius > 0.0) {
       const double reach = o.radius_m + own_radius + cfg.body_margin;
       if ((axle - o.center).squaredNorm() < reach * reach) {
-        terms.body +=
-            shell_field(axle, o.center, reach, cfg.body_repulsion_gain, self_tie(self_id, k + 1));
-        add_contact(terms, axle, o.center, self_tie(self_id, k + 1));
+        terms.body += shell_field_lazy(axle, o.center, reach, cfg.body_repulsion_gain, tie);
+        add_contact(terms, axle, o.center, tie);
       }
     }
   }
@@ -249,16 +259,17 @@ FieldTerms follower_field(const FieldContext& ctx, int self_id, const Vec2& q, c
   ctx.grid->for_each_within(q, query_radius(ctx, q, axle, own_radius), [&](int j, const Vec2& pj) {
     if (j == self_id) return;
     const Vec2 n = measurement_noise();  // one measurement of robot j's position
+    const auto tie = [&] { return pair_tie(self_id, j); };
     if (pair_repulsive(ctx, j) && (pj - q).squaredNorm() <= sensing2) {
-      terms.repulsion += shell_field(q, pj + n, spacing, cfg.repulsion_gain, pair_tie(self_id, j));
+      terms.repulsion += shell_field_lazy(q, pj + n, spacing, cfg.repulsion_gain, tie);
     }
     const double rj = body_radius_of(ctx, j);
     if (own_radius > 0.0 && rj > 0.0) {
       const Vec2 aj = ctx.axles[static_cast<std::size_t>(j)] + n;
       const double reach = own_radius + rj + cfg.body_margin;
       if ((axle - aj).squaredNorm() < reach * reach) {
-        terms.body += shell_field(axle, aj, reach, cfg.body_repulsion_gain, pair_tie(self_id, j));
-        add_contact(terms, axle, aj, pair_tie(self_id, j));
+        terms.body += shell_field_lazy(axle, aj, reach, cfg.body_repulsion_gain, tie);
+        add_contact(terms, axle, aj, tie);
       }
     }
   });
