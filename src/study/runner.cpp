@@ -69,13 +69,15 @@ const std::vector<std::string>& metric_columns() {
 }
 
 RunRecord execute_run(const PlannedRun& run, const std::filesystem::path* keep_dir,
-                      const std::atomic<bool>* stop) {
+                      const std::atomic<bool>* stop, int threads) {
   RunRecord record;
   record.index = run.index;
   record.metrics.assign(metric_columns().size(), kNaN);
   const auto start = std::chrono::steady_clock::now();
   try {
-    sim::Simulation simulation(run.scenario);
+    sim::SimulationOptions simulation_options;
+    simulation_options.threads = threads;
+    sim::Simulation simulation(run.scenario, simulation_options);
     std::unique_ptr<sim::RunFolderWriter> writer;
     if (keep_dir) {
       writer = std::make_unique<sim::RunFolderWriter>(*keep_dir);
@@ -127,6 +129,9 @@ StudyResult run_study(const Study& study, const StudyOptions& options) {
   const std::size_t jobs =
       std::min<std::size_t>(options.jobs > 0 ? static_cast<std::size_t>(options.jobs) : cores,
                             std::max<std::size_t>(1, todo.size()));
+  // The cores left to each run: one thread per run when the runs fill the cores (no nested
+  // oversubscription), the rest shared out when there are fewer runs than cores.
+  const int threads_per_run = static_cast<int>(std::max<std::size_t>(1, cores / jobs));
 
   std::atomic<std::size_t> next{0};
   std::mutex mutex;  // journal, records, progress
@@ -149,10 +154,12 @@ StudyResult run_study(const Study& study, const StudyOptions& options) {
       const bool keep_all = study.keep_runs == KeepRuns::all;
       const std::filesystem::path run_dir =
           options.output_dir / "runs" / run_folder_name(run.index);
-      RunRecord record = execute_run(run, keep_all ? &run_dir : nullptr, options.stop);
+      RunRecord record =
+          execute_run(run, keep_all ? &run_dir : nullptr, options.stop, threads_per_run);
       if (study.keep_runs == KeepRuns::failed && record.status != RunStatus::ok &&
           record.status != RunStatus::stopped) {
-        execute_run(run, &run_dir, nullptr);  // deterministic: the same run, with its folder
+        // Deterministic: the same run again, with its folder.
+        execute_run(run, &run_dir, nullptr, threads_per_run);
       }
       std::lock_guard<std::mutex> lock(mutex);
       try {

@@ -109,8 +109,11 @@ const std::vector<std::string>& metric_columns();
 /// Runs one planned run in memory; keeps its run folder in `keep_dir` when given (written by a
 /// RunFolderWriter). Never throws for a failing run: the record says so. Values are rounded to
 /// the 9 significant digits results.csv keeps, so that a resumed study summarises the same numbers.
+/// `threads` steps the run's robots (sim::SimulationOptions::threads; the record is the same for
+/// every value): 1 by default, as a study already keeps every core busy with one run each.
+/// @pre threads >= 0 (else the record is `failed` with the reason).
 RunRecord execute_run(const PlannedRun& run, const std::filesystem::path* keep_dir,
-                      const std::atomic<bool>* stop = nullptr);
+                      const std::atomic<bool>* stop = nullptr, int threads = 1);
 
 struct StudyProgress {
   std::size_t done = 0, failed = 0, total = 0;
