@@ -1,8 +1,7 @@
 // Built-in scenarios: the files of scenarios/, embedded at build time
 // (cmake/embed_scenarios.cmake).
-#include <yaml-cpp/yaml.h>
-
 #include "fleetform/scenario/scenario.hpp"
+#include "yaml_archive.hpp"
 
 namespace fleetform::scenario {
 
@@ -13,12 +12,7 @@ const std::vector<BuiltinScenario>& builtin_scenarios() {
     std::vector<BuiltinScenario> out;
     for (const auto& [name, yaml] : embedded_scenarios()) {
       BuiltinScenario b{name, "", yaml};
-      try {
-        const YAML::Node root = YAML::Load(yaml);
-        if (root["description"]) b.description = root["description"].as<std::string>();
-      } catch (const YAML::Exception&) {
-        b.description = "(invalid YAML)";
-      }
+      b.description = embedded_description(yaml);
       out.push_back(std::move(b));
     }
     return out;

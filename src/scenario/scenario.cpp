@@ -217,7 +217,7 @@ Scenario parse_checked(const std::string& yaml_text, DiagnosticSink& sink) {
   Scenario sc;
   YAML::Node root;
   try {
-    const std::vector<YAML::Node> documents = YAML::LoadAll(yaml_text);
+    const std::vector<YAML::Node> documents = load_all(yaml_text);
     if (!documents.empty()) root = documents.front();
     // A scenario is one document: content after a `---` would be silently ignored.
     for (std::size_t i = 1; i < documents.size(); ++i) {

@@ -1,5 +1,7 @@
 #include "yaml_archive.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -9,6 +11,24 @@
 
 namespace fleetform::scenario {
 namespace {
+
+/// Records where each document starts; ignores everything else.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  YAML::Mark last;
+  void OnDocumentStart(const YAML::Mark& mark) override { last = mark; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
 
 std::string type_name(const YAML::Node& node) {
   switch (node.Type()) {
@@ -416,6 +436,14 @@ std::string format_double(double value) {
   return text;
 }
 
+void write_text(YAML::Emitter& out, const std::string& value) {
+  const bool control = std::any_of(value.begin(), value.end(), [](char c) {
+    return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
+  });
+  if (control) out << YAML::DoubleQuoted;
+  out << value;
+}
+
 void YamlWriter::write(double value) {
   out_ << format_double(value);
 }
@@ -448,7 +476,7 @@ void YamlWriter::write_param(const control::ControllerParams& value) {
   } else if (value.is_number()) {
     out_ << format_double(value.get<double>());
   } else if (value.is_string()) {
-    out_ << value.get<std::string>();
+    write_text(out_, value.get<std::string>());
   } else {
     out_ << YAML::Null;
   }
@@ -647,6 +675,34 @@ YAML::Mark locate(const YAML::Node& map, const std::string& dotted_key) {
     start = dot + 1;
   }
   return mark;
+}
+
+// YAML::LoadAll, which in yaml-cpp 0.7 never returns (and allocates without bound) when a token
+// that cannot start a value stands where a document's value should ("," or "!tag ,"): its parser
+// makes an empty document there without consuming the token, again and again. Every document
+// consumes at least one token, so a document starting where the previous one started is that
+// loop: reported as a syntax error at the token.
+std::vector<YAML::Node> load_all(const std::string& text) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentStarts starts;
+  int previous = -1;
+  while (parser.HandleNextDocument(starts)) {
+    if (starts.last.pos == previous) {
+      throw YAML::ParserException(starts.last, "unexpected token: it cannot start a value");
+    }
+    previous = starts.last.pos;
+  }
+  return YAML::LoadAll(text);
+}
+
+std::string embedded_description(const std::string& yaml) {
+  try {
+    const YAML::Node root = YAML::Load(yaml);
+    return root["description"] ? root["description"].as<std::string>() : std::string();
+  } catch (const YAML::Exception&) {
+    return "(invalid YAML)";
+  }
 }
 
 }  // namespace fleetform::scenario

@@ -96,6 +96,16 @@ std::map<std::string, std::pair<YAML::Node, YAML::Node>> map_entries(const YAML:
 bool report_unterminated_quote(const YAML::Node& root, const std::string& text,
                                DiagnosticSink& sink);
 
+/// The `description` of a built-in (embedded) scenario or study file, "" without one, or
+/// "(invalid YAML)".
+std::string embedded_description(const std::string& yaml);
+
+/// Every document of `text` (YAML::LoadAll), but a token that cannot start a value where a
+/// document's value should be ("," or "!tag ,") is a YAML::ParserException at the token: yaml-cpp
+/// 0.7's LoadAll would loop there forever, making an empty document without consuming it.
+/// @throws YAML::Exception for a syntax error.
+std::vector<YAML::Node> load_all(const std::string& text);
+
 /// The YAML syntax error of `e` (thrown while parsing `text`), placed at the mark; when the mark is
 /// at the end of the file, at an opening quote that is never closed if there is one, else with the
 /// hint that a quote or bracket is unterminated.
@@ -163,6 +173,11 @@ class YamlReader {
   bool ok_ = true;
 };
 
+/// Writes a text scalar. yaml-cpp 0.7 writes a text that ends with a carriage return ("a\r") as a
+/// plain scalar, whose CR then reads back as part of the line break: texts with a control
+/// character are written double-quoted, where it is an escape ("a\r").
+void write_text(YAML::Emitter& out, const std::string& value);
+
 /// Emits every field of a struct.
 class YamlWriter {
  public:
@@ -178,7 +193,7 @@ class YamlWriter {
   void write(int value) { out_ << value; }
   void write(bool value) { out_ << value; }
   void write(std::uint64_t value) { out_ << value; }
-  void write(const std::string& value) { out_ << value; }
+  void write(const std::string& value) { write_text(out_, value); }
   void write(const Vec2& value);
   void write(const Vec3& value);
   void write(const std::vector<Vec2>& value);

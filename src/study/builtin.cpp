@@ -1,7 +1,6 @@
 // Built-in studies: the files of studies/, embedded at build time (cmake/embed_scenarios.cmake).
-#include <yaml-cpp/yaml.h>
-
 #include "fleetform/study/study.hpp"
+#include "scenario/yaml_archive.hpp"
 
 namespace fleetform::study {
 
@@ -12,12 +11,7 @@ const std::vector<BuiltinStudy>& builtin_studies() {
     std::vector<BuiltinStudy> out;
     for (const auto& [name, yaml] : embedded_studies()) {
       BuiltinStudy b{name, "", yaml};
-      try {
-        const YAML::Node root = YAML::Load(yaml);
-        if (root["description"]) b.description = root["description"].as<std::string>();
-      } catch (const YAML::Exception&) {
-        b.description = "(invalid YAML)";
-      }
+      b.description = scenario::embedded_description(yaml);
       out.push_back(std::move(b));
     }
     return out;

@@ -1,5 +1,4 @@
 // Reading a study file: every problem is reported with its line and column in one pass.
-#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -21,43 +20,6 @@ std::string flow_text(const YAML::Node& node) {
   YAML::Emitter out;
   out << YAML::Flow << node;
   return out.c_str();
-}
-
-/// Records where each document starts; ignores everything else.
-class DocumentStarts : public YAML::EventHandler {
- public:
-  YAML::Mark last;
-  void OnDocumentStart(const YAML::Mark& mark) override { last = mark; }
-  void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                       YAML::EmitterStyle::value) override {}
-  void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                  YAML::EmitterStyle::value) override {}
-  void OnMapEnd() override {}
-};
-
-/// YAML::LoadAll, which in yaml-cpp 0.7 never returns (and allocates without bound) when a token
-/// that cannot start a value stands where a document's value should ("," or "!tag ,"): its parser
-/// makes an empty document there without consuming the token, again and again. Every document
-/// consumes at least one token, so a document starting where the previous one started is that
-/// loop: reported as a syntax error at the token.
-std::vector<YAML::Node> load_all(const std::string& text) {
-  std::istringstream in(text);
-  YAML::Parser parser(in);
-  DocumentStarts starts;
-  int previous = -1;
-  while (parser.HandleNextDocument(starts)) {
-    if (starts.last.pos == previous) {
-      throw YAML::ParserException(starts.last, "unexpected token: it cannot start a value");
-    }
-    previous = starts.last.pos;
-  }
-  return YAML::LoadAll(text);
 }
 
 std::pair<int, int> mark_of(const YAML::Node& node) {
@@ -143,7 +105,7 @@ Study parse_checked(const std::string& text, const std::string& file, Diagnostic
   study.file = file;
   YAML::Node root;
   try {
-    std::vector<YAML::Node> documents = load_all(text);
+    std::vector<YAML::Node> documents = scenario::load_all(text);
     if (documents.size() > 1) {
       sink.report(documents[1].Mark(), "", "a study file holds one YAML document, found more");
     }

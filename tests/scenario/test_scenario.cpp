@@ -387,6 +387,41 @@ TEST(Scenario, SlamScanRateFitsTheControlTicks) {
   EXPECT_NE(uneven[0].message.find("33.3333 or 25 Hz"), std::string::npos) << uneven[0].message;
 }
 
+TEST(Scenario, RobotsEveryIsAtLeastOneAtItsLine) {
+  EXPECT_TRUE(problems("name: x\noutput: {robots_every: 10}\n").empty());
+  for (const std::string bad : {"0", "-3"}) {
+    const auto list = problems("name: x\noutput:\n  robots_every: " + bad + "\n");
+    ASSERT_EQ(list.size(), 1u) << all(list);
+    EXPECT_EQ(list[0].key, "output.robots_every");
+    EXPECT_EQ(list[0].line, 3);
+    EXPECT_NE(list[0].message.find("must be >= 1"), std::string::npos) << list[0].message;
+  }
+}
+
+// yaml-cpp 0.7's LoadAll loops forever on these; they must be syntax errors at the token.
+TEST(Scenario, ATokenThatCannotStartAValueIsASyntaxErrorNotAHang) {
+  for (const std::string text : {",", "name: x\n---\n,\n", "!tag ,"}) {
+    SCOPED_TRACE(text);
+    const auto list = problems(text);
+    ASSERT_EQ(list.size(), 1u) << all(list);
+    EXPECT_NE(list[0].message.find("YAML syntax error"), std::string::npos) << list[0].message;
+    EXPECT_GT(list[0].line, 0);
+  }
+}
+
+TEST(Scenario, TextsWithControlCharactersSurviveTheRoundTrip) {
+  for (const std::string name : {"a\r", "tab\there", "line\nbreak", "\r\n"}) {
+    fs::Scenario sc;
+    sc.name = name;
+    sc.description = name + "!";
+    const std::string yaml = fs::to_yaml(sc);
+    const fs::Scenario back = fs::parse_scenario(yaml, "round-trip.yaml");
+    EXPECT_EQ(back.name, name) << yaml;
+    EXPECT_EQ(back.description, name + "!") << yaml;
+    EXPECT_EQ(fs::to_yaml(back), yaml);
+  }
+}
+
 TEST(Scenario, SizesAreBoundedBeforeAnythingIsAllocated) {
   const auto squads = problems(formation_yaml("squads: {count: 100000}\n"));
   const fs::Diagnostic* count = find_key(squads, "squads.count");

@@ -94,7 +94,7 @@ struct OutputOptions {
   bool plots = true;
   bool replay = true;
   bool robots_csv = true;
-  int robots_every = 1;  // robots.csv at every k-th log tick only, t = 0 first (k <= 1: every one)
+  int robots_every = 1;  // robots.csv at every k-th log tick only, t = 0 first (>= 1)
 };
 
 /// What happens to a robot at a fault (scenario key `faults[i].kind`).
