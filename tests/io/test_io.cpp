@@ -16,26 +16,17 @@
 #include "fleetform/io/csv_writer.hpp"
 #include "fleetform/io/files.hpp"
 #include "fleetform/io/staged_folder.hpp"
+#include "test_files.hpp"
 
 namespace io = fleetform::io;
 namespace fsys = std::filesystem;
 
+using fleetform::testing::read_file;
+
 namespace {
 
-fsys::path fresh_dir(const std::string& name) {
-  const fsys::path dir = fsys::path(FLEETFORM_BINARY_DIR) / "test-output" / "io" / name;
-  std::error_code ec;
-  fsys::permissions(dir, fsys::perms::owner_all, fsys::perm_options::add, ec);
-  fsys::remove_all(dir);
-  fsys::create_directories(dir);
-  return dir;
-}
-
-std::string read(const fsys::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+std::filesystem::path fresh_dir(const std::string& name) {
+  return fleetform::testing::fresh_dir(std::filesystem::path("io") / name);
 }
 
 void write(const fsys::path& path, const std::string& text) {
@@ -67,7 +58,7 @@ TEST(CsvWriter, WritesHeaderRowsAndNumbers) {
     csv.close();
     csv.close();  // a second close does nothing
   }
-  EXPECT_EQ(read(file), "t,x,name\n0.5,3,a\nnan,-7,b\n");
+  EXPECT_EQ(read_file(file), "t,x,name\n0.5,3,a\nnan,-7,b\n");
 }
 
 TEST(CsvWriter, DestructorWritesTheBufferedRows) {
@@ -76,7 +67,7 @@ TEST(CsvWriter, DestructorWritesTheBufferedRows) {
     io::CsvWriter csv(file, "a");
     csv.field(1).end_row();
   }
-  EXPECT_EQ(read(file), "a\n1\n");
+  EXPECT_EQ(read_file(file), "a\n1\n");
 }
 
 TEST(CsvWriter, AFullDiskThrowsNamingTheFileAndTheReason) {
@@ -130,9 +121,9 @@ TEST(CsvWriter, AppendedRowsAreTheSameBytesAsRowsWrittenFieldByField) {
     direct.close();
     appended.close();
   }
-  const std::string text = read(dir / "direct.csv");
+  const std::string text = read_file(dir / "direct.csv");
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 2001);
-  EXPECT_EQ(read(dir / "appended.csv"), text);
+  EXPECT_EQ(read_file(dir / "appended.csv"), text);
 }
 
 TEST(CsvWriter, AppendingRowsBeyondTheBufferGoesStraightToTheFile) {
@@ -147,7 +138,7 @@ TEST(CsvWriter, AppendingRowsBeyondTheBufferGoesStraightToTheFile) {
     csv.field(-2).field("last").end_row();
     csv.close();
   }
-  EXPECT_EQ(read(file), "i,w\n-1,first\n" + std::string(big.text()) + "-2,last\n");
+  EXPECT_EQ(read_file(file), "i,w\n-1,first\n" + std::string(big.text()) + "-2,last\n");
 }
 
 TEST(CsvWriter, AppendInsideAnUnfinishedRowIsALogicError) {
@@ -193,9 +184,9 @@ TEST(CsvWriter, AFolderWithoutWritePermissionThrowsNamingTheFile) {
 TEST(WriteFile, WritesTextAndReportsAFullDisk) {
   const fsys::path file = fresh_dir("write-file") / "m.json";
   io::write_file(file, "{}\n");
-  EXPECT_EQ(read(file), "{}\n");
+  EXPECT_EQ(read_file(file), "{}\n");
   io::write_file(file, "x");  // truncates
-  EXPECT_EQ(read(file), "x");
+  EXPECT_EQ(read_file(file), "x");
   if (fsys::exists("/dev/full")) {
     EXPECT_THROW(io::write_file("/dev/full", "text"), io::WriteError);
   }
@@ -254,8 +245,8 @@ TEST(StagedFolder, StagesNextToTheTargetAndRenamesANewFolderIntoPlace) {
     EXPECT_EQ(moved, (std::vector<fsys::path>{"a.csv", "plots/map.png"}));
     EXPECT_TRUE(staged.committed());
   }
-  EXPECT_EQ(read(target / "a.csv"), "new a");
-  EXPECT_EQ(read(target / "plots" / "map.png"), "png");
+  EXPECT_EQ(read_file(target / "a.csv"), "new a");
+  EXPECT_EQ(read_file(target / "plots" / "map.png"), "png");
   EXPECT_FALSE(fsys::exists(staging));
 }
 
@@ -279,13 +270,13 @@ TEST(StagedFolder, ReplacesOwnedFilesAndKeepsEverythingElse) {
     write(staged.staging() / "plots" / "map.png", "new map");
     staged.commit(owned, "last.json");
   }
-  EXPECT_EQ(read(target / "a.csv"), "new a");
-  EXPECT_EQ(read(target / "last.json"), "new last");
-  EXPECT_EQ(read(target / "plots" / "map.png"), "new map");
+  EXPECT_EQ(read_file(target / "a.csv"), "new a");
+  EXPECT_EQ(read_file(target / "last.json"), "new last");
+  EXPECT_EQ(read_file(target / "plots" / "map.png"), "new map");
   EXPECT_FALSE(fsys::exists(target / "stale.csv"));
   EXPECT_FALSE(fsys::exists(target / "plots" / "slam_nees.png"));
-  EXPECT_EQ(read(target / "notes.txt"), "mine");
-  EXPECT_EQ(read(target / "plots" / "photo.png"), "mine");
+  EXPECT_EQ(read_file(target / "notes.txt"), "mine");
+  EXPECT_EQ(read_file(target / "plots" / "photo.png"), "mine");
   EXPECT_TRUE(fsys::is_directory(target / "sub.csv"));
 }
 
@@ -300,7 +291,7 @@ TEST(StagedFolder, WithoutCommitTheTargetIsUntouchedAndTheStagingFolderRemoved) 
     write(staging / "a.csv", "half");
     write(staging / "b.csv", "new b");
   }  // e.g. an exception: no commit
-  EXPECT_EQ(read(target / "a.csv"), "old a");
+  EXPECT_EQ(read_file(target / "a.csv"), "old a");
   EXPECT_FALSE(fsys::exists(target / "b.csv"));
   EXPECT_FALSE(fsys::exists(staging));
 }

@@ -8,16 +8,9 @@
 
 #include "fleetform/scenario/scenario.hpp"
 #include "fleetform/sim/run.hpp"
+#include "test_files.hpp"
 
 namespace fleetform::testing {
-
-inline std::filesystem::path fresh_dir(const std::string& name) {
-  const std::filesystem::path dir =
-      std::filesystem::path(FLEETFORM_BINARY_DIR) / "test-output" / name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
 
 /// A finished run as the tests read it: the typed result, and metrics.json as written to disk.
 struct TestRun {
@@ -41,13 +34,6 @@ inline TestRun run_quiet(const scenario::Scenario& sc, const std::filesystem::pa
   std::ifstream in(dir / "metrics.json", std::ios::binary);
   run.metrics = nlohmann::ordered_json::parse(in);
   return run;
-}
-
-inline std::string read_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 inline bool sanitizer_build() {

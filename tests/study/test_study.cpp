@@ -7,24 +7,17 @@
 #include <sstream>
 
 #include "fleetform/study/study.hpp"
+#include "test_files.hpp"
 
 namespace st = fleetform::study;
 namespace fs = fleetform::scenario;
 
+using fleetform::testing::read_file;
+
 namespace {
 
 std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::path(FLEETFORM_BINARY_DIR) / "test-output" / "study" / name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
-std::string read(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return fleetform::testing::fresh_dir(std::filesystem::path("study") / name);
 }
 
 /// results.csv without its last column (wall_time_s): the part that must not depend on timing.
@@ -151,13 +144,13 @@ TEST(Study, ResultsAreTheSameForAnyNumberOfJobs) {
   const st::StudyResult b = st::run_study(study, two);
   EXPECT_EQ(a.failed, 0u);
   EXPECT_EQ(a.records.size(), 8u);
-  EXPECT_EQ(without_timing(read(one.output_dir / "results.csv")),
-            without_timing(read(two.output_dir / "results.csv")));
+  EXPECT_EQ(without_timing(read_file(one.output_dir / "results.csv")),
+            without_timing(read_file(two.output_dir / "results.csv")));
   for (const char* f : {"summary.csv", "summary.json", "study.yaml"}) {
-    EXPECT_EQ(read(one.output_dir / f), read(two.output_dir / f)) << f;
+    EXPECT_EQ(read_file(one.output_dir / f), read_file(two.output_dir / f)) << f;
   }
   // The NN tracks the circle better than PD at the same gain: visible in the summary.
-  const std::string summary = read(one.output_dir / "summary.csv");
+  const std::string summary = read_file(one.output_dir / "summary.csv");
   EXPECT_NE(summary.find("pd,10,tracking.rms_m,2,0,"), std::string::npos) << summary;
 }
 
@@ -177,12 +170,12 @@ TEST(Study, AFailingRunIsARowAndTheStudyGoesOn) {
   EXPECT_EQ(r.records[0].status, st::RunStatus::ok);
   EXPECT_EQ(r.records[1].status, st::RunStatus::diverged);
   EXPECT_EQ(r.records[2].status, st::RunStatus::ok);
-  const std::string csv = read(options.output_dir / "results.csv");
+  const std::string csv = read_file(options.output_dir / "results.csv");
   EXPECT_NE(csv.find(",diverged,simulation diverged at t ="), std::string::npos) << csv;
   // Quoted list values keep the CSV columns right.
   EXPECT_NE(csv.find("\"[5000, 5000]\""), std::string::npos);
   // The failing combination is counted, not averaged.
-  const std::string summary = read(options.output_dir / "summary.csv");
+  const std::string summary = read_file(options.output_dir / "summary.csv");
   EXPECT_NE(summary.find("\"[5000, 5000]\",tracking.rms_m,0,1,,"), std::string::npos) << summary;
 }
 
@@ -214,10 +207,11 @@ TEST(Study, AnInterruptedStudyResumesToTheSameFiles) {
   EXPECT_FALSE(second.interrupted);
   EXPECT_EQ(second.resumed, first.records.size());
   EXPECT_EQ(second.records.size(), 8u);
-  EXPECT_EQ(without_timing(read(full.output_dir / "results.csv")),
-            without_timing(read(cut.output_dir / "results.csv")));
-  EXPECT_EQ(read(full.output_dir / "summary.csv"), read(cut.output_dir / "summary.csv"));
-  EXPECT_EQ(read(full.output_dir / "summary.json"), read(cut.output_dir / "summary.json"));
+  EXPECT_EQ(without_timing(read_file(full.output_dir / "results.csv")),
+            without_timing(read_file(cut.output_dir / "results.csv")));
+  EXPECT_EQ(read_file(full.output_dir / "summary.csv"), read_file(cut.output_dir / "summary.csv"));
+  EXPECT_EQ(read_file(full.output_dir / "summary.json"),
+            read_file(cut.output_dir / "summary.json"));
 
   // Resuming with a different study is refused.
   st::Study other = study;

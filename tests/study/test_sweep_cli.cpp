@@ -12,22 +12,16 @@
 #include <sstream>
 #include <thread>
 
+#include "test_files.hpp"
+
+using fleetform::testing::read_file;
+
 namespace {
 
 const std::filesystem::path kProgram = std::filesystem::path(FLEETFORM_BINARY_DIR) / "fleetform";
 
 std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::path(FLEETFORM_BINARY_DIR) / "test-output" / "sweep" / name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
-std::string read(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return fleetform::testing::fresh_dir(std::filesystem::path("sweep") / name);
 }
 
 int run(const std::string& command) {
@@ -83,17 +77,17 @@ TEST(SweepCli, SameResultsForJobsAndMpiRanks) {
   const std::string base = kProgram.string() + " sweep " + study.string() + " -q --no-figures -o ";
   ASSERT_EQ(run(base + (dir / "j1").string() + " --jobs 1"), 0);
   ASSERT_EQ(run(base + (dir / "j2").string() + " --jobs 2"), 0);
-  const std::string reference = without_timing(read(dir / "j1" / "results.csv"));
+  const std::string reference = without_timing(read_file(dir / "j1" / "results.csv"));
   EXPECT_EQ(std::count(reference.begin(), reference.end(), '\n'), 13);  // header + 12 runs
-  EXPECT_EQ(without_timing(read(dir / "j2" / "results.csv")), reference);
-  EXPECT_EQ(read(dir / "j2" / "summary.csv"), read(dir / "j1" / "summary.csv"));
+  EXPECT_EQ(without_timing(read_file(dir / "j2" / "results.csv")), reference);
+  EXPECT_EQ(read_file(dir / "j2" / "summary.csv"), read_file(dir / "j1" / "summary.csv"));
   if (!have_mpirun()) GTEST_SKIP() << "mpirun not installed";
   for (int ranks : {1, 2, 3}) {
     const auto out = dir / ("mpi" + std::to_string(ranks));
     ASSERT_EQ(run(mpirun(ranks) + base + out.string()), 0) << ranks;
-    EXPECT_EQ(without_timing(read(out / "results.csv")), reference) << ranks << " ranks";
-    EXPECT_EQ(read(out / "summary.csv"), read(dir / "j1" / "summary.csv")) << ranks;
-    EXPECT_EQ(read(out / "study.yaml"), read(dir / "j1" / "study.yaml")) << ranks;
+    EXPECT_EQ(without_timing(read_file(out / "results.csv")), reference) << ranks << " ranks";
+    EXPECT_EQ(read_file(out / "summary.csv"), read_file(dir / "j1" / "summary.csv")) << ranks;
+    EXPECT_EQ(read_file(out / "study.yaml"), read_file(dir / "j1" / "study.yaml")) << ranks;
   }
 }
 
@@ -139,7 +133,7 @@ TEST(SweepCli, InterruptThenResumeGivesTheSameFiles) {
   // Wait for the first finished run in the journal, then interrupt.
   const auto journal = dir / "cut" / "results.journal";
   for (int i = 0; i < 600; ++i) {
-    const std::string text = read(journal);
+    const std::string text = read_file(journal);
     if (std::count(text.begin(), text.end(), '\n') >= 2) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
@@ -148,14 +142,14 @@ TEST(SweepCli, InterruptThenResumeGivesTheSameFiles) {
   waitpid(child, &status, 0);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130);
-  const std::string partial = read(dir / "cut" / "results.csv");
+  const std::string partial = read_file(dir / "cut" / "results.csv");
   EXPECT_LT(std::count(partial.begin(), partial.end(), '\n'), 13) << "the study was not cut";
 
   ASSERT_EQ(run(base + out + " --resume"), 0);
-  EXPECT_EQ(without_timing(read(dir / "cut" / "results.csv")),
-            without_timing(read(dir / "full" / "results.csv")));
-  EXPECT_EQ(read(dir / "cut" / "summary.csv"), read(dir / "full" / "summary.csv"));
-  EXPECT_EQ(read(dir / "cut" / "summary.json"), read(dir / "full" / "summary.json"));
+  EXPECT_EQ(without_timing(read_file(dir / "cut" / "results.csv")),
+            without_timing(read_file(dir / "full" / "results.csv")));
+  EXPECT_EQ(read_file(dir / "cut" / "summary.csv"), read_file(dir / "full" / "summary.csv"));
+  EXPECT_EQ(read_file(dir / "cut" / "summary.json"), read_file(dir / "full" / "summary.json"));
 }
 
 TEST(SweepCli, BuiltInStudiesAreListedAndShown) {
