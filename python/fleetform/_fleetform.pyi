@@ -177,4 +177,5 @@ def _sweep(study: Union[PathLike, Mapping[str, Any]], output_dir: PathLike, jobs
 
 def run(scenario: ScenarioLike, output_dir: Optional[PathLike] = None, *,
         duration: Optional[float] = None, seed: Optional[int] = None,
-        threads: int = 0) -> RunResult: ...
+        threads: int = 0,
+        controllers: Optional[Dict[Union[int, str], Any]] = None) -> RunResult: ...

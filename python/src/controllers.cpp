@@ -193,8 +193,11 @@ class PythonController final : public control::DynamicController {
 void Session::fail(py::object exception, const std::string& reason) {
   if (error) return;  // the first one is the cause
   error = std::move(exception);
-  if (simulation) simulation->request_stop(reason);
-  if (stop_flag) stop_flag->store(true);
+  if (stop_at_log_tick) {
+    pending_stop = reason;
+  } else if (simulation) {
+    simulation->request_stop(reason);
+  }
 }
 
 void Session::raise_if_failed() {
@@ -202,6 +205,15 @@ void Session::raise_if_failed() {
   py::object e = std::move(error);
   error = py::object();
   raise_exception(std::move(e));
+}
+
+void SignalWatch::on_tick(const sim::Simulation& simulation) {
+  poll();
+  Session& s = *session_;
+  if (!s.pending_stop.empty() && simulation.is_log_tick() && s.simulation) {
+    s.simulation->request_stop(s.pending_stop);
+    s.pending_stop.clear();
+  }
 }
 
 void SignalWatch::poll() {

@@ -18,9 +18,12 @@
 namespace fleetform::python {
 
 struct Session {
-  /// The simulation to stop (request_stop), or null when `stop_flag` stops it (run_scenario).
+  /// The simulation to stop (request_stop).
   sim::Simulation* simulation = nullptr;
-  std::atomic<bool>* stop_flag = nullptr;
+  /// fleetform.run: a stop waits for the next log tick, so that every file of the run ends on the
+  /// same time (as `fleetform run` does); Simulation stops at the next control tick.
+  bool stop_at_log_tick = false;
+  std::string pending_stop;  // the reason of a stop that waits for the next log tick
   /// The first exception raised during the current stepping call (touched with the GIL held).
   py::object error;
 
@@ -38,7 +41,7 @@ class SignalWatch final : public sim::Observer {
   explicit SignalWatch(std::shared_ptr<Session> session,
                        std::chrono::milliseconds period = std::chrono::milliseconds(50))
       : session_(std::move(session)), period_(period) {}
-  void on_tick(const sim::Simulation&) override { poll(); }
+  void on_tick(const sim::Simulation& simulation) override;
   void poll();
 
  private:

@@ -224,6 +224,68 @@ py::dict view_dict(const sim::RobotView& r) {
   return d;
 }
 
+/// The index of `robot` (an index or a name) in `simulation`.
+std::size_t robot_index(const sim::Simulation& simulation, py::handle robot) {
+  const std::vector<sim::RobotView>& robots = simulation.robots();
+  if (py::isinstance<py::str>(robot)) {
+    const std::string name = robot.cast<std::string>();
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      if (robots[i].name == name) return i;
+    }
+    throw py::value_error("no robot is named '" + name + "'");
+  }
+  py::object index = py::reinterpret_steal<py::object>(PyNumber_Index(robot.ptr()));
+  if (!index) throw py::error_already_set();
+  const long long i = index.cast<long long>();
+  if (i < 0 || static_cast<std::size_t>(i) >= robots.size()) {
+    throw py::index_error("robot " + std::to_string(i) + " out of range (" +
+                          std::to_string(robots.size()) + " robots)");
+  }
+  return static_cast<std::size_t>(i);
+}
+
+/// Replaces `robot`'s dynamic controller with the Python function `fn` (Simulation.set_controller;
+/// run(controllers=...)). `caller` names the API in error messages.
+void attach_controller(sim::Simulation& simulation, const std::shared_ptr<Session>& session,
+                       py::handle robot, py::object fn, const std::string& kind,
+                       const std::string& name, const std::string& caller) {
+  if (!PyCallable_Check(fn.ptr())) {
+    throw py::type_error(caller + ": fn must be callable as fn(t, state, command)");
+  }
+  if (kind != "torque" && kind != "velocity") {
+    throw py::value_error(caller + ": kind must be 'torque' or 'velocity', not '" + kind + "'");
+  }
+  const std::size_t i = robot_index(simulation, robot);
+  simulation.set_controller(i,
+                            make_python_controller(std::move(fn), kind == "velocity", session, i,
+                                                   simulation.robots()[i].name),
+                            name);
+}
+
+/// run(controllers=...): {robot: fn} or {robot: (fn, kind)} or {robot: (fn, kind, name)}.
+void attach_controllers(sim::Simulation& simulation, const std::shared_ptr<Session>& session,
+                        py::handle controllers) {
+  if (controllers.is_none()) return;
+  if (!py::isinstance<py::dict>(controllers)) {
+    throw py::type_error("run: controllers must be a dict {robot: fn or (fn, kind[, name])}");
+  }
+  for (const auto& [robot, value] : controllers.cast<py::dict>()) {
+    py::object fn = py::reinterpret_borrow<py::object>(value);
+    std::string kind = "torque", name = "python";
+    if (py::isinstance<py::tuple>(value)) {
+      const py::tuple t = value.cast<py::tuple>();
+      if (t.size() < 2 || t.size() > 3) {
+        throw py::value_error("run: controllers[" + py::repr(robot).cast<std::string>() +
+                              "] must be fn, (fn, kind) or (fn, kind, name)");
+      }
+      fn = t[0];
+      kind = t[1].cast<std::string>();
+      if (t.size() == 3) name = t[2].cast<std::string>();
+    }
+    attach_controller(simulation, session, robot, fn, kind, name, "run");
+  }
+}
+
 class PySimulation {
  public:
   PySimulation(py::handle scenario, bool record, py::object output_dir, int threads,
@@ -353,40 +415,12 @@ class PySimulation {
     return d;
   }
 
-  std::size_t robot_index(py::handle robot) const {
-    const std::vector<sim::RobotView>& robots = sim().robots();
-    if (py::isinstance<py::str>(robot)) {
-      const std::string name = robot.cast<std::string>();
-      for (std::size_t i = 0; i < robots.size(); ++i) {
-        if (robots[i].name == name) return i;
-      }
-      throw py::value_error("no robot is named '" + name + "'");
-    }
-    py::object index = py::reinterpret_steal<py::object>(PyNumber_Index(robot.ptr()));
-    if (!index) throw py::error_already_set();
-    const long long i = index.cast<long long>();
-    if (i < 0 || static_cast<std::size_t>(i) >= robots.size()) {
-      throw py::index_error("robot " + std::to_string(i) + " out of range (" +
-                            std::to_string(robots.size()) + " robots)");
-    }
-    return static_cast<std::size_t>(i);
-  }
+  std::size_t robot_index(py::handle robot) const { return python::robot_index(sim(), robot); }
 
   void set_controller(py::handle robot, py::object fn, const std::string& kind,
                       const std::string& name) {
     if (busy_) throw std::runtime_error("set_controller: the simulation is being stepped");
-    if (!PyCallable_Check(fn.ptr())) {
-      throw py::type_error("set_controller: fn must be callable as fn(t, state, command)");
-    }
-    if (kind != "torque" && kind != "velocity") {
-      throw py::value_error("set_controller: kind must be 'torque' or 'velocity', not '" + kind +
-                            "'");
-    }
-    const std::size_t i = robot_index(robot);
-    sim_->set_controller(i,
-                         make_python_controller(std::move(fn), kind == "velocity", session_, i,
-                                                sim_->robots()[i].name),
-                         name);
+    attach_controller(*sim_, session_, robot, std::move(fn), kind, name, "set_controller");
   }
 
   py::dict history() const {
@@ -456,7 +490,7 @@ struct RunResult {
 };
 
 RunResult run(py::handle scenario, py::object output_dir, py::object duration, py::object seed,
-              int threads) {
+              int threads, py::handle controllers) {
   if (threads < 0) throw py::value_error("run: threads must be >= 0 (0: every core, 1: serial)");
   fs::ScenarioDocument doc = as_document(scenario);
   if (!duration.is_none()) doc.set("duration", to_yaml_text(py::float_(duration)));
@@ -467,42 +501,29 @@ RunResult run(py::handle scenario, py::object output_dir, py::object duration, p
   Recorder recorder;
   SignalWatch watch(session);
   RunResult result;
-  std::string metrics_json;
+  sim::SimulationOptions sim_options;
+  sim_options.threads = threads;
+  sim::Simulation simulation(resolved, sim_options);
+  session->simulation = &simulation;
+  session->stop_at_log_tick = true;
+  // The run folder of `fleetform run` (without figures): the writer fleetform run attaches.
+  std::unique_ptr<sim::RunFolderWriter> writer;
   if (!output_dir.is_none()) {
-    std::atomic<bool> stop{false};
-    session->stop_flag = &stop;
-    sim::RunOptions options;
-    options.output_dir = fspath(output_dir);
-    options.observers = {&recorder, &watch};
-    options.stop = &stop;
-    options.simulation.threads = threads;
-    sim::RunResult r;
-    {
-      py::gil_scoped_release release;
-      r = sim::run_scenario(resolved, options);
-    }
-    result.status = to_string(r.status);
-    result.stop_reason = r.message;
-    result.time = r.stopped_at_s;
-    metrics_json = sim::to_json(r.metrics);
-    result.output_dir = py::str(options.output_dir.string());
-  } else {
-    sim::SimulationOptions sim_options;
-    sim_options.threads = threads;
-    sim::Simulation simulation(resolved, sim_options);
-    session->simulation = &simulation;
-    simulation.add_observer(recorder);
-    simulation.add_observer(watch);
-    {
-      py::gil_scoped_release release;
-      simulation.run();
-    }
-    result.status = to_string(simulation.status());
-    result.stop_reason = simulation.stop_reason();
-    result.time = simulation.time_s();
-    metrics_json = simulation.metrics_json();
-    result.output_dir = py::none();
+    writer = std::make_unique<sim::RunFolderWriter>(fspath(output_dir));
+    simulation.add_observer(*writer);
   }
+  simulation.add_observer(recorder);
+  simulation.add_observer(watch);
+  attach_controllers(simulation, session, controllers);
+  {
+    py::gil_scoped_release release;
+    simulation.run();
+  }
+  result.status = to_string(simulation.status());
+  result.stop_reason = simulation.stop_reason();
+  result.time = simulation.time_s();
+  const std::string metrics_json = simulation.metrics_json();
+  result.output_dir = writer ? py::object(py::str(writer->dir().string())) : py::none();
   session->raise_if_failed();  // KeyboardInterrupt: the files (if any) end where it stopped
   result.metrics = json_loads(metrics_json);
   result.robots = recorder.robots();
@@ -718,6 +739,7 @@ virtual leader or an unknown kind, IndexError for an index out of range.)doc")
 
   m.def("run", &run, py::arg("scenario"), py::arg("output_dir") = py::none(), py::kw_only(),
         py::arg("duration") = py::none(), py::arg("seed") = py::none(), py::arg("threads") = 0,
+        py::arg("controllers") = py::none(),
         R"doc(Runs a scenario to its end and returns a :class:`RunResult`.
 
 ``scenario`` is a :class:`Scenario`, a built-in name or a path; ``duration`` (s) and ``seed``
@@ -725,8 +747,11 @@ override the scenario's; ``threads`` steps the robots on that many threads (0: e
 serial; the results are the same for every value). Every log tick is collected in memory (``result.robots``, ...). With
 ``output_dir`` the run folder of ``fleetform run`` (scenario.yaml, robots.csv, metrics.json, ...;
 no figures) is written there too. ``robots`` holds every log tick, whatever the scenario's
-``output.robots_every``. The GIL is released while it runs; Ctrl-C stops it at the next
-log tick and raises KeyboardInterrupt.)doc");
+``output.robots_every``. ``controllers`` replaces robots' dynamic controllers with Python
+functions, as :meth:`Simulation.set_controller` does: ``{robot: fn}``, ``{robot: (fn, kind)}``
+or ``{robot: (fn, kind, name)}`` with ``robot`` an index or a name. The GIL is released while it
+runs (and taken by Python controllers); Ctrl-C stops it at the next log tick and raises
+KeyboardInterrupt.)doc");
 }
 
 }  // namespace fleetform::python

@@ -211,3 +211,39 @@ def test_python_controllers_on_the_simulation_threads():
     assert sim.status == "stopped" and "ArithmeticError" in sim.stop_reason
     with pytest.raises(ValueError):
         ff.Simulation(sc, threads=-1)
+
+
+def test_run_takes_python_controllers_and_writes_their_run_folder(tmp_path):
+    sc = short("track-circle", 2.0)
+    sc["control.dynamic"] = {"type": "pd"}
+    builtin = ff.run(sc, tmp_path / "builtin")
+
+    res = ff.run(sc, tmp_path / "python", controllers={0: (make_pd(), "torque", "python_pd")})
+    assert res.status == "finished"
+    np.testing.assert_allclose(res.robots["x"], builtin.robots["x"], rtol=1e-9, atol=1e-9)
+    fleet = (tmp_path / "python" / "fleet.csv").read_text()
+    assert "python_pd" in fleet  # the run folder names the Python controller
+    assert (tmp_path / "python" / "robots.csv").read_text().count("\n") == len(res.robots["t"]) + 1
+
+    # By name, a bare function (a torque controller), and in memory.
+    calls = []
+
+    def idle(t, state, command):
+        calls.append(t)
+        return (0.0, 0.0)
+
+    res = ff.run(sc, controllers={"tracker": idle})
+    assert res.output_dir is None and len(calls) == round(2.0 / 0.01)
+    assert res.robots["v"][-1] < builtin.robots["v"][-1]  # no torque: the robot coasts to rest
+
+
+def test_run_rejects_malformed_controllers():
+    sc = short("track-circle", 0.1)
+    with pytest.raises(TypeError):
+        ff.run(sc, controllers=[make_pd()])
+    with pytest.raises(ValueError, match="kind"):
+        ff.run(sc, controllers={0: (make_pd(), "wheels")})
+    with pytest.raises(ValueError, match="no robot is named"):
+        ff.run(sc, controllers={"nobody": make_pd()})
+    with pytest.raises(ValueError, match=r"\(fn, kind\)"):
+        ff.run(sc, controllers={0: (make_pd(),)})
