@@ -247,3 +247,20 @@ def test_run_rejects_malformed_controllers():
         ff.run(sc, controllers={"nobody": make_pd()})
     with pytest.raises(ValueError, match=r"\(fn, kind\)"):
         ff.run(sc, controllers={0: (make_pd(),)})
+
+
+def test_a_raising_controller_in_run_stops_at_a_log_tick_and_reraises(tmp_path):
+    def exploding(t, state, command):
+        if t > 0.52:
+            raise ZeroDivisionError("gain schedule broke")
+        return (0.0, 0.0)
+
+    with pytest.raises(ZeroDivisionError, match="gain schedule broke"):
+        ff.run(short("paper-fig5a", 5.0), tmp_path / "run", controllers={1: exploding})
+    import json
+
+    metrics = json.loads((tmp_path / "run" / "metrics.json").read_text())
+    last_t = float((tmp_path / "run" / "robots.csv").read_text().splitlines()[-1].split(",")[0])
+    dt_log = short("paper-fig5a", 5.0)["dt.log"]
+    assert 0.52 < last_t <= 0.52 + dt_log + 1e-9  # the first log tick after the exception
+    assert metrics["sim_time_s"] == pytest.approx(last_t)  # every file ends there
