@@ -100,6 +100,15 @@ Vec2 shell_field_lazy(const Vec2& p, const Vec2& c, double r0, double k, const T
   return k * (r0 - r) / r * d;
 }
 
+/// ring_field with a lazy tie (see add_contact).
+template <class Tie>
+Vec2 ring_field_lazy(const Vec2& p, const Vec2& c, double rho, double k, const Tie& tie) {
+  const Vec2 d = p - c;
+  const double r = d.norm();
+  if (r < kCoincident_m) return k * rho * tie();  // limit of eq. 19 along the tie direction
+  return -k * (r - rho) / r * d;                  // paper eq. 19 in (x, y)
+}
+
 Vec2 attraction_target_field(const FieldContext& ctx, int self_id, const Vec2& q,
                              const Vec2& centre, int slot) {
   const FormationConfig& cfg = *ctx.config;
@@ -108,7 +117,8 @@ Vec2 attraction_target_field(const FieldContext& ctx, int self_id, const Vec2& q
         slot_position(centre, ctx.target_radius_m, cfg.orientation, ctx.group_size, slot);
     return slot_field(q, s, cfg.attraction_gain);
   }
-  return ring_field(q, centre, ctx.target_radius_m, cfg.attraction_gain, self_tie(self_id, 0));
+  return ring_field_lazy(q, centre, ctx.target_radius_m, cfg.attraction_gain,
+                         [&] { return self_tie(self_id, 0); });
 }
 
 double attraction_target_potential(const FieldContext& ctx, const Vec2& q, int slot) {
@@ -168,10 +178,7 @@ double ring_potential(const Vec2& p, const Vec2& c, double rho, double k) {
 }
 
 Vec2 ring_field(const Vec2& p, const Vec2& c, double rho, double k, const Vec2& tie) {
-  const Vec2 d = p - c;
-  const double r = d.norm();
-  if (r < kCoincident_m) return k * rho * tie;  // limit of eq. 19 along the tie direction
-  return -k * (r - rho) / r * d;                // paper eq. 19 in (x, y)
+  return ring_field_lazy(p, c, rho, k, [&] { return tie; });
 }
 
 double shell_potential(const Vec2& p, const Vec2& c, double r0, double k) {
@@ -234,8 +241,8 @@ FieldTerms follower_field(const FieldContext& ctx, int self_id, const Vec2& q, c
   // Centre: measured relative to q like any neighbour (the leader is sensed).
   const Vec2 centre = ctx.centre + measurement_noise();
   terms.attraction = attraction_target_field(ctx, self_id, q, centre, slot);
-  terms.leader = shell_field(q, centre, cfg.leader_safety_fraction * ctx.target_radius_m,
-                             cfg.leader_repulsion_gain, self_tie(self_id, 0));
+  terms.leader = shell_field_lazy(q, centre, cfg.leader_safety_fraction * ctx.target_radius_m,
+                                  cfg.leader_repulsion_gain, [&] { return self_tie(self_id, 0); });
 
   const double own_radius = body_radius_of(ctx, self_id);
   // Obstacles are known circles (map), not measured: control point kept delta off the surface,
