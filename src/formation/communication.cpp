@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace fleetform::formation {
 
@@ -16,27 +17,63 @@ void CommunicationConfig::validate(ConfigErrors& errors) const {
   require(errors, std::isfinite(timeout) && timeout > 0.0, "timeout", "must be > 0 s");
 }
 
-BroadcastChannel::BroadcastChannel(const CommunicationConfig& config, std::uint64_t seed)
-    : config_(config), rng_(seed) {}
+namespace {
 
-void BroadcastChannel::offer(double t_s, const Vec2& point, const Vec2& velocity) {
+/// Initial ring size cap: beyond it (hours of latency at a high rate) the buffer grows on demand
+/// instead of reserving memory that a run may never use.
+constexpr double kMaxInitialSlots = 65536.0;
+
+/// The most messages in flight at once: those sent within one latency, at the faster of what
+/// the rate allows and one per offer, plus the one arriving now and one of rounding slack.
+std::size_t ring_slots(const CommunicationConfig& c, double offer_period_s) {
+  const double interval = c.rate > 0.0 ? std::max(1.0 / c.rate, offer_period_s) : offer_period_s;
+  const double slots = std::floor(c.latency / interval + 1e-9) + 2.0;
+  return static_cast<std::size_t>(std::min(slots, kMaxInitialSlots));
+}
+
+}  // namespace
+
+BroadcastChannel::BroadcastChannel(const CommunicationConfig& config, std::uint64_t seed,
+                                   double offer_period_s)
+    : config_(config), rng_(seed) {
+  if (!(offer_period_s > 0.0)) {
+    throw std::invalid_argument("BroadcastChannel: offer_period_s must be > 0");
+  }
+  ring_.resize(ring_slots(config, offer_period_s));
+}
+
+void BroadcastChannel::push(const LeaderMessage& m) {
+  if (count_ == ring_.size()) {
+    // Offers faster than the period given at construction: grow, keeping the order.
+    std::vector<LeaderMessage> bigger(2 * ring_.size());
+    for (std::size_t k = 0; k < count_; ++k) bigger[k] = in_flight(k);
+    ring_.swap(bigger);
+    head_ = 0;
+  }
+  ring_[(head_ + count_) % ring_.size()] = m;
+  ++count_;
+}
+
+OfferResult BroadcastChannel::offer(double t_s, const Vec2& point, const Vec2& velocity) {
   // 1e-9 s of slack: send times are multiples of the control period, which is not exact in
   // binary floating point.
-  if (t_s + 1e-9 < next_send_s_) return;
+  if (t_s + 1e-9 < next_send_s_) return OfferResult::not_sent;
   next_send_s_ = config_.rate > 0.0 ? t_s + 1.0 / config_.rate : t_s;
   ++sent_;
   const bool lost = config_.loss > 0.0 && rng_.uniform() < config_.loss;
   if (lost) {
     ++lost_;
-    return;
+    return OfferResult::lost;
   }
-  in_flight_.push_back({t_s, point, velocity});
+  push({t_s, point, velocity});
+  return OfferResult::sent;
 }
 
 LeaderBelief BroadcastChannel::belief(double t_s) {
-  while (!in_flight_.empty() && in_flight_.front().sent_s + config_.latency <= t_s + 1e-9) {
-    latest_ = in_flight_.front();
-    in_flight_.pop_front();
+  while (count_ > 0 && ring_[head_].sent_s + config_.latency <= t_s + 1e-9) {
+    latest_ = ring_[head_];
+    head_ = (head_ + 1) % ring_.size();
+    --count_;
   }
   LeaderBelief b;
   if (!latest_) {

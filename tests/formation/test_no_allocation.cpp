@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fleetform/common/rng.hpp"
+#include "fleetform/formation/communication.hpp"
 #include "fleetform/formation/fields.hpp"
 #include "fleetform/formation/metrics.hpp"
 #include "formation_test_world.hpp"
@@ -79,6 +80,26 @@ TEST(FormationHotPath, WarmTickDoesNotAllocate) {
   for (int s = 2; s < 12; ++s) tick(0.01 * s);
   EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_GT(contacts.last().min_distance_m, 0.0);
+}
+
+TEST(FormationHotPath, BroadcastChannelDoesNotAllocatePerTick) {
+  if (!FLEETFORM_COUNT_ALLOCATIONS) GTEST_SKIP() << "allocation counting is off under ASan";
+  // Every control tick (rate 0) with 0.5 s of latency: 51 messages in flight at once.
+  CommunicationConfig c;
+  c.latency = 0.5;
+  c.loss = 0.2;
+  BroadcastChannel channel(c, 7, 0.01);
+  const std::size_t slots = channel.capacity();
+  const long before = g_allocations.load();
+  double sum = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    const double t = 0.01 * k;
+    channel.offer(t, Vec2(t, 0.0), Vec2(1.0, 0.0));
+    sum += channel.belief(t).point.x();
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(channel.capacity(), slots);  // sized at construction, never grown
+  EXPECT_GT(sum, 0.0);
 }
 
 }  // namespace
