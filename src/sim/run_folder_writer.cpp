@@ -1,9 +1,12 @@
 // The observer that writes a run folder (docs/outputs.md), from the simulation's public views only.
 #include "fleetform/sim/run_folder_writer.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "fleetform/io/csv_writer.hpp"
 #include "fleetform/io/files.hpp"
@@ -16,9 +19,9 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// The files RunFolderWriter writes (metrics.json, written last, is also committed last).
-constexpr const char* kDataFiles[] = {"scenario.yaml", "robots.csv",    "fleet.csv",
-                                      "nn.csv",        "formation.csv", "slam.csv",
-                                      "landmarks.csv", "metrics.json"};
+constexpr const char* kDataFiles[] = {"scenario.yaml", "robots.csv",  "fleet.csv",     "nn.csv",
+                                      "formation.csv", "slam.csv",    "landmarks.csv", "events.csv",
+                                      "messages.csv",  "metrics.json"};
 /// The figures of fleetform::plot (render_figures), each as .png and .svg.
 constexpr const char* kFigures[] = {"map",        "formation_errors", "tracking_error", "torques",
                                     "nn_weights", "slam_error",       "slam_nees"};
@@ -31,6 +34,30 @@ std::vector<std::filesystem::path> make_figure_files() {
     }
   }
   return files;
+}
+
+/// One row of events.csv: a fault that took effect, or a sensor outage.
+struct EventRow {
+  double t_s = 0.0;
+  double t_end_s = kNaN;  // outages only
+  std::string_view kind;
+  int robot = -1;
+  int successor = -1;
+};
+
+/// The SLAM leader's index (the robot with an estimate), or -1.
+int slam_leader(const std::vector<RobotView>& robots) {
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    if (robots[i].has_estimate) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+/// The sensor outages of the scenario's SLAM leader; empty without SLAM.
+const std::vector<Vec2>& outages(const Simulation& sim) {
+  static const std::vector<Vec2> none;
+  const scenario::Scenario& sc = sim.scenario();
+  return sim.slam() && sc.leader ? sc.leader->slam.sensor.outages : none;
 }
 
 }  // namespace
@@ -52,7 +79,9 @@ const std::vector<std::filesystem::path>& run_folder_files() {
 struct RunFolderWriter::Files {
   std::unique_ptr<io::StagedFolder> staged;
   std::filesystem::path dir;  // the staging folder
-  std::unique_ptr<io::CsvWriter> robots, nn, formation, slam;
+  std::unique_ptr<io::CsvWriter> robots, nn, formation, slam, messages;
+  std::vector<FaultEvent> faults;  // every fault event so far, for events.csv at the end
+  long long events_tick = -1;      // the tick whose events were read last
   bool finished = false;
 };
 
@@ -115,6 +144,46 @@ void RunFolderWriter::on_start(const Simulation& sim) {
         "t,x,y,theta,x_est,y_est,theta_est,cov_xx,cov_xy,cov_xtheta,cov_yy,cov_ytheta,"
         "cov_thetatheta,nees,landmarks_mapped");
   }
+  // Only over a non-ideal radio: fault-free runs over an ideal one keep exactly today's files.
+  if (any_group && !sc.communication.ideal()) {
+    files_->messages = std::make_unique<io::CsvWriter>(dir / "messages.csv",
+                                                       "t_sent_s,t_arrival_s,group,leader,status");
+  }
+  read_events(sim);  // the events of t = 0
+}
+
+void RunFolderWriter::on_tick(const Simulation& sim) {
+  read_events(sim);
+}
+
+void RunFolderWriter::read_events(const Simulation& sim) {
+  if (sim.tick() == files_->events_tick) return;
+  files_->events_tick = sim.tick();
+  for (const FaultEvent& f : sim.fault_events()) files_->faults.push_back(f);
+  if (io::CsvWriter* csv = files_->messages.get()) {
+    for (const MessageEvent& m : sim.message_events()) {
+      csv->field(m.sent_s).field(m.arrival_s).field(m.group).field(m.leader);
+      csv->field(to_string(m.status)).end_row();
+    }
+  }
+}
+
+void RunFolderWriter::write_events(const Simulation& sim) {
+  std::vector<EventRow> rows;
+  for (const FaultEvent& f : files_->faults) {
+    rows.push_back({f.t_s, kNaN, to_string(f.kind), f.robot, f.successor});
+  }
+  const int leader = slam_leader(sim.robots());
+  for (const Vec2& o : outages(sim)) rows.push_back({o.x(), o.y(), "sensor_outage", leader, -1});
+  if (rows.empty() && sim.scenario().faults.empty()) return;  // no events.csv without events
+  std::stable_sort(rows.begin(), rows.end(),
+                   [](const EventRow& a, const EventRow& b) { return a.t_s < b.t_s; });
+  io::CsvWriter csv(files_->dir / "events.csv", "t_s,t_end_s,kind,robot,successor");
+  for (const EventRow& r : rows) {
+    csv.field(r.t_s).field(r.t_end_s).field(r.kind).field(r.robot).field(r.successor);
+    csv.end_row();
+  }
+  csv.close();
 }
 
 void RunFolderWriter::on_log(const Simulation& sim) {
@@ -163,10 +232,12 @@ void RunFolderWriter::on_log(const Simulation& sim) {
 }
 
 void RunFolderWriter::on_finish(const Simulation& sim, Status) {
-  for (io::CsvWriter* w :
-       {files_->robots.get(), files_->nn.get(), files_->formation.get(), files_->slam.get()}) {
+  read_events(sim);  // a tick that ended the run without on_tick (a divergence)
+  for (io::CsvWriter* w : {files_->robots.get(), files_->nn.get(), files_->formation.get(),
+                           files_->slam.get(), files_->messages.get()}) {
     if (w) w->close();
   }
+  write_events(sim);
   if (const slam::EkfSlam* filter = sim.slam()) {
     // One row per true landmark (with its map entry) and one per extra entry.
     const std::span<const Vec2> truth = sim.true_landmarks();

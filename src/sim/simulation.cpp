@@ -100,6 +100,10 @@ struct Simulation::Impl {
   };
   std::vector<ScheduledFault> faults;
   std::size_t next_fault = 0;
+  // Events of the current tick (fault_events(), message_events()); reserved for the most a tick
+  // can hold, so recording them does not allocate.
+  std::vector<FaultEvent> fault_events;
+  std::vector<MessageEvent> message_events;
   // Per robot: set by the parallel stages when the robot's state or command is not finite; read
   // in robot order, so the first divergence reported is the lowest index's.
   std::vector<std::uint8_t> failed;
@@ -195,8 +199,10 @@ struct Simulation::Impl {
     for (std::size_t g = 0; g < fleet.groups.size(); ++g) {
       channels.emplace_back(
           sc.communication,
-          Rng::derive_seed(sc.seed + sc.communication.seed_offset, (std::uint64_t{1} << 25) + g));
+          Rng::derive_seed(sc.seed + sc.communication.seed_offset, (std::uint64_t{1} << 25) + g),
+          sc.dt.control);
     }
+    message_events.reserve(channels.size());
   }
 
   int robot_index(const std::string& name) const {
@@ -217,6 +223,7 @@ struct Simulation::Impl {
       if (s.robot < 0) continue;  // validated: cannot happen
       faults.push_back(s);
     }
+    fault_events.reserve(faults.size());
     std::stable_sort(
         faults.begin(), faults.end(),
         [](const ScheduledFault& a, const ScheduledFault& b) { return a.tick < b.tick; });
@@ -311,7 +318,9 @@ struct Simulation::Impl {
           join(f.robot);
           break;
       }
-      if (leader && f.successor >= 0) promote(f.successor, f.robot);
+      const bool promoted = leader && f.successor >= 0;
+      if (promoted) promote(f.successor, f.robot);
+      fault_events.push_back({t_s, f.robot, f.fault.kind, promoted ? f.successor : -1});
       recorder->add_fault(t_s, f.fault);
       ++version;
     }
@@ -400,6 +409,8 @@ struct Simulation::Impl {
 
   /// Sense + estimate + reference + track + actuate at time t. False if the run must stop.
   bool control_stage(double t_s) {
+    fault_events.clear();
+    message_events.clear();
     if (next_fault < faults.size()) apply_faults(t_s);
     // Per robot: the estimate of every robot that knows its own pose (the SLAM leader's comes
     // from its filter), the virtual leaders' and path references, the points the field reads.
@@ -435,7 +446,9 @@ struct Simulation::Impl {
         }
         field.true_centre = control_points[fleet.groups[g].leader];
         if (!channels.empty()) {  // the followers hear the leader over an imperfect radio
-          channels[g].offer(t_s, field.broadcast_point, field.broadcast_velocity);
+          const formation::OfferResult sent =
+              channels[g].offer(t_s, field.broadcast_point, field.broadcast_velocity);
+          if (sent != formation::OfferResult::not_sent) record_message(g, t_s, sent);
           const formation::LeaderBelief belief = channels[g].belief(t_s);
           field.broadcast_point = belief.point;
           field.broadcast_velocity = belief.velocity;
@@ -459,6 +472,20 @@ struct Simulation::Impl {
       return false;
     }
     return true;
+  }
+
+  /// One message_events() entry for a message group g's leader sent at t_s.
+  void record_message(std::size_t g, double t_s, formation::OfferResult sent) {
+    MessageEvent m;
+    m.sent_s = t_s;
+    m.group = static_cast<int>(g);
+    m.leader = fleet.groups[g].leader;
+    if (sent == formation::OfferResult::lost) {
+      m.status = MessageStatus::lost;
+    } else {
+      m.arrival_s = t_s + channels[g].latency_s();
+    }
+    message_events.push_back(m);
   }
 
   /// Kinematic law + dynamic controller + saturation of one robot. False if not finite.
@@ -839,6 +866,13 @@ std::optional<FormationTick> Simulation::formation_tick() const {
 }
 double Simulation::slam_nees() const {
   return impl_->recorder->last_nees();
+}
+
+std::span<const FaultEvent> Simulation::fault_events() const {
+  return impl_->fault_events;
+}
+std::span<const MessageEvent> Simulation::message_events() const {
+  return impl_->message_events;
 }
 
 Metrics Simulation::metrics() const {

@@ -1,7 +1,9 @@
 #pragma once
 // The observer that writes a run folder (docs/outputs.md): scenario.yaml and fleet.csv at the
-// start, robots.csv, nn.csv, formation.csv and slam.csv rows at every log tick, landmarks.csv and
-// metrics.json at the end. Attach it to any Simulation to get the files `fleetform run` writes.
+// start, robots.csv, nn.csv, formation.csv and slam.csv rows at every log tick, messages.csv rows
+// at every control tick that sent one (non-ideal radio only), landmarks.csv, events.csv (faults
+// and sensor outages, only when there are any) and metrics.json at the end. Attach it to any
+// Simulation to get the files `fleetform run` writes.
 //
 // The files are written into a staging folder next to dir() (io::StagedFolder) and moved into
 // dir() only when the run has ended (finished, diverged or stopped) and every file is complete:
@@ -32,6 +34,8 @@ class RunFolderWriter final : public Observer {
   void on_start(const Simulation& sim) override;
   /// @throws io::WriteError
   void on_log(const Simulation& sim) override;
+  /// Reads the tick's fault and message events. @throws io::WriteError
+  void on_tick(const Simulation& sim) override;
   /// Completes, flushes (fsync) and closes every file. @throws io::WriteError
   void on_finish(const Simulation& sim, Status status) override;
 
@@ -46,6 +50,10 @@ class RunFolderWriter final : public Observer {
 
  private:
   struct Files;
+  /// Takes the events of the current tick (once per tick, whichever callback comes first).
+  void read_events(const Simulation& sim);
+  /// events.csv, when the run had faults or the scenario has sensor outages.
+  void write_events(const Simulation& sim);
   std::filesystem::path dir_;
   Commit commit_;
   std::unique_ptr<Files> files_;

@@ -6,6 +6,7 @@
 // data. See docs/library.md for a walk-through.
 #include <atomic>
 #include <cstddef>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -33,6 +34,9 @@ enum class Status {
 /// What a robot is in the fleet.
 enum class Role { robot, leader, virtual_leader, follower };
 
+/// The fate of one message of a leader's broadcast.
+enum class MessageStatus { delivered, lost };
+
 }  // namespace fleetform::sim
 
 template <>
@@ -50,6 +54,12 @@ struct fleetform::EnumNames<fleetform::sim::Role> {
       std::pair{sim::Role::leader, std::string_view("leader")},
       std::pair{sim::Role::virtual_leader, std::string_view("virtual_leader")},
       std::pair{sim::Role::follower, std::string_view("follower")}};
+};
+template <>
+struct fleetform::EnumNames<fleetform::sim::MessageStatus> {
+  static constexpr std::array values = {
+      std::pair{sim::MessageStatus::delivered, std::string_view("delivered")},
+      std::pair{sim::MessageStatus::lost, std::string_view("lost")}};
 };
 
 namespace fleetform::sim {
@@ -85,6 +95,27 @@ struct FormationTick {
   double spacing_error_max_m = 0.0;
   double min_robot_distance_m = 0.0;  // +inf with fewer than two bodies
   bool in_formation = false;
+};
+
+/// A robot fault that took effect (scenario key `faults`), as Simulation::fault_events() reports
+/// it.
+struct FaultEvent {
+  double t_s = 0.0;  // the control tick it took effect at: the first at or after Fault::at
+  int robot = -1;    // index in robots()
+  scenario::FaultKind kind = scenario::FaultKind::stop;
+  int successor = -1;  // the follower that took over a fallen leader's path; -1 for none
+};
+
+/// One message of a leader's broadcast to its followers (scenario key `communication`), as
+/// Simulation::message_events() reports it.
+struct MessageEvent {
+  double sent_s = 0.0;
+  /// sent_s + latency: the followers use it from the first control tick at or after this time.
+  /// NaN when lost. A message sent less than one latency before the end never arrives in the run.
+  double arrival_s = std::numeric_limits<double>::quiet_NaN();
+  int group = -1;   // the formation whose leader sent it
+  int leader = -1;  // index in robots() of the sender (a successor once it took over)
+  MessageStatus status = MessageStatus::delivered;
 };
 
 class Simulation;
@@ -187,6 +218,19 @@ class Simulation {
   /// Pose NEES of the SLAM leader at the last log tick (+inf while P is singular); NaN without
   /// SLAM or before the first step.
   double slam_nees() const;
+
+  /// Events of the current tick, in the style of Box2D v3's event arrays: read-only views that
+  /// describe what happened at the control tick of time_s() (after construction: t = 0), valid
+  /// until the simulation advances again. The engine keeps no history; an observer that wants
+  /// all of them reads them at on_start (t = 0) and at every on_tick (RunFolderWriter writes
+  /// events.csv and messages.csv so).
+  ///
+  /// The faults that took effect at this tick, in the order they were applied; usually empty.
+  std::span<const FaultEvent> fault_events() const;
+  /// The messages the leaders broadcast at this tick (at most one per formation, in group
+  /// order), each with its fate; always empty when the scenario's radio is ideal
+  /// (communication.ideal()).
+  std::span<const MessageEvent> message_events() const;
 
   /// Metrics so far (final once the status is no longer `running`).
   Metrics metrics() const;
