@@ -80,6 +80,8 @@ Page::Page(const std::filesystem::path& file, const char* device, int width_px, 
     const Rgb& c = kColors[kPalette0 + i];
     s.scol0a(kAlpha0 + i, c.r, c.g, c.b, 0.28);
   }
+  s.scol0(kFault, kFaultRgb[0], kFaultRgb[1], kFaultRgb[2]);
+  s.scol0(kOutage, kOutageRgb[0], kOutageRgb[1], kOutageRgb[2]);
   s.scolbg(255, 255, 255);
   s.init();
   // Character height: about 1/45 of the page width, i.e. ~8 pt when the figure is printed at a

@@ -32,7 +32,13 @@ inline int palette(int i) {
 /// Translucent copies of the series colours follow them (for filled end-pose bodies, so that a
 /// start marker underneath stays visible).
 inline constexpr int kAlpha0 = kPalette0 + kPaletteSize;
-inline constexpr int kColorCount = kAlpha0 + kPaletteSize;
+/// Fault lines and markers, and the shading of sensor outages (after the translucent copies, so
+/// the indices above keep their colours).
+inline constexpr int kFault = kAlpha0 + kPaletteSize;
+inline constexpr int kOutage = kFault + 1;
+inline constexpr int kColorCount = kOutage + 1;
+inline constexpr int kFaultRgb[3] = {148, 0, 211};     // dark violet: no series colour is near
+inline constexpr int kOutageRgb[3] = {255, 236, 179};  // light amber
 inline int translucent(int palette_index) {
   return palette_index - kPalette0 + kAlpha0;
 }

@@ -15,6 +15,7 @@
 #include "fleetform/common/types.hpp"
 #include "fleetform/plot/plot.hpp"
 #include "fleetform/slam/chi2.hpp"
+#include "plot/event_marks.hpp"
 #include "plot/figure_kit.hpp"
 
 namespace fleetform::plot {
@@ -577,6 +578,7 @@ void draw_end_poses(Page& page, const Style& st, double extent) {
     const double bx = rs.x[rs.at(k_end, i)], by = rs.y[rs.at(k_end, i)];
     const double th = rs.theta[rs.at(k_end, i)];
     if (!finite(bx) || !finite(by)) continue;
+    if (removed_by_fault(run, i)) continue;  // it left the world: its fault marker shows where
     if (run.fleet[i].is_virtual()) {
       draw_diamond(page, bx, by, 0.012 * extent, true);
       continue;
@@ -648,6 +650,7 @@ void figure_map(Page& page, const Style& st) {
   draw_true_landmarks(page, run, extent, legend);
   draw_landmark_estimates(page, run, extent, legend);
   draw_poses(page, st, extent, legend);
+  draw_fault_markers(page, run, 0.012 * extent, legend);
   draw_map_frame(page, run);
   draw_map_legend(page, layout, legend);
 }
@@ -673,6 +676,7 @@ void figure_formation_errors(Page& page, const Style& st) {
   const double floor_v = std::pow(10.0, y0);
   draw_axes(page, 0.12, 0.95, 0.13, 0.9, t0, t1, y0, y1, "time [s]", "error [m]",
             escape(run.name) + ": formation errors", true);
+  draw_fault_lines(page, run);
   std::vector<LegendEntry> legend;
   auto series = [&](const std::vector<double>& v, int color, int style, const char* label) {
     std::vector<double> tt, yy, lt, ly;
@@ -714,7 +718,9 @@ void figure_formation_errors(Page& page, const Style& st) {
     legend.push_back({LegendEntry::kLine, kForeground, 3, 1.5, "time to formation"});
   }
   s.lsty(1);
+  add_event_legend(run, false, legend);
   draw_legend(page, legend, PL_POSITION_INSIDE | PL_POSITION_RIGHT | PL_POSITION_TOP, 0.02, 0.08);
+  draw_fault_labels(page, run);
 }
 
 void figure_tracking_error(Page& page, const Style& st) {
@@ -751,6 +757,7 @@ void figure_tracking_error(Page& page, const Style& st) {
   y0 = 0.0;
   draw_axes(page, 0.12, 0.95, 0.13, 0.9, t0, t1, y0, y1, "time [s]", "‖P − p#dd#u‖ [m]",
             escape(run.name) + ": tracking error of the control point");
+  draw_fault_lines(page, run);
   std::vector<LegendEntry> legend;
   std::vector<double> tt, yy;
   auto plot = [&](const std::vector<double>& v, int color, int style, double width,
@@ -773,8 +780,10 @@ void figure_tracking_error(Page& page, const Style& st) {
          robot_label(run, i));
   }
   s.lsty(1);
+  add_event_legend(run, false, legend);
   draw_legend(page, legend, PL_POSITION_INSIDE | PL_POSITION_RIGHT | PL_POSITION_TOP, 0.02, 0.03,
               0.75, legend.size() > 6 ? 2 : 1);
+  draw_fault_labels(page, run);
 }
 
 /// Stacked panels sharing the time axis; `values(panel, robot)` gives one robot's series.
@@ -801,6 +810,7 @@ void stacked_panels(Page& page, const Style& st, const std::vector<double>& t,
     const double vy1 = top - p * (h + gap), vy0 = vy1 - h;
     draw_axes(page, 0.12, 0.95, vy0, vy1, t0, t1, y0, y1, "time [s]", ylabels[p],
               p == 0 ? title : std::string(), false, p == panels - 1);
+    draw_fault_lines(page, *st.run);
     std::vector<double> tt, yy;
     for (std::size_t j = 0; j < robots.size(); ++j) {
       const std::size_t i = robots[j];
@@ -811,9 +821,12 @@ void stacked_panels(Page& page, const Style& st, const std::vector<double>& t,
       draw_line(s, tt, yy);
       if (p == 0) legend.push_back({LegendEntry::kLine, color, 1, 1.6, robot_label(*st.run, i)});
     }
-    if (p == 0)
+    if (p == 0) {
+      add_event_legend(*st.run, false, legend);
       draw_legend(page, legend, PL_POSITION_INSIDE | PL_POSITION_RIGHT | PL_POSITION_TOP, 0.01,
                   0.03, 0.7, legend.size() > 4 ? 2 : 1);
+      draw_fault_labels(page, *st.run);
+    }
   }
 }
 
@@ -899,6 +912,8 @@ void figure_slam_error(Page& page, const Style& st) {
     draw_axes(page, 0.13, 0.95, vy0, vy1, t0, t1, y0, y1, "time [s]", labels[p],
               p == 0 ? escape(st.run->name) + ": EKF-SLAM pose error (estimate − truth)" : "",
               false, p == 2);
+    shade_outages(page, *st.run);
+    draw_fault_lines(page, *st.run);
     std::vector<double> tt, yy, neg(n);
     for (std::size_t k = 0; k < n; ++k) neg[k] = -sig[p][k];
     s.col0(kBand);
@@ -913,11 +928,15 @@ void figure_slam_error(Page& page, const Style& st) {
     s.width(page.lw(1.6));
     minmax_decimate(sl.t, e[p], 2000, tt, yy);
     draw_line(s, tt, yy);
-    if (p == 0)
-      draw_legend(page,
-                  {{LegendEntry::kLine, palette(0), 1, 1.6, "error"},
-                   {LegendEntry::kLine, kBand, 2, 1.4, "±2σ (EKF covariance)"}},
-                  PL_POSITION_INSIDE | PL_POSITION_RIGHT | PL_POSITION_TOP, 0.01, 0.03, 0.7, 2);
+    if (p == 0) {
+      std::vector<LegendEntry> legend = {
+          {LegendEntry::kLine, palette(0), 1, 1.6, "error"},
+          {LegendEntry::kLine, kBand, 2, 1.4, "±2σ (EKF covariance)"}};
+      add_event_legend(*st.run, true, legend);
+      draw_legend(page, legend, PL_POSITION_INSIDE | PL_POSITION_RIGHT | PL_POSITION_TOP, 0.01,
+                  0.03, 0.7, 2);
+      draw_fault_labels(page, *st.run);
+    }
   }
 }
 
@@ -944,6 +963,8 @@ void figure_slam_nees(Page& page, const Style& st) {
   const double floor_v = std::pow(10.0, y0);
   draw_axes(page, 0.12, 0.95, 0.13, 0.9, t0, t1, y0, y1, "time [s]", "pose NEES",
             escape(run.name) + ": EKF-SLAM consistency", true);
+  shade_outages(page, run);
+  draw_fault_lines(page, run);
   std::vector<double> tt, yy;
   minmax_decimate(sl.t, sl.nees, 2000, tt, yy);
   for (double& v : yy)
@@ -968,8 +989,10 @@ void figure_slam_nees(Page& page, const Style& st) {
     legend.push_back({LegendEntry::kLine, kForeground, 3, 1.6, fmt::format("mean {:.2f}", mean)});
   }
   s.lsty(1);
+  add_event_legend(run, true, legend);
   draw_legend(page, legend, PL_POSITION_INSIDE | PL_POSITION_RIGHT | PL_POSITION_BOTTOM, 0.02,
               0.04);
+  draw_fault_labels(page, run);
 }
 
 /// cairo names SVG groups "surface<N>" with a process-wide counter; renumbering them in order of

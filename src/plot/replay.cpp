@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <stdexcept>
+#include <string_view>
 
 #include "fleetform/plot/plot.hpp"
 #include "plot/figure_kit.hpp"
@@ -23,6 +24,7 @@ namespace {
 
 constexpr std::size_t kMaxFrames = 600;
 constexpr std::size_t kRobotFrameBudget = 300000;  // robots x frames kept in the file
+constexpr std::size_t kMaxMessages = 50000;        // messages kept (evenly thinned beyond)
 
 double round_to(double v, double step) {
   return std::isfinite(v) ? std::round(v / step) * step : v;
@@ -190,8 +192,43 @@ void add_landmarks(json& d, const RunData& run) {
 json obstacles_json(const RunData& run) {
   json out = json::array();
   for (const Obstacle& o : run.world.obstacles)
-    out.push_back({round_to(o.center.x(), 1e-3), round_to(o.center.y(), 1e-3), round_to(o.radius_m, 1e-3)});
+    out.push_back(
+        {round_to(o.center.x(), 1e-3), round_to(o.center.y(), 1e-3), round_to(o.radius_m, 1e-3)});
   return out;
+}
+
+/// "faults" ([t, kind, robot, successor]) and "outages" ([t0, t1]) from events.csv.
+void add_events(json& d, const RunData& run) {
+  json faults = json::array(), outages = json::array();
+  for (const EventRow& e : run.events) {
+    if (e.is_fault())
+      faults.push_back({round_to(e.t_s, 1e-3), to_string(e.kind), e.robot, e.successor});
+    else
+      outages.push_back({round_to(e.t_s, 1e-3), finite_or_null(e.t_end_s, 1e-3)});
+  }
+  if (!faults.empty()) d["faults"] = std::move(faults);
+  if (!outages.empty()) d["outages"] = std::move(outages);
+}
+
+/// "messages" from messages.csv as parallel arrays (arrival null when lost), thinned evenly to
+/// at most kMaxMessages.
+void add_messages(json& d, const MessageSeries& m) {
+  json sent = json::array(), arrival = json::array(), group = json::array(), leader = json::array();
+  for (std::size_t k : detail::stride_indices(m.size(), kMaxMessages)) {
+    sent.push_back(round_to(m.t_sent[k], 1e-3));
+    arrival.push_back(m.lost[k] ? json(nullptr) : finite_or_null(m.t_arrival[k], 1e-3));
+    group.push_back(m.group[k]);
+    leader.push_back(m.leader[k]);
+  }
+  d["messages"] = {{"sent", std::move(sent)},
+                   {"arrival", std::move(arrival)},
+                   {"group", std::move(group)},
+                   {"leader", std::move(leader)}};
+}
+
+/// True when the page needs the fault and radio hooks (kReplayEvents).
+bool has_events(const RunData& run) {
+  return !run.events.empty() || (run.messages && run.messages->size() > 0);
 }
 
 /// The whole run as the page's JSON data object.
@@ -213,6 +250,8 @@ json replay_data(const RunData& run) {
   const MapWindow w = compute_map_window(run);
   d["window"] = {w.x_min, w.x_max, w.y_min, w.y_max};
   d["metrics"] = run.metrics;
+  add_events(d, run);
+  if (run.messages && run.messages->size() > 0) add_messages(d, *run.messages);
   return d;
 }
 
@@ -231,9 +270,20 @@ std::string script_safe(const std::string& data) {
   return safe;
 }
 
+/// Fills the template's event hooks: with their code when the run has events, else with nothing
+/// (the page of a run without events keeps its bytes).
+void fill_event_hooks(std::string& html, bool events) {
+  for (const detail::ReplayHook& hook : detail::kReplayEvents) {
+    const std::size_t at = html.find(hook.marker);
+    if (at == std::string::npos) throw std::logic_error("replay template has no event hook");
+    html.replace(at, std::string_view(hook.marker).size(), events ? hook.code : "");
+  }
+}
+
 /// The page: the template with the data and the (HTML-safe) run name filled in.
-std::string replay_html(const std::string& data, const std::string& run_name) {
+std::string replay_html(const std::string& data, const std::string& run_name, bool events) {
   std::string html(detail::kReplayTemplate);
+  fill_event_hooks(html, events);
   const std::string marker = "@@FLEETFORM_DATA@@";
   const std::size_t at = html.find(marker);
   if (at == std::string::npos) throw std::logic_error("replay template has no data marker");
@@ -254,7 +304,7 @@ void write_replay(const fs::path& run_dir) {
 }
 
 void write_replay(const RunData& run) {
-  const std::string html = replay_html(replay_data(run).dump(), run.name);
+  const std::string html = replay_html(replay_data(run).dump(), run.name, has_events(run));
   const fs::path out = run.dir / "replay.html";
   std::ofstream f(out, std::ios::binary);
   if (!f) throw std::runtime_error(fmt::format("{}: cannot write", out.string()));

@@ -7,6 +7,10 @@
 // hash "#selftest" the page plays the whole run fast, then writes a JSON report into
 // <pre id="ff-selftest"> and sets the title to "fleetform-selftest:done"; "#frame=last" or
 // "#frame=N" shows one frame, paused.
+//
+// "@@FF_EVENTS_...@@" markers are hooks for faults and the radio: replay.cpp fills them with the
+// pieces of kReplayEvents for a run with events.csv or messages.csv and with nothing otherwise,
+// so the page of a run without them stays byte for byte what it was.
 namespace fleetform::plot::detail {
 
 inline constexpr const char* kReplayTemplate = R"HTML(<!DOCTYPE html>
@@ -82,7 +86,7 @@ D.robots.forEach((r, i) => { if (r.group < 0) return;
 const many = NR > 20;
 const colors = D.robots.map(r => r.color);
 const rgb = colors.map(c => [parseInt(c.substr(1,2),16), parseInt(c.substr(3,2),16), parseInt(c.substr(5,2),16)]);
-
+@@FF_EVENTS_SETUP@@
 const $ = id => document.getElementById(id);
 const cv = $('cv'), ctx = cv.getContext('2d');
 $('ff-name').textContent = 'fleetform replay: ' + D.name;
@@ -125,7 +129,7 @@ function ctrl(f, i){ const k = f*NR+i, d = D.robots[i].d; return [X[k] + d*Math.
 function draw(){
   layout();
   const f = frame;
-  ctx.setTransform(1,0,0,1,0,0); ctx.fillStyle = '#fff'; ctx.fillRect(0, 0, cv.width, cv.height);
+@@FF_EVENTS_REGROUP@@  ctx.setTransform(1,0,0,1,0,0); ctx.fillStyle = '#fff'; ctx.fillRect(0, 0, cv.width, cv.height);
   drawGrid();
   for (const o of D.obstacles) { ctx.beginPath(); ctx.arc(sx(o[0]), sy(o[1]), o[2]*scale, 0, 2*Math.PI);
     ctx.fillStyle = '#bebebe'; ctx.fill(); ctx.strokeStyle = '#6e6e6e'; ctx.lineWidth = dpr; ctx.stroke(); }
@@ -138,7 +142,7 @@ function draw(){
     for (let i = 0; i < NR; i++) { const p = ctrl(f, i); ctx.beginPath(); ctx.arc(sx(p[0]), sy(p[1]), D.sensing_range*scale, 0, 2*Math.PI); ctx.stroke(); } }
   if (opt.trails) {
     const f0 = Math.max(0, f - opt.trailLen); ctx.lineWidth = (many ? 1 : 1.6)*dpr; ctx.lineJoin = 'round';
-    for (let i = 0; i < NR; i++) { ctx.strokeStyle = colors[i]; ctx.beginPath();
+    for (let i = 0; i < NR; i++) { ctx.strokeStyle = colors[i]; ctx.beginPath();@@FF_EVENTS_TRAIL@@
       for (let g = f0; g <= f; g++) { const k = g*NR+i; if (g === f0) ctx.moveTo(sx(X[k]), sy(Y[k])); else ctx.lineTo(sx(X[k]), sy(Y[k])); }
       ctx.stroke(); }
   }
@@ -155,11 +159,11 @@ function draw(){
     if (r.role === 'virtual_leader') { const h = 7*dpr; ctx.fillStyle = '#000'; ctx.beginPath();
       ctx.moveTo(X0+h, Y0); ctx.lineTo(X0, Y0-h); ctx.lineTo(X0-h, Y0); ctx.lineTo(X0, Y0+h); ctx.closePath(); ctx.fill(); continue; }
     const R = Math.max(r.r*scale, 2*dpr);
-    ctx.beginPath(); ctx.arc(X0, Y0, R, 0, 2*Math.PI); ctx.fillStyle = colors[i]; ctx.fill();
+@@FF_EVENTS_BODY@@    ctx.beginPath(); ctx.arc(X0, Y0, R, 0, 2*Math.PI); ctx.fillStyle = colors[i]; ctx.fill();
     if (!many || R > 4*dpr) { ctx.strokeStyle = 'rgba(0,0,0,0.7)'; ctx.lineWidth = dpr; ctx.stroke();
       ctx.strokeStyle = '#fff'; ctx.lineWidth = Math.max(1.5*dpr, R*0.12); ctx.beginPath(); ctx.moveTo(X0, Y0); ctx.lineTo(X0 + R*c, Y0 - R*s); ctx.stroke(); }
   }
-  if (opt.slam && D.slam) { const s = D.slam[f];
+@@FF_EVENTS_MESSAGES@@  if (opt.slam && D.slam) { const s = D.slam[f];
     if (s && s[0] != null) { ctx.strokeStyle = '#c80078'; ctx.lineWidth = 1.5*dpr; cross(s[0], s[1], 6*dpr, true); ellipse(s[0], s[1], s[3], s[4], s[5]);
       ctx.beginPath(); ctx.moveTo(sx(s[0]), sy(s[1])); ctx.lineTo(sx(s[0]) + 14*dpr*Math.cos(s[2]), sy(s[1]) - 14*dpr*Math.sin(s[2])); ctx.stroke(); } }
   ctx.fillStyle = '#000'; ctx.font = 'bold '+(14*dpr)+'px sans-serif'; ctx.fillText('t = '+D.t[f].toFixed(2)+' s', 10*dpr, 20*dpr);
@@ -177,7 +181,7 @@ function updatePanel(){
     rows.push(['radius error rms', fmtv(r[0], 'm')], ['radius error max', fmtv(r[1], 'm')], ['spacing error max', fmtv(r[2], 'm')],
               ['min robot distance', fmtv(r[3], 'm', 3)], ['in formation', r[4] == null ? '–' : (r[4] ? 'yes' : 'no')]); }
   if (D.slam) { const s = D.slam[frame]; rows.push(['pose NEES', fmtv(s[6], '', 2)], ['landmarks mapped', fmtv(s[7], '', 0)]); }
-  $('now').innerHTML = '';
+@@FF_EVENTS_PANEL@@  $('now').innerHTML = '';
   for (const [k, v] of rows) { const tr = document.createElement('tr'); tr.innerHTML = '<td></td><td></td>';
     tr.children[0].textContent = k; tr.children[1].textContent = v; $('now').appendChild(tr); }
 }
@@ -258,5 +262,79 @@ else if (/selftest/.test(hash)) {
 </script>
 </body></html>
 )HTML";
+
+/// The hooks of kReplayTemplate for runs with faults, outages or messages: marker name, code.
+/// The setup runs once after the poses are decoded; the others are single statements at their
+/// place in draw() and updatePanel().
+///
+/// Test hooks: window.fleetformReplay.events = {present(i, t), failed(i, t), inFlight(t),
+/// lostRecently(t)}; the "Now" table lists the stopped and removed robots and the messages in
+/// flight and lost so far.
+struct ReplayHook {
+  const char* marker;
+  const char* code;
+};
+inline constexpr ReplayHook kReplayEvents[] = {
+    {"@@FF_EVENTS_SETUP@@",
+     R"JS(// Faults (D.faults: [t, kind, robot, successor]), sensor outages (D.outages: [t0, t1]) and the
+// leaders' messages (D.messages: sent, arrival (null: lost), group, leader), from events.csv and
+// messages.csv.
+const EV = (function(){
+  const faults = D.faults || [], outages = D.outages || [], M = D.messages || null, eps = 1e-6;
+  const stopT = new Array(NR).fill(Infinity), removeT = new Array(NR).fill(Infinity), joinT = new Array(NR).fill(-Infinity);
+  for (const [t, kind, i] of faults) { if (kind === 'stop') stopT[i] = Math.min(stopT[i], t);
+    else if (kind === 'remove') removeT[i] = Math.min(removeT[i], t); else if (kind === 'join') joinT[i] = t; }
+  const present = (i, t) => t >= joinT[i] - eps && t < removeT[i] - eps;
+  const failed = (i, t) => t >= stopT[i] - eps;
+  // The groups of fleet.csv; at time t a successor leads and the followers still in formation are
+  // those present and not stopped.
+  const base = Array.from(groups.entries()).map(([k, g]) => [k, g.leader, g.followers.slice()]);
+  function regroup(t){ groups.clear();
+    for (const [k, leader0, followers0] of base) { let leader = leader0;
+      for (const [ft, , i, succ] of faults) if (succ >= 0 && ft <= t + eps && D.robots[i].group === k) leader = succ;
+      groups.set(k, {leader, followers: followers0.filter(i => i !== leader && present(i, t) && !failed(i, t))}); } }
+  const NM = M ? M.sent.length : 0;
+  let span = 0; for (let m = 0; m < NM; m++) if (M.arrival[m] != null) span = Math.max(span, M.arrival[m] - M.sent[m]);
+  const dtFrame = NF > 1 ? (D.t[NF-1] - D.t[0])/(NF-1) : 0, lostWindow = Math.max(0.3, 1.5*dtFrame);
+  function firstSentAfter(t){ let lo = 0, hi = NM; while (lo < hi) { const m = (lo+hi) >> 1; if (M.sent[m] <= t) lo = m+1; else hi = m; } return lo; }
+  // Messages sent by t and still travelling; messages lost within the last lostWindow seconds.
+  function inFlight(t){ const out = []; if (!NM) return out;
+    for (let m = firstSentAfter(t - span - eps); m < NM && M.sent[m] <= t + eps; m++)
+      if (M.arrival[m] != null && t < M.arrival[m] - eps) out.push(m); return out; }
+  function lostRecently(t){ const out = []; if (!NM) return out;
+    for (let m = firstSentAfter(t - lostWindow); m < NM && M.sent[m] <= t + eps; m++) if (M.arrival[m] == null) out.push(m); return out; }
+  function lostBy(t){ let n = 0; for (let m = 0; m < NM && M.sent[m] <= t + eps; m++) n += M.arrival[m] == null; return n; }
+  function drawFailed(X0, Y0, R){ ctx.beginPath(); ctx.arc(X0, Y0, R, 0, 2*Math.PI); ctx.fillStyle = '#b4b4b4'; ctx.fill();
+    ctx.strokeStyle = '#505050'; ctx.lineWidth = Math.max(1.5*dpr, R*0.15); const h = R*0.7; ctx.beginPath();
+    ctx.moveTo(X0-h, Y0-h); ctx.lineTo(X0+h, Y0+h); ctx.moveTo(X0-h, Y0+h); ctx.lineTo(X0+h, Y0-h); ctx.stroke(); }
+  function drawMessages(f){ const t = D.t[f]; if (!NM) return;
+    ctx.fillStyle = '#0a8f5a';
+    for (const m of inFlight(t)) { const g = groups.get(M.group[m]); if (!g) continue;
+      const fs = frameAt(M.sent[m]), L = fs*NR + M.leader[m], u = Math.min(1, Math.max(0, (t - M.sent[m])/(M.arrival[m] - M.sent[m])));
+      for (const i of g.followers) { const k = f*NR+i, x = X[L] + u*(X[k] - X[L]), y = Y[L] + u*(Y[k] - Y[L]);
+        ctx.beginPath(); ctx.arc(sx(x), sy(y), 3*dpr, 0, 2*Math.PI); ctx.fill(); } }
+    ctx.strokeStyle = '#e00000'; ctx.lineWidth = 2.5*dpr;
+    for (const m of lostRecently(t)) { const k = f*NR + M.leader[m], h = 8*dpr, X0 = sx(X[k]), Y0 = sy(Y[k]) - 14*dpr;
+      ctx.beginPath(); ctx.moveTo(X0-h, Y0-h); ctx.lineTo(X0+h, Y0+h); ctx.moveTo(X0-h, Y0+h); ctx.lineTo(X0+h, Y0-h); ctx.stroke(); } }
+  function names(pred){ const out = []; for (let i = 0; i < NR; i++) if (pred(i)) out.push(D.robots[i].name); return out.length ? out.join(', ') : '–'; }
+  function panelRows(rows, t){
+    if (faults.length) rows.push(['stopped', names(i => failed(i, t) && present(i, t))], ['removed', names(i => t >= removeT[i] - eps)],
+                                 ['not joined yet', names(i => t < joinT[i] - eps)]);
+    if (outages.length) rows.push(['landmark sensor', outages.some(o => t >= o[0] - eps && t <= o[1] + eps) ? 'outage' : 'on']);
+    if (NM) rows.push(['messages in flight', String(inFlight(t).length)], ['messages lost so far', String(lostBy(t))]); }
+  FF.events = {present, failed, inFlight, lostRecently};
+  return {present, failed, regroup, drawFailed, drawMessages, panelRows};
+})();
+)JS"},
+    {"@@FF_EVENTS_REGROUP@@", "  EV.regroup(NF ? D.t[f] : 0);\n"},
+    {"@@FF_EVENTS_TRAIL@@",
+     " if (!EV.present(i, D.t[f])) continue; if (EV.failed(i, D.t[f])) ctx.strokeStyle = "
+     "'#b4b4b4';"},
+    {"@@FF_EVENTS_BODY@@",
+     "    if (!EV.present(i, D.t[f])) continue;\n"
+     "    if (EV.failed(i, D.t[f])) { EV.drawFailed(X0, Y0, R); continue; }\n"},
+    {"@@FF_EVENTS_MESSAGES@@", "  EV.drawMessages(f);\n"},
+    {"@@FF_EVENTS_PANEL@@", "  EV.panelRows(rows, NF ? D.t[frame] : 0);\n"},
+};
 
 }  // namespace fleetform::plot::detail

@@ -141,6 +141,55 @@ std::vector<LandmarkRow> load_landmarks(const fs::path& file) {
   return out;
 }
 
+EventKind parse_event_kind(const std::string& text, const std::string& where) {
+  for (EventKind k :
+       {EventKind::stop, EventKind::remove, EventKind::join, EventKind::sensor_outage})
+    if (text == to_string(k)) return k;
+  throw std::runtime_error(fmt::format("{}: unknown event kind '{}'", where, text));
+}
+
+std::vector<EventRow> load_events(const fs::path& file, std::size_t n_robots) {
+  CsvTable csv(file, {"t_s", "t_end_s", "robot", "successor"}, {"kind"});
+  const auto& t = csv.numbers("t_s");
+  const auto& t_end = csv.numbers("t_end_s");
+  const auto robot = csv.integers("robot");
+  const auto successor = csv.integers("successor");
+  const auto& kind = csv.strings("kind");
+  std::vector<EventRow> out(csv.rows());
+  for (std::size_t r = 0; r < csv.rows(); ++r) {
+    out[r] =
+        EventRow{t[r], t_end[r], parse_event_kind(kind[r], csv.where(r)), robot[r], successor[r]};
+    if (!std::isfinite(t[r]))
+      throw std::runtime_error(fmt::format("{}: time is not finite", csv.where(r)));
+    // A fault names its robot; an outage may have none (-1); successor -1 means none.
+    const int lowest_robot = out[r].is_fault() ? 0 : -1;
+    for (auto [i, lowest] : {std::pair{robot[r], lowest_robot}, std::pair{successor[r], -1}})
+      if (i < lowest || i >= static_cast<int>(n_robots))
+        throw std::runtime_error(
+            fmt::format("{}: robot {} is not in fleet.csv ({} robots)", csv.where(r), i, n_robots));
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const EventRow& a, const EventRow& b) { return a.t_s < b.t_s; });
+  return out;
+}
+
+MessageSeries load_messages(const fs::path& file) {
+  CsvTable csv(file, {"t_sent_s", "t_arrival_s", "group", "leader"}, {"status"});
+  MessageSeries m{csv.numbers("t_sent_s"),
+                  csv.numbers("t_arrival_s"),
+                  csv.integers("group"),
+                  csv.integers("leader"),
+                  {}};
+  const auto& status = csv.strings("status");
+  m.lost.resize(csv.rows());
+  for (std::size_t r = 0; r < csv.rows(); ++r) {
+    if (status[r] != "delivered" && status[r] != "lost")
+      throw std::runtime_error(fmt::format("{}: unknown status '{}'", csv.where(r), status[r]));
+    m.lost[r] = status[r] == "lost" ? 1 : 0;
+  }
+  return m;
+}
+
 // Reads a YAML node as a double, or NaN; malformed values name scenario.yaml and the line.
 double yaml_number(const YAML::Node& n, const char* key) {
   if (!n || n.IsNull()) return kNaN;
@@ -204,6 +253,8 @@ RunData load_run(const fs::path& run_dir) {
   if (fs::exists(run_dir / "slam.csv")) run.slam = load_slam(run_dir / "slam.csv");
   if (fs::exists(run_dir / "landmarks.csv"))
     run.landmarks = load_landmarks(run_dir / "landmarks.csv");
+  if (fs::exists(run_dir / "events.csv")) run.events = load_events(run_dir / "events.csv", n);
+  if (fs::exists(run_dir / "messages.csv")) run.messages = load_messages(run_dir / "messages.csv");
   if (fs::exists(run_dir / "scenario.yaml")) run.world = load_world(run_dir / "scenario.yaml");
   if (fs::exists(run_dir / "metrics.json")) {
     std::ifstream in(run_dir / "metrics.json");
@@ -224,6 +275,20 @@ RunData load_run(const fs::path& run_dir) {
       run.metrics["scenario"].is_string())
     run.name = run.metrics["scenario"].get<std::string>();
   return run;
+}
+
+const char* to_string(EventKind kind) {
+  switch (kind) {
+    case EventKind::stop:
+      return "stop";
+    case EventKind::remove:
+      return "remove";
+    case EventKind::join:
+      return "join";
+    case EventKind::sensor_outage:
+      return "sensor_outage";
+  }
+  return "?";
 }
 
 double metric_or_nan(const RunData& run, const std::string& json_pointer) {

@@ -155,4 +155,22 @@ inline int write_synthetic_run(const std::filesystem::path& dir, const Synthetic
   return n;
 }
 
+/// Adds events.csv (follower 2 stops at 4 s, follower 3 is removed at 6.5 s, the landmark sensor
+/// is out over [6, 8] s) and messages.csv (the leader sends every 0.1 s, 0.2 s of latency, every
+/// third message lost) to a synthetic run folder.
+inline void write_synthetic_events(const std::filesystem::path& dir) {
+  write_file(dir / "events.csv",
+             "t_s,t_end_s,kind,robot,successor\n4,nan,stop,2,-1\n6,8,sensor_outage,0,-1\n"
+             "6.5,nan,remove,3,-1\n");
+  std::string messages = "t_sent_s,t_arrival_s,group,leader,status\n";
+  for (int k = 0; k <= 100; ++k) {
+    const double t = 0.1 * k;
+    if (k % 3 == 2)
+      messages += fmt::format("{:.9g},nan,0,0,lost\n", t);
+    else
+      messages += fmt::format("{:.9g},{:.9g},0,0,delivered\n", t, t + 0.2);
+  }
+  write_file(dir / "messages.csv", messages);
+}
+
 }  // namespace fleetform::plot::test

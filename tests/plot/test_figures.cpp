@@ -1,6 +1,7 @@
 // Figures: valid PNG/SVG, drawn content follows the data, optional files, errors, determinism.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -153,6 +154,135 @@ TEST(Figures, MapPngShowsLeaderColourAndBackground) {
   EXPECT_GT(white, img.width * img.height / 3);  // mostly background, not a smeared image
   // The obstacle fill colour is drawn (two obstacles of radius 0.7 and 0.5 m).
   EXPECT_GT(img.count(190, 190, 190, 2), 500);
+}
+
+namespace {
+
+/// Pixels within +-tol of (r, g, b) in the image columns [x0, x1].
+long count_in_columns(const test::Image& img, int x0, int x1, int r, int g, int b, int tol) {
+  long n = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = std::max(x0, 0); x <= std::min(x1, img.width - 1); ++x) {
+      const std::uint32_t p = img.argb[static_cast<std::size_t>(y) * img.width + x];
+      n += std::abs(int((p >> 16) & 255) - r) <= tol && std::abs(int((p >> 8) & 255) - g) <= tol &&
+           std::abs(int(p & 255) - b) <= tol;
+    }
+  return n;
+}
+
+/// The image column holding the most pixels of (r, g, b), or -1 if there are none.
+int densest_column(const test::Image& img, int r, int g, int b, int tol) {
+  int best = -1;
+  long most = 0;
+  for (int x = 0; x < img.width; ++x) {
+    const long n = count_in_columns(img, x, x, r, g, b, tol);
+    if (n > most) {
+      most = n;
+      best = x;
+    }
+  }
+  return best;
+}
+
+constexpr int kFaultRgb[3] = {148, 0, 211};     // the figures' fault colour
+constexpr int kOutageRgb[3] = {255, 236, 179};  // the sensor-outage shading
+
+test::Image decode(const fs::path& png) {
+  std::string why;
+  test::Image img = test::decode_png(png, why);
+  EXPECT_TRUE(img.ok) << why;
+  return img;
+}
+
+}  // namespace
+
+TEST(Figures, FaultLinesAreDrawnAtTheFaultTimes) {
+  const fs::path dir = temp_dir("faults");
+  test::write_synthetic_run(dir, {});
+  test::write_synthetic_events(dir);
+  PlotOptions opt;
+  opt.svg = false;
+  render_figures(dir, opt);
+  // The time axes span [0, 10] s over the viewport [0.12, 0.95] of the page width (0.13 for
+  // slam_error): the stop at 4 s is at column 0.12 + 0.83 * 0.4 of 1200 px.
+  for (const char* name :
+       {"formation_errors", "tracking_error", "torques", "nn_weights", "slam_error", "slam_nees"}) {
+    SCOPED_TRACE(name);
+    const test::Image img = decode(dir / "plots" / (std::string(name) + ".png"));
+    ASSERT_TRUE(img.ok);
+    const double left = std::string(name) == "slam_error" ? 0.13 : 0.12;
+    const double x4 = (left + (0.95 - left) * 0.4) * img.width;
+    const double x65 = (left + (0.95 - left) * 0.65) * img.width;
+    const int x = densest_column(img, kFaultRgb[0], kFaultRgb[1], kFaultRgb[2], 12);
+    EXPECT_TRUE(std::abs(x - x4) <= 4 || std::abs(x - x65) <= 4) << x << " vs " << x4;
+    // Dashed over most of the axes' height (labels only add a few pixels).
+    const long at4 = count_in_columns(img, int(x4) - 3, int(x4) + 3, kFaultRgb[0], kFaultRgb[1],
+                                      kFaultRgb[2], 12);
+    const long at65 = count_in_columns(img, int(x65) - 3, int(x65) + 3, kFaultRgb[0], kFaultRgb[1],
+                                       kFaultRgb[2], 12);
+    EXPECT_GT(at4, img.height / 5);
+    EXPECT_GT(at65, img.height / 5);
+    // Nowhere else: at 2 s there is no fault.
+    const double x2 = (left + (0.95 - left) * 0.2) * img.width;
+    EXPECT_EQ(count_in_columns(img, int(x2) - 3, int(x2) + 3, kFaultRgb[0], kFaultRgb[1],
+                               kFaultRgb[2], 12),
+              0);
+  }
+  // The outage [6, 8] s is shaded on the SLAM figures only.
+  for (const char* name : {"slam_error", "slam_nees"}) {
+    SCOPED_TRACE(name);
+    const test::Image img = decode(dir / "plots" / (std::string(name) + ".png"));
+    const double left = std::string(name) == "slam_error" ? 0.13 : 0.12;
+    const double x7 = (left + (0.95 - left) * 0.7) * img.width;
+    const double x3 = (left + (0.95 - left) * 0.3) * img.width;
+    EXPECT_GT(
+        count_in_columns(img, int(x7), int(x7), kOutageRgb[0], kOutageRgb[1], kOutageRgb[2], 3),
+        img.height / 4);
+    EXPECT_EQ(
+        count_in_columns(img, int(x3), int(x3), kOutageRgb[0], kOutageRgb[1], kOutageRgb[2], 3), 0);
+  }
+  const test::Image formation = decode(dir / "plots" / "formation_errors.png");
+  EXPECT_EQ(formation.count(kOutageRgb[0], kOutageRgb[1], kOutageRgb[2], 3), 0);
+  // The map marks the fault positions.
+  EXPECT_GT(decode(dir / "plots" / "map.png").count(kFaultRgb[0], kFaultRgb[1], kFaultRgb[2], 12),
+            50);
+}
+
+TEST(Figures, RunsWithoutEventsHaveNoFaultMarks) {
+  const fs::path dir = temp_dir("no-faults");
+  test::write_synthetic_run(dir, {});
+  PlotOptions opt;
+  opt.svg = false;
+  render_figures(dir, opt);
+  for (const auto& name : kAll) {
+    const test::Image img = decode(dir / "plots" / (name + ".png"));
+    EXPECT_EQ(img.count(kFaultRgb[0], kFaultRgb[1], kFaultRgb[2], 12), 0) << name;
+    EXPECT_EQ(img.count(kOutageRgb[0], kOutageRgb[1], kOutageRgb[2], 3), 0) << name;
+  }
+}
+
+TEST(Figures, EventsAndMessagesAreRead) {
+  const fs::path dir = temp_dir("events-read");
+  test::write_synthetic_run(dir, {});
+  test::write_synthetic_events(dir);
+  const RunData run = load_run(dir);
+  ASSERT_EQ(run.events.size(), 3u);
+  EXPECT_EQ(run.events[0].kind, EventKind::stop);
+  EXPECT_EQ(run.events[0].robot, 2);
+  EXPECT_EQ(run.events[1].kind, EventKind::sensor_outage);
+  EXPECT_EQ(run.events[1].t_end_s, 8.0);
+  EXPECT_EQ(run.events[2].kind, EventKind::remove);
+  ASSERT_TRUE(run.messages.has_value());
+  EXPECT_EQ(run.messages->size(), 101u);
+  EXPECT_EQ(run.messages->lost[2], 1);
+  EXPECT_TRUE(std::isnan(run.messages->t_arrival[2]));
+  EXPECT_NEAR(run.messages->t_arrival[1] - run.messages->t_sent[1], 0.2, 1e-9);
+  test::write_file(dir / "events.csv", "t_s,t_end_s,kind,robot,successor\n4,nan,explode,2,-1\n");
+  EXPECT_NE(error_of(dir).find("events.csv:2: unknown event kind 'explode'"), std::string::npos)
+      << error_of(dir);
+  test::write_file(dir / "events.csv", "t_s,t_end_s,kind,robot,successor\n4,nan,stop,9,-1\n");
+  EXPECT_NE(error_of(dir).find("events.csv:2: robot 9 is not in fleet.csv"), std::string::npos)
+      << error_of(dir);
 }
 
 TEST(Figures, MissingOptionalFilesSkipTheirFigures) {

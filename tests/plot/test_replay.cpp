@@ -89,6 +89,45 @@ TEST(Replay, IsSelfContainedWithTheRunAsJson) {
   EXPECT_NEAR(d["robots"][1]["d"].get<double>(), 0.8, 1e-3);
 }
 
+TEST(Replay, CarriesFaultsOutagesAndMessagesOnlyWhenTheRunHasThem) {
+  const fs::path dir = temp_dir("events");
+  test::write_synthetic_run(dir, {});
+  write_replay(dir);
+  const std::string plain = slurp(dir / "replay.html");
+  EXPECT_EQ(plain.find("@@FF_EVENTS"), std::string::npos);  // every hook filled
+  EXPECT_EQ(plain.find("EV."), std::string::npos);          // ... with nothing
+  const nlohmann::json p = embedded_data(plain);
+  EXPECT_FALSE(p.contains("faults"));
+  EXPECT_FALSE(p.contains("messages"));
+
+  test::write_synthetic_events(dir);
+  write_replay(dir);
+  const std::string html = slurp(dir / "replay.html");
+  EXPECT_EQ(html.find("@@FF_EVENTS"), std::string::npos);
+  EXPECT_NE(html.find("EV.regroup("), std::string::npos);
+  EXPECT_NE(html.find("EV.drawMessages("), std::string::npos);
+  const nlohmann::json d = embedded_data(html);
+  ASSERT_TRUE(d.is_object());
+  EXPECT_EQ(d["faults"],
+            nlohmann::json::parse(R"([[4.0, "stop", 2, -1], [6.5, "remove", 3, -1]])"));
+  EXPECT_EQ(d["outages"], nlohmann::json::parse("[[6.0, 8.0]]"));
+  const nlohmann::json& m = d["messages"];
+  ASSERT_EQ(m["sent"].size(), 101u);
+  ASSERT_EQ(m["arrival"].size(), 101u);
+  int lost = 0;
+  for (std::size_t k = 0; k < 101; ++k) {
+    if (m["arrival"][k].is_null()) {
+      ++lost;
+      EXPECT_EQ(k % 3, 2u) << k;
+    } else {
+      EXPECT_NEAR(m["arrival"][k].get<double>() - m["sent"][k].get<double>(), 0.2, 1e-9) << k;
+    }
+    EXPECT_EQ(m["leader"][k], 0);
+    EXPECT_EQ(m["group"][k], 0);
+  }
+  EXPECT_EQ(lost, 33);
+}
+
 TEST(Replay, LongRunsAreDecimatedToAtMost600Frames) {
   const fs::path dir = temp_dir("long");
   test::SyntheticRun c;
@@ -130,6 +169,51 @@ TEST(Replay, PlaysInHeadlessChromiumWithoutErrors) {
   EXPECT_GT(expect, 100.0);
   EXPECT_GT(px, 0.5 * expect) << r.dump();
   EXPECT_LT(px, 3.0 * expect) << r.dump();
+}
+
+TEST(Replay, ShowsFailedRobotsAndMessagesInHeadlessChromium) {
+  ASSERT_TRUE(fs::exists(kChromium))
+      << kChromium << " is missing: install Debian's chromium (scripts/setup)";
+  const fs::path dir = temp_dir("chromium-events");
+  test::write_synthetic_run(dir, {});
+  test::write_synthetic_events(dir);
+  write_replay(dir);
+  const std::string url = "file://" + (dir / "replay.html").string();
+  // Frame 199 (t = 9.95 s): follower 2 stopped, follower 3 removed; in flight only the message
+  // sent at 9.9 s (arrives 10.1 s; the one of 9.8 s was lost, that of 9.7 s arrived at 9.9 s);
+  // lost so far: k = 2, 5, ..., 98: 33.
+  const std::string dom = chromium(
+      dir, "--virtual-time-budget=5000 --window-size=1280,800 --dump-dom", url + "#frame=199");
+  auto row = [&](const std::string& key) {
+    const std::string open = "<td>" + key + "</td><td>";
+    const std::size_t b = dom.find(open);
+    if (b == std::string::npos) return std::string("(no row)");
+    const std::size_t e = dom.find("</td>", b + open.size());
+    return dom.substr(b + open.size(), e - b - open.size());
+  };
+  EXPECT_EQ(row("stopped"), "f2");
+  EXPECT_EQ(row("removed"), "f3");
+  EXPECT_EQ(row("landmark sensor"), "on");
+  EXPECT_EQ(row("messages in flight"), "1");
+  EXPECT_EQ(row("messages lost so far"), "33");
+  EXPECT_NE(dom.find("<div id=\"ff-errors\"></div>"), std::string::npos) << "JS errors";
+  const std::string during =
+      chromium(dir, "--virtual-time-budget=5000 --window-size=1280,800 --dump-dom",
+               url + "#frame=140");  // t = 7 s, inside the outage
+  EXPECT_NE(during.find("<td>landmark sensor</td><td>outage</td>"), std::string::npos);
+
+  // The picture at the end: the stopped robot is grey (body and trail), the removed one gone.
+  const fs::path shot = dir / "shot.png";
+  chromium(dir, "--virtual-time-budget=5000 --window-size=1280,800 --screenshot=" + shot.string(),
+           url + "#frame=last");
+  std::string why;
+  const auto img = test::decode_png(shot, why);
+  ASSERT_TRUE(img.ok) << why;
+  EXPECT_GT(img.count(31, 119, 180, 3), 300);   // the leader
+  EXPECT_GT(img.count(255, 127, 14, 3), 300);   // follower 1
+  EXPECT_LT(img.count(44, 160, 44, 3), 20);     // follower 2: stopped, greyed
+  EXPECT_LT(img.count(214, 39, 40, 3), 20);     // follower 3: removed
+  EXPECT_GT(img.count(180, 180, 180, 2), 300);  // the grey body of follower 2
 }
 
 TEST(Replay, ScreenshotShowsTheRobots) {

@@ -2,10 +2,12 @@
 // The contents of a run folder (docs/outputs.md), read back for plotting and replay.
 //
 // Only the run folder's files are read: robots.csv and fleet.csv are required; scenario.yaml
-// (world geometry) and metrics.json are read when present; formation.csv, nn.csv, slam.csv and
-// landmarks.csv are optional (a missing file means the matching figure or layer is skipped).
+// (world geometry) and metrics.json are read when present; formation.csv, nn.csv, slam.csv,
+// landmarks.csv, events.csv and messages.csv are optional (a missing file means the matching
+// figure or layer is skipped).
 // A malformed file throws std::runtime_error naming the file and the line.
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -69,6 +71,35 @@ struct LandmarkRow {
   double cov_xx = kNaN, cov_xy = kNaN, cov_yy = kNaN;
 };
 
+/// What a row of events.csv records.
+enum class EventKind {
+  stop,           // the robot halted and stays an obstacle
+  remove,         // the robot left the world
+  join,           // the robot entered the world
+  sensor_outage,  // the SLAM leader's landmark sensor saw nothing over [t_s, t_end_s]
+};
+
+/// One row of events.csv: a fault that took effect, or a sensor outage.
+struct EventRow {
+  double t_s = 0.0;
+  double t_end_s = kNaN;  // outages only
+  EventKind kind = EventKind::stop;
+  int robot = -1;      // index in fleet.csv
+  int successor = -1;  // a fallen leader's successor, else -1
+  bool is_fault() const { return kind != EventKind::sensor_outage; }
+};
+
+/// The spelling of an event kind in events.csv ("stop", "remove", "join", "sensor_outage").
+const char* to_string(EventKind kind);
+
+/// messages.csv, one entry per message the leaders broadcast.
+struct MessageSeries {
+  std::vector<double> t_sent, t_arrival;  // t_arrival is NaN for a lost message
+  std::vector<int> group, leader;
+  std::vector<std::uint8_t> lost;
+  std::size_t size() const { return t_sent.size(); }
+};
+
 using Obstacle = CircleObstacle;  // the library's one obstacle type
 
 /// World geometry from scenario.yaml (docs/outputs.md, last paragraph).
@@ -89,6 +120,8 @@ struct RunData {
   std::optional<NnSeries> nn;
   std::optional<SlamSeries> slam;
   std::optional<std::vector<LandmarkRow>> landmarks;
+  std::vector<EventRow> events;  // events.csv in time order; empty without the file
+  std::optional<MessageSeries> messages;
   WorldGeometry world;
   nlohmann::json metrics = nlohmann::json::object();  // empty when metrics.json is missing
 };
