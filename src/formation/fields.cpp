@@ -160,6 +160,38 @@ Vec2 project_nonholonomic(const Vec2& v, const Vec2& h, std::span<const Vec2> no
   return v;
 }
 
+// Walking around a stopped robot (FieldContext::halted_bodies). Its disc sits wherever the robot
+// happened to stop -- on the old ring, and then inside the moving formation, which drives over
+// it -- so the attraction of a follower on the far side points straight through it. The contact
+// circulation and safety filter of desired_point_velocity act only inside the body contact
+// distance, and there (observed with 6 followers re-forming around a stopped one) a follower
+// level with the disc came to rest on the edge of the contact zone: inside, the filter let it
+// only turn away; outside, the field turned it back towards the disc and drove it in again; it
+// was dragged along behind the stopped body for 30 s. So the part of the field pointing into the
+// disc is removed, and re-issued along the tangent, already on the zone of control points whose
+// axle could touch the disc (|q - c| < r_o + r_i + body_margin + |q - a_i|): the follower
+// approaches the contact zone sliding, never head-on. The slide takes the short way round (the
+// side of the field's own tangential part; exactly head-on, counter-clockwise). With the disc
+// inside this zone no inward motion is left, so the follower keeps that distance from it while
+// it passes (2 m with the defaults), which the 5 % rule tolerates once the moving formation has
+// left the disc behind. Returns the new field.
+Vec2 around_halted_bodies(const FieldContext& ctx, const Vec2& q, const Vec2& axle,
+                          double own_radius, Vec2 u) {
+  const double reach_extra = own_radius + ctx.config->body_margin + (q - axle).norm();
+  for (const CircleObstacle& o : ctx.halted_bodies) {
+    const double zone = o.radius_m + reach_extra;
+    const Vec2 d = q - o.center;
+    const double r = d.norm();
+    if (r >= zone || r < kCoincident_m) continue;
+    const Vec2 n = d / r;
+    const double approach = -n.dot(u);
+    if (!(approach > 0.0)) continue;
+    const Vec2 t(-n.y(), n.x());
+    u += approach * n + (t.dot(u) < 0.0 ? -approach : approach) * t;
+  }
+  return u;
+}
+
 }  // namespace
 
 double ring_potential(const Vec2& p, const Vec2& c, double rho, double k) {
@@ -239,10 +271,9 @@ FieldTerms follower_field(const FieldContext& ctx, int self_id, const Vec2& q, c
 
   const double own_radius = body_radius_of(ctx, self_id);
   // Obstacles are known circles (map), not measured: control point kept delta off the surface,
-  // and the body disc kept body_margin off it.
-  for (std::size_t k = 0; k < ctx.obstacles.size(); ++k) {
-    const CircleObstacle& o = ctx.obstacles[k];
-    const auto tie = [&] { return self_tie(self_id, k + 1); };
+  // and the body disc kept body_margin off it. Stopped robots are such circles too.
+  auto add_obstacle = [&](const CircleObstacle& o, std::uint64_t salt) {
+    const auto tie = [&] { return self_tie(self_id, salt); };
     terms.obstacle += shell_field_lazy(q, o.center, o.radius_m + cfg.obstacle_safety_distance,
                                        cfg.obstacle_repulsion_gain, tie);
     if (own_radius > 0.0) {
@@ -252,6 +283,10 @@ FieldTerms follower_field(const FieldContext& ctx, int self_id, const Vec2& q, c
         add_contact(terms, axle, o.center, tie);
       }
     }
+  };
+  for (std::size_t k = 0; k < ctx.obstacles.size(); ++k) add_obstacle(ctx.obstacles[k], k + 1);
+  for (std::size_t k = 0; k < ctx.halted_bodies.size(); ++k) {
+    add_obstacle(ctx.halted_bodies[k], ctx.obstacles.size() + k + 1);
   }
 
   const double sensing2 = cfg.sensing_range * cfg.sensing_range;
@@ -282,8 +317,9 @@ Vec2 desired_point_velocity(const FieldContext& ctx, int self_id, const Vec2& q,
   const FieldTerms terms = follower_field(ctx, self_id, q, axle, slot, noise);
   const std::span<const Vec2> normals(terms.contact_normals.data(),
                                       static_cast<std::size_t>(terms.contacts));
-  const Vec2 u =
-      ctx.centre_velocity + terms.attraction + terms.repulsion + terms.leader + terms.obstacle;
+  Vec2 u = ctx.centre_velocity + terms.attraction + terms.repulsion + terms.leader + terms.obstacle;
+  if (!ctx.halted_bodies.empty())
+    u = around_halted_bodies(ctx, q, axle, body_radius_of(ctx, self_id), u);
   // Circulation (docs/design.md §4.3): a safety filter that only removes the approach
   // turns a contact into a local minimum -- the attraction is radial, so a follower radially
   // outside the ring behind a neighbour's body has its whole field pointing into the contact, the
@@ -343,9 +379,11 @@ double follower_potential(const FieldContext& ctx, int self_id, const Vec2& q, i
   double v = attraction_target_potential(ctx, q, slot);
   v += shell_potential(q, ctx.centre, cfg.leader_safety_fraction * ctx.target_radius_m,
                        cfg.leader_repulsion_gain);
-  for (const CircleObstacle& o : ctx.obstacles) {
-    v += shell_potential(q, o.center, o.radius_m + cfg.obstacle_safety_distance,
-                         cfg.obstacle_repulsion_gain);
+  for (const auto& list : {ctx.obstacles, ctx.halted_bodies}) {
+    for (const CircleObstacle& o : list) {
+      v += shell_potential(q, o.center, o.radius_m + cfg.obstacle_safety_distance,
+                           cfg.obstacle_repulsion_gain);
+    }
   }
   const double sensing2 = cfg.sensing_range * cfg.sensing_range;
   ctx.grid->for_each_within(q, cfg.sensing_range, [&](int j, const Vec2& pj) {
@@ -361,9 +399,11 @@ double body_potential(const FieldContext& ctx, int self_id, const Vec2& q, const
   const double own_radius = body_radius_of(ctx, self_id);
   if (own_radius <= 0.0) return 0.0;
   double v = 0.0;
-  for (const CircleObstacle& o : ctx.obstacles) {
-    v += shell_potential(axle, o.center, o.radius_m + own_radius + cfg.body_margin,
-                         cfg.body_repulsion_gain);
+  for (const auto& list : {ctx.obstacles, ctx.halted_bodies}) {
+    for (const CircleObstacle& o : list) {
+      v += shell_potential(axle, o.center, o.radius_m + own_radius + cfg.body_margin,
+                           cfg.body_repulsion_gain);
+    }
   }
   ctx.grid->for_each_within(q, query_radius(ctx, q, axle, own_radius), [&](int j, const Vec2&) {
     const double rj = body_radius_of(ctx, j);

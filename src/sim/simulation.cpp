@@ -86,6 +86,7 @@ struct Simulation::Impl {
   std::vector<double> body_radii;
   std::vector<std::uint8_t> pair_repulsive;
   std::vector<formation::CircleObstacle> obstacles;
+  std::vector<formation::CircleObstacle> halted_bodies;  // robots stopped by a fault
   double max_lookahead = 0.0;
   formation::NeighborGrid grid;
   std::vector<GroupField> group_fields;
@@ -231,6 +232,7 @@ struct Simulation::Impl {
     group.target_radius_m = formation::target_radius(
         sc.formation.spacing, std::max<int>(2, static_cast<int>(group.followers.size())));
     recorder->set_target_radius(g, group.target_radius_m);
+    assign_group_slots(group);
   }
 
   void leave_group(int i) {
@@ -252,6 +254,25 @@ struct Simulation::Impl {
     r.torques = Vec2::Zero();
     r.velocity_command = Vec2::Zero();
     leave_group(i);
+  }
+
+  /// A stopped robot is no longer a member of any formation but a fixed disc in the world, so
+  /// the others treat it like a known obstacle (docs/scenario.md "Faults"): the shell of
+  /// obstacle_safety_distance around its body on their control points, body protection on their
+  /// axles, and they walk around it (formation::FieldContext::halted_bodies). It no longer takes
+  /// part in pair repulsion: as a member it kept every follower a whole spacing L away from it (2.6
+  /// m in the tests), so while the moving formation passed over it a stretch of the new ring some 5
+  /// m long was barred, the neighbours there were held outside the 5 % band for tens of seconds,
+  /// and the large push next to the body contact put the field at the circulation's side tie (|t.u|
+  /// = c), where the side flips from tick to tick (observed with 6 followers: one pinned against
+  /// the stopped body for 18 s). Its robot-robot body term is dropped, since the obstacle's body
+  /// term has the same reach r_o + r_i + body_margin.
+  void become_obstacle(int i) {
+    const RobotRuntime& r = fleet.robots[i];
+    if (!r.has_body()) return;
+    halted_bodies.push_back({Vec2(r.state.x, r.state.y), r.params.body_radius});
+    body_radii[i] = 0.0;
+    pair_repulsive[i] = 0;
   }
 
   /// Removed, or not joined yet: no body, no neighbour, no contact; its last pose is kept.
@@ -303,6 +324,7 @@ struct Simulation::Impl {
       switch (f.fault.kind) {
         case scenario::FaultKind::stop:
           halt(f.robot);
+          become_obstacle(f.robot);
           break;
         case scenario::FaultKind::remove:
           leave_world(f.robot);
@@ -312,7 +334,7 @@ struct Simulation::Impl {
           break;
       }
       if (leader && f.successor >= 0) promote(f.successor, f.robot);
-      recorder->add_fault(t_s, f.fault);
+      recorder->add_fault(t_s, f.fault, fleet.robots[f.robot].group);
       ++version;
     }
   }
@@ -354,17 +376,23 @@ struct Simulation::Impl {
   }
 
   void setup_slots() {
+    for (const Group& g : fleet.groups) assign_group_slots(g);
+  }
+
+  /// fixed_orientation mode: the slots 0..n-1 of the polygon in force, assigned by angle (the
+  /// cyclic shift with the least squared travel, so no paths cross; formation::assign_slots). Also
+  /// after a fault: the slot numbers of n followers mean nothing for n - 1 (slot n - 1 would
+  /// coincide with slot 0). Ring mode has no slots: the followers spread by pair repulsion.
+  void assign_group_slots(const Group& g) {
     if (!sc.formation.fixed_orientation) return;
-    for (const Group& g : fleet.groups) {
-      std::vector<Vec2> points;
-      for (int f : g.followers) points.push_back(fleet.robots[f].control_point());
-      std::vector<int> slots(points.size());
-      const RobotRuntime& leader = fleet.robots[g.leader];
-      formation::assign_slots(points, leader.control_point(), g.target_radius_m,
-                              sc.formation.orientation, slots);
-      for (std::size_t k = 0; k < g.followers.size(); ++k)
-        fleet.robots[g.followers[k]].slot = slots[k];
-    }
+    std::vector<Vec2> points;
+    for (int f : g.followers) points.push_back(fleet.robots[f].control_point());
+    std::vector<int> slots(points.size());
+    const RobotRuntime& leader = fleet.robots[g.leader];
+    formation::assign_slots(points, leader.control_point(), g.target_radius_m,
+                            sc.formation.orientation, slots);
+    for (std::size_t k = 0; k < g.followers.size(); ++k)
+      fleet.robots[g.followers[k]].slot = slots[k];
   }
 
   std::optional<SlamView> slam_view() const {
@@ -498,6 +526,7 @@ struct Simulation::Impl {
     ctx.pair_repulsive = pair_repulsive;
     ctx.grid = &grid;
     ctx.obstacles = obstacles;
+    ctx.halted_bodies = halted_bodies;
     ctx.max_lookahead_m = max_lookahead;
     Rng* noise = noise_rngs.empty() ? nullptr : &noise_rngs[static_cast<std::size_t>(f)];
     const Vec2 own = control_points[f];

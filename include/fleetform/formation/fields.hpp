@@ -85,6 +85,12 @@ struct FieldContext {
   std::span<const std::uint8_t> pair_repulsive;
   const NeighborGrid* grid = nullptr;
   std::span<const CircleObstacle> obstacles;
+  /// Robots stopped by a fault (docs/scenario.md "Faults"): discs repelled like `obstacles`, and
+  /// in addition walked around -- inside their safety shell the part of the field that points
+  /// into the disc is re-issued along its tangent, on the side of the field's own tangential part
+  /// (see desired_point_velocity). Empty unless a robot has stopped, so fault-free runs are
+  /// unchanged.
+  std::span<const CircleObstacle> halted_bodies;
   /// Largest look-ahead d of any robot: bodies closer than D_ij are found by querying control
   /// points within |q - a_self| + d_max + D_max of the evaluation point q, whatever S_r is
   /// (contact is always sensed; S_r limits only the formation's pair repulsion).
