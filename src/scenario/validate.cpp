@@ -370,21 +370,39 @@ namespace {
 /// Faults name robots that exist, at times inside the run; a successor is a follower of the same
 /// formation; a robot joins at most once and before any other fault of its own.
 void validate_faults(const Scenario& sc, ConfigErrors& errors) {
-  std::vector<std::string> names;
-  if (sc.leader) names.push_back(sc.leader->robot.name);
-  for (const RobotSpec& f : sc.followers) names.push_back(f.name);
+  // An impossible squads.count is reported at that key; the names are not listed then.
+  if (sc.faults.empty() || sc.squads.count < 1 || sc.squads.count > kMaxRobots) return;
+  // With squads every formation robot carries its squad's number, as in the run (leader-2,
+  // follower3-2, ...); a fault names one robot of one squad.
+  const int squads = sc.squads.count;
+  auto in_squad = [&](const std::string& name, int squad) {
+    return squads > 1 ? name + "-" + std::to_string(squad + 1) : name;
+  };
+  std::vector<std::string> names, followers;
+  std::vector<int> follower_squad;
+  for (int q = 0; q < squads; ++q) {
+    if (sc.leader) names.push_back(in_squad(sc.leader->robot.name, q));
+    for (const RobotSpec& f : sc.followers) {
+      followers.push_back(in_squad(f.name, q));
+      follower_squad.push_back(q);
+    }
+  }
+  names.insert(names.end(), followers.begin(), followers.end());
   for (const RobotSpec& r : sc.robots) names.push_back(r.name);
   auto exists = [&](const std::string& name) {
     return std::find(names.begin(), names.end(), name) != names.end();
   };
-  auto is_follower = [&](const std::string& name) {
-    return std::any_of(sc.followers.begin(), sc.followers.end(),
-                       [&](const RobotSpec& f) { return f.name == name; });
+  auto squad_of_follower = [&](const std::string& name) {
+    const auto it = std::find(followers.begin(), followers.end(), name);
+    return it == followers.end() ? -1
+                                 : follower_squad[static_cast<std::size_t>(it - followers.begin())];
   };
-  if (!sc.faults.empty() && sc.squads.count > 1) {
-    errors.push_back({"faults", "faults are not supported with squads (squads.count > 1) yet"});
-    return;
-  }
+  auto squad_of_leader = [&](const std::string& name) {
+    for (int q = 0; sc.leader && q < squads; ++q) {
+      if (name == in_squad(sc.leader->robot.name, q)) return q;
+    }
+    return -1;
+  };
   std::vector<std::string> gone;  // robots already stopped or removed
   std::vector<const Fault*> sorted;
   for (const Fault& f : sc.faults) sorted.push_back(&f);
@@ -404,16 +422,21 @@ void validate_faults(const Scenario& sc, ConfigErrors& errors) {
             "must be a time within the run, 0 to duration s");
     require(errors, to_string(f.kind).size() > 0, key + ".kind",
             "must be " + enum_choices<FaultKind>());
-    const bool leader = sc.leader && f.robot == sc.leader->robot.name;
+    const int leader_squad = squad_of_leader(f.robot);
+    const bool leader = leader_squad >= 0;
     if (!f.successor.empty()) {
       require(errors, leader, key + ".successor", "only a leader's fault has a successor");
-      require(errors, is_follower(f.successor), key + ".successor",
+      const int successor_squad = squad_of_follower(f.successor);
+      require(errors, successor_squad >= 0, key + ".successor",
               "must name a follower (got '" + f.successor + "')");
+      require(errors, !leader || successor_squad < 0 || successor_squad == leader_squad,
+              key + ".successor",
+              "must be a follower of the same squad as the leader (got '" + f.successor + "')");
       require(errors, f.kind != FaultKind::join, key + ".successor",
               "a joining robot has no successor");
     }
     if (f.kind == FaultKind::join) {
-      require(errors, is_follower(f.robot), key + ".kind", "only followers can join");
+      require(errors, squad_of_follower(f.robot) >= 0, key + ".kind", "only followers can join");
     }
     if (leader) {
       require(errors, sc.leader->type == LeaderType::robot || f.kind != FaultKind::stop,

@@ -41,6 +41,7 @@ MetricsRecorder::MetricsRecorder(const scenario::Scenario& sc, const Fleet& flee
   for (const Group& g : fleet.groups) {
     trackers_.emplace_back(g.target_radius_m, sc.formation.spacing);
   }
+  group_in_formation_.assign(fleet.groups.size(), 0);
   contacts_ =
       std::make_unique<formation::ContactMonitor>(fleet.robots.size(), std::max(max_body, 1e-3));
 }
@@ -75,9 +76,13 @@ void MetricsRecorder::set_target_radius(std::size_t g, double target_radius_m) {
   if (g < trackers_.size()) trackers_[g].set_target_radius(target_radius_m);
 }
 
-void MetricsRecorder::add_fault(double t_s, const scenario::Fault& fault) {
-  for (FaultRecord& f : faults_) f.watching = false;  // a later fault starts a new recovery
-  faults_.push_back({fault, t_s, kNaN, true});
+void MetricsRecorder::add_fault(double t_s, const scenario::Fault& fault, int group) {
+  // A later fault of the same formation starts a new recovery; one outside any formation, or a
+  // fault of every formation's concern (group -1), ends them all.
+  for (FaultRecord& f : faults_) {
+    if (group < 0 || f.group < 0 || f.group == group) f.watching = false;
+  }
+  faults_.push_back({fault, t_s, kNaN, true, group});
 }
 
 void MetricsRecorder::control_tick(const Fleet& fleet) {
@@ -129,11 +134,14 @@ void MetricsRecorder::log(double t, const Fleet& fleet, const std::optional<Slam
       tick.radius_error_max_m = std::max(tick.radius_error_max_m, s.radius_error_max_m);
       tick.spacing_error_max_m = std::max(tick.spacing_error_max_m, s.spacing_error_max_m);
       tick.in_formation = tick.in_formation && s.in_formation;
+      group_in_formation_[g] = s.in_formation ? 1 : 0;
     }
     tick.radius_error_rms_m = n ? std::sqrt(sum_sq / n) : 0.0;
     for (FaultRecord& f : faults_) {
       if (!f.watching || t < f.at_s) continue;
-      if (!tick.in_formation) {
+      const bool in_formation =
+          f.group < 0 ? tick.in_formation : group_in_formation_[static_cast<std::size_t>(f.group)];
+      if (!in_formation) {
         f.recovered_s = kNaN;
       } else if (std::isnan(f.recovered_s)) {
         f.recovered_s = t;

@@ -37,8 +37,10 @@ class MetricsRecorder {
 
   /// The polygon of group g changed (a fault): measure against the new radius from now on.
   void set_target_radius(std::size_t g, double target_radius_m);
-  /// A fault took effect at t_s: from now on its recovery is watched (see FaultMetrics).
-  void add_fault(double t_s, const scenario::Fault& fault);
+  /// A fault took effect at t_s in formation `group` (-1: a robot outside any formation): from
+  /// now on the recovery of that formation is watched (of every formation for group -1; see
+  /// FaultMetrics), so a fault in one squad is not timed by the others.
+  void add_fault(double t_s, const scenario::Fault& fault, int group);
 
   const std::optional<FormationTick>& last_formation() const { return last_formation_; }
   double last_nees() const { return last_nees_; }
@@ -72,9 +74,11 @@ class MetricsRecorder {
     scenario::Fault fault;
     double at_s = 0.0;
     double recovered_s = 0.0;
-    bool watching = true;  // until the next fault
+    bool watching = true;  // until the next fault of the same formation
+    int group = -1;
   };
   std::vector<FaultRecord> faults_;
+  std::vector<std::uint8_t> group_in_formation_;  // per group, at the last log tick
 };
 
 }  // namespace fleetform::sim
