@@ -1,5 +1,6 @@
-// Studies: the speed-up of 2 jobs over 1 on many short runs, and the overhead per run beyond the
-// simulation itself (planning, metrics flattening, the journal, the result files).
+// Studies: the speed-up of 2 jobs over 1 on many short runs (overhead-dominated) and on runs of a
+// formation (the simulation dominates), and the overhead per run beyond the simulation itself
+// (planning, metrics flattening, the journal, the result files).
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -20,8 +21,17 @@ const char* kStudy =
     "seeds: 6\n"
     "parameters: {control.dynamic.type: [pd, nn_velocity], robot.mass: [10, 20]}\n";
 
-void BM_Study(benchmark::State& state) {
-  const st::Study study = st::parse_study(kStudy, "bench.yaml");
+/// 12 runs of paper-fig5b's three-follower formation over 30 s (about 50 ms each).
+const char* kFormationStudy =
+    "name: bench-formation\n"
+    "scenario: paper-fig5b\n"
+    "duration: 30\n"
+    "overrides: {output: {robots_csv: false}}\n"
+    "seeds: 6\n"
+    "parameters: {robot.mass: [10, 20]}\n";
+
+void run_study_benchmark(benchmark::State& state, const char* text) {
+  const st::Study study = st::parse_study(text, "bench.yaml");
   st::StudyOptions options;
   options.output_dir = std::filesystem::temp_directory_path() / "fleetform-bench-study";
   options.jobs = static_cast<int>(state.range(0));
@@ -29,7 +39,16 @@ void BM_Study(benchmark::State& state) {
   for (auto _ : state) runs += st::run_study(study, options).records.size();
   state.counters["runs_per_s"] = benchmark::Counter(double(runs), benchmark::Counter::kIsRate);
 }
+
+void BM_Study(benchmark::State& state) {
+  run_study_benchmark(state, kStudy);
+}
 BENCHMARK(BM_Study)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_FormationStudy(benchmark::State& state) {
+  run_study_benchmark(state, kFormationStudy);
+}
+BENCHMARK(BM_FormationStudy)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 /// The same runs one after the other with the bare engine: the difference to BM_Study/1 per run
 /// is the study's overhead.
@@ -37,7 +56,7 @@ void BM_BareRuns(benchmark::State& state) {
   const st::Plan plan = st::plan_study(st::parse_study(kStudy, "bench.yaml"));
   for (auto _ : state) {
     for (const st::PlannedRun& run : plan.runs) {
-      fleetform::sim::Simulation sim(run.scenario);
+      fleetform::sim::Simulation sim(run.scenario, {.threads = 1});  // as each run of a study
       sim.run();
       benchmark::DoNotOptimize(sim.metrics_json());
     }
