@@ -21,7 +21,7 @@ const char* kStudy =
     "seeds: 6\n"
     "parameters: {control.dynamic.type: [pd, nn_velocity], robot.mass: [10, 20]}\n";
 
-/// 12 runs of paper-fig5b's three-follower formation over 30 s (about 50 ms each).
+/// 12 runs of paper-fig5b's three-follower formation over 30 s (about 20 ms each).
 const char* kFormationStudy =
     "name: bench-formation\n"
     "scenario: paper-fig5b\n"
