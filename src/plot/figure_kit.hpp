@@ -102,4 +102,8 @@ void minmax_decimate(const std::vector<double>& t, const std::vector<double>& y,
 /// PLplot treats '#' as an escape character; doubles it in user text.
 std::string escape(const std::string& text);
 
+/// cairo names SVG groups "surface<N>" with a process-wide counter; renumbering them in order of
+/// appearance makes the file depend on its content only (same figure -> same bytes).
+void renumber_svg_surfaces(const std::filesystem::path& file);
+
 }  // namespace fleetform::plot::detail

@@ -623,38 +623,6 @@ void draw_box_figure(Page& page, const BoxFigure& f, const Layout& L) {
 
 // Output ------------------------------------------------------------------------------------------
 
-/// cairo names SVG groups "surface<N>" with a process-wide counter; renumbering them in order of
-/// appearance makes the file depend on its content only (as the run figures do).
-void renumber_svg_surfaces(const fs::path& file) {
-  std::string text;
-  {
-    std::ifstream in(file, std::ios::binary);
-    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
-  std::map<std::string, std::string> ids;
-  std::string out;
-  out.reserve(text.size());
-  const std::string key = "surface";
-  std::size_t pos = 0;
-  while (true) {
-    const std::size_t at = text.find(key, pos);
-    if (at == std::string::npos) break;
-    std::size_t end = at + key.size();
-    while (end < text.size() && std::isdigit(static_cast<unsigned char>(text[end]))) ++end;
-    out.append(text, pos, end - pos);
-    if (end > at + key.size()) {
-      const std::string digits = text.substr(at + key.size(), end - at - key.size());
-      auto [it, fresh] = ids.emplace(digits, std::to_string(ids.size() + 1));
-      out.resize(out.size() - digits.size());
-      out += it->second;
-    }
-    pos = end;
-  }
-  out.append(text, pos, std::string::npos);
-  std::ofstream o(file, std::ios::binary | std::ios::trunc);
-  o << out;
-}
-
 template <class Draw>
 void write_figure(const fs::path& dir, const std::string& base, const Layout& L, const Draw& draw,
                   std::vector<fs::path>& written) {
