@@ -21,7 +21,9 @@ std::optional<double> finite_or_empty(double value) {
 /// Tracking counts only robots whose p_d is not their own P by construction (direct-mode
 /// followers have p_d = P, so their "error" is zero by definition and would dilute the metric).
 bool has_tracking_reference(const RobotRuntime& r, const scenario::Scenario& sc) {
-  if (!r.has_body()) return false;
+  // A robot stopped by a fault tracks nothing any more: its path going on without it is not a
+  // tracking error (the fault's own metrics say how the fleet coped).
+  if (!r.has_body() || r.halted) return false;
   if (r.role == Role::follower) {
     return sc.formation.reference_mode == formation::ReferenceMode::virtual_point;
   }

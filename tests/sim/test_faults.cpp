@@ -224,6 +224,9 @@ TEST(Faults, ASuccessorTakesOverTheLeadersPath) {
   EXPECT_EQ(m.formation->collisions, 0);
   const auto json = nlohmann::json::parse(sim.metrics_json());
   EXPECT_EQ(json["faults"][0]["successor"], "follower1");
+  // The stopped leader no longer counts as tracking its path (its path went on without it: 5 m
+  // of "error" when it did); the successor, on the shifted path, does, and tracks it closely.
+  EXPECT_LT(m.tracking.rms_second_half_m, 0.05);
 }
 
 TEST(Faults, ALossyLaggyRadioDegradesSmoothlyAndDeterministically) {
