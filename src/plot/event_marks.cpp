@@ -63,6 +63,16 @@ std::string fault_label(const RunData& run, const EventRow& fault) {
   return label;
 }
 
+std::string fault_label_with_recovery(const RunData& run, const EventRow& fault,
+                                      std::size_t index) {
+  std::string label = fault_label(run, fault);
+  const FaultRecovery r = fault_recovery(run, index);
+  if (!r.known) return label;
+  if (std::isfinite(r.reformation_s))
+    return label + fmt::format(" · re-formed {:.1f} s", r.reformation_s);
+  return label + " · not re-formed";
+}
+
 void draw_fault_lines(Page& page, const RunData& run) {
   if (!any_fault(run)) return;
   plstream& s = page.s();
@@ -91,27 +101,32 @@ void draw_fault_labels(Page& page, const RunData& run) {
   s.gchr(default_mm, height_mm);
   const double span = x1 - x0;
   int row = 0;
-  double previous = -1e300;
+  double previous_end = -1e300;  // where the last label (on row `row`) ends, world units
+  std::size_t index = 0;         // of the fault among the faults of events.csv
   for (const EventRow& e : run.events) {
-    if (!e.is_fault() || e.t_s < x0 || e.t_s > x1) continue;
-    // Labels closer than 15 % of the axis go one row lower (three rows, then round again).
-    row = e.t_s - previous < 0.15 * span ? (row + 1) % 3 : 0;
-    previous = e.t_s;
-    const std::string label = fault_label(run, e);
-    const double x = e.t_s + 0.006 * span;
-    const double y = y1 - (0.07 + 0.07 * row) * (y1 - y0);
+    if (!e.is_fault()) continue;
+    const std::size_t k = index++;
+    if (e.t_s < x0 || e.t_s > x1) continue;
+    const std::string label = fault_label_with_recovery(run, e, k);
     // A white box behind the text keeps it readable over curves and the legend.
     // PLplot 5.15 exposes no text measure: a sans-serif character is about 0.65 of its height
     // wide (a little more than the average, so the box is never short).
     const double w = (0.65 * height_mm * static_cast<double>(glyphs(label)) + 1.0) * world_per_mm_x;
     const double h = 0.75 * height_mm * world_per_mm_y;
     const double pad = 0.5 * world_per_mm_x;
-    PLFLT bx[4] = {x - pad, x - pad + w, x - pad + w, x - pad},
+    // Right of its line, or left of it where it would leave the axis.
+    const bool left = e.t_s + 0.006 * span + w > x1;
+    const double start = left ? e.t_s - 0.006 * span - w : e.t_s + 0.006 * span;
+    // A label that would overlap the previous one goes one row lower (three rows, then round).
+    row = start < previous_end ? (row + 1) % 3 : 0;
+    previous_end = start + w;
+    const double y = y1 - (0.07 + 0.07 * row) * (y1 - y0);
+    PLFLT bx[4] = {start - pad, start - pad + w, start - pad + w, start - pad},
           by[4] = {y - h, y - h, y + h, y + h};
     s.col0(kBackground);
     s.fill(4, bx, by);
     s.col0(kFault);
-    s.ptex(x, y, 1.0, 0.0, 0.0, label.c_str());
+    s.ptex(start, y, 1.0, 0.0, 0.0, label.c_str());
   }
   s.schr(0.0, 1.15 * page.font_scale());
   s.col0(kForeground);

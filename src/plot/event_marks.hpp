@@ -15,6 +15,10 @@ namespace fleetform::plot::detail {
 /// as they are) and the kind, with a leader's successor.
 std::string fault_label(const RunData& run, const EventRow& fault);
 
+/// fault_label with the recovery from metrics.json: "F2 stop · re-formed 5.1 s" (or "· not
+/// re-formed"); `index` counts the faults of events.csv from 0.
+std::string fault_label_with_recovery(const RunData& run, const EventRow& fault, std::size_t index);
+
 /// Dashed vertical lines at the faults within the current window (plwind), drawn over its whole
 /// height. Call before the series so that they stay on top.
 void draw_fault_lines(Page& page, const RunData& run);

@@ -713,8 +713,11 @@ void figure_formation_errors(Page& page, const Style& st) {
     s.lsty(3);
     s.join(t_form, y0, t_form, y1);
     s.lsty(1);
-    s.ptex(t_form, y0 + 0.05 * (y1 - y0), 1.0, 0.0, 0.0,
-           fmt::format(" in formation at {:.2f} s", t_form).c_str());
+    // Right of the line, or left of it in the last third of the axis (where it would be cut).
+    const bool left = t_form > t0 + 0.67 * (t1 - t0);
+    const std::string text = fmt::format("in formation at {:.2f} s", t_form);
+    s.ptex(t_form, y0 + 0.05 * (y1 - y0), 1.0, 0.0, left ? 1.0 : 0.0,
+           (left ? text + " " : " " + text).c_str());
     legend.push_back({LegendEntry::kLine, kForeground, 3, 1.5, "time to formation"});
   }
   s.lsty(1);

@@ -298,4 +298,16 @@ double metric_or_nan(const RunData& run, const std::string& json_pointer) {
   return v.is_number() ? v.get<double>() : kNaN;
 }
 
+FaultRecovery fault_recovery(const RunData& run, std::size_t k) {
+  FaultRecovery r;
+  const auto faults = run.metrics.find("faults");
+  if (faults == run.metrics.end() || !faults->is_array() || k >= faults->size()) return r;
+  const nlohmann::json& entry = (*faults)[k];
+  if (!entry.is_object()) return r;
+  r.known = true;
+  const auto t = entry.find("reformation_time_s");
+  if (t != entry.end() && t->is_number()) r.reformation_s = t->get<double>();
+  return r;
+}
+
 }  // namespace fleetform::plot

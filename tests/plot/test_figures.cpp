@@ -285,6 +285,26 @@ TEST(Figures, EventsAndMessagesAreRead) {
       << error_of(dir);
 }
 
+// The recovery shown in the fault labels comes from metrics.json's "faults", in event order.
+TEST(Figures, FaultRecoveryIsReadFromTheMetrics) {
+  const fs::path dir = temp_dir("events-recovery");
+  test::write_synthetic_run(dir, {});
+  test::write_synthetic_events(dir);
+  RunData run = load_run(dir);
+  EXPECT_FALSE(fault_recovery(run, 0).known);  // no "faults" in this metrics.json
+  run.metrics["faults"] = nlohmann::json::array(
+      {{{"robot", "follower2"}, {"at", 4.0}, {"kind", "stop"}, {"reformation_time_s", 5.25}},
+       {{"robot", "follower3"}, {"at", 6.5}, {"kind", "remove"}, {"reformation_time_s", nullptr}}});
+  const FaultRecovery first = fault_recovery(run, 0), second = fault_recovery(run, 1);
+  EXPECT_TRUE(first.known);
+  EXPECT_EQ(first.reformation_s, 5.25);
+  EXPECT_TRUE(second.known);
+  EXPECT_TRUE(std::isnan(second.reformation_s));  // never re-formed
+  EXPECT_FALSE(fault_recovery(run, 2).known);
+  // The figures draw with them (and without them) all the same.
+  EXPECT_FALSE(render_figures(run).empty());
+}
+
 TEST(Figures, MissingOptionalFilesSkipTheirFigures) {
   const fs::path dir = temp_dir("optional");
   test::SyntheticRun c;

@@ -132,4 +132,12 @@ RunData load_run(const std::filesystem::path& run_dir);
 /// The metric at a JSON pointer such as "/formation/target_radius_m", or NaN if absent/null.
 double metric_or_nan(const RunData& run, const std::string& json_pointer);
 
+/// How the formation recovered from the k-th fault of events.csv (the k-th entry of metrics.json
+/// "faults": both list the faults in the order they took effect).
+struct FaultRecovery {
+  bool known = false;           // metrics.json has the entry
+  double reformation_s = kNaN;  // NaN: the polygon in force was not held again before the end
+};
+FaultRecovery fault_recovery(const RunData& run, std::size_t k);
+
 }  // namespace fleetform::plot
