@@ -32,6 +32,23 @@ for folder in sorted(p for p in root.iterdir() if p.is_dir()):
            fmt(m.get("wall_time_s"))]
     print("| " + " | ".join(row) + " |")
 
+# Faults: every fault of the scenarios that have them, with the time the formation took to re-form.
+faulty = [(folder.name, json.loads((folder / "metrics.json").read_text()))
+          for folder in sorted(p for p in root.iterdir() if p.is_dir())]
+faulty = [(name, m) for name, m in faulty if m.get("faults")]
+if faulty:
+    print("\n## Faults and recovery\n")
+    print("Each fault of the scenarios with a `faults` list; re-formation time: from the fault until the "
+          "polygon of the remaining followers is held again by the 5 % rule (— if never).\n")
+    print("| scenario | robot | at (s) | kind | re-formation time (s) | collisions (run) | min distance (m, run) |")
+    print("|---|---|---|---|---|---|---|")
+    for name, m in faulty:
+        f = m.get("formation") or {}
+        for fault in m["faults"]:
+            print(f"| {name} | {fault['robot']} | {fault['at']:.1f} | {fault['kind']} | "
+                  f"{fmt(fault.get('reformation_time_s'), digits=2)} | {f.get('collisions', '—')} | "
+                  f"{fmt(f.get('min_robot_distance_m'), digits=2)} |")
+
 # The gallery page: every scenario's map, and links to its other figures.
 lines = ["# Gallery\n", "Figures of every built-in scenario (seed 1), written by `fleetform run` into "
          "`<run>/plots/` and copied here by `scripts/gallery.sh`. Numbers: [results](results.md).\n"]
