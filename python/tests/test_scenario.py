@@ -67,13 +67,15 @@ def test_strings_with_yaml_syntax_stay_strings():
         assert sc["name"] == text, sc.get_yaml("name")
 
 
-def test_a_string_that_reads_as_a_number_keeps_its_meaning_in_the_scenario():
-    # The document's YAML text drops the quotes of "12": reading the key back gives 12, but the
-    # scenario (whose name is text) still gets the string.
+def test_a_string_that_reads_as_a_number_or_bool_stays_a_string():
     sc = ff.load("track-circle")
+    for text in ["12", "1e3", "true", "no", "0x10"]:
+        sc["name"] = text
+        assert sc["name"] == text, sc.get_yaml("name")
     sc["name"] = "12"
-    assert sc["name"] in ("12", 12)
     assert ff.Simulation(sc).name == "12"
+    sc["robot.mass"] = 12  # a number stays a number
+    assert sc["robot.mass"] == 12
 
 
 def test_special_floats_and_none():

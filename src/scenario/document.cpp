@@ -21,9 +21,45 @@ ScenarioError syntax_error(const std::string& file, const YAML::Exception& e,
   return ScenarioError({d});
 }
 
+/// Emits `node` as yaml-cpp's `out << node` does (each collection in its own style, or all in flow
+/// style), but a scalar that was quoted where it was read (tag "!") is written double-quoted: the
+/// emitter would write "12" as the number 12 and "true" as a bool. Other tags are kept as tags.
+void emit(YAML::Emitter& out, const YAML::Node& node, bool flow) {
+  const std::string& tag = node.Tag();
+  if (!tag.empty() && tag != "!" && tag != "?") out << YAML::VerbatimTag(tag);
+  switch (node.Type()) {
+    case YAML::NodeType::Scalar:
+      if (tag == "!") out << YAML::DoubleQuoted;
+      out << node.Scalar();
+      break;
+    case YAML::NodeType::Sequence:
+      if (flow || node.Style() == YAML::EmitterStyle::Flow) out << YAML::Flow;
+      out << YAML::BeginSeq;
+      for (const YAML::Node& item : node) emit(out, item, flow);
+      out << YAML::EndSeq;
+      break;
+    case YAML::NodeType::Map:
+      if (flow || node.Style() == YAML::EmitterStyle::Flow) out << YAML::Flow;
+      out << YAML::BeginMap;
+      for (const auto& entry : node) {
+        out << YAML::Key;
+        emit(out, entry.first, flow);
+        out << YAML::Value;
+        emit(out, entry.second, flow);
+      }
+      out << YAML::EndMap;
+      break;
+    case YAML::NodeType::Null:
+      out << YAML::Null;
+      break;
+    case YAML::NodeType::Undefined:
+      break;
+  }
+}
+
 std::string flow_text(const YAML::Node& node) {
   YAML::Emitter out;
-  out << YAML::Flow << node;
+  emit(out, node, true);
   return out.c_str();
 }
 
@@ -124,7 +160,7 @@ ScenarioDocument ScenarioDocument::load(const std::string& name_or_path) {
 
 std::string ScenarioDocument::to_yaml() const {
   YAML::Emitter out;
-  out << tree_->root;
+  emit(out, tree_->root, false);
   return std::string(out.c_str()) + "\n";
 }
 

@@ -66,6 +66,24 @@ TEST(ScenarioDocument, BadPathsAndValuesAreErrors) {
   }
 }
 
+// A value quoted where it was written stays text: yaml-cpp's emitter alone would write "12" as 12.
+TEST(ScenarioDocument, QuotedValuesKeepTheirQuotes) {
+  fs::ScenarioDocument doc = fs::ScenarioDocument::from_yaml(
+      "name: \"12\"\ndescription: 'true'\nrobot: {mass: 12}\nworld: {landmarks: [[1, 2]]}\n",
+      "t.yaml");
+  EXPECT_EQ(doc.get("name"), "\"12\"");
+  EXPECT_EQ(doc.get("description"), "\"true\"");
+  EXPECT_EQ(doc.get("robot.mass"), "12");
+  EXPECT_EQ(doc.get("world.landmarks"), "[[1, 2]]");
+  doc.set("robots", "[{name: \"007\", start: [0, 0, 0], path: {type: hold}}]");
+  EXPECT_EQ(doc.get("robots[0].name"), "\"007\"");
+  const std::string yaml = doc.to_yaml();
+  EXPECT_NE(yaml.find("name: \"12\""), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("landmarks: [[1, 2]]"), std::string::npos) << yaml;  // flow stays flow
+  EXPECT_EQ(doc.resolve().name, "12");
+  EXPECT_EQ(doc.resolve().description, "true");
+}
+
 TEST(ScenarioDocument, CopiesAreIndependent) {
   const fs::ScenarioDocument a = fs::ScenarioDocument::load("square");
   fs::ScenarioDocument b = a;
