@@ -118,6 +118,40 @@ INSTANTIATE_TEST_SUITE_P(FollowersAndKinds, ReformAfterAFault,
                                   std::get<1>(info.param);
                          });
 
+// fixed_orientation: the polygon's slots are numbered; after a fault the slots of the new number
+// are assigned again, else (5 followers, one removed) slot 4 of the old pentagon would be slot 0
+// of the new square, and two followers would go for it. At the end every follower sits on its
+// own slot of the square in force.
+TEST(Faults, FixedOrientationSlotsAreAssignedAgainAfterAFault) {
+  fs::ScenarioDocument doc = straight(5, kRunEnd_s);
+  doc.set("formation.fixed_orientation", "true");
+  doc.set("formation.orientation", "0.3");
+  doc.set("faults", "[{robot: follower2, at: " + std::to_string(kFaultAt_s) + ", kind: remove}]");
+  fsim::Simulation sim(resolve(doc));
+  sim.run();
+  const fsim::Metrics m = sim.metrics();
+  ASSERT_EQ(m.faults.size(), 1u);
+  ASSERT_TRUE(m.faults[0].reformation_time_s.has_value());
+  EXPECT_EQ(m.formation->collisions, 0);
+  const double rho = fleetform::formation::target_radius(2.6, 4);
+  const auto& robots = sim.robots();
+  const fleetform::Vec2 centre = robots[0].control_point;
+  std::vector<int> taken(4, 0);
+  for (const fsim::RobotView& r : robots) {
+    if (r.role != fsim::Role::follower || !r.in_world) continue;
+    int nearest = -1;
+    double best = 1e300;
+    for (int k = 0; k < 4; ++k) {
+      const double d =
+          (r.control_point - fleetform::formation::slot_position(centre, rho, 0.3, 4, k)).norm();
+      if (d < best) best = d, nearest = k;
+    }
+    EXPECT_LT(best, 0.05 * rho) << r.name << " is not on a slot of the square";
+    ++taken[static_cast<std::size_t>(nearest)];
+  }
+  EXPECT_EQ(taken, std::vector<int>(4, 1));  // one follower per slot
+}
+
 // The rounded path of paper-fig5b with the original choice of robot (follower2, which ends up
 // inside the formation's turn): the formation drives over the stopped body and re-forms for every
 // size in which the leader's own path misses it (with 7 followers the leader, which does not
