@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "yaml_archive.hpp"
+
 namespace fleetform::scenario {
 namespace {
 
@@ -127,19 +129,32 @@ ScenarioDocument& ScenarioDocument::operator=(ScenarioDocument&&) noexcept = def
 ScenarioDocument ScenarioDocument::from_yaml(const std::string& yaml_text, std::string file) {
   ScenarioDocument doc;
   doc.file_ = std::move(file);
+  YAML::Node root;
   try {
-    YAML::Node root = YAML::Load(yaml_text);
-    if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-    if (!root.IsMap()) {
-      Diagnostic d;
-      d.file = doc.file_;
-      d.message = "a scenario must be a map of keys";
-      throw ScenarioError({d});
+    // The checks of a scenario file that no edit can mend, placed in this text: a second
+    // document, an unterminated quote, duplicate keys (yaml-cpp would keep both, and the
+    // rewritten text would report them at its own lines).
+    const std::vector<YAML::Node> documents = load_all(yaml_text);
+    if (!documents.empty()) root.reset(documents.front());
+    DiagnosticSink sink(doc.file_);
+    for (std::size_t i = 1; i < documents.size(); ++i) {
+      if (documents[i].IsNull()) continue;  // a trailing `---`
+      sink.report(documents[i].Mark(), "",
+                  "a second YAML document (after '---'): a scenario file holds one document");
     }
-    doc.tree_->root = root;
+    if (sink.diagnostics().empty()) report_structure(root, yaml_text, sink);
+    if (!sink.diagnostics().empty()) throw ScenarioError(sink.diagnostics());
   } catch (const YAML::Exception& e) {
     throw syntax_error(doc.file_, e, "cannot read the scenario");
   }
+  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) {
+    Diagnostic d;
+    d.file = doc.file_;
+    d.message = "a scenario must be a map of keys";
+    throw ScenarioError({d});
+  }
+  doc.tree_->root = root;
   return doc;
 }
 

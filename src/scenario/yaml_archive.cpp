@@ -705,4 +705,23 @@ std::string embedded_description(const std::string& yaml) {
   }
 }
 
+namespace {
+void report_duplicates(const YAML::Node& node, const std::string& key_path, DiagnosticSink& sink) {
+  if (node.IsMap()) {
+    for (const auto& [key, entry] : map_entries(node, key_path, sink)) {
+      report_duplicates(entry.second, key_path.empty() ? key : key_path + "." + key, sink);
+    }
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      report_duplicates(node[i], key_path + "[" + std::to_string(i) + "]", sink);
+    }
+  }
+}
+}  // namespace
+
+void report_structure(const YAML::Node& root, const std::string& text, DiagnosticSink& sink) {
+  if (report_unterminated_quote(root, text, sink)) return;
+  report_duplicates(root, "", sink);
+}
+
 }  // namespace fleetform::scenario

@@ -96,6 +96,10 @@ std::map<std::string, std::pair<YAML::Node, YAML::Node>> map_entries(const YAML:
 bool report_unterminated_quote(const YAML::Node& root, const std::string& text,
                                DiagnosticSink& sink);
 
+/// Reports every duplicate key in every map under `root` (key paths as in map_entries) and the
+/// first unterminated quote: the problems of a YAML text that no reading of its keys can mend.
+void report_structure(const YAML::Node& root, const std::string& text, DiagnosticSink& sink);
+
 /// The `description` of a built-in (embedded) scenario or study file, "" without one, or
 /// "(invalid YAML)".
 std::string embedded_description(const std::string& yaml);

@@ -84,6 +84,33 @@ TEST(ScenarioDocument, QuotedValuesKeepTheirQuotes) {
   EXPECT_EQ(doc.resolve().description, "true");
 }
 
+// What no edit can mend is reported against the text as written, at its line.
+TEST(ScenarioDocument, DuplicateKeysSecondDocumentsAndOpenQuotesFailAtTheirLine) {
+  auto first_problem = [](const std::string& yaml) {
+    try {
+      fs::ScenarioDocument::from_yaml(yaml, "mine.yaml");
+    } catch (const fs::ScenarioError& e) {
+      return e.diagnostics().front();
+    }
+    return fs::Diagnostic{};
+  };
+  const fs::Diagnostic dup = first_problem("name: a\nrobot:\n  mass: 1\n  mass: 2\n");
+  EXPECT_EQ(dup.file, "mine.yaml");
+  EXPECT_EQ(dup.line, 4);
+  EXPECT_EQ(dup.key, "robot.mass");
+  EXPECT_NE(dup.message.find("duplicate key 'mass' (first at line 3)"), std::string::npos);
+  const fs::Diagnostic listed =
+      first_problem("robots:\n  - {name: a, name: b, start: [0, 0, 0]}\n");
+  EXPECT_EQ(listed.key, "robots[0].name");
+  const fs::Diagnostic second = first_problem("name: a\n---\nname: b\n");
+  EXPECT_EQ(second.line, 3);
+  EXPECT_NE(second.message.find("second YAML document"), std::string::npos);
+  const fs::Diagnostic quote = first_problem("name: a\ndescription: \"open\nduration: 3\n");
+  EXPECT_EQ(quote.line, 2);
+  EXPECT_NE(first_problem(",").message.find("YAML syntax error"), std::string::npos);
+  EXPECT_NO_THROW(fs::ScenarioDocument::from_yaml("name: a\n---\n", "trailing.yaml"));
+}
+
 TEST(ScenarioDocument, CopiesAreIndependent) {
   const fs::ScenarioDocument a = fs::ScenarioDocument::load("square");
   fs::ScenarioDocument b = a;
