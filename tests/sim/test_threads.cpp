@@ -185,6 +185,18 @@ TEST(Threads, SquadFleetGivesTheSameBytesForOneTwoAndThreeThreads) {
   expect_same_for_every_thread_count(squads(50, 0.5), 3);  // odd chunks across blocks
 }
 
+// Faults (a stop, a remove), a lossy laggy radio and a sensor outage change the fleet and the
+// shared inputs mid-run: still the same bytes for every thread count.
+TEST(Threads, FaultsRadioAndOutagesGiveTheSameBytesForOneTwoAndThreeThreads) {
+  for (const char* name :
+       {"fault-follower-loss", "fault-leader-loss", "comms-degraded", "slam-outage"}) {
+    SCOPED_TRACE(name);
+    fs::Scenario sc = builtin(name);
+    sc.duration = std::min(sc.duration, 75.0);  // past every fault and outage of these
+    expect_same_for_every_thread_count(sc, /*grain=*/1);
+  }
+}
+
 // robots.csv and nn.csv of a fleet of more than one chunk of rows (128 robots) are formatted on
 // the simulation's threads: the files must not depend on how many.
 TEST(Threads, LargeFleetRunFolderIsTheSameForOneTwoAndThreeThreads) {
