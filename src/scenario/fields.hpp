@@ -166,5 +166,6 @@ void fields(A& a, OutputOptions& o) {
   a("replay", o.replay);
   a("robots_csv", o.robots_csv);
   a("robots_every", o.robots_every);
+  a("nn_every", o.nn_every);
 }
 }  // namespace fleetform::scenario

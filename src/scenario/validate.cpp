@@ -313,6 +313,8 @@ double hidden_units(const RobotSpec& spec) {
 void validate_sizes(const Scenario& sc, ConfigErrors& errors) {
   require(errors, sc.output.robots_every >= 1, "output.robots_every",
           "must be >= 1 (1: robots.csv at every log tick)");
+  require(errors, sc.output.nn_every >= 1, "output.nn_every",
+          "must be >= 1 (1: nn.csv at every log tick)");
   const Squads& squads = sc.squads;
   require(errors, squads.count >= 1 && squads.count <= kMaxRobots, "squads.count",
           "must be in [1, " + std::to_string(kMaxRobots) + "]");

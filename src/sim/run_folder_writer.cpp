@@ -208,12 +208,13 @@ void RunFolderWriter::on_log(const Simulation& sim) {
   const double t = sim.time_s();
   const std::vector<RobotView>& robots = sim.robots();
   const RobotView* slam_leader = nullptr;
-  // robots.csv at every output.robots_every-th log tick (counted from t = 0) only.
-  const int every = sim.scenario().output.robots_every;
-  const bool robots_row =
-      every <= 1 || static_cast<long long>(t / sim.scenario().dt.log + 0.5) % every == 0;
-  const bool robot_rows = robots_row && files_->robots;
-  const bool nn_rows = static_cast<bool>(files_->nn);
+  // robots.csv at every output.robots_every-th log tick (counted from t = 0) only, nn.csv at
+  // every output.nn_every-th.
+  const scenario::OutputOptions& output = sim.scenario().output;
+  const long long log_tick = static_cast<long long>(t / sim.scenario().dt.log + 0.5);
+  auto due = [&](int every) { return every <= 1 || log_tick % every == 0; };
+  const bool robot_rows = files_->robots && due(output.robots_every);
+  const bool nn_rows = files_->nn && due(output.nn_every);
   auto format_chunk = [&](std::size_t c) {
     io::CsvRows& out = files_->robot_rows[c];
     io::CsvRows& nn = files_->nn_rows[c];

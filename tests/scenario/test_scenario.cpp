@@ -387,14 +387,16 @@ TEST(Scenario, SlamScanRateFitsTheControlTicks) {
   EXPECT_NE(uneven[0].message.find("33.3333 or 25 Hz"), std::string::npos) << uneven[0].message;
 }
 
-TEST(Scenario, RobotsEveryIsAtLeastOneAtItsLine) {
-  EXPECT_TRUE(problems("name: x\noutput: {robots_every: 10}\n").empty());
-  for (const std::string bad : {"0", "-3"}) {
-    const auto list = problems("name: x\noutput:\n  robots_every: " + bad + "\n");
-    ASSERT_EQ(list.size(), 1u) << all(list);
-    EXPECT_EQ(list[0].key, "output.robots_every");
-    EXPECT_EQ(list[0].line, 3);
-    EXPECT_NE(list[0].message.find("must be >= 1"), std::string::npos) << list[0].message;
+TEST(Scenario, LogStepsPerFileAreAtLeastOneAtTheirLine) {
+  EXPECT_TRUE(problems("name: x\noutput: {robots_every: 10, nn_every: 5}\n").empty());
+  for (const std::string key : {"robots_every", "nn_every"}) {
+    for (const std::string bad : {"0", "-3"}) {
+      const auto list = problems("name: x\noutput:\n  " + key + ": " + bad + "\n");
+      ASSERT_EQ(list.size(), 1u) << all(list);
+      EXPECT_EQ(list[0].key, "output." + key);
+      EXPECT_EQ(list[0].line, 3);
+      EXPECT_NE(list[0].message.find("must be >= 1"), std::string::npos) << list[0].message;
+    }
   }
 }
 

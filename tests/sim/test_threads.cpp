@@ -329,6 +329,11 @@ TEST(Threads, RobotsEveryThinsOutRobotsCsvOnly) {
   EXPECT_EQ(rows(every_tick / "robots.csv"), 21 * 20);
   EXPECT_EQ(rows(thinned / "robots.csv"), 5 * 20);  // t = 0, 0.5, 1.0, 1.5, 2.0
   EXPECT_EQ(rows(thinned / "nn.csv"), rows(every_tick / "nn.csv"));
+  sc.output.nn_every = 10;  // nn.csv on its own step
+  const auto nn_thinned = ft::fresh_dir("threads-nn-every-10");
+  ft::run_quiet(sc, nn_thinned);
+  EXPECT_EQ(rows(nn_thinned / "nn.csv"), 3 * 20);  // t = 0, 1.0, 2.0
+  EXPECT_EQ(rows(nn_thinned / "robots.csv"), 5 * 20);
   EXPECT_EQ(ft::read_file(thinned / "formation.csv"), ft::read_file(every_tick / "formation.csv"));
   // The rows kept are those of the full file.
   const std::string full = ft::read_file(every_tick / "robots.csv");

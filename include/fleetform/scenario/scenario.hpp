@@ -95,6 +95,7 @@ struct OutputOptions {
   bool replay = true;
   bool robots_csv = true;
   int robots_every = 1;  // robots.csv at every k-th log tick only, t = 0 first (>= 1)
+  int nn_every = 1;      // nn.csv likewise (>= 1)
 };
 
 /// What happens to a robot at a fault (scenario key `faults[i].kind`).
