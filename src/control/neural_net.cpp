@@ -103,10 +103,25 @@ void TwoLayerNet::update(const Eigen::VectorXd& s, double dt_s) {
   }
   const double f = config_.f_gain * dt_s;
   const double g = config_.g_gain * dt_s;
-  w_ *= 1.0 - config_.kappa * f * s_norm;
-  w_.noalias() += f * w_grad_ * s.transpose();
-  v_ *= 1.0 - config_.kappa * g * s_norm;
-  v_.noalias() += g * x_aug_ * hidden_grad_.transpose();
+  // W <- (1 - kappa F ||s||) W + (F sigma-term) s^T and likewise V, each in one pass over the
+  // (column-major) matrix: a scaling and a rank-1 update of small dynamic matrices, where Eigen's
+  // two expressions per matrix cost more than the arithmetic. Every entry gets the same two
+  // products and one sum, in the same order, as `W *= a; W += (f w_grad) s^T` -- the same bits.
+  const double w_decay = 1.0 - config_.kappa * f * s_norm;
+  const double v_decay = 1.0 - config_.kappa * g * s_norm;
+  const Eigen::Index w_rows = w_.rows(), v_rows = v_.rows();
+  for (Eigen::Index j = 0; j < w_.cols(); ++j) {
+    double* column = w_.data() + j * w_rows;
+    const double s_j = s(j);
+    for (Eigen::Index i = 0; i < w_rows; ++i)
+      column[i] = column[i] * w_decay + s_j * (f * w_grad_(i));
+  }
+  for (Eigen::Index j = 0; j < v_.cols(); ++j) {
+    double* column = v_.data() + j * v_rows;
+    const double h_j = hidden_grad_(j);
+    for (Eigen::Index i = 0; i < v_rows; ++i)
+      column[i] = column[i] * v_decay + h_j * (g * x_aug_(i));
+  }
   // hidden_grad_ is rebuilt by the next evaluate().
 }
 
