@@ -134,15 +134,8 @@ ScenarioDocument ScenarioDocument::from_yaml(const std::string& yaml_text, std::
     // The checks of a scenario file that no edit can mend, placed in this text: a second
     // document, an unterminated quote, duplicate keys (yaml-cpp would keep both, and the
     // rewritten text would report them at its own lines).
-    const std::vector<YAML::Node> documents = load_all(yaml_text);
-    if (!documents.empty()) root.reset(documents.front());
     DiagnosticSink sink(doc.file_);
-    for (std::size_t i = 1; i < documents.size(); ++i) {
-      if (documents[i].IsNull()) continue;  // a trailing `---`
-      sink.report(documents[i].Mark(), "",
-                  "a second YAML document (after '---'): a scenario file holds one document");
-    }
-    if (sink.diagnostics().empty()) report_structure(root, yaml_text, sink);
+    if (load_single_document(yaml_text, sink, root)) report_structure(root, yaml_text, sink);
     if (!sink.diagnostics().empty()) throw ScenarioError(sink.diagnostics());
   } catch (const YAML::Exception& e) {
     throw syntax_error(doc.file_, e, "cannot read the scenario");

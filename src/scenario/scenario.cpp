@@ -217,15 +217,7 @@ Scenario parse_checked(const std::string& yaml_text, DiagnosticSink& sink) {
   Scenario sc;
   YAML::Node root;
   try {
-    const std::vector<YAML::Node> documents = load_all(yaml_text);
-    if (!documents.empty()) root = documents.front();
-    // A scenario is one document: content after a `---` would be silently ignored.
-    for (std::size_t i = 1; i < documents.size(); ++i) {
-      if (documents[i].IsNull()) continue;  // a trailing `---` with nothing after it
-      sink.report(documents[i].Mark(), "",
-                  "a second YAML document (after '---'): a scenario file holds one document");
-      return sc;
-    }
+    if (!load_single_document(yaml_text, sink, root)) return sc;
   } catch (const YAML::Exception& e) {
     report_syntax_error(e, yaml_text, sink);
     return sc;

@@ -724,4 +724,17 @@ void report_structure(const YAML::Node& root, const std::string& text, Diagnosti
   report_duplicates(root, "", sink);
 }
 
+bool load_single_document(const std::string& text, DiagnosticSink& sink, YAML::Node& root) {
+  const std::vector<YAML::Node> documents = load_all(text);
+  if (!documents.empty()) root.reset(documents.front());
+  // Content after a `---` would be silently ignored.
+  for (std::size_t i = 1; i < documents.size(); ++i) {
+    if (documents[i].IsNull()) continue;  // a trailing `---` with nothing after it
+    sink.report(documents[i].Mark(), "",
+                "a second YAML document (after '---'): a scenario file holds one document");
+    return false;
+  }
+  return true;
+}
+
 }  // namespace fleetform::scenario

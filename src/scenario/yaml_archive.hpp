@@ -96,6 +96,12 @@ std::map<std::string, std::pair<YAML::Node, YAML::Node>> map_entries(const YAML:
 bool report_unterminated_quote(const YAML::Node& root, const std::string& text,
                                DiagnosticSink& sink);
 
+/// The one document of a scenario file (load_all): false, with the problem reported at it, when
+/// a second document follows (after `---`; a trailing `---` with nothing after it is fine).
+/// `root` is the first document (undefined for an empty text). @throws YAML::Exception for a
+/// syntax error.
+bool load_single_document(const std::string& text, DiagnosticSink& sink, YAML::Node& root);
+
 /// Reports every duplicate key in every map under `root` (key paths as in map_entries) and the
 /// first unterminated quote: the problems of a YAML text that no reading of its keys can mend.
 void report_structure(const YAML::Node& root, const std::string& text, DiagnosticSink& sink);
