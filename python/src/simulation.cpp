@@ -7,7 +7,6 @@
 
 #include "common.hpp"
 #include "fleetform/scenario/document.hpp"
-#include "fleetform/sim/run.hpp"
 #include "fleetform/sim/run_folder_writer.hpp"
 #include "fleetform/sim/simulation.hpp"
 #include "session.hpp"
