@@ -10,6 +10,7 @@ packages=(
   libplplot-dev plplot-driver-cairo libcairo2-dev
   chromium
   pybind11-dev python3-dev python3-numpy python3-pytest python3-pandas python3-matplotlib
+  python3-mypy
   python3-venv python3-setuptools python3-pip python3-wheel
   libopenmpi-dev openmpi-bin
   clang libclang-rt-14-dev

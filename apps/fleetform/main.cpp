@@ -377,7 +377,7 @@ int command_run(const RunArgs& args) {
 int main(int argc, char** argv) {
   CLI::App app{"fleetform: neuro-adaptive formation control of nonholonomic mobile robots"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "fleetform 0.1.0");
+  app.set_version_flag("--version", "fleetform " FLEETFORM_VERSION);  // project() VERSION
 
   RunArgs run_args;
   CLI::App* run =

@@ -8,7 +8,7 @@ Scenarios are edited by key path and run in memory::
     sc["robot.mass"] = 12.0
     sim = ff.Simulation(sc)
     sim.run()
-    print(sim.status, sim.metrics()["tracking"]["rms_m"])
+    print(sim.status, sim.metrics()["tracking"]["rms_m"])   # ff.Status.finished
 
     res = ff.run(sc, output_dir="out/fig5a")   # the run folder of `fleetform run`
     print(res.robots["x"][:5])
@@ -22,9 +22,11 @@ from ._fleetform import (
     Diagnostic,
     KeyPathError,
     RunResult,
+    RunStatus,
     Scenario,
     ScenarioError,
     Simulation,
+    Status,
     builtin_descriptions,
     builtin_studies,
     builtins,
@@ -41,9 +43,11 @@ __all__ = [
     "Diagnostic",
     "KeyPathError",
     "RunResult",
+    "RunStatus",
     "Scenario",
     "ScenarioError",
     "Simulation",
+    "Status",
     "builtin_descriptions",
     "builtin_studies",
     "builtins",

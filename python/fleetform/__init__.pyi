@@ -11,9 +11,11 @@ from ._fleetform import ControllerState as ControllerState
 from ._fleetform import Diagnostic as Diagnostic
 from ._fleetform import KeyPathError as KeyPathError
 from ._fleetform import RunResult as RunResult
+from ._fleetform import RunStatus as RunStatus
 from ._fleetform import Scenario as Scenario
 from ._fleetform import ScenarioError as ScenarioError
 from ._fleetform import Simulation as Simulation
+from ._fleetform import Status as Status
 from ._fleetform import __version__ as __version__
 from ._fleetform import builtin_descriptions as builtin_descriptions
 from ._fleetform import builtin_studies as builtin_studies

@@ -1,7 +1,13 @@
 """Type stubs of the compiled core fleetform._fleetform (see docs/python.md)."""
 
+import enum
 import os
-from typing import Any, Callable, ClassVar, Dict, List, Mapping, NamedTuple, Optional, Sequence, Tuple, Union
+import sys
+from typing import (Any, Callable, ClassVar, Dict, Final, List, Mapping, Optional, Sequence, Tuple,
+                    Union, final)
+
+from _typeshed import structseq
+
 
 import numpy as np
 import numpy.typing as npt
@@ -9,13 +15,37 @@ import numpy.typing as npt
 __version__: str
 HAVE_STUDY: bool
 
-PathLike = Union[str, "os.PathLike[str]"]
-ScenarioLike = Union["Scenario", str, "os.PathLike[str]"]
+# Stub-only names are private: the module has no such attributes.
+_PathLike = Union[str, "os.PathLike[str]"]
+_ScenarioLike = Union["Scenario", str, "os.PathLike[str]"]
 # What a key path holds: YAML scalars, lists and maps as Python values.
-Value = Any
-Status = str  # "running" | "finished" | "diverged" | "stopped"
+_Value = Any
 
-class Diagnostic:
+class _pybind11_type(type):
+    """The metaclass of every class the compiled module defines (pybind11's)."""
+
+if sys.version_info >= (3, 11):
+    from enum import StrEnum as _NamedEnum
+else:
+    class _NamedEnum(str, enum.Enum): ...
+
+class Status(_NamedEnum):
+    """How a simulation stands (a str enum: ``Status.finished == "finished"``)."""
+
+    running = "running"
+    finished = "finished"
+    diverged = "diverged"
+    stopped = "stopped"
+
+class RunStatus(_NamedEnum):
+    """How one run of a study ended: results.csv's ``status`` (a str enum)."""
+
+    ok = "ok"
+    diverged = "diverged"
+    failed = "failed"
+    stopped = "stopped"
+
+class Diagnostic(metaclass=_pybind11_type):
     """One problem of a scenario or study: where it is and what it is."""
 
     def __init__(self, file: str = "", line: int = 0, column: int = 0, key: str = "",
@@ -44,61 +74,79 @@ class KeyPathError(KeyError, ValueError):
     key_path: str
     def __init__(self, message: str = "", key_path: str = "") -> None: ...
 
-class ControllerState(NamedTuple):
+@final
+class ControllerState(structseq[float], Tuple[float, float, float, float, float]):
     """What a Python controller knows of its robot (pose estimate, encoder velocities)."""
 
-    x: float
-    y: float
-    theta: float
-    v: float
-    omega: float
+    if sys.version_info >= (3, 10):
+        __match_args__: Final = ("x", "y", "theta", "v", "omega")
 
-class Command(NamedTuple):
+    @property
+    def x(self) -> float: ...
+    @property
+    def y(self) -> float: ...
+    @property
+    def theta(self) -> float: ...
+    @property
+    def v(self) -> float: ...
+    @property
+    def omega(self) -> float: ...
+
+@final
+class Command(structseq[float], Tuple[float, float, float, float]):
     """The kinematic law's command (v_c, w_c) and its time derivative."""
 
-    v_c: float
-    w_c: float
-    v_c_dot: float
-    w_c_dot: float
+    if sys.version_info >= (3, 10):
+        __match_args__: Final = ("v_c", "w_c", "v_c_dot", "w_c_dot")
 
-ControllerFn = Callable[[float, ControllerState, Command], Sequence[float]]
+    @property
+    def v_c(self) -> float: ...
+    @property
+    def w_c(self) -> float: ...
+    @property
+    def v_c_dot(self) -> float: ...
+    @property
+    def w_c_dot(self) -> float: ...
 
-class Scenario:
+# Two real numbers: a sequence of two, or an array of shape (2,).
+_ControllerFn = Callable[[float, ControllerState, Command], Union[Sequence[float], npt.NDArray[Any]]]
+
+class Scenario(metaclass=_pybind11_type):
     """A scenario as its author wrote it, addressed by key paths ("robot.mass")."""
 
     def __init__(self) -> None: ...
     @staticmethod
-    def load(name_or_path: PathLike) -> Scenario: ...
+    def load(name_or_path: _PathLike) -> Scenario: ...
     @staticmethod
     def from_yaml(text: str, file: str = "<text>") -> Scenario: ...
     def to_yaml(self) -> str: ...
     @property
     def file(self) -> str: ...
     def __contains__(self, key: str) -> bool: ...
-    def __getitem__(self, key: str) -> Value: ...
-    def __setitem__(self, key: str, value: Value) -> None: ...
+    def __getitem__(self, key: str) -> _Value: ...
+    def __setitem__(self, key: str, value: _Value) -> None: ...
     def __delitem__(self, key: str) -> None: ...
-    def get(self, key: str, default: Value = None) -> Value: ...
+    def get(self, key: str, default: _Value = None) -> _Value: ...
     def get_yaml(self, key: str) -> str: ...
     def set_yaml(self, key: str, yaml_value: str) -> None: ...
     def erase(self, key: str) -> None: ...
-    def update(self, values: Optional[Mapping[str, Value]] = None, **kwargs: Value) -> None: ...
+    def update(self, values: Optional[Mapping[str, _Value]] = None, **kwargs: _Value) -> None: ...
     def validate(self) -> List[Diagnostic]: ...
     def resolved_yaml(self) -> str: ...
     def copy(self) -> Scenario: ...
     def __copy__(self) -> Scenario: ...
     def __deepcopy__(self, memo: Any) -> Scenario: ...
 
-def load(name_or_path: PathLike) -> Scenario: ...
+def load(name_or_path: _PathLike) -> Scenario: ...
 def builtins() -> List[str]: ...
 def builtin_descriptions() -> Dict[str, str]: ...
 
-class Simulation:
+class Simulation(metaclass=_pybind11_type):
     """A fleet simulation stepped from Python, one control tick at a time."""
 
     state_fields: ClassVar[Tuple[str, ...]]
-    def __init__(self, scenario: ScenarioLike, *, record: bool = False,
-                 output_dir: Optional[PathLike] = None, threads: int = 0,
+    def __init__(self, scenario: _ScenarioLike, *, record: bool = False,
+                 output_dir: Optional[_PathLike] = None, threads: int = 0,
                  batched_plant: bool = True, grain: int = 0) -> None: ...
     def step(self) -> Status: ...
     def advance_to(self, t: float) -> Status: ...
@@ -140,15 +188,17 @@ class Simulation:
     def slam_nees(self) -> float: ...
     def metrics(self) -> Dict[str, Any]: ...
     def metrics_json(self) -> str: ...
-    def set_controller(self, robot: Union[int, str], fn: ControllerFn, *, kind: str = "torque",
+    def set_controller(self, robot: Union[int, str], fn: _ControllerFn, *, kind: str = "torque",
                        name: str = "python") -> None: ...
     def history(self) -> Dict[str, Optional[Dict[str, npt.NDArray[Any]]]]: ...
     @property
     def recording(self) -> bool: ...
 
-class RunResult:
+class RunResult(metaclass=_pybind11_type):
     """What run() returns."""
 
+    # Not built from Python: the inherited constructor raises TypeError.
+    def __init__(self, *args: Any, **kwargs: Any) -> None: ...
     @property
     def status(self) -> Status: ...
     @property
@@ -172,10 +222,10 @@ class RunResult:
     def robots_frame(self) -> Any: ...
 
 def builtin_studies() -> Dict[str, str]: ...
-def _sweep(study: Union[PathLike, Mapping[str, Any]], output_dir: PathLike, jobs: int = 0,
+def _sweep(study: Union[_PathLike, Mapping[str, Any]], output_dir: _PathLike, jobs: int = 0,
            resume: bool = False) -> Dict[str, Any]: ...
 
-def run(scenario: ScenarioLike, output_dir: Optional[PathLike] = None, *,
+def run(scenario: _ScenarioLike, output_dir: Optional[_PathLike] = None, *,
         duration: Optional[float] = None, seed: Optional[int] = None,
         threads: int = 0,
         controllers: Optional[Dict[Union[int, str], Any]] = None) -> RunResult: ...

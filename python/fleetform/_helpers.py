@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
-from typing import Dict, Mapping, Tuple
+import typing
+from typing import Dict, Tuple
 
 import numpy as np
 
 
-def tracking_errors(robots: Mapping[str, np.ndarray]) -> Dict[int, Tuple[np.ndarray, np.ndarray]]:
+def tracking_errors(
+        robots: typing.Mapping[str, np.ndarray]) -> Dict[int, Tuple[np.ndarray, np.ndarray]]:
     """Per robot, the tracking error |P - p_d| (m) over time.
 
     ``robots`` is ``RunResult.robots`` or ``Simulation.history()["robots"]``. Returns

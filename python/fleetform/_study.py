@@ -6,13 +6,14 @@ import csv
 import os
 import shutil
 import tempfile
-from typing import Any, Dict, Mapping, Optional, Union
+import typing
+from typing import Any, Dict, Optional, Union
 
 import numpy as np
 
 from . import _fleetform
 
-StudyLike = Union[str, "os.PathLike[str]", Mapping[str, Any]]
+StudyLike = Union[str, "os.PathLike[str]", typing.Mapping[str, Any]]
 
 
 def sweep(study: StudyLike, jobs: int = 0,
@@ -31,14 +32,21 @@ def sweep(study: StudyLike, jobs: int = 0,
     summary.csv, summary.json; no figures) are kept there and ``resume=True`` finishes an
     interrupted study; without it they go to a temporary folder that is removed.
 
-    Returns a pandas DataFrame (columns: run, seed, the parameter key paths, status, message,
+    Returns a pandas DataFrame (columns: run, seed, the parameter key paths, status (a
+    :class:`fleetform.RunStatus`: ok, diverged, failed, stopped), message,
     the metrics flattened with dots, wall_time_s), or a dict of NumPy arrays when pandas is not
     installed or ``frame=False``. ``df.attrs`` holds the study's name, counts and output_dir.
     Raises ScenarioError for an invalid study (every problem, placed in the study file), and
     KeyboardInterrupt on Ctrl-C, after the finished runs are written.
     """
     temporary = output_dir is None
-    folder = tempfile.mkdtemp(prefix="fleetform-sweep-") if temporary else os.fspath(output_dir)
+    if output_dir is None:
+        folder = tempfile.mkdtemp(prefix="fleetform-sweep-")
+    elif isinstance(output_dir, (str, os.PathLike)):
+        folder = os.fspath(output_dir)
+    else:
+        raise TypeError("sweep: output_dir must be a path (str or os.PathLike) or None, got "
+                        f"{output_dir!r} ({type(output_dir).__name__})")
     try:
         info = _fleetform._sweep(study, folder, jobs, resume)
         results = os.path.join(folder, "results.csv")
@@ -53,16 +61,25 @@ def sweep(study: StudyLike, jobs: int = 0,
     return table
 
 
+def _run_statuses(cells: Any) -> np.ndarray:
+    """results.csv's status column as RunStatus members (a str enum: == "ok" still holds)."""
+    return np.array([_fleetform.RunStatus(str(c)) for c in cells], dtype=object)
+
+
 def _read_results(path: str, frame: bool) -> Any:
     if frame:
         try:
-            import pandas
+            import pandas  # type: ignore[import]  # (Debian's pandas has no stubs)
         except ImportError:
             pandas = None
         if pandas is not None:
             # Parameter values and messages stay text where they are not numbers.
-            return pandas.read_csv(path, keep_default_na=False, na_values=[""])
-    return _read_csv_arrays(path)
+            table = pandas.read_csv(path, keep_default_na=False, na_values=[""])
+            table["status"] = _run_statuses(table["status"])
+            return table
+    arrays = _read_csv_arrays(path)
+    arrays["status"] = _run_statuses(arrays["status"])
+    return arrays
 
 
 def _read_csv_arrays(path: str) -> Dict[str, np.ndarray]:

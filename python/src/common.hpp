@@ -9,6 +9,8 @@
 
 #include <string>
 
+#include "fleetform/scenario/document.hpp"
+
 namespace fleetform::python {
 
 namespace py = pybind11;
@@ -30,6 +32,16 @@ std::string to_yaml_text(py::handle value);
 /// int, float or None when they read as one, quoted ones stay str; sequences -> list, maps -> dict.
 py::object from_yaml_text(const std::string& yaml_text);
 
+/// A scenario argument: a fleetform.Scenario (copied), a built-in scenario name or the path (str,
+/// os.PathLike) of a scenario file; `what` names the argument in errors ("Simulation: scenario").
+/// @throws py::type_error for anything else; scenario::ScenarioError when the file cannot be
+///         read, is not YAML, is empty or is a directory.
+scenario::ScenarioDocument scenario_argument(py::handle value, const std::string& what);
+
+/// Converts a std::filesystem-like Python object (str, os.PathLike) to a string path (see
+/// path_argument in arguments.hpp for a message naming the argument).
+std::string fspath(py::handle path);
+
 /// json.loads(text).
 py::object json_loads(const std::string& text);
 
@@ -41,8 +53,5 @@ std::string format_exception(const py::object& exception);
 /// Raises `exception` (an exception object, traceback kept) in Python: sets the error indicator
 /// and throws py::error_already_set.
 [[noreturn]] void raise_exception(py::object exception);
-
-/// Converts a std::filesystem-like Python object (str, os.PathLike) to a string path.
-std::string fspath(py::handle path);
 
 }  // namespace fleetform::python

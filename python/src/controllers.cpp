@@ -1,8 +1,10 @@
 // Python code inside a run: user controllers (a Python callable as a control::DynamicController)
 // and the Ctrl-C check of long stepping calls. Both take the GIL for their Python part only.
 #include <cmath>
+#include <limits>
 #include <string>
 
+#include "arguments.hpp"
 #include "common.hpp"
 #include "session.hpp"
 
@@ -52,21 +54,35 @@ PyObject* new_sequence(PyTypeObject* type, std::initializer_list<double> values)
   return out;
 }
 
-/// Two numbers from a tuple, list, NumPy array, ...; false with a Python error set otherwise.
+/// numpy.ndarray, looked up when the module is imported (bind_controllers).
+PyObject* g_ndarray_type = nullptr;
+
+/// Item `i` of a sequence as a double, when it is a real number (see is_real_number).
+bool real_item(PyObject* sequence, Py_ssize_t i, double& out) {
+  py::object item = py::reinterpret_steal<py::object>(PySequence_GetItem(sequence, i));
+  if (!item || !is_real_number(item)) return false;
+  out = PyFloat_AsDouble(item.ptr());
+  return !(out == -1.0 && PyErr_Occurred());
+}
+
+/// The two numbers a controller returned: a sequence (list, tuple, ...; not str or bytes) of
+/// exactly two real numbers, or a NumPy array of shape (2,) with a real dtype. Anything else is
+/// refused: a set or a dict has no order of its own (a set of two torques can come back swapped),
+/// a generator is used up by reading it, and a bool is not a torque. False when `result` is not
+/// of that form (any Python error raised while looking is cleared).
 bool two_numbers(PyObject* result, double& a, double& b) {
-  PyObject* seq = PySequence_Fast(result, "not a sequence");
-  if (!seq) return false;
-  bool ok = PySequence_Fast_GET_SIZE(seq) == 2;
-  if (ok) {
-    a = PyFloat_AsDouble(PySequence_Fast_GET_ITEM(seq, 0));
-    ok = !(a == -1.0 && PyErr_Occurred());
+  bool ok = false;
+  const bool plain = PyTuple_Check(result) || PyList_Check(result);  // the usual case, first
+  if (!plain && g_ndarray_type && PyObject_IsInstance(result, g_ndarray_type) == 1) {
+    const py::array array = py::reinterpret_borrow<py::array>(result);
+    const char kind = array.dtype().kind();
+    ok = array.ndim() == 1 && array.shape(0) == 2 && (kind == 'f' || kind == 'i' || kind == 'u') &&
+         real_item(result, 0, a) && real_item(result, 1, b);
+  } else if (plain || (!PyUnicode_Check(result) && !PyBytes_Check(result) &&
+                       !PyByteArray_Check(result) && PySequence_Check(result))) {
+    ok = PySequence_Size(result) == 2 && real_item(result, 0, a) && real_item(result, 1, b);
   }
-  if (ok) {
-    b = PyFloat_AsDouble(PySequence_Fast_GET_ITEM(seq, 1));
-    ok = !(b == -1.0 && PyErr_Occurred());
-  }
-  Py_DECREF(seq);
-  if (!ok && !PyErr_Occurred()) PyErr_SetString(PyExc_ValueError, "not two values");
+  if (PyErr_Occurred()) PyErr_Clear();
   return ok;
 }
 
@@ -133,24 +149,22 @@ class PythonController final : public control::DynamicController {
     double a = 0.0, b = 0.0;
     const bool ok = two_numbers(result, a, b);
     if (!ok) {
-      PyErr_Clear();
-      PyObject* text = PyObject_Repr(result);
-      const char* got = text ? PyUnicode_AsUTF8(text) : nullptr;
-      if (!got) {
-        PyErr_Clear();
-        got = "a value";
-      }
       PyErr_Format(PyExc_TypeError,
                    "the Python controller of robot %zu ('%s') returned %s: expected two numbers "
-                   "%s",
-                   robot_, robot_name_.c_str(), got,
+                   "%s, as a list or tuple of two real numbers or a NumPy array of shape (2,)",
+                   robot_, robot_name_.c_str(), describe(py::handle(result)).c_str(),
                    sets_velocity_ ? "(v, omega)" : "(tau_r, tau_l)");
-      Py_XDECREF(text);
     }
     Py_DECREF(result);
     if (!ok) {
       fail(in.t_s);
       return out;
+    }
+    if (!std::isfinite(a) || !std::isfinite(b)) {
+      // The engine saturates torques, which would turn +-inf into the torque limit and hide it:
+      // hand it NaN instead, which passes through the saturation, so that the run diverges
+      // ("robot '...' produced a non-finite command") as for any controller.
+      a = b = std::numeric_limits<double>::quiet_NaN();
     }
     if (sets_velocity_) {
       out.velocity = Vec2(a, b);
@@ -241,6 +255,7 @@ void bind_controllers(py::module_& m) {
   g_state_type = PyStructSequence_NewType(&g_state_desc);
   g_command_type = PyStructSequence_NewType(&g_command_desc);
   if (!g_state_type || !g_command_type) throw py::error_already_set();
+  g_ndarray_type = py::object(py::module_::import("numpy").attr("ndarray")).release().ptr();
   // The types live as long as the process (the module keeps a reference, and so does this file).
   m.attr("ControllerState") = py::reinterpret_borrow<py::object>(reinterpret_cast<PyObject*>(g_state_type));
   m.attr("Command") = py::reinterpret_borrow<py::object>(reinterpret_cast<PyObject*>(g_command_type));

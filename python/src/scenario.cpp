@@ -1,14 +1,19 @@
 // fleetform.Scenario (a scenario::ScenarioDocument addressed by key paths), load(), builtins(),
 // and the conversion of Python values to and from the YAML text of one key path.
+#include "fleetform/scenario/scenario.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <regex>
+#include <sstream>
 #include <string_view>
 
+#include "arguments.hpp"
 #include "common.hpp"
 #include "fleetform/scenario/document.hpp"
-#include "fleetform/scenario/scenario.hpp"
 
 namespace fleetform::python {
 namespace {
@@ -179,8 +184,44 @@ void append_yaml(std::string& out, py::handle value, int depth) {
                        " into a scenario: use a number, bool, str, None, a list or a dict");
 }
 
-fs::ScenarioDocument load_document(py::handle name_or_path) {
-  return fs::ScenarioDocument::load(fspath(name_or_path));
+/// A ScenarioError with one diagnostic about the file as a whole.
+[[noreturn]] void file_error(const std::string& file, const std::string& message) {
+  fs::Diagnostic d;
+  d.file = file;
+  d.message = message;
+  throw fs::ScenarioError({d});
+}
+
+/// YAML text without a value (nothing, comments only, `~`): what `fleetform run` refuses as "the
+/// scenario is empty".
+bool empty_yaml(const std::string& text) {
+  try {
+    const YAML::Node root = YAML::Load(text);
+    return !root.IsDefined() || root.IsNull();
+  } catch (const YAML::Exception&) {
+    return false;  // from_yaml reports it
+  }
+}
+
+/// A scenario file, or the built-in scenario of that name when no such file exists. A directory
+/// and an empty file are refused as `fleetform run` refuses them (ScenarioDocument alone would
+/// read both as an empty scenario: every key at its default).
+fs::ScenarioDocument load_document(const std::string& name_or_path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(name_or_path, ec)) {
+    file_error(name_or_path, "is a directory, not a scenario file");
+  }
+  std::ifstream in(name_or_path, std::ios::binary);
+  if (!in) return fs::ScenarioDocument::load(name_or_path);  // a built-in, or why it cannot be read
+  std::ostringstream text;
+  text << in.rdbuf();
+  fs::ScenarioDocument doc = fs::ScenarioDocument::from_yaml(text.str(), name_or_path);
+  if (empty_yaml(text.str())) file_error(name_or_path, "the scenario is empty");
+  return doc;
+}
+
+fs::ScenarioDocument load_argument(py::handle name_or_path) {
+  return load_document(path_argument(name_or_path, "load: name_or_path"));
 }
 
 }  // namespace
@@ -201,6 +242,208 @@ py::object from_yaml_text(const std::string& yaml_text) {
   return node_to_python(node);
 }
 
+fs::ScenarioDocument scenario_argument(py::handle value, const std::string& what) {
+  if (py::isinstance<fs::ScenarioDocument>(value)) return value.cast<fs::ScenarioDocument>();
+  if (PyUnicode_Check(value.ptr()) || py::hasattr(value, "__fspath__")) {
+    return load_document(path_argument(value, what));
+  }
+  throw py::type_error(what +
+                       " must be a fleetform.Scenario, a built-in scenario name or the "
+                       "path of a scenario file, got " +
+                       describe(value));
+}
+
+namespace {
+
+/// A key path argument ("robot.mass").
+std::string key_argument(py::handle key) {
+  if (!PyUnicode_Check(key.ptr())) {
+    throw py::type_error("a scenario key path must be a str such as 'robot.mass', got " +
+                         describe(key));
+  }
+  return key.cast<std::string>();
+}
+
+/// Where a Scenario comes from and how it is written out: load, from_yaml, to_yaml, copies, pickle.
+void bind_scenario_text(py::class_<fs::ScenarioDocument>& cls) {
+  cls.def(py::init<>(), "An empty scenario (every key at its default).")
+      .def_static("load", &load_argument, py::arg("name_or_path"),
+                  "A scenario file, or the built-in scenario of that name when no such file "
+                  "exists (see :func:`builtins`). Raises ScenarioError when the file cannot be "
+                  "read, is not YAML or is empty, or names a directory.")
+      .def_static(
+          "from_yaml",
+          [](py::handle text, py::handle file) {
+            return fs::ScenarioDocument::from_yaml(string_argument(text, "from_yaml: text"),
+                                                   string_argument(file, "from_yaml: file"));
+          },
+          py::arg("text"), py::arg("file") = "<text>",
+          "A scenario from YAML text; ``file`` names it in messages. Raises "
+          "ScenarioError for a YAML syntax error (other problems are found by "
+          ":meth:`validate` or when a Simulation is built).")
+      .def("to_yaml", &fs::ScenarioDocument::to_yaml,
+           "The scenario as YAML: only what was written or set (defaults are not filled in).")
+      .def_property_readonly("file", &fs::ScenarioDocument::file,
+                             "Where the scenario came from: ``builtin:<name>``, a path, or the "
+                             "``file`` given to from_yaml.")
+      .def(
+          "copy", [](const fs::ScenarioDocument& d) { return fs::ScenarioDocument(d); },
+          "An independent copy.")
+      .def("__copy__", [](const fs::ScenarioDocument& d) { return fs::ScenarioDocument(d); })
+      .def(
+          "__deepcopy__",
+          [](const fs::ScenarioDocument& d, py::handle) { return fs::ScenarioDocument(d); },
+          py::arg("memo"))
+      .def(py::pickle(
+          [](const fs::ScenarioDocument& d) { return py::make_tuple(d.to_yaml(), d.file()); },
+          [](py::tuple t) {
+            return fs::ScenarioDocument::from_yaml(t[0].cast<std::string>(),
+                                                   t[1].cast<std::string>());
+          }))
+      .def("__repr__", [](const fs::ScenarioDocument& d) {
+        return "<fleetform.Scenario " + py::repr(py::str(d.file())).cast<std::string>() + ">";
+      });
+}
+
+/// Reading values by key path: in, [], get, get_yaml.
+void bind_scenario_reads(py::class_<fs::ScenarioDocument>& cls) {
+  cls.def(
+         "__contains__",
+         [](const fs::ScenarioDocument& d, py::handle key) { return d.has(key_argument(key)); },
+         py::arg("key"), "True when the key path addresses a value written in the scenario.")
+      .def(
+          "__getitem__",
+          [](const fs::ScenarioDocument& d, py::handle key) {
+            return from_yaml_text(d.get(key_argument(key)));
+          },
+          py::arg("key"),
+          "The value at a key path as a Python value (float, int, str, bool, None, list, "
+          "dict). Raises KeyPathError when the scenario holds no value there (a default that "
+          "was not written: see :meth:`get`).")
+      .def(
+          "get",
+          [](const fs::ScenarioDocument& d, py::handle key, py::object fallback) {
+            const std::string path = key_argument(key);
+            if (!d.has(path)) return fallback;
+            return from_yaml_text(d.get(path));
+          },
+          py::arg("key"), py::arg("default") = py::none(),
+          "The value at a key path, or ``default`` when it is not written in the scenario.")
+      .def(
+          "get_yaml",
+          [](const fs::ScenarioDocument& d, py::handle key) { return d.get(key_argument(key)); },
+          py::arg("key"),
+          "The value at a key path as YAML flow text (``\"10.0\"``, ``\"[1.0, 2.0]\"``).");
+}
+
+/// Writing values by key path: []=, set_yaml, update.
+void bind_scenario_writes(py::class_<fs::ScenarioDocument>& cls) {
+  cls.def(
+         "__setitem__",
+         [](fs::ScenarioDocument& d, py::handle key, py::handle value) {
+           const std::string path = key_argument(key);
+           if (value.is_none()) {
+             fs::split_key_path(path);  // a malformed path is still an error
+             d.erase(path);
+           } else {
+             d.set(path, to_yaml_text(value));
+           }
+         },
+         py::arg("key"), py::arg("value"),
+         "Sets the value at a key path, creating the maps on the way. Values are written as "
+         "YAML: numbers, bools, str, lists/tuples/NumPy arrays and dicts; None erases the "
+         "key (it returns to its default). List entries "
+         "must exist (``followers[3]`` needs four followers). Raises KeyPathError for a "
+         "malformed path, an index out of range or a path through a non-map value.")
+      .def(
+          "set_yaml",
+          [](fs::ScenarioDocument& d, py::handle key, py::handle yaml_value) {
+            d.set(key_argument(key), string_argument(yaml_value, "set_yaml: yaml_value"));
+          },
+          py::arg("key"), py::arg("yaml_value"),
+          "Sets the value at a key path from YAML text (``\"{count: 5, layout: ring}\"``).")
+      .def(
+          "update",
+          [](fs::ScenarioDocument& d, py::object values, py::kwargs kwargs) {
+            if (!values.is_none()) {
+              if (!PyMapping_Check(values.ptr()) || !py::hasattr(values, "items")) {
+                throw py::type_error("update: values must be a dict {key path: value}, got " +
+                                     describe(values));
+              }
+              for (py::handle item : values.attr("items")()) {
+                py::tuple kv = py::reinterpret_borrow<py::tuple>(item);
+                d.set(key_argument(kv[0]), to_yaml_text(kv[1]));
+              }
+            }
+            for (auto kv : kwargs) d.set(kv.first.cast<std::string>(), to_yaml_text(kv.second));
+          },
+          py::arg("values") = py::none(),
+          "Sets several key paths at once: ``sc.update({\"robot.mass\": 12, \"seed\": 3})``. "
+          "Keyword arguments work for keys without dots (``sc.update(duration=5)``).");
+}
+
+/// Removing values and checking the whole: del, erase, validate, resolved_yaml.
+void bind_scenario_checks(py::class_<fs::ScenarioDocument>& cls) {
+  cls.def(
+         "__delitem__",
+         [](fs::ScenarioDocument& d, py::handle key) {
+           const std::string path = key_argument(key);
+           if (!d.has(path)) throw fs::KeyPathError(path, "no value is written here");
+           d.erase(path);
+         },
+         py::arg("key"),
+         "Removes the value at a key path (it returns to its default). Raises KeyPathError "
+         "when nothing is written there; :meth:`erase` does not.")
+      .def(
+          "erase", [](fs::ScenarioDocument& d, py::handle key) { d.erase(key_argument(key)); },
+          py::arg("key"),
+          "Removes the value at a key path (it returns to its default); no-op when absent.")
+      .def(
+          "validate",
+          [](const fs::ScenarioDocument& d) {
+            try {
+              d.resolve();
+            } catch (const fs::ScenarioError& e) {
+              return e.diagnostics();
+            }
+            return std::vector<fs::Diagnostic>{};
+          },
+          "Every problem of the scenario as a list of Diagnostic (empty when it is valid). "
+          "Lines and columns refer to :meth:`to_yaml`.")
+      .def(
+          "resolved_yaml", [](const fs::ScenarioDocument& d) { return fs::to_yaml(d.resolve()); },
+          "The resolved scenario as YAML, every default filled in (what ``scenario.yaml`` of "
+          "a run folder holds). Raises ScenarioError when the scenario is invalid.");
+}
+
+/// The module's functions: load, builtins, builtin_descriptions.
+void bind_scenario_functions(py::module_& m) {
+  m.def("load", &load_argument, py::arg("name_or_path"),
+        "Loads a scenario: a file, or the built-in scenario of that name when no such file "
+        "exists. Returns a :class:`Scenario`. Raises ScenarioError when it cannot be read (a "
+        "directory, an empty file), TypeError when ``name_or_path`` is not a str or a path.");
+  m.def(
+      "builtins",
+      [] {
+        std::vector<std::string> names;
+        for (const fs::BuiltinScenario& b : fs::builtin_scenarios()) names.push_back(b.name);
+        return names;
+      },
+      "Names of the built-in scenarios (``fleetform.load(name)`` loads one).");
+  m.def(
+      "builtin_descriptions",
+      [] {
+        py::dict out;
+        for (const fs::BuiltinScenario& b : fs::builtin_scenarios()) {
+          out[py::str(b.name)] = b.description;
+        }
+        return out;
+      },
+      "The built-in scenarios as a dict: name -> one-line description.");
+}
+
+}  // namespace
+
 void bind_scenario(py::module_& m) {
   py::class_<fs::ScenarioDocument> cls(m, "Scenario", R"doc(
 A scenario as its author wrote it, addressed by key paths.
@@ -216,131 +459,11 @@ written (or set) is stored; defaults are filled in by :meth:`resolved_yaml` and 
     sc["control.dynamic"] = {"type": "pd", "k4": [120, 60]}
     print(sc["robot.mass"], sc.validate())
 )doc");
-  cls.def(py::init<>(), "An empty scenario (every key at its default).")
-      .def_static("load", &load_document, py::arg("name_or_path"),
-                  "A scenario file, or the built-in scenario of that name when no such file "
-                  "exists (see :func:`builtins`). Raises ScenarioError when the file cannot be "
-                  "read or is not YAML.")
-      .def_static("from_yaml", &fs::ScenarioDocument::from_yaml, py::arg("text"),
-                  py::arg("file") = "<text>",
-                  "A scenario from YAML text; ``file`` names it in messages. Raises "
-                  "ScenarioError for a YAML syntax error (other problems are found by "
-                  ":meth:`validate` or when a Simulation is built).")
-      .def("to_yaml", &fs::ScenarioDocument::to_yaml,
-           "The scenario as YAML: only what was written or set (defaults are not filled in).")
-      .def_property_readonly("file", &fs::ScenarioDocument::file,
-                             "Where the scenario came from: ``builtin:<name>``, a path, or the "
-                             "``file`` given to from_yaml.")
-      .def("__contains__", [](const fs::ScenarioDocument& d, std::string_view key) {
-        return d.has(key);
-      }, py::arg("key"), "True when the key path addresses a value written in the scenario.")
-      .def("__getitem__",
-           [](const fs::ScenarioDocument& d, std::string_view key) {
-             return from_yaml_text(d.get(key));
-           },
-           py::arg("key"),
-           "The value at a key path as a Python value (float, int, str, bool, None, list, "
-           "dict). Raises KeyPathError when the scenario holds no value there (a default that "
-           "was not written: see :meth:`get`).")
-      .def("get",
-           [](const fs::ScenarioDocument& d, std::string_view key, py::object fallback) {
-             if (!d.has(key)) return fallback;
-             return from_yaml_text(d.get(key));
-           },
-           py::arg("key"), py::arg("default") = py::none(),
-           "The value at a key path, or ``default`` when it is not written in the scenario.")
-      .def("get_yaml", &fs::ScenarioDocument::get, py::arg("key"),
-           "The value at a key path as YAML flow text (``\"10.0\"``, ``\"[1.0, 2.0]\"``).")
-      .def("__setitem__",
-           [](fs::ScenarioDocument& d, std::string_view key, py::handle value) {
-             if (value.is_none()) {
-               fs::split_key_path(key);  // a malformed path is still an error
-               d.erase(key);
-             } else {
-               d.set(key, to_yaml_text(value));
-             }
-           },
-           py::arg("key"), py::arg("value"),
-           "Sets the value at a key path, creating the maps on the way. Values are written as "
-           "YAML: numbers, bools, str, lists/tuples/NumPy arrays and dicts; None erases the "
-           "key (it returns to its default). List entries "
-           "must exist (``followers[3]`` needs four followers). Raises KeyPathError for a "
-           "malformed path, an index out of range or a path through a non-map value.")
-      .def("set_yaml", &fs::ScenarioDocument::set, py::arg("key"), py::arg("yaml_value"),
-           "Sets the value at a key path from YAML text (``\"{count: 5, layout: ring}\"``).")
-      .def("__delitem__",
-           [](fs::ScenarioDocument& d, std::string_view key) {
-             if (!d.has(key)) throw fs::KeyPathError(std::string(key), "no value is written here");
-             d.erase(key);
-           },
-           py::arg("key"),
-           "Removes the value at a key path (it returns to its default). Raises KeyPathError "
-           "when nothing is written there; :meth:`erase` does not.")
-      .def("erase", &fs::ScenarioDocument::erase, py::arg("key"),
-           "Removes the value at a key path (it returns to its default); no-op when absent.")
-      .def("update",
-           [](fs::ScenarioDocument& d, py::object values, py::kwargs kwargs) {
-             if (!values.is_none()) {
-               for (py::handle item : values.attr("items")()) {
-                 py::tuple kv = py::reinterpret_borrow<py::tuple>(item);
-                 d.set(kv[0].cast<std::string>(), to_yaml_text(kv[1]));
-               }
-             }
-             for (auto kv : kwargs) d.set(kv.first.cast<std::string>(), to_yaml_text(kv.second));
-           },
-           py::arg("values") = py::none(),
-           "Sets several key paths at once: ``sc.update({\"robot.mass\": 12, \"seed\": 3})``. "
-           "Keyword arguments work for keys without dots (``sc.update(duration=5)``).")
-      .def("validate",
-           [](const fs::ScenarioDocument& d) {
-             try {
-               d.resolve();
-             } catch (const fs::ScenarioError& e) {
-               return e.diagnostics();
-             }
-             return std::vector<fs::Diagnostic>{};
-           },
-           "Every problem of the scenario as a list of Diagnostic (empty when it is valid). "
-           "Lines and columns refer to :meth:`to_yaml`.")
-      .def("resolved_yaml",
-           [](const fs::ScenarioDocument& d) { return fs::to_yaml(d.resolve()); },
-           "The resolved scenario as YAML, every default filled in (what ``scenario.yaml`` of "
-           "a run folder holds). Raises ScenarioError when the scenario is invalid.")
-      .def("copy", [](const fs::ScenarioDocument& d) { return fs::ScenarioDocument(d); },
-           "An independent copy.")
-      .def("__copy__", [](const fs::ScenarioDocument& d) { return fs::ScenarioDocument(d); })
-      .def("__deepcopy__",
-           [](const fs::ScenarioDocument& d, py::handle) { return fs::ScenarioDocument(d); },
-           py::arg("memo"))
-      .def(py::pickle(
-          [](const fs::ScenarioDocument& d) { return py::make_tuple(d.to_yaml(), d.file()); },
-          [](py::tuple t) {
-            return fs::ScenarioDocument::from_yaml(t[0].cast<std::string>(),
-                                                   t[1].cast<std::string>());
-          }))
-      .def("__repr__", [](const fs::ScenarioDocument& d) {
-        return "<fleetform.Scenario " + py::repr(py::str(d.file())).cast<std::string>() + ">";
-      });
-
-  m.def("load", &load_document, py::arg("name_or_path"),
-        "Loads a scenario: a file, or the built-in scenario of that name when no such file "
-        "exists. Returns a :class:`Scenario`. Raises ScenarioError when it cannot be read.");
-  m.def(
-      "builtins",
-      [] {
-        std::vector<std::string> names;
-        for (const fs::BuiltinScenario& b : fs::builtin_scenarios()) names.push_back(b.name);
-        return names;
-      },
-      "Names of the built-in scenarios (``fleetform.load(name)`` loads one).");
-  m.def(
-      "builtin_descriptions",
-      [] {
-        py::dict out;
-        for (const fs::BuiltinScenario& b : fs::builtin_scenarios()) out[py::str(b.name)] = b.description;
-        return out;
-      },
-      "The built-in scenarios as a dict: name -> one-line description.");
+  bind_scenario_text(cls);
+  bind_scenario_reads(cls);
+  bind_scenario_writes(cls);
+  bind_scenario_checks(cls);
+  bind_scenario_functions(m);
 }
 
 }  // namespace fleetform::python

@@ -2,14 +2,17 @@
 // Stepping calls release the GIL and check for Ctrl-C every 50 ms of wall time (SignalWatch);
 // the per-log-tick rows of a run are collected in memory by the Recorder observer.
 #include <array>
+#include <limits>
 #include <optional>
 #include <thread>
 
+#include "arguments.hpp"
 #include "common.hpp"
 #include "fleetform/scenario/document.hpp"
 #include "fleetform/sim/run_folder_writer.hpp"
 #include "fleetform/sim/simulation.hpp"
 #include "session.hpp"
+#include "status.hpp"
 
 namespace fleetform::python {
 namespace {
@@ -170,15 +173,6 @@ class Recorder final : public sim::Observer {
   std::vector<std::string> names_, roles_;
 };
 
-fs::ScenarioDocument as_document(py::handle scenario) {
-  if (py::isinstance<fs::ScenarioDocument>(scenario)) return scenario.cast<fs::ScenarioDocument>();
-  if (py::isinstance<py::str>(scenario) || py::hasattr(scenario, "__fspath__")) {
-    return fs::ScenarioDocument::load(fspath(scenario));
-  }
-  throw py::type_error("expected a fleetform.Scenario, a built-in scenario name or a path, got " +
-                       py::repr(scenario).cast<std::string>());
-}
-
 py::array_t<double> matrix(const Eigen::Ref<const Eigen::MatrixXd>& m) {
   py::array_t<double> a({static_cast<py::ssize_t>(m.rows()), static_cast<py::ssize_t>(m.cols())});
   auto w = a.mutable_unchecked<2>();
@@ -223,9 +217,15 @@ py::dict view_dict(const sim::RobotView& r) {
   return d;
 }
 
-/// The index of `robot` (an index or a name) in `simulation`.
-std::size_t robot_index(const sim::Simulation& simulation, py::handle robot) {
+/// The index of `robot` (an index or a name) in `simulation`; `caller` names the API in errors.
+std::size_t robot_index(const sim::Simulation& simulation, py::handle robot,
+                        const std::string& caller) {
   const std::vector<sim::RobotView>& robots = simulation.robots();
+  if (!PyUnicode_Check(robot.ptr()) &&
+      (PyBool_Check(robot.ptr()) || PyFloat_Check(robot.ptr()) || !PyIndex_Check(robot.ptr()))) {
+    throw py::type_error(caller + ": robot must be an index or a robot's name, got " +
+                         describe(robot));
+  }
   if (py::isinstance<py::str>(robot)) {
     const std::string name = robot.cast<std::string>();
     for (std::size_t i = 0; i < robots.size(); ++i) {
@@ -249,12 +249,13 @@ void attach_controller(sim::Simulation& simulation, const std::shared_ptr<Sessio
                        py::handle robot, py::object fn, const std::string& kind,
                        const std::string& name, const std::string& caller) {
   if (!PyCallable_Check(fn.ptr())) {
-    throw py::type_error(caller + ": fn must be callable as fn(t, state, command)");
+    throw py::type_error(caller + ": fn must be callable as fn(t, state, command), got " +
+                         describe(fn));
   }
   if (kind != "torque" && kind != "velocity") {
     throw py::value_error(caller + ": kind must be 'torque' or 'velocity', not '" + kind + "'");
   }
-  const std::size_t i = robot_index(simulation, robot);
+  const std::size_t i = robot_index(simulation, robot, caller);
   simulation.set_controller(i,
                             make_python_controller(std::move(fn), kind == "velocity", session, i,
                                                    simulation.robots()[i].name),
@@ -266,7 +267,8 @@ void attach_controllers(sim::Simulation& simulation, const std::shared_ptr<Sessi
                         py::handle controllers) {
   if (controllers.is_none()) return;
   if (!py::isinstance<py::dict>(controllers)) {
-    throw py::type_error("run: controllers must be a dict {robot: fn or (fn, kind[, name])}");
+    throw py::type_error("run: controllers must be a dict {robot: fn or (fn, kind[, name])}, got " +
+                         describe(controllers));
   }
   for (const auto& [robot, value] : controllers.cast<py::dict>()) {
     py::object fn = py::reinterpret_borrow<py::object>(value);
@@ -277,9 +279,10 @@ void attach_controllers(sim::Simulation& simulation, const std::shared_ptr<Sessi
         throw py::value_error("run: controllers[" + py::repr(robot).cast<std::string>() +
                               "] must be fn, (fn, kind) or (fn, kind, name)");
       }
+      const std::string where = "run: controllers[" + py::repr(robot).cast<std::string>() + "]";
       fn = t[0];
-      kind = t[1].cast<std::string>();
-      if (t.size() == 3) name = t[2].cast<std::string>();
+      kind = string_argument(t[1], where + " kind");
+      if (t.size() == 3) name = string_argument(t[2], where + " name");
     }
     attach_controller(simulation, session, robot, fn, kind, name, "run");
   }
@@ -287,21 +290,25 @@ void attach_controllers(sim::Simulation& simulation, const std::shared_ptr<Sessi
 
 class PySimulation {
  public:
-  PySimulation(py::handle scenario, bool record, py::object output_dir, int threads,
-               bool batched_plant, int grain) {
-    fs::Scenario resolved = as_document(scenario).resolve();
+  /// The arguments as Python passed them (Simulation.__init__), checked here.
+  PySimulation(py::handle scenario, py::handle record, py::handle output_dir, py::handle threads,
+               py::handle batched_plant, py::handle grain) {
     sim::SimulationOptions options;
-    options.threads = threads;
-    options.batched_plant = batched_plant;
-    options.grain = grain;
+    options.threads = static_cast<int>(
+        integer_argument(threads, "Simulation: threads", 0, std::numeric_limits<int>::max()));
+    options.batched_plant = bool_argument(batched_plant, "Simulation: batched_plant");
+    options.grain = static_cast<int>(
+        integer_argument(grain, "Simulation: grain", 0, std::numeric_limits<int>::max()));
+    const bool recording = bool_argument(record, "Simulation: record");
+    if (!output_dir.is_none()) output_dir_ = path_argument(output_dir, "Simulation: output_dir");
+    fs::Scenario resolved = scenario_argument(scenario, "Simulation: scenario").resolve();
     sim_ = std::make_unique<sim::Simulation>(std::move(resolved), options);
     session_->simulation = sim_.get();
     if (!output_dir.is_none()) {
-      writer_ = std::make_unique<sim::RunFolderWriter>(fspath(output_dir));
+      writer_ = std::make_unique<sim::RunFolderWriter>(output_dir_);
       sim_->add_observer(*writer_);
-      output_dir_ = fspath(output_dir);
     }
-    if (record) {
+    if (recording) {
       recorder_ = std::make_unique<Recorder>();
       sim_->add_observer(*recorder_);
     }
@@ -313,17 +320,19 @@ class PySimulation {
     sim_.reset();  // first: its controllers may hold Python objects and refer to the session
   }
 
-  std::string step() {
-    return advance([this] { return sim_->step(); });
+  py::object step() {
+    return status_object(advance([this] { return sim_->step(); }));
   }
-  std::string advance_to(double t_s) {
-    if (!std::isfinite(t_s)) throw py::value_error("advance_to: t must be finite");
-    return advance([this, t_s] { return sim_->advance_to(t_s); });
+  py::object advance_to(py::handle t) {
+    const double t_s = real_argument(t, "advance_to: t");
+    return status_object(advance([this, t_s] { return sim_->advance_to(t_s); }));
   }
-  std::string run() {
-    return advance([this] { return sim_->run(); });
+  py::object run() {
+    return status_object(advance([this] { return sim_->run(); }));
   }
-  void request_stop(std::string reason) { sim_->request_stop(std::move(reason)); }
+  void request_stop(py::handle reason) {
+    sim_->request_stop(string_argument(reason, "request_stop: reason"));
+  }
 
   const sim::Simulation& sim() const {
     if (busy_ && std::this_thread::get_id() != stepping_thread_) {
@@ -414,12 +423,11 @@ class PySimulation {
     return d;
   }
 
-  std::size_t robot_index(py::handle robot) const { return python::robot_index(sim(), robot); }
-
-  void set_controller(py::handle robot, py::object fn, const std::string& kind,
-                      const std::string& name) {
+  void set_controller(py::handle robot, py::object fn, py::handle kind, py::handle name) {
     if (busy_) throw std::runtime_error("set_controller: the simulation is being stepped");
-    attach_controller(*sim_, session_, robot, std::move(fn), kind, name, "set_controller");
+    attach_controller(*sim_, session_, robot, std::move(fn),
+                      string_argument(kind, "set_controller: kind"),
+                      string_argument(name, "set_controller: name"), "set_controller");
   }
 
   py::dict history() const {
@@ -438,7 +446,7 @@ class PySimulation {
 
  private:
   template <class F>
-  std::string advance(F&& f) {
+  Status advance(F&& f) {
     if (busy_) {
       throw std::runtime_error(
           "the simulation is already being stepped (a Python controller or another thread "
@@ -462,7 +470,7 @@ class PySimulation {
       if (sim_->status() == Status::running) status = sim_->step();
       session_->raise_if_failed();
     }
-    return std::string(to_string(status));
+    return status;
   }
 
   std::shared_ptr<Session> session_ = std::make_shared<Session>();
@@ -476,7 +484,7 @@ class PySimulation {
 };
 
 struct RunResult {
-  std::string status;
+  Status status = Status::running;
   std::string stop_reason;
   double time = 0.0;
   py::object metrics;
@@ -489,11 +497,15 @@ struct RunResult {
 };
 
 RunResult run(py::handle scenario, py::object output_dir, py::object duration, py::object seed,
-              int threads, py::handle controllers) {
-  if (threads < 0) throw py::value_error("run: threads must be >= 0 (0: every core, 1: serial)");
-  fs::ScenarioDocument doc = as_document(scenario);
-  if (!duration.is_none()) doc.set("duration", to_yaml_text(py::float_(duration)));
-  if (!seed.is_none()) doc.set("seed", to_yaml_text(py::int_(seed)));
+              py::handle threads_arg, py::handle controllers) {
+  const int threads = static_cast<int>(
+      integer_argument(threads_arg, "run: threads", 0, std::numeric_limits<int>::max()));
+  if (!output_dir.is_none()) path_argument(output_dir, "run: output_dir");
+  fs::ScenarioDocument doc = scenario_argument(scenario, "run: scenario");
+  if (!duration.is_none()) {
+    doc.set("duration", to_yaml_text(py::float_(real_argument(duration, "run: duration"))));
+  }
+  if (!seed.is_none()) doc.set("seed", std::to_string(seed_argument(seed, "run: seed")));
   const fs::Scenario resolved = doc.resolve();
 
   auto session = std::make_shared<Session>();
@@ -518,7 +530,7 @@ RunResult run(py::handle scenario, py::object output_dir, py::object duration, p
     py::gil_scoped_release release;
     simulation.run();
   }
-  result.status = to_string(simulation.status());
+  result.status = simulation.status();
   result.stop_reason = simulation.stop_reason();
   result.time = simulation.time_s();
   const std::string metrics_json = simulation.metrics_json();
@@ -533,75 +545,83 @@ RunResult run(py::handle scenario, py::object output_dir, py::object duration, p
   return result;
 }
 
-}  // namespace
+using SimulationClass = py::class_<PySimulation>;
 
-void bind_simulation(py::module_& m) {
-  py::tuple fields(kStateFields.size());
-  for (std::size_t i = 0; i < kStateFields.size(); ++i) fields[i] = py::str(kStateFields[i]);
-
-  py::class_<PySimulation> cls(m, "Simulation", R"doc(
-A fleet simulation stepped from Python, one control tick (dt.control) at a time.
-
-    sim = fleetform.Simulation(fleetform.load("paper-fig5a"))
-    sim.advance_to(10.0)
-    print(sim.time, sim.states()[:, :3])
-    sim.run()
-    print(sim.status, sim.metrics()["tracking"])
-
-``scenario`` is a :class:`Scenario`, a built-in scenario name or a scenario file. Building it
-applies every check of a scenario file (ScenarioError lists every problem) and computes the
-commands at t = 0. With ``record=True`` every log tick is kept in memory (see :meth:`history`);
-with ``output_dir`` the run folder of ``fleetform run`` is written there when the run ends.
-With ``threads`` other than 1 a large fleet's robots (their controllers included) are stepped on
-several threads within a tick; Python controllers then run on those threads, one at a time (the
-GIL), and must not depend on the order in which different robots' controllers are called.
-
-Long calls (:meth:`run`, :meth:`advance_to`) release the GIL and check for Ctrl-C every 50 ms: a
-KeyboardInterrupt stops the simulation (status ``"stopped"``, reason ``"interrupted"``) and is
-raised; the simulation stays readable. An exception raised by a Python controller (see
-:meth:`set_controller`) stops it the same way and is raised again by the stepping call, with its
-traceback; ``stop_reason`` holds the traceback text.
-)doc");
-  cls.def(py::init<py::handle, bool, py::object, int, bool, int>(), py::arg("scenario"),
-          py::kw_only(), py::arg("record") = false, py::arg("output_dir") = py::none(),
-          py::arg("threads") = 0, py::arg("batched_plant") = true, py::arg("grain") = 0,
+/// Building and stepping: __init__, step, advance_to, run, request_stop.
+void bind_simulation_stepping(SimulationClass& cls) {
+  cls.def(py::init<py::handle, py::handle, py::handle, py::handle, py::handle, py::handle>(),
+          py::arg("scenario"), py::kw_only(), py::arg("record") = false,
+          py::arg("output_dir") = py::none(), py::arg("threads") = 0,
+          py::arg("batched_plant") = true, py::arg("grain") = 0,
           "Builds the fleet of ``scenario`` (a Scenario, a built-in name or a path). "
           "``threads``, ``batched_plant`` and ``grain`` are the C++ SimulationOptions: threads "
           "that step the robots within a tick (0: one per core, 1: serial; the outputs are the "
           "same for every value), the vectorised plant (the default; False: the scalar reference, "
           "whose outputs differ in the last digits), "
-          "robots per parallel task (0: chosen per stage). Raises ValueError for negative "
-          "threads or grain.")
+          "robots per parallel task (0: chosen per stage). Raises TypeError for an argument of "
+          "the wrong type (naming it), ValueError for negative threads or grain.")
       .def("step", &PySimulation::step,
-           "Advances one control tick; returns the status (``\"running\"``, ``\"finished\"``, "
-           "``\"diverged\"`` or ``\"stopped\"``). Does nothing once the status is not running.")
+           "Advances one control tick; returns the :class:`Status` (``running``, ``finished``, "
+           "``diverged`` or ``stopped``). Does nothing once the status is not running.")
       .def("advance_to", &PySimulation::advance_to, py::arg("t"),
            "Steps until the simulated time reaches ``t`` seconds (rounded to the control grid) "
-           "or the duration, whichever is first; returns the status. Raises ValueError for a "
-           "non-finite ``t``.")
+           "or the duration, whichever is first; returns the :class:`Status`. Raises ValueError "
+           "for a non-finite ``t``, TypeError for one that is not a real number.")
       .def("run", &PySimulation::run,
            "Steps to the scenario's duration (or until divergence or a stop); returns the "
-           "status.")
+           ":class:`Status`.")
       .def("request_stop", &PySimulation::request_stop, py::arg("reason") = "stopped",
-           "Asks the simulation to stop before its next tick with status ``\"stopped\"`` and "
+           "Asks the simulation to stop before its next tick with status ``stopped`` and "
            "``reason``. May be called from another thread while one steps.")
-      .def_property_readonly("time", [](const PySimulation& s) { return s.sim().time_s(); },
-                             "Simulated time of the current state (s).")
-      .def_property_readonly("tick", [](const PySimulation& s) { return s.sim().tick(); },
-                             "Number of control ticks done.")
-      .def_property_readonly("is_log_tick",
-                             [](const PySimulation& s) { return s.sim().is_log_tick(); },
-                             "True when the current tick is a log tick (every dt.log).")
+      .def(
+          "set_controller", &PySimulation::set_controller, py::arg("robot"), py::arg("fn"),
+          py::kw_only(), py::arg("kind") = "torque", py::arg("name") = "python",
+          R"doc(Replaces one robot's dynamic controller with a Python function, from the next control tick on.
+
+``robot`` is an index or a name. ``fn(t, state, command)`` is called every control tick with the
+time (s), a :class:`ControllerState` ``(x, y, theta, v, omega)`` and a :class:`Command`
+``(v_c, w_c, v_c_dot, w_c_dot)``, and returns two real numbers (a tuple, a list or a NumPy array
+of shape (2,)): the wheel torques ``(tau_r, tau_l)`` in N m, or with ``kind="velocity"`` the body
+velocity ``(v, omega)`` the ideal robot takes at once (a kinematic-level controller). ``name`` is
+what :attr:`controllers` and fleet.csv report. The simulation keeps a reference to ``fn``. An
+exception raised by ``fn`` stops the run and is raised by the stepping call; a non-finite result
+(nan, inf) makes the run diverge. Raises ValueError for a virtual leader or an unknown kind,
+IndexError for an index out of range, TypeError when ``fn`` is not callable.)doc");
+}
+
+/// Where the simulation stands: time, tick, is_log_tick, status, stop_reason.
+void bind_simulation_clock(SimulationClass& cls) {
+  cls.def_property_readonly(
+         "time", [](const PySimulation& s) { return s.sim().time_s(); },
+         "Simulated time of the current state (s).")
       .def_property_readonly(
-          "status", [](const PySimulation& s) { return std::string(to_string(s.sim().status())); },
-          "``\"running\"``, ``\"finished\"``, ``\"diverged\"`` or ``\"stopped\"``.")
-      .def_property_readonly("stop_reason",
-                             [](const PySimulation& s) { return s.sim().stop_reason(); },
-                             "Why the simulation diverged or stopped; empty while running or "
-                             "when finished.")
-      .def_property_readonly("duration",
-                             [](const PySimulation& s) { return s.sim().scenario().duration; },
-                             "The scenario's duration (s).")
+          "tick", [](const PySimulation& s) { return s.sim().tick(); },
+          "Number of control ticks done.")
+      .def_property_readonly(
+          "is_log_tick", [](const PySimulation& s) { return s.sim().is_log_tick(); },
+          "True when the current tick is a log tick (every dt.log).")
+      .def_property_readonly(
+          "status", [](const PySimulation& s) { return status_object(s.sim().status()); },
+          "The :class:`Status`: ``running``, ``finished``, ``diverged`` or ``stopped``.")
+      .def_property_readonly(
+          "stop_reason", [](const PySimulation& s) { return s.sim().stop_reason(); },
+          "Why the simulation diverged or stopped; empty while running or "
+          "when finished.")
+      .def("__repr__", [](const PySimulation& s) {
+        const sim::Simulation& x = s.sim();
+        char t[32];
+        std::snprintf(t, sizeof t, "%g", x.time_s());
+        return "<fleetform.Simulation " + py::repr(py::str(x.scenario().name)).cast<std::string>() +
+               " t=" + t + " status=" + std::string(to_string(x.status())) +
+               " robots=" + std::to_string(x.robots().size()) + ">";
+      });
+}
+
+/// The resolved scenario: duration, dt, name, seed, scenario_yaml.
+void bind_simulation_scenario(SimulationClass& cls) {
+  cls.def_property_readonly(
+         "duration", [](const PySimulation& s) { return s.sim().scenario().duration; },
+         "The scenario's duration (s).")
       .def_property_readonly(
           "dt",
           [](const PySimulation& s) {
@@ -619,13 +639,18 @@ traceback; ``stop_reason`` holds the traceback text.
       .def_property_readonly(
           "seed", [](const PySimulation& s) { return s.sim().scenario().seed; },
           "The scenario's seed.")
-      .def("scenario_yaml",
-           [](const PySimulation& s) { return fs::to_yaml(s.sim().scenario()); },
-           "The resolved scenario as YAML (what scenario.yaml of a run folder holds).")
-      .def_property_readonly_static(
-          "state_fields", [fields](py::handle) { return fields; },
-          "Column names of :meth:`states`: x, y, theta, v, omega (true state), px, py (control "
-          "point P), pdx, pdy (reference p_d), tau_r, tau_l (applied torques, N m).")
+      .def(
+          "scenario_yaml", [](const PySimulation& s) { return fs::to_yaml(s.sim().scenario()); },
+          "The resolved scenario as YAML (what scenario.yaml of a run folder holds).");
+}
+
+/// The fleet, robot by robot: state_fields, states, robot_names, roles, groups, controllers,
+/// robots.
+void bind_simulation_fleet(SimulationClass& cls, py::tuple fields) {
+  cls.def_property_readonly_static(
+         "state_fields", [fields](py::handle) { return fields; },
+         "Column names of :meth:`states`: x, y, theta, v, omega (true state), px, py (control "
+         "point P), pdx, pdy (reference p_d), tau_r, tau_l (applied torques, N m).")
       .def("states", &PySimulation::states,
            "The robots' current values as a float64 array of shape (robots, 11); columns as "
            "in :attr:`state_fields`, rows in fleet order (:attr:`robot_names`).")
@@ -654,64 +679,78 @@ traceback; ``stop_reason`` holds the traceback text.
             return s.per_robot([](const sim::RobotView& r) { return py::str(r.controller); });
           },
           "Each robot's dynamic controller name (``\"none\"`` for a virtual leader).")
-      .def("robots",
-           [](const PySimulation& s) {
-             return s.per_robot([](const sim::RobotView& r) -> py::object { return view_dict(r); });
-           },
-           "Every robot's full view as a list of dicts (name, role, group, controller, halted, "
-           "in_world, state, "
-           "control_point, desired_point, desired_velocity, torques, weight_norms, estimate, "
-           "estimate_covariance, body_radius_m, lookahead_m).")
-      .def("slam_map", &PySimulation::slam_map,
-           "The SLAM leader's map, or None without SLAM: a dict with ``pose`` (3,), "
-           "``pose_covariance`` (3, 3), ``landmarks`` (n, 2), ``landmark_covariances`` (n, 2, 2), "
-           "``landmark_true_ids`` (n,), ``mean`` (3 + 2n,) and ``covariance`` (the full state "
-           "covariance, (3 + 2n, 3 + 2n)).")
+      .def(
+          "robots",
+          [](const PySimulation& s) {
+            return s.per_robot([](const sim::RobotView& r) -> py::object { return view_dict(r); });
+          },
+          "Every robot's full view as a list of dicts (name, role, group, controller, halted, "
+          "in_world, state, "
+          "control_point, desired_point, desired_velocity, torques, weight_norms, estimate, "
+          "estimate_covariance, body_radius_m, lookahead_m).");
+}
+
+/// What the run has measured: slam_map, true_landmarks, formation, slam_nees, metrics, history.
+void bind_simulation_outputs(SimulationClass& cls) {
+  cls.def("slam_map", &PySimulation::slam_map,
+          "The SLAM leader's map, or None without SLAM: a dict with ``pose`` (3,), "
+          "``pose_covariance`` (3, 3), ``landmarks`` (n, 2), ``landmark_covariances`` (n, 2, 2), "
+          "``landmark_true_ids`` (n,), ``mean`` (3 + 2n,) and ``covariance`` (the full state "
+          "covariance, (3 + 2n, 3 + 2n)).")
       .def("true_landmarks", &PySimulation::true_landmarks,
            "The true landmarks of the world (generated ones included) as an (n, 2) array.")
       .def("formation", &PySimulation::formation,
            "Formation quality at the last log tick as a dict, or None without a formation.")
-      .def_property_readonly("slam_nees",
-                             [](const PySimulation& s) { return s.sim().slam_nees(); },
-                             "Pose NEES of the SLAM leader at the last log tick (NaN without "
-                             "SLAM).")
-      .def("metrics",
-           [](const PySimulation& s) { return json_loads(s.sim().metrics_json()); },
-           "The metrics so far (final once the status is not running), exactly "
-           "``json.loads(metrics_json())``.")
-      .def("metrics_json", [](const PySimulation& s) { return s.sim().metrics_json(); },
-           "The exact text of metrics.json for the metrics so far.")
-      .def("set_controller", &PySimulation::set_controller, py::arg("robot"), py::arg("fn"),
-           py::kw_only(), py::arg("kind") = "torque", py::arg("name") = "python",
-           R"doc(Replaces one robot's dynamic controller with a Python function, from the next control tick on.
-
-``robot`` is an index or a name. ``fn(t, state, command)`` is called every control tick with the
-time (s), a :class:`ControllerState` ``(x, y, theta, v, omega)`` and a :class:`Command`
-``(v_c, w_c, v_c_dot, w_c_dot)``, and returns two numbers: the wheel torques ``(tau_r, tau_l)``
-in N m, or with ``kind="velocity"`` the body velocity ``(v, omega)`` the ideal robot takes at
-once (a kinematic-level controller). ``name`` is what :attr:`controllers` and fleet.csv report.
-The simulation keeps a reference to ``fn``. An exception raised by ``fn`` stops the run and is
-raised by the stepping call; a non-finite result makes the run diverge. Raises ValueError for a
-virtual leader or an unknown kind, IndexError for an index out of range.)doc")
+      .def_property_readonly(
+          "slam_nees", [](const PySimulation& s) { return s.sim().slam_nees(); },
+          "Pose NEES of the SLAM leader at the last log tick (NaN without "
+          "SLAM).")
+      .def(
+          "metrics", [](const PySimulation& s) { return json_loads(s.sim().metrics_json()); },
+          "The metrics so far (final once the status is not running), exactly "
+          "``json.loads(metrics_json())``.")
+      .def(
+          "metrics_json", [](const PySimulation& s) { return s.sim().metrics_json(); },
+          "The exact text of metrics.json for the metrics so far.")
       .def("history", &PySimulation::history,
            "The log ticks so far (needs ``record=True``): a dict with ``robots`` (dict of arrays "
            "t, robot, role, x, y, theta, v, omega, px, py, pdx, pdy, tau_r, tau_l: one entry "
            "per robot and log tick, as robots.csv), ``formation`` and ``slam`` (as "
            "formation.csv and slam.csv, or None).")
       .def_property_readonly("recording", &PySimulation::recording,
-                             "True when built with ``record=True``.")
-      .def("__repr__", [](const PySimulation& s) {
-        const sim::Simulation& x = s.sim();
-        char t[32];
-        std::snprintf(t, sizeof t, "%g", x.time_s());
-        return "<fleetform.Simulation " + py::repr(py::str(x.scenario().name)).cast<std::string>() +
-               " t=" + t + " status=" + std::string(to_string(x.status())) + " robots=" +
-               std::to_string(x.robots().size()) + ">";
-      });
+                             "True when built with ``record=True``.");
+}
 
+constexpr const char* kSimulationDoc = R"doc(
+A fleet simulation stepped from Python, one control tick (dt.control) at a time.
+
+    sim = fleetform.Simulation(fleetform.load("paper-fig5a"))
+    sim.advance_to(10.0)
+    print(sim.time, sim.states()[:, :3])
+    sim.run()
+    print(sim.status, sim.metrics()["tracking"])
+
+``scenario`` is a :class:`Scenario`, a built-in scenario name or a scenario file. Building it
+applies every check of a scenario file (ScenarioError lists every problem) and computes the
+commands at t = 0. With ``record=True`` every log tick is kept in memory (see :meth:`history`);
+with ``output_dir`` the run folder of ``fleetform run`` is written there when the run ends.
+With ``threads`` other than 1 a large fleet's robots (their controllers included) are stepped on
+several threads within a tick; Python controllers then run on those threads, one at a time (the
+GIL), and must not depend on the order in which different robots' controllers are called.
+
+Long calls (:meth:`run`, :meth:`advance_to`) release the GIL and check for Ctrl-C every 50 ms: a
+KeyboardInterrupt stops the simulation (status ``stopped``, reason ``"interrupted"``) and is
+raised; the simulation stays readable. An exception raised by a Python controller (see
+:meth:`set_controller`) stops it the same way and is raised again by the stepping call, with its
+traceback; ``stop_reason`` holds the traceback text.
+)doc";
+
+/// RunResult: what run() returns.
+void bind_run_result(py::module_& m) {
   py::class_<RunResult>(m, "RunResult", "What :func:`run` returns.")
-      .def_readonly("status", &RunResult::status,
-                    "``\"finished\"``, ``\"diverged\"`` or ``\"stopped\"``.")
+      .def_property_readonly(
+          "status", [](const RunResult& r) { return status_object(r.status); },
+          "The :class:`Status` it ended with: ``finished``, ``diverged`` or ``stopped``.")
       .def_readonly("stop_reason", &RunResult::stop_reason,
                     "Why the run ended early (empty when finished).")
       .def_readonly("time", &RunResult::time, "Simulated time reached (s).")
@@ -721,36 +760,59 @@ virtual leader or an unknown kind, IndexError for an index out of range.)doc")
                     "px, py, pdx, pdy, tau_r, tau_l (one entry per robot and log tick).")
       .def_readonly("formation", &RunResult::formation,
                     "formation.csv as a dict of arrays, or None without a formation.")
-      .def_readonly("slam", &RunResult::slam,
-                    "slam.csv as a dict of arrays, or None without SLAM.")
+      .def_readonly("slam", &RunResult::slam, "slam.csv as a dict of arrays, or None without SLAM.")
       .def_readonly("robot_names", &RunResult::robot_names, "The robots' names in fleet order.")
       .def_readonly("roles", &RunResult::roles, "The robots' roles in fleet order.")
-      .def_readonly("output_dir", &RunResult::output_dir,
-                    "The run folder written, or None.")
-      .def("robots_frame",
-           [](const RunResult& r) { return py::module_::import("pandas").attr("DataFrame")(r.robots); },
-           "``robots`` as a pandas DataFrame (needs pandas).")
+      .def_readonly("output_dir", &RunResult::output_dir, "The run folder written, or None.")
+      .def(
+          "robots_frame",
+          [](const RunResult& r) {
+            return py::module_::import("pandas").attr("DataFrame")(r.robots);
+          },
+          "``robots`` as a pandas DataFrame (needs pandas).")
       .def("__repr__", [](const RunResult& r) {
         char t[32];
         std::snprintf(t, sizeof t, "%g", r.time);
-        return "<fleetform.RunResult status=" + r.status + " time=" + t + ">";
+        return "<fleetform.RunResult status=" + std::string(to_string(r.status)) + " time=" + t +
+               ">";
       });
+}
 
+/// The function run().
+void bind_run_function(py::module_& m) {
   m.def("run", &run, py::arg("scenario"), py::arg("output_dir") = py::none(), py::kw_only(),
         py::arg("duration") = py::none(), py::arg("seed") = py::none(), py::arg("threads") = 0,
         py::arg("controllers") = py::none(),
         R"doc(Runs a scenario to its end and returns a :class:`RunResult`.
 
-``scenario`` is a :class:`Scenario`, a built-in name or a path; ``duration`` (s) and ``seed``
-override the scenario's; ``threads`` steps the robots on that many threads (0: every core, 1:
-serial; the results are the same for every value). Every log tick is collected in memory (``result.robots``, ...). With
-``output_dir`` the run folder of ``fleetform run`` (scenario.yaml, robots.csv, metrics.json, ...;
-no figures) is written there too. ``robots`` holds every log tick, whatever the scenario's
-``output.robots_every``. ``controllers`` replaces robots' dynamic controllers with Python
-functions, as :meth:`Simulation.set_controller` does: ``{robot: fn}``, ``{robot: (fn, kind)}``
-or ``{robot: (fn, kind, name)}`` with ``robot`` an index or a name. The GIL is released while it
+``scenario`` is a :class:`Scenario`, a built-in name or a path; ``duration`` (s, a real number)
+and ``seed`` (an integer in [0, 2**64 - 1]) override the scenario's; ``threads`` steps the robots
+on that many threads (0: every core, 1: serial; the results are the same for every value). Every
+log tick is collected in memory (``result.robots``, ...). With ``output_dir`` the run folder of
+``fleetform run`` (scenario.yaml, robots.csv, metrics.json, ...; no figures) is written there
+too. ``robots`` holds every log tick, whatever the scenario's ``output.robots_every``.
+``controllers`` replaces robots' dynamic controllers with Python functions, as
+:meth:`Simulation.set_controller` does: ``{robot: fn}``, ``{robot: (fn, kind)}`` or
+``{robot: (fn, kind, name)}`` with ``robot`` an index or a name. The GIL is released while it
 runs (and taken by Python controllers); Ctrl-C stops it at the next log tick and raises
-KeyboardInterrupt.)doc");
+KeyboardInterrupt. Raises TypeError (naming the argument) for an argument of the wrong type,
+e.g. ``seed=1.7``, and ValueError for one out of range.)doc");
+}
+
+}  // namespace
+
+void bind_simulation(py::module_& m) {
+  py::tuple fields(kStateFields.size());
+  for (std::size_t i = 0; i < kStateFields.size(); ++i) fields[i] = py::str(kStateFields[i]);
+
+  SimulationClass cls(m, "Simulation", kSimulationDoc);
+  bind_simulation_stepping(cls);
+  bind_simulation_clock(cls);
+  bind_simulation_scenario(cls);
+  bind_simulation_fleet(cls, fields);
+  bind_simulation_outputs(cls);
+  bind_run_result(m);
+  bind_run_function(m);
 }
 
 }  // namespace fleetform::python

@@ -1,11 +1,14 @@
 // Studies: fleetform._fleetform._sweep runs a study (study::run_study) into a folder; the package's
 // sweep() (python/fleetform/_study.py) reads its results.csv. The study runs on its own threads
 // while the calling thread, without the GIL, checks for Ctrl-C every 50 ms.
+#include "fleetform/study/study.hpp"
+
 #include <chrono>
 #include <future>
+#include <limits>
 
+#include "arguments.hpp"
 #include "common.hpp"
-#include "fleetform/study/study.hpp"
 
 namespace fleetform::python {
 namespace {
@@ -16,17 +19,23 @@ st::Study as_study(py::handle study) {
   if (PyDict_Check(study.ptr()) || (!PyUnicode_Check(study.ptr()) && py::hasattr(study, "items"))) {
     return st::parse_study(to_yaml_text(study), "<dict>");
   }
-  return st::load_study(fspath(study));
+  if (!PyUnicode_Check(study.ptr()) && !py::hasattr(study, "__fspath__")) {
+    throw py::type_error(
+        "sweep: study must be a study file, a built-in study name or a dict with "
+        "the keys of a study file, got " +
+        describe(study));
+  }
+  return st::load_study(path_argument(study, "sweep: study"));
 }
 
-py::dict sweep(py::handle study_arg, py::handle output_dir, int jobs, bool resume) {
-  if (jobs < 0) throw py::value_error("sweep: jobs must be >= 0 (0: every core)");
+py::dict sweep(py::handle study_arg, py::handle output_dir, py::handle jobs, py::handle resume) {
+  st::StudyOptions options;
+  options.jobs =
+      static_cast<int>(integer_argument(jobs, "sweep: jobs", 0, std::numeric_limits<int>::max()));
+  options.resume = bool_argument(resume, "sweep: resume");
+  options.output_dir = path_argument(output_dir, "sweep: output_dir");
   const st::Study study = as_study(study_arg);
   std::atomic<bool> stop{false};
-  st::StudyOptions options;
-  options.output_dir = fspath(output_dir);
-  options.jobs = jobs;
-  options.resume = resume;
   options.stop = &stop;
 
   py::object interrupt;

@@ -264,3 +264,92 @@ def test_a_raising_controller_in_run_stops_at_a_log_tick_and_reraises(tmp_path):
     dt_log = short("paper-fig5a", 5.0)["dt.log"]
     assert 0.52 < last_t <= 0.52 + dt_log + 1e-9  # the first log tick after the exception
     assert metrics["sim_time_s"] == pytest.approx(last_t)  # every file ends there
+
+
+@pytest.mark.parametrize("bad", [math.inf, -math.inf, math.nan])
+@pytest.mark.parametrize("kind", ["torque", "velocity"])
+def test_a_non_finite_result_makes_the_run_diverge(bad, kind):
+    # An infinite torque must not reach the plant as the torque limit (the saturation would
+    # clamp it): the run diverges and names the robot.
+    sim = ff.Simulation(short("paper-fig5a", 3.0))
+    sim.set_controller(2, lambda t, s, c: (0.0, bad) if t > 1.0 else (0.0, 0.0), kind=kind)
+    assert sim.run() == ff.Status.diverged
+    assert "follower2" in sim.stop_reason and "non-finite" in sim.stop_reason
+    assert sim.time == pytest.approx(1.0, abs=0.02)
+    assert sim.metrics()["diverged"] is True
+
+
+def test_an_infinite_torque_diverges_in_run():
+    res = ff.run(short("track-circle", 1.0), controllers={0: lambda t, s, c: (math.inf, 0.0)})
+    assert res.status == ff.Status.diverged and "tracker" in res.stop_reason
+
+
+@pytest.mark.parametrize(
+    "result",
+    [
+        {1.0, 2.0},                      # a set has no order: the torques could come back swapped
+        {"tau_r": 1.0, "tau_l": 2.0},    # a dict: its keys, not its values, would be read
+        (x for x in (1.0, 2.0)),         # a generator
+        iter([1.0, 2.0]),                # an iterator
+        (True, False),                   # bools are not torques
+        (np.bool_(True), 0.0),
+        (1.0, "2.0"),
+        (1.0, None),
+        (1.0, 2.0j),
+        "12",
+        b"12",
+        np.array([[1.0], [2.0]]),        # shape (2, 1)
+        np.array([1.0, 2.0, 3.0]),
+        np.array([True, False]),
+        np.array([1.0, 2.0], dtype=complex),
+        np.float64(1.0),
+        None,
+    ],
+    ids=lambda r: type(r).__name__,
+)
+def test_torques_must_be_two_real_numbers(result):
+    sim = ff.Simulation(short("track-circle", 1.0))
+    sim.set_controller(0, lambda t, s, c: result)
+    with pytest.raises(TypeError, match=r"robot 0 \('tracker'\) returned .*expected two numbers"):
+        sim.step()
+    assert sim.status == ff.Status.stopped
+    assert type(result).__name__ in sim.stop_reason  # the message says what was given
+
+
+@pytest.mark.parametrize(
+    "result",
+    [
+        (0.1, -0.2),
+        [0.1, -0.2],
+        np.array([0.1, -0.2]),
+        np.array([0.1, -0.2], dtype=np.float32),
+        np.array([1, -2]),
+        (np.float32(0.1), np.int64(-2)),
+        (1, 2),
+        ff.ControllerState((0.1, -0.2, 0.0, 0.0, 0.0))[:2],
+    ],
+    ids=lambda r: type(r).__name__,
+)
+def test_torques_as_a_sequence_or_an_array_of_shape_2(result):
+    sim = ff.Simulation(short("track-circle", 1.0))
+    sim.set_controller(0, lambda t, s, c: result)
+    assert sim.step() == ff.Status.running
+    np.testing.assert_allclose(sim.states()[0, 9:11], np.asarray(result, dtype=float), rtol=1e-6)
+
+
+def test_bad_controller_arguments_name_the_argument():
+    sim = ff.Simulation(short("track-circle", 1.0))
+    with pytest.raises(TypeError, match=r"set_controller: fn must be callable.*42 \(int\)"):
+        sim.set_controller(0, 42)
+    with pytest.raises(TypeError, match=r"set_controller: robot must be an index or a robot's name"):
+        sim.set_controller(0.0, make_pd())
+    with pytest.raises(TypeError, match=r"set_controller: robot must be"):
+        sim.set_controller(True, make_pd())
+    with pytest.raises(TypeError, match=r"set_controller: kind must be a str"):
+        sim.set_controller(0, make_pd(), kind=1)
+    with pytest.raises(TypeError, match=r"run: controllers must be a dict"):
+        ff.run(short("track-circle", 0.1), controllers=make_pd())
+    with pytest.raises(TypeError, match=r"run: fn must be callable"):
+        ff.run(short("track-circle", 0.1), controllers={0: "pd"})
+    with pytest.raises(TypeError, match=r"run: controllers\[0\] kind must be a str"):
+        ff.run(short("track-circle", 0.1), controllers={0: (make_pd(), None)})

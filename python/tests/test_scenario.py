@@ -198,3 +198,63 @@ def test_missing_file_is_a_scenario_error(tmp_path):
     sc = ff.load(path)
     assert sc.file == str(path)
     assert ff.Simulation(path).name == ff.Simulation("track-circle").name
+
+
+def test_load_refuses_a_directory(tmp_path):
+    # A directory opens as a stream that reads nothing: it must not become an empty scenario.
+    for load in (ff.load, ff.Scenario.load):
+        with pytest.raises(ff.ScenarioError, match="is a directory") as err:
+            load(tmp_path)
+        assert err.value.diagnostics[0].file == str(tmp_path)
+        assert str(tmp_path) in str(err.value)
+    with pytest.raises(ff.ScenarioError, match="is a directory"):
+        ff.Simulation(str(tmp_path))
+    with pytest.raises(ff.ScenarioError, match="is a directory"):
+        ff.run(tmp_path)
+
+
+@pytest.mark.parametrize("text", ["", "\n\n", "# only a comment\n", "~\n"])
+def test_load_refuses_an_empty_file(tmp_path, text):
+    path = tmp_path / "empty.yaml"
+    path.write_text(text)
+    with pytest.raises(ff.ScenarioError, match="the scenario is empty") as err:
+        ff.load(path)
+    assert err.value.diagnostics[0].file == str(path)
+    with pytest.raises(ff.ScenarioError, match="the scenario is empty"):
+        ff.Simulation(path)
+
+
+def test_load_still_reads_files_and_builtins(tmp_path):
+    path = tmp_path / "mine.yaml"
+    path.write_text("duration: 3.0\n")
+    sc = ff.load(path)
+    assert sc["duration"] == 3.0 and sc.file == str(path)
+    with pytest.raises(ff.ScenarioError, match="no such file"):
+        ff.load(tmp_path / "missing.yaml")
+    with pytest.raises(ff.ScenarioError):  # not YAML: still the reader's own diagnostics
+        ff.load(_bad_yaml(tmp_path))
+
+
+def _bad_yaml(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text("duration: [1.0\n")
+    return path
+
+
+@pytest.mark.parametrize("load", [ff.load, ff.Scenario.load])
+def test_load_names_a_wrong_argument(load):
+    with pytest.raises(TypeError, match=r"name_or_path must be a path .*42 \(int\)"):
+        load(42)
+
+
+def test_key_paths_must_be_str():
+    sc = ff.load("paper-fig5a")
+    for bad in (0, None, ("robot", "mass")):
+        with pytest.raises(TypeError, match="key path must be a str"):
+            sc[bad]
+        with pytest.raises(TypeError, match="key path must be a str"):
+            sc[bad] = 1.0
+    with pytest.raises(TypeError, match="key path must be a str"):
+        0 in sc
+    with pytest.raises(TypeError, match="values must be a dict"):
+        sc.update([("seed", 3)])
