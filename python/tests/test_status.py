@@ -1,6 +1,8 @@
 """Statuses are enums: fleetform.Status (a simulation) and fleetform.RunStatus (a study's run)."""
 
 import enum
+import json
+import pickle
 
 import pytest
 
@@ -18,6 +20,9 @@ def test_status_is_an_enum_with_the_library_spellings():
     with pytest.raises(ValueError):
         ff.Status("done")
     assert ff.Status.__module__ == "fleetform" and ff.Status.__doc__
+    # It pickles as the member and is written into JSON as its name, as the string was.
+    assert pickle.loads(pickle.dumps(ff.Status.diverged)) is ff.Status.diverged
+    assert json.dumps([ff.Status.stopped, ff.RunStatus.ok]) == '["stopped", "ok"]'
 
 
 def test_every_status_returned_is_a_status_member(tmp_path):
