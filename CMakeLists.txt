@@ -128,7 +128,8 @@ target_link_libraries(fleetform INTERFACE fleetform_sim fleetform_study)
 add_library(fleetform::fleetform ALIAS fleetform)
 add_library(fleetform::plot ALIAS fleetform_plot)
 
-add_executable(fleetform_cli apps/fleetform/main.cpp apps/fleetform/sweep_command.cpp)
+add_executable(fleetform_cli apps/fleetform/main.cpp apps/fleetform/sweep_command.cpp
+                             apps/fleetform/figure_files.cpp)
 set_target_properties(fleetform_cli PROPERTIES OUTPUT_NAME fleetform RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(fleetform_cli PRIVATE fleetform::fleetform fleetform::plot CLI11::CLI11 fmt::fmt fleetform_warnings)
 if(FLEETFORM_WITH_MPI)

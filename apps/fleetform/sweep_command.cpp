@@ -10,6 +10,8 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "figure_files.hpp"
+#include "fleetform/io/files.hpp"
 #include "fleetform/plot/study_plots.hpp"
 #include "fleetform/study/study.hpp"
 #ifdef FLEETFORM_WITH_MPI
@@ -18,6 +20,11 @@
 
 namespace fleetform::cli {
 namespace {
+
+constexpr int kExitBadInput = 2;  // a bad study, or a folder that another sweep uses
+constexpr int kExitRunsFailed = 3;
+constexpr int kExitWriteFailed = 4;
+constexpr int kExitError = 1;
 
 std::atomic<bool> g_stop{false};
 volatile std::sig_atomic_t g_signal = 0;
@@ -46,27 +53,83 @@ bool under_mpi(int, char**) {
   return false;
 }
 
+namespace {
+
+/// This process's MPI rank as mpirun exported it (0 when not under MPI): only rank 0 prints, so
+/// that a diagnostic appears once and not once per rank.
+int mpi_rank() {
+  for (const char* name : {"OMPI_COMM_WORLD_RANK", "PMI_RANK"}) {
+    if (const char* v = std::getenv(name)) return std::atoi(v);
+  }
+  return 0;
+}
+
+int print_problems(const scenario::ScenarioError& e, bool speak) {
+  if (speak) {
+    for (const scenario::Diagnostic& d : e.diagnostics()) std::cerr << d.to_string() << "\n";
+    std::cerr << fmt::format("fleetform: {} problem{} in the study\n", e.diagnostics().size(),
+                             e.diagnostics().size() == 1 ? "" : "s");
+  }
+  return kExitBadInput;
+}
+
+int interrupt_status() {
+  return g_signal == SIGTERM ? 143 : 130;
+}
+
+/// Draws plots/ and checks every figure; an incomplete one is removed (none is left empty).
+/// @throws like cli::check_figures, or what the plotting library throws.
+void draw_study_figures(const std::filesystem::path& dir) {
+  try {
+    check_figures(plot::render_study_plots(dir));
+  } catch (const std::exception&) {
+    std::error_code ec;
+    for (const auto& entry : std::filesystem::directory_iterator(dir / "plots", ec)) {
+      if (entry.is_regular_file(ec) && !looks_complete(entry.path())) {
+        std::filesystem::remove(entry.path(), ec);
+      }
+    }
+    throw;
+  }
+}
+
+}  // namespace
+
 int command_sweep(const SweepArgs& args) {
+  const bool speak = mpi_rank() == 0;
   study::Study s;
   try {
     s = study::load_study(args.study);
   } catch (const scenario::ScenarioError& e) {
-    for (const scenario::Diagnostic& d : e.diagnostics()) std::cerr << d.to_string() << "\n";
-    std::cerr << fmt::format("fleetform: {} problem{} in the study\n", e.diagnostics().size(),
-                             e.diagnostics().size() == 1 ? "" : "s");
-    return 2;
+    return print_problems(e, speak);
   }
   study::StudyOptions options;
-  options.output_dir = args.output_dir.empty() ? std::filesystem::path("out") / s.name
-                                               : std::filesystem::path(args.output_dir);
+  if (args.output_dir.empty()) {
+    // The rule of `fleetform run`: the name as one safe folder name under out/.
+    const std::string folder = io::safe_path_component(s.name);
+    if (folder.empty()) {
+      if (speak) {
+        std::cerr << fmt::format(
+            "fleetform: the study's `name` (\"{}\") leaves no usable folder name for "
+            "out/<name>; use letters, digits, '.', '_' or '-' in `name`, or choose the folder "
+            "with -o DIR\n",
+            s.name);
+      }
+      return kExitBadInput;
+    }
+    options.output_dir = std::filesystem::path("out") / folder;
+  } else {
+    options.output_dir = args.output_dir;
+  }
   options.jobs = args.jobs;
   options.resume = args.resume;
   options.stop = &g_stop;
-  const bool bar = !args.quiet && isatty(2);
+  const bool bar = !args.quiet && isatty(2) && speak;
   options.on_progress = [bar](const study::StudyProgress& p) { print_progress(p, bar); };
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
+  const std::string dir = options.output_dir.string();
   study::StudyResult result;
   bool writer = true;  // this process wrote the outputs (MPI: rank 0)
   try {
@@ -80,29 +143,45 @@ int command_sweep(const SweepArgs& args) {
     result = study::run_study(s, options);
 #endif
   } catch (const scenario::ScenarioError& e) {
-    for (const scenario::Diagnostic& d : e.diagnostics()) std::cerr << d.to_string() << "\n";
-    std::cerr << fmt::format("fleetform: {} problem{} in the study\n", e.diagnostics().size(),
-                             e.diagnostics().size() == 1 ? "" : "s");
-    return 2;
+    return print_problems(e, speak);
+  } catch (const study::PlanningStopped&) {
+    if (speak) std::cerr << "fleetform: interrupted while planning the study; nothing was run\n";
+    return interrupt_status();
+  } catch (const study::StudyFolderError& e) {
+    if (speak) std::cerr << "fleetform: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    if (bar) std::fprintf(stderr, "\r%70s\r", "");
+    std::cerr << fmt::format(
+        "fleetform: {}; the runs finished until then are in {}/results.journal (`fleetform sweep "
+        "{} -o {} --resume` goes on from them)\n",
+        e.what(), dir, args.study, dir);
+    return is_write_failure(e) ? kExitWriteFailed : kExitError;
   }
   if (bar) std::fprintf(stderr, "\r%70s\r", "");
   if (!writer) return 0;
-  if (!args.no_figures && !result.interrupted) {
-    plot::render_study_plots(options.output_dir);
+  if (result.interrupted) {
+    std::cerr << fmt::format(
+        "fleetform: interrupted after {} of {} runs; their results are in {}; `fleetform sweep "
+        "{} -o {} --resume` finishes the study\n",
+        result.records.size(), result.plan.runs.size(), dir, args.study, dir);
+    return interrupt_status();
+  }
+  if (!args.no_figures) {
+    try {
+      draw_study_figures(options.output_dir);
+    } catch (const std::exception& e) {
+      std::cerr << fmt::format(
+          "fleetform: cannot draw the study's figures: {}; the study's files are complete in {}\n",
+          e.what(), dir);
+      return is_write_failure(e) ? kExitWriteFailed : kExitError;
+    }
   }
   if (!args.quiet) {
     std::cout << fmt::format("fleetform: study {}: {} runs ({} resumed), {} not ok; wrote {}\n",
-                             s.name, result.plan.runs.size(), result.resumed, result.failed,
-                             options.output_dir.string());
+                             s.name, result.plan.runs.size(), result.resumed, result.failed, dir);
   }
-  if (result.interrupted) {
-    std::cerr << fmt::format(
-        "fleetform: interrupted after {} of {} runs; `fleetform sweep {} -o {} --resume` "
-        "finishes the study\n",
-        result.records.size(), result.plan.runs.size(), args.study, options.output_dir.string());
-    return g_signal == SIGTERM ? 143 : 130;
-  }
-  return result.failed > 0 ? 3 : 0;
+  return result.failed > 0 ? kExitRunsFailed : 0;
 }
 
 }  // namespace fleetform::cli

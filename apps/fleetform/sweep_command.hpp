@@ -15,7 +15,8 @@ struct SweepArgs {
 };
 
 /// Runs the study; returns the exit status (0 all runs ok, 3 some runs failed or diverged,
-/// 2 a bad study, 130 interrupted).
+/// 2 a bad study or an output folder it cannot use, 4 an output file that cannot be written,
+/// 130 / 143 interrupted by SIGINT / SIGTERM).
 int command_sweep(const SweepArgs& args);
 
 /// True when this process was started by mpirun with more than one rank.

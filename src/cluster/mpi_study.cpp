@@ -3,13 +3,12 @@
 #include <mpi.h>
 
 #include <chrono>
-#include <cmath>
 #include <cstdio>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <thread>
 
 #include "study/outputs.hpp"
+#include "study/study_folder.hpp"
 
 namespace fleetform::cluster {
 namespace {
@@ -17,33 +16,6 @@ namespace {
 constexpr int kTagRequest = 1;  // worker -> master: ready, with the previous result (or empty)
 constexpr int kTagWork = 2;     // master -> worker: a run index
 constexpr int kTagDone = 3;     // master -> worker: no more work
-
-using Json = nlohmann::json;
-
-std::string encode(const study::RunRecord& r) {
-  Json j;
-  j["run"] = r.index;
-  j["status"] = static_cast<int>(r.status);
-  j["message"] = r.message;
-  j["wall_time_s"] = r.wall_time_s;
-  Json m = Json::array();
-  for (double v : r.metrics) m.push_back(std::isfinite(v) ? Json(v) : Json(nullptr));
-  j["metrics"] = m;
-  return j.dump();
-}
-
-study::RunRecord decode(const std::string& text) {
-  const Json j = Json::parse(text);
-  study::RunRecord r;
-  r.index = j.at("run").get<std::size_t>();
-  r.status = static_cast<study::RunStatus>(j.at("status").get<int>());
-  r.message = j.at("message").get<std::string>();
-  r.wall_time_s = j.at("wall_time_s").get<double>();
-  for (const Json& v : j.at("metrics")) {
-    r.metrics.push_back(v.is_number() ? v.get<double>() : std::nan(""));
-  }
-  return r;
-}
 
 /// Receives one request from any worker; returns its rank and the result it carried (if any).
 int receive_request(std::optional<study::RunRecord>& result) {
@@ -55,7 +27,10 @@ int receive_request(std::optional<study::RunRecord>& result) {
   MPI_Recv(text.data(), size, MPI_CHAR, status.MPI_SOURCE, kTagRequest, MPI_COMM_WORLD,
            MPI_STATUS_IGNORE);
   result.reset();
-  if (!text.empty()) result = decode(text);
+  if (!text.empty()) {
+    result = study::parse_record_line(text);
+    if (!result) throw std::runtime_error("a worker sent a damaged result: " + text);
+  }
   return status.MPI_SOURCE;
 }
 
@@ -64,14 +39,8 @@ study::StudyResult master(const study::Study& s, study::Plan planned,
   study::StudyResult result;
   result.plan = std::move(planned);
   const study::Plan& plan = result.plan;
-  std::filesystem::create_directories(options.output_dir);
-  study::write_study_yaml(options.output_dir / "study.yaml", s, plan);
-  std::vector<std::optional<study::RunRecord>> records(plan.runs.size());
-  study::Journal journal(options.output_dir / "results.journal", plan, options.resume);
-  for (study::RunRecord& r : journal.take_records()) {
-    records[r.index] = std::move(r);
-    ++result.resumed;
-  }
+  study::StudyFolder folder(options.output_dir, s, plan, options.resume);
+  std::vector<std::optional<study::RunRecord>> records = folder.take_resumed(result.resumed);
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < records.size(); ++i) {
     if (!records[i]) todo.push_back(i);
@@ -86,7 +55,7 @@ study::StudyResult master(const study::Study& s, study::Plan planned,
     std::optional<study::RunRecord> finished;
     const int worker = receive_request(finished);
     if (finished && finished->status != study::RunStatus::stopped) {
-      journal.append(*finished, plan);
+      folder.journal().append(*finished);
       ++progress.done;
       progress.failed += finished->status != study::RunStatus::ok;
       progress.elapsed_s =
@@ -103,15 +72,7 @@ study::StudyResult master(const study::Study& s, study::Plan planned,
       --active;
     }
   }
-  for (auto& r : records) {
-    if (!r || r->status == study::RunStatus::stopped) {
-      result.interrupted = true;
-      continue;
-    }
-    result.failed += r->status != study::RunStatus::ok;
-    result.records.push_back(std::move(*r));
-  }
-  study::write_results(options.output_dir, s, plan, result.records);
+  study::finish_study(options.output_dir, s, records, result);
   return result;
 }
 
@@ -125,15 +86,8 @@ void worker(const study::Study& s, const study::Plan& plan, const study::StudyOp
     MPI_Recv(&index, 1, MPI_LONG_LONG, 0, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
     if (status.MPI_TAG == kTagDone) return;
     const study::PlannedRun& run = plan.runs.at(static_cast<std::size_t>(index));
-    const std::filesystem::path dir =
-        options.output_dir / "runs" / study::run_folder_name(run.index);
-    const bool keep_all = s.keep_runs == study::KeepRuns::all;
-    study::RunRecord record = study::execute_run(run, keep_all ? &dir : nullptr, options.stop);
-    if (s.keep_runs == study::KeepRuns::failed && record.status != study::RunStatus::ok &&
-        record.status != study::RunStatus::stopped) {
-      study::execute_run(run, &dir, nullptr);
-    }
-    payload = encode(record);
+    payload = study::record_line(
+        study::execute_study_run(s, plan, run, options.output_dir, options.stop));
   }
 }
 
@@ -157,7 +111,7 @@ study::StudyResult run_study_mpi(const study::Study& s, const study::StudyOption
   study::Plan plan;
   std::exception_ptr error;
   try {
-    plan = study::plan_study(s);
+    plan = study::plan_study(s, options.stop);
   } catch (...) {
     error = std::current_exception();
   }

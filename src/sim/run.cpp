@@ -1,14 +1,20 @@
 #include "fleetform/sim/run.hpp"
 
+#include <optional>
+
 #include "fleetform/sim/run_folder_writer.hpp"
 
 namespace fleetform::sim {
 
 RunResult run_scenario(const scenario::Scenario& scenario, const RunOptions& options) {
   Simulation simulation(scenario, options.simulation);
-  RunFolderWriter writer(options.output_dir, RunFolderWriter::Commit::by_caller);
-  simulation.add_observer(writer);
+  std::optional<RunFolderWriter> writer;
+  if (!options.output_dir.empty()) {
+    writer.emplace(options.output_dir, RunFolderWriter::Commit::by_caller);
+    simulation.add_observer(*writer);
+  }
   for (Observer* o : options.observers) simulation.add_observer(*o);
+  if (options.on_start) options.on_start(simulation);
   // Stop requests are honoured right after a log tick, so that the CSV files (written at log
   // ticks) and metrics.json all end on the same time.
   while (simulation.step() == Status::running) {
@@ -16,8 +22,10 @@ RunResult run_scenario(const scenario::Scenario& scenario, const RunOptions& opt
       simulation.request_stop("interrupted");
     }
   }
-  if (options.before_commit) options.before_commit(writer.staging_dir());
-  writer.commit();
+  if (writer) {
+    if (options.before_commit) options.before_commit(writer->staging_dir());
+    writer->commit();
+  }
   RunResult result;
   result.status = simulation.status();
   result.message = simulation.stop_reason();

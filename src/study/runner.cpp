@@ -1,4 +1,5 @@
-// Running a study's runs on a pool of threads, one Simulation per run, results by run index.
+// Running a study's runs on a pool of threads, one sim::run_scenario per run, results by run
+// index.
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -7,10 +8,11 @@
 #include <thread>
 
 #include "fleetform/io/csv_writer.hpp"
-#include "fleetform/sim/run_folder_writer.hpp"
-#include "fleetform/sim/simulation.hpp"
+#include "fleetform/io/files.hpp"
+#include "fleetform/sim/run.hpp"
 #include "fleetform/study/study.hpp"
 #include "study/outputs.hpp"
+#include "study/study_folder.hpp"
 
 namespace fleetform::study {
 namespace {
@@ -68,34 +70,31 @@ const std::vector<std::string>& metric_columns() {
   return columns;
 }
 
-RunRecord execute_run(const PlannedRun& run, const std::filesystem::path* keep_dir,
-                      const std::atomic<bool>* stop, int threads) {
+RunRecord execute_run(const Plan& plan, const PlannedRun& run,
+                      const std::filesystem::path* keep_dir, const std::atomic<bool>* stop,
+                      int threads) {
   RunRecord record;
   record.index = run.index;
   record.metrics.assign(metric_columns().size(), kNaN);
   const auto start = std::chrono::steady_clock::now();
   try {
-    sim::SimulationOptions simulation_options;
-    simulation_options.threads = threads;
-    sim::Simulation simulation(run.scenario, simulation_options);
-    std::unique_ptr<sim::RunFolderWriter> writer;
-    if (keep_dir) {
-      writer = std::make_unique<sim::RunFolderWriter>(*keep_dir);
-      simulation.add_observer(*writer);
-    }
-    sim::Status status = simulation.status();
-    while (status == sim::Status::running) {
-      if (stop && stop->load(std::memory_order_relaxed)) simulation.request_stop("interrupted");
-      status = simulation.step();
-    }
-    record.status = status == sim::Status::finished   ? RunStatus::ok
-                    : status == sim::Status::diverged ? RunStatus::diverged
-                                                      : RunStatus::stopped;
-    record.message = simulation.stop_reason();
-    const Json metrics = Json::parse(simulation.metrics_json());
+    sim::RunOptions options;
+    if (keep_dir) options.output_dir = *keep_dir;
+    options.stop = stop;
+    options.simulation.threads = threads;
+    const sim::RunResult result = sim::run_scenario(plan.scenario(run), options);
+    record.status = result.status == sim::Status::finished   ? RunStatus::ok
+                    : result.status == sim::Status::diverged ? RunStatus::diverged
+                                                             : RunStatus::stopped;
+    record.message = result.message;
+    const Json metrics = Json::parse(sim::to_json(result.metrics));
     for (std::size_t k = 0; k < metric_columns().size(); ++k) {
       record.metrics[k] = as_written(lookup(metrics, metric_columns()[k]));
     }
+  } catch (const io::WriteError&) {
+    throw;  // the run folder cannot be written: not a result of the run
+  } catch (const std::filesystem::filesystem_error&) {
+    throw;
   } catch (const std::exception& e) {
     record.status = RunStatus::failed;
     record.message = e.what();
@@ -105,21 +104,26 @@ RunRecord execute_run(const PlannedRun& run, const std::filesystem::path* keep_d
   return record;
 }
 
+RunRecord execute_study_run(const Study& study, const Plan& plan, const PlannedRun& run,
+                            const std::filesystem::path& output_dir, const std::atomic<bool>* stop,
+                            int threads) {
+  const std::filesystem::path run_dir = output_dir / "runs" / run_folder_name(run.index);
+  const bool keep_all = study.keep_runs == KeepRuns::all;
+  RunRecord record = execute_run(plan, run, keep_all ? &run_dir : nullptr, stop, threads);
+  if (study.keep_runs == KeepRuns::failed && record.status != RunStatus::ok &&
+      record.status != RunStatus::stopped) {
+    // Deterministic: the same run again, with its folder.
+    execute_run(plan, run, &run_dir, nullptr, threads);
+  }
+  return record;
+}
+
 StudyResult run_study(const Study& study, const StudyOptions& options) {
   StudyResult result;
-  result.plan = plan_study(study);
+  result.plan = plan_study(study, options.stop);
   const Plan& plan = result.plan;
-  std::filesystem::create_directories(options.output_dir);
-  write_study_yaml(options.output_dir / "study.yaml", study, plan);
-
-  std::vector<std::optional<RunRecord>> records(plan.runs.size());
-  Journal journal(options.output_dir / "results.journal", plan, options.resume);
-  for (RunRecord& r : journal.take_records()) {
-    if (r.index < records.size()) {
-      records[r.index] = std::move(r);
-      ++result.resumed;
-    }
-  }
+  StudyFolder folder(options.output_dir, study, plan, options.resume);
+  std::vector<std::optional<RunRecord>> records = folder.take_resumed(result.resumed);
 
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < records.size(); ++i) {
@@ -134,7 +138,8 @@ StudyResult run_study(const Study& study, const StudyOptions& options) {
   const int threads_per_run = static_cast<int>(std::max<std::size_t>(1, cores / jobs));
 
   std::atomic<std::size_t> next{0};
-  std::mutex mutex;  // journal, records, progress
+  std::atomic<bool> halted{false};  // a write failed: start no further run
+  std::mutex mutex;                 // journal, records, progress, error
   StudyProgress progress;
   progress.total = plan.runs.size();
   for (const auto& r : records) {
@@ -146,55 +151,41 @@ StudyResult run_study(const Study& study, const StudyOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   std::exception_ptr error;
   auto worker = [&] {
-    while (true) {
-      if (options.stop && options.stop->load()) return;
+    while (!halted.load() && !(options.stop && options.stop->load())) {
       const std::size_t k = next.fetch_add(1);
       if (k >= todo.size()) return;
-      const PlannedRun& run = plan.runs[todo[k]];
-      const bool keep_all = study.keep_runs == KeepRuns::all;
-      const std::filesystem::path run_dir =
-          options.output_dir / "runs" / run_folder_name(run.index);
-      RunRecord record =
-          execute_run(run, keep_all ? &run_dir : nullptr, options.stop, threads_per_run);
-      if (study.keep_runs == KeepRuns::failed && record.status != RunStatus::ok &&
-          record.status != RunStatus::stopped) {
-        // Deterministic: the same run again, with its folder.
-        execute_run(run, &run_dir, nullptr, threads_per_run);
-      }
-      std::lock_guard<std::mutex> lock(mutex);
       try {
-        if (record.status != RunStatus::stopped) journal.append(record, plan);
+        RunRecord record = execute_study_run(study, plan, plan.runs[todo[k]], options.output_dir,
+                                             options.stop, threads_per_run);
+        std::lock_guard<std::mutex> lock(mutex);
+        if (record.status != RunStatus::stopped) folder.journal().append(record);
+        ++progress.done;
+        progress.failed += record.status != RunStatus::ok;
+        progress.elapsed_s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        records[record.index] = std::move(record);
+        if (options.on_progress) options.on_progress(progress);
       } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
         if (!error) error = std::current_exception();
+        halted.store(true);
         return;
       }
-      ++progress.done;
-      progress.failed += record.status != RunStatus::ok;
-      progress.elapsed_s =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      records[record.index] = std::move(record);
-      if (options.on_progress) options.on_progress(progress);
     }
   };
   std::vector<std::thread> threads;
   for (std::size_t j = 1; j < jobs; ++j) threads.emplace_back(worker);
   worker();
   for (std::thread& t : threads) t.join();
-  if (error) std::rethrow_exception(error);
-
-  for (auto& r : records) {
-    if (!r) {
-      result.interrupted = true;
-      continue;
+  if (error) {
+    // What finished is in the journal (--resume takes it); the files are written if they can be.
+    try {
+      finish_study(options.output_dir, study, records, result);
+    } catch (const std::exception&) {
     }
-    if (r->status == RunStatus::stopped) {
-      result.interrupted = true;
-      continue;  // not a result: --resume runs it again
-    }
-    result.failed += r->status != RunStatus::ok;
-    result.records.push_back(std::move(*r));
+    std::rethrow_exception(error);
   }
-  write_results(options.output_dir, study, plan, result.records);
+  finish_study(options.output_dir, study, records, result);
   return result;
 }
 

@@ -27,6 +27,19 @@ std::pair<int, int> mark_of(const YAML::Node& node) {
   return {m.line + 1, m.column + 1};
 }
 
+/// The seed is not a parameter: it is what `seeds:` varies (innermost, one results column).
+bool refuse_seed_key(const std::string& key_path, const YAML::Mark& mark, const std::string& key,
+                     DiagnosticSink& sink) {
+  if (key_path != "seed") return false;
+  sink.report(mark, key,
+              "the seed cannot be swept or overridden here: list the seeds in `seeds:` (a count "
+              "or a list, e.g. seeds: [5, 6, 7])");
+  return true;
+}
+
+/// Whole numbers are sampled in double precision: beyond 2^53 not every integer exists.
+constexpr double kMaxExactInteger = 9007199254740992.0;  // 2^53
+
 /// `key: [v1, v2, ...]` entries of a map of key paths.
 std::vector<Parameter> read_parameters(const YAML::Node& map, const std::string& where,
                                        DiagnosticSink& sink) {
@@ -41,6 +54,7 @@ std::vector<Parameter> read_parameters(const YAML::Node& map, const std::string&
     p.key_path = entry.first.Scalar();
     std::tie(p.line, p.column) = mark_of(entry.first);
     const std::string key = where + "." + p.key_path;
+    if (refuse_seed_key(p.key_path, entry.first.Mark(), key, sink)) continue;
     try {
       scenario::split_key_path(p.key_path);
     } catch (const scenario::KeyPathError& e) {
@@ -83,6 +97,7 @@ RandomSampling read_random(const YAML::Node& node, DiagnosticSink& sink) {
     range.key_path = entry.first.Scalar();
     std::tie(range.line, range.column) = mark_of(entry.first);
     const std::string key = "random.ranges." + range.key_path;
+    if (refuse_seed_key(range.key_path, entry.first.Mark(), key, sink)) continue;
     Vec2 bounds(NAN, NAN);
     scenario::read_value(entry.second, key, sink, bounds);
     if (!(std::isfinite(bounds.x()) && std::isfinite(bounds.y()) && bounds.x() <= bounds.y())) {
@@ -95,6 +110,13 @@ RandomSampling read_random(const YAML::Node& node, DiagnosticSink& sink) {
       return n.Scalar().find_first_of(".eE") == std::string::npos;
     };
     range.integer = is_integer_text(entry.second[0]) && is_integer_text(entry.second[1]);
+    if (range.integer &&
+        !(std::fabs(range.low) <= kMaxExactInteger && std::fabs(range.high) <= kMaxExactInteger)) {
+      sink.report(entry.second.Mark(), key,
+                  "whole-number bounds must lie within +-2^53 (9007199254740992), the integers a "
+                  "sample can hold exactly");
+      continue;
+    }
     r.ranges.push_back(range);
   }
   return r;
@@ -125,6 +147,7 @@ Study parse_checked(const std::string& text, const std::string& file, Diagnostic
   top("scenario", study.scenario);
   top.skip("duration");
   if (root["duration"].IsDefined() && !root["duration"].IsNull()) {
+    std::tie(study.duration_line, study.duration_column) = mark_of(root["duration"]);
     double d = NAN;
     scenario::read_value(root["duration"], "duration", sink, d);
     if (!(std::isfinite(d) && d > 0.0)) {
@@ -166,7 +189,12 @@ Study parse_checked(const std::string& text, const std::string& file, Diagnostic
       scenario::report_type_error(overrides, "overrides", sink, "a map of key path: value");
     } else {
       for (const auto& entry : overrides) {
+        if (refuse_seed_key(entry.first.Scalar(), entry.first.Mark(),
+                            "overrides." + entry.first.Scalar(), sink)) {
+          continue;
+        }
         study.overrides.emplace_back(entry.first.Scalar(), flow_text(entry.second));
+        study.override_marks.push_back(mark_of(entry.first));
       }
     }
   }
@@ -191,17 +219,21 @@ Study parse_checked(const std::string& text, const std::string& file, Diagnostic
   if (const YAML::Node keep = root["keep_runs"]; keep.IsDefined() && !keep.IsNull()) {
     std::string k;
     scenario::read_value(keep, "keep_runs", sink, k);
-    if (k == "none") {
-      study.keep_runs = KeepRuns::none;
-    } else if (k == "failed") {
-      study.keep_runs = KeepRuns::failed;
-    } else if (k == "all") {
-      study.keep_runs = KeepRuns::all;
-    } else {
-      sink.report(keep.Mark(), "keep_runs", "must be 'none', 'failed' or 'all'");
+    if (!parse_enum(k, study.keep_runs)) {
+      sink.report(keep.Mark(), "keep_runs", "must be " + enum_choices<KeepRuns>());
     }
   }
   top.finish();
+  for (const char* key : {"parameters", "zip", "random", "seeds"}) {
+    if (root[key].IsDefined()) {
+      for (const auto& entry : root) {
+        if (entry.first.Scalar() == key) {
+          std::tie(study.parameters_line, study.parameters_column) = mark_of(entry.first);
+        }
+      }
+      break;
+    }
+  }
   if (study.scenario.empty()) {
     sink.report(root.Mark(), "scenario", "a study needs a base scenario (built-in name or file)");
   } else {

@@ -59,10 +59,10 @@ TEST(StudyPlan, GridTimesSeedsInOrder) {
   EXPECT_EQ(plan.runs[1].combination, 0u);
   EXPECT_EQ(plan.runs[2].combination, 1u);
   // The values reach the scenario: the default mass reaches the standalone robot.
-  EXPECT_EQ(plan.runs[2].scenario.robots[0].params.mass, 14.0);
-  EXPECT_EQ(plan.runs[7].scenario.robots[0].control.dynamic.type, "nn_velocity");
-  EXPECT_EQ(plan.runs[7].scenario.seed, 7u);
-  EXPECT_EQ(plan.runs[0].scenario.duration, 2.0);
+  EXPECT_EQ(plan.scenario(plan.runs[2]).robots[0].params.mass, 14.0);
+  EXPECT_EQ(plan.scenario(plan.runs[7]).robots[0].control.dynamic.type, "nn_velocity");
+  EXPECT_EQ(plan.scenario(plan.runs[7]).seed, 7u);
+  EXPECT_EQ(plan.scenario(plan.runs[0]).duration, 2.0);
 }
 
 TEST(StudyPlan, ZipRandomAndFollowerCount) {
@@ -80,9 +80,9 @@ TEST(StudyPlan, ZipRandomAndFollowerCount) {
   EXPECT_EQ(plan.combinations.size(), 2u * 3u);  // zip rows x random samples
   EXPECT_EQ(plan.runs.size(), 12u);
   EXPECT_EQ(plan.runs[0].seed, 1u);
-  EXPECT_EQ(plan.runs[0].scenario.followers.size(), 3u);
-  EXPECT_EQ(plan.runs.back().scenario.followers.size(), 5u);
-  EXPECT_EQ(plan.runs.back().scenario.formation.spacing, 2.4);
+  EXPECT_EQ(plan.scenario(plan.runs[0]).followers.size(), 3u);
+  EXPECT_EQ(plan.scenario(plan.runs.back()).followers.size(), 5u);
+  EXPECT_EQ(plan.scenario(plan.runs.back()).formation.spacing, 2.4);
   for (const auto& combo : plan.combinations) {
     const double mass = std::stod(combo[2]);
     EXPECT_EQ(mass, std::floor(mass));  // both bounds integers: whole numbers

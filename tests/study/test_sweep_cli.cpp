@@ -12,32 +12,22 @@
 #include <sstream>
 #include <thread>
 
+#include "sweep_program.hpp"
 #include "test_files.hpp"
 
+using fleetform::testing::kProgram;
+using fleetform::testing::output_of;
 using fleetform::testing::read_file;
+using fleetform::testing::write_study;
 
 namespace {
-
-const std::filesystem::path kProgram = std::filesystem::path(FLEETFORM_BINARY_DIR) / "fleetform";
 
 std::filesystem::path fresh_dir(const std::string& name) {
   return fleetform::testing::fresh_dir(std::filesystem::path("sweep") / name);
 }
 
 int run(const std::string& command) {
-  const int status = std::system((command + " >/dev/null 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string output_of(const std::string& command) {
-  std::string out;
-  if (FILE* p = popen(command.c_str(), "r")) {
-    char buffer[4096];
-    std::size_t n;
-    while ((n = fread(buffer, 1, sizeof buffer, p)) > 0) out.append(buffer, n);
-    pclose(p);
-  }
-  return out;
+  return fleetform::testing::exit_status(command);
 }
 
 /// results.csv without the timing column (the last one).
@@ -46,12 +36,6 @@ std::string without_timing(const std::string& csv) {
   std::string line, out;
   while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
   return out;
-}
-
-std::filesystem::path write_study(const std::filesystem::path& dir, const std::string& text) {
-  const auto path = dir / "study.in.yaml";
-  std::ofstream(path) << text;
-  return path;
 }
 
 const char* kStudy =
