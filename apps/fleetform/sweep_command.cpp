@@ -167,6 +167,18 @@ int command_sweep(const SweepArgs& args) {
         result.records.size(), result.plan.runs.size(), dir, args.study, dir);
     return interrupt_status();
   }
+  // A signal after the last run (while the files were written, or while the figures are drawn):
+  // the files are complete; the figures are skipped or left as drawn so far (each complete).
+  auto stopped_after_runs = [&] {
+    std::cerr << fmt::format(
+        "fleetform: interrupted after the study's runs had finished; results.csv, summary.csv and "
+        "summary.json are complete in {}{}\n",
+        dir,
+        args.no_figures ? ""
+                        : " (the figures may be missing: fleetform sweep --resume draws them)");
+    return interrupt_status();
+  };
+  if (g_signal != 0) return stopped_after_runs();
   if (!args.no_figures) {
     try {
       draw_study_figures(options.output_dir);
@@ -176,6 +188,7 @@ int command_sweep(const SweepArgs& args) {
           e.what(), dir);
       return is_write_failure(e) ? kExitWriteFailed : kExitError;
     }
+    if (g_signal != 0) return stopped_after_runs();
   }
   if (!args.quiet) {
     std::cout << fmt::format("fleetform: study {}: {} runs ({} resumed), {} not ok; wrote {}\n",

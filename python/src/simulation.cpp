@@ -1,8 +1,6 @@
 // fleetform.Simulation (a sim::Simulation stepped from Python), fleetform.run() and RunResult.
 // Stepping calls release the GIL and check for Ctrl-C every 50 ms of wall time (SignalWatch);
 // the per-log-tick rows of a run are collected in memory by the Recorder observer.
-#include "fleetform/sim/simulation.hpp"
-
 #include <array>
 #include <optional>
 #include <thread>
@@ -11,6 +9,7 @@
 #include "fleetform/scenario/document.hpp"
 #include "fleetform/sim/run.hpp"
 #include "fleetform/sim/run_folder_writer.hpp"
+#include "fleetform/sim/simulation.hpp"
 #include "session.hpp"
 
 namespace fleetform::python {
@@ -19,8 +18,8 @@ namespace {
 namespace fs = fleetform::scenario;
 using sim::Status;
 
-constexpr std::array<const char*, 11> kStateFields = {"x",  "y",   "theta", "v",     "omega", "px",
-                                                      "py", "pdx", "pdy",   "tau_r", "tau_l"};
+constexpr std::array<const char*, 11> kStateFields = {
+    "x", "y", "theta", "v", "omega", "px", "py", "pdx", "pdy", "tau_r", "tau_l"};
 
 /// Columns of numbers collected row by row, handed to Python as a dict of NumPy arrays.
 struct Table {
@@ -77,16 +76,16 @@ class Recorder final : public sim::Observer {
     robots_.add_column("robot", true);
     for (const char* f : kStateFields) robots_.add_column(f);
     if (any_group) {
-      for (const char* c : {"t", "radius_error_rms_m", "radius_error_max_m", "spacing_error_max_m",
-                            "min_robot_distance_m"}) {
+      for (const char* c : {"t", "radius_error_rms_m", "radius_error_max_m",
+                            "spacing_error_max_m", "min_robot_distance_m"}) {
         formation_.add_column(c);
       }
       formation_.add_column("in_formation", false, true);
     }
     if (s.slam()) {
-      for (const char* c :
-           {"t", "x", "y", "theta", "x_est", "y_est", "theta_est", "cov_xx", "cov_xy", "cov_xtheta",
-            "cov_yy", "cov_ytheta", "cov_thetatheta", "nees"}) {
+      for (const char* c : {"t", "x", "y", "theta", "x_est", "y_est", "theta_est", "cov_xx",
+                            "cov_xy", "cov_xtheta", "cov_yy", "cov_ytheta", "cov_thetatheta",
+                            "nees"}) {
         slam_.add_column(c);
       }
       slam_.add_column("landmarks_mapped", true);
@@ -118,11 +117,8 @@ class Recorder final : public sim::Observer {
     }
     if (!formation_.empty()) {
       if (const std::optional<sim::FormationTick> f = s.formation_tick()) {
-        const double row[] = {t,
-                              f->radius_error_rms_m,
-                              f->radius_error_max_m,
-                              f->spacing_error_max_m,
-                              f->min_robot_distance_m,
+        const double row[] = {t, f->radius_error_rms_m, f->radius_error_max_m,
+                              f->spacing_error_max_m, f->min_robot_distance_m,
                               f->in_formation ? 1.0 : 0.0};
         for (std::size_t c = 0; c < std::size(row); ++c) formation_.data[c].push_back(row[c]);
       }
@@ -130,21 +126,10 @@ class Recorder final : public sim::Observer {
     if (!slam_.empty() && leader) {
       const Vec3& e = leader->estimate;
       const Mat3& p = leader->estimate_covariance;
-      const double row[] = {t,
-                            leader->state.x,
-                            leader->state.y,
-                            leader->state.theta,
-                            e.x(),
-                            e.y(),
-                            e.z(),
-                            p(0, 0),
-                            p(0, 1),
-                            p(0, 2),
-                            p(1, 1),
-                            p(1, 2),
-                            p(2, 2),
-                            s.slam_nees(),
-                            static_cast<double>(s.slam()->landmark_count())};
+      const double row[] = {t,       leader->state.x, leader->state.y, leader->state.theta,
+                            e.x(),   e.y(),           e.z(),           p(0, 0),
+                            p(0, 1), p(0, 2),         p(1, 1),         p(1, 2),
+                            p(2, 2), s.slam_nees(),   static_cast<double>(s.slam()->landmark_count())};
       for (std::size_t c = 0; c < std::size(row); ++c) slam_.data[c].push_back(row[c]);
     }
   }
@@ -352,8 +337,8 @@ class PySimulation {
 
   py::array_t<double> states() const {
     const std::vector<sim::RobotView>& robots = sim().robots();
-    py::array_t<double> a(
-        {static_cast<py::ssize_t>(robots.size()), static_cast<py::ssize_t>(kStateFields.size())});
+    py::array_t<double> a({static_cast<py::ssize_t>(robots.size()),
+                           static_cast<py::ssize_t>(kStateFields.size())});
     auto w = a.mutable_unchecked<2>();
     for (std::size_t i = 0; i < robots.size(); ++i) {
       const sim::RobotView& r = robots[i];
@@ -380,7 +365,8 @@ class PySimulation {
     if (!filter) return py::none();
     const int n = filter->landmark_count();
     py::array_t<double> landmarks({static_cast<py::ssize_t>(n), py::ssize_t{2}});
-    py::array_t<double> covariances({static_cast<py::ssize_t>(n), py::ssize_t{2}, py::ssize_t{2}});
+    py::array_t<double> covariances(
+        {static_cast<py::ssize_t>(n), py::ssize_t{2}, py::ssize_t{2}});
     py::array_t<long long> ids(static_cast<py::ssize_t>(n));
     auto l = landmarks.mutable_unchecked<2>();
     auto c = covariances.mutable_unchecked<3>();
@@ -601,25 +587,23 @@ traceback; ``stop_reason`` holds the traceback text.
       .def("request_stop", &PySimulation::request_stop, py::arg("reason") = "stopped",
            "Asks the simulation to stop before its next tick with status ``\"stopped\"`` and "
            "``reason``. May be called from another thread while one steps.")
-      .def_property_readonly(
-          "time", [](const PySimulation& s) { return s.sim().time_s(); },
-          "Simulated time of the current state (s).")
-      .def_property_readonly(
-          "tick", [](const PySimulation& s) { return s.sim().tick(); },
-          "Number of control ticks done.")
-      .def_property_readonly(
-          "is_log_tick", [](const PySimulation& s) { return s.sim().is_log_tick(); },
-          "True when the current tick is a log tick (every dt.log).")
+      .def_property_readonly("time", [](const PySimulation& s) { return s.sim().time_s(); },
+                             "Simulated time of the current state (s).")
+      .def_property_readonly("tick", [](const PySimulation& s) { return s.sim().tick(); },
+                             "Number of control ticks done.")
+      .def_property_readonly("is_log_tick",
+                             [](const PySimulation& s) { return s.sim().is_log_tick(); },
+                             "True when the current tick is a log tick (every dt.log).")
       .def_property_readonly(
           "status", [](const PySimulation& s) { return std::string(to_string(s.sim().status())); },
           "``\"running\"``, ``\"finished\"``, ``\"diverged\"`` or ``\"stopped\"``.")
-      .def_property_readonly(
-          "stop_reason", [](const PySimulation& s) { return s.sim().stop_reason(); },
-          "Why the simulation diverged or stopped; empty while running or "
-          "when finished.")
-      .def_property_readonly(
-          "duration", [](const PySimulation& s) { return s.sim().scenario().duration; },
-          "The scenario's duration (s).")
+      .def_property_readonly("stop_reason",
+                             [](const PySimulation& s) { return s.sim().stop_reason(); },
+                             "Why the simulation diverged or stopped; empty while running or "
+                             "when finished.")
+      .def_property_readonly("duration",
+                             [](const PySimulation& s) { return s.sim().scenario().duration; },
+                             "The scenario's duration (s).")
       .def_property_readonly(
           "dt",
           [](const PySimulation& s) {
@@ -637,9 +621,9 @@ traceback; ``stop_reason`` holds the traceback text.
       .def_property_readonly(
           "seed", [](const PySimulation& s) { return s.sim().scenario().seed; },
           "The scenario's seed.")
-      .def(
-          "scenario_yaml", [](const PySimulation& s) { return fs::to_yaml(s.sim().scenario()); },
-          "The resolved scenario as YAML (what scenario.yaml of a run folder holds).")
+      .def("scenario_yaml",
+           [](const PySimulation& s) { return fs::to_yaml(s.sim().scenario()); },
+           "The resolved scenario as YAML (what scenario.yaml of a run folder holds).")
       .def_property_readonly_static(
           "state_fields", [fields](py::handle) { return fields; },
           "Column names of :meth:`states`: x, y, theta, v, omega (true state), px, py (control "
@@ -672,15 +656,14 @@ traceback; ``stop_reason`` holds the traceback text.
             return s.per_robot([](const sim::RobotView& r) { return py::str(r.controller); });
           },
           "Each robot's dynamic controller name (``\"none\"`` for a virtual leader).")
-      .def(
-          "robots",
-          [](const PySimulation& s) {
-            return s.per_robot([](const sim::RobotView& r) -> py::object { return view_dict(r); });
-          },
-          "Every robot's full view as a list of dicts (name, role, group, controller, halted, "
-          "in_world, state, "
-          "control_point, desired_point, desired_velocity, torques, weight_norms, estimate, "
-          "estimate_covariance, body_radius_m, lookahead_m).")
+      .def("robots",
+           [](const PySimulation& s) {
+             return s.per_robot([](const sim::RobotView& r) -> py::object { return view_dict(r); });
+           },
+           "Every robot's full view as a list of dicts (name, role, group, controller, halted, "
+           "in_world, state, "
+           "control_point, desired_point, desired_velocity, torques, weight_norms, estimate, "
+           "estimate_covariance, body_radius_m, lookahead_m).")
       .def("slam_map", &PySimulation::slam_map,
            "The SLAM leader's map, or None without SLAM: a dict with ``pose`` (3,), "
            "``pose_covariance`` (3, 3), ``landmarks`` (n, 2), ``landmark_covariances`` (n, 2, 2), "
@@ -690,21 +673,19 @@ traceback; ``stop_reason`` holds the traceback text.
            "The true landmarks of the world (generated ones included) as an (n, 2) array.")
       .def("formation", &PySimulation::formation,
            "Formation quality at the last log tick as a dict, or None without a formation.")
-      .def_property_readonly(
-          "slam_nees", [](const PySimulation& s) { return s.sim().slam_nees(); },
-          "Pose NEES of the SLAM leader at the last log tick (NaN without "
-          "SLAM).")
-      .def(
-          "metrics", [](const PySimulation& s) { return json_loads(s.sim().metrics_json()); },
-          "The metrics so far (final once the status is not running), exactly "
-          "``json.loads(metrics_json())``.")
-      .def(
-          "metrics_json", [](const PySimulation& s) { return s.sim().metrics_json(); },
-          "The exact text of metrics.json for the metrics so far.")
-      .def(
-          "set_controller", &PySimulation::set_controller, py::arg("robot"), py::arg("fn"),
-          py::kw_only(), py::arg("kind") = "torque", py::arg("name") = "python",
-          R"doc(Replaces one robot's dynamic controller with a Python function, from the next control tick on.
+      .def_property_readonly("slam_nees",
+                             [](const PySimulation& s) { return s.sim().slam_nees(); },
+                             "Pose NEES of the SLAM leader at the last log tick (NaN without "
+                             "SLAM).")
+      .def("metrics",
+           [](const PySimulation& s) { return json_loads(s.sim().metrics_json()); },
+           "The metrics so far (final once the status is not running), exactly "
+           "``json.loads(metrics_json())``.")
+      .def("metrics_json", [](const PySimulation& s) { return s.sim().metrics_json(); },
+           "The exact text of metrics.json for the metrics so far.")
+      .def("set_controller", &PySimulation::set_controller, py::arg("robot"), py::arg("fn"),
+           py::kw_only(), py::arg("kind") = "torque", py::arg("name") = "python",
+           R"doc(Replaces one robot's dynamic controller with a Python function, from the next control tick on.
 
 ``robot`` is an index or a name. ``fn(t, state, command)`` is called every control tick with the
 time (s), a :class:`ControllerState` ``(x, y, theta, v, omega)`` and a :class:`Command`
@@ -726,8 +707,8 @@ virtual leader or an unknown kind, IndexError for an index out of range.)doc")
         char t[32];
         std::snprintf(t, sizeof t, "%g", x.time_s());
         return "<fleetform.Simulation " + py::repr(py::str(x.scenario().name)).cast<std::string>() +
-               " t=" + t + " status=" + std::string(to_string(x.status())) +
-               " robots=" + std::to_string(x.robots().size()) + ">";
+               " t=" + t + " status=" + std::string(to_string(x.status())) + " robots=" +
+               std::to_string(x.robots().size()) + ">";
       });
 
   py::class_<RunResult>(m, "RunResult", "What :func:`run` returns.")
@@ -742,16 +723,15 @@ virtual leader or an unknown kind, IndexError for an index out of range.)doc")
                     "px, py, pdx, pdy, tau_r, tau_l (one entry per robot and log tick).")
       .def_readonly("formation", &RunResult::formation,
                     "formation.csv as a dict of arrays, or None without a formation.")
-      .def_readonly("slam", &RunResult::slam, "slam.csv as a dict of arrays, or None without SLAM.")
+      .def_readonly("slam", &RunResult::slam,
+                    "slam.csv as a dict of arrays, or None without SLAM.")
       .def_readonly("robot_names", &RunResult::robot_names, "The robots' names in fleet order.")
       .def_readonly("roles", &RunResult::roles, "The robots' roles in fleet order.")
-      .def_readonly("output_dir", &RunResult::output_dir, "The run folder written, or None.")
-      .def(
-          "robots_frame",
-          [](const RunResult& r) {
-            return py::module_::import("pandas").attr("DataFrame")(r.robots);
-          },
-          "``robots`` as a pandas DataFrame (needs pandas).")
+      .def_readonly("output_dir", &RunResult::output_dir,
+                    "The run folder written, or None.")
+      .def("robots_frame",
+           [](const RunResult& r) { return py::module_::import("pandas").attr("DataFrame")(r.robots); },
+           "``robots`` as a pandas DataFrame (needs pandas).")
       .def("__repr__", [](const RunResult& r) {
         char t[32];
         std::snprintf(t, sizeof t, "%g", r.time);

@@ -1,5 +1,6 @@
 // `fleetform sweep` end to end: the program, local jobs against MPI ranks, exit statuses, an
 // interrupt followed by --resume, and the listing of built-in studies.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -105,13 +106,15 @@ TEST(SweepCli, InterruptThenResumeGivesTheSameFiles) {
   const std::string base = kProgram.string() + " sweep " + study.string() + " -q --no-figures -o ";
   ASSERT_EQ(run(base + (dir / "full").string()), 0);
 
-  const std::string out = (dir / "cut").string();
+  const std::string out = (dir / "cut").string(), log = (dir / "cut.stdout").string();
   const pid_t child = fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
     signal(SIGINT, SIG_DFL);
-    execl(kProgram.c_str(), "fleetform", "sweep", study.c_str(), "-q", "--no-figures", "-o",
-          out.c_str(), "--jobs", "1", static_cast<char*>(nullptr));
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 1);
+    execl(kProgram.c_str(), "fleetform", "sweep", study.c_str(), "--no-figures", "-o", out.c_str(),
+          "--jobs", "1", static_cast<char*>(nullptr));
     _exit(127);
   }
   // Wait for the first finished run in the journal, then interrupt.
@@ -126,6 +129,7 @@ TEST(SweepCli, InterruptThenResumeGivesTheSameFiles) {
   waitpid(child, &status, 0);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_EQ(read_file(log).find("wrote"), std::string::npos) << "an interrupted study is not done";
   const std::string partial = read_file(dir / "cut" / "results.csv");
   EXPECT_LT(std::count(partial.begin(), partial.end(), '\n'), 13) << "the study was not cut";
 
