@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
+#include <vector>
 
 #include "fleetform/sim/simulation.hpp"
 #include "fleetform/study/study.hpp"
@@ -54,15 +55,19 @@ BENCHMARK(BM_FormationStudy)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Use
 /// is the study's overhead.
 void BM_BareRuns(benchmark::State& state) {
   const st::Plan plan = st::plan_study(st::parse_study(kStudy, "bench.yaml"));
+  // Built outside the timing: a study builds each run's scenario when it runs (Plan::scenario),
+  // which is part of the study's overhead measured against these runs.
+  std::vector<fleetform::scenario::Scenario> scenarios;
+  for (const st::PlannedRun& run : plan.runs) scenarios.push_back(plan.scenario(run));
   for (auto _ : state) {
-    for (const st::PlannedRun& run : plan.runs) {
-      fleetform::sim::Simulation sim(run.scenario, {.threads = 1});  // as each run of a study
+    for (const fleetform::scenario::Scenario& scenario : scenarios) {
+      fleetform::sim::Simulation sim(scenario, {.threads = 1});  // as each run of a study
       sim.run();
       benchmark::DoNotOptimize(sim.metrics_json());
     }
   }
-  state.counters["runs_per_s"] =
-      benchmark::Counter(double(plan.runs.size() * state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["runs_per_s"] = benchmark::Counter(double(plan.runs.size() * state.iterations()),
+                                                    benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_BareRuns)->Unit(benchmark::kMillisecond)->UseRealTime();
 
