@@ -9,6 +9,7 @@
 #include "arguments.hpp"
 #include "common.hpp"
 #include "fleetform/scenario/document.hpp"
+#include "fleetform/sim/run.hpp"
 #include "fleetform/sim/run_folder_writer.hpp"
 #include "fleetform/sim/simulation.hpp"
 #include "session.hpp"
@@ -512,29 +513,30 @@ RunResult run(py::handle scenario, py::object output_dir, py::object duration, p
   Recorder recorder;
   SignalWatch watch(session);
   RunResult result;
-  sim::SimulationOptions sim_options;
-  sim_options.threads = threads;
-  sim::Simulation simulation(resolved, sim_options);
-  session->simulation = &simulation;
-  session->stop_at_log_tick = true;
-  // The run folder of `fleetform run` (without figures): the writer fleetform run attaches.
-  std::unique_ptr<sim::RunFolderWriter> writer;
-  if (!output_dir.is_none()) {
-    writer = std::make_unique<sim::RunFolderWriter>(fspath(output_dir));
-    simulation.add_observer(*writer);
-  }
-  simulation.add_observer(recorder);
-  simulation.add_observer(watch);
-  attach_controllers(simulation, session, controllers);
+  // The loop of `fleetform run` (sim::run_scenario, without figures), with the recorder, the
+  // Ctrl-C watch and the Python controllers attached.
+  sim::RunOptions options;
+  options.simulation.threads = threads;
+  if (!output_dir.is_none()) options.output_dir = fspath(output_dir);
+  options.observers = {&recorder, &watch};
+  options.on_start = [&](sim::Simulation& simulation) {
+    py::gil_scoped_acquire gil;
+    session->simulation = &simulation;
+    session->stop_at_log_tick = true;
+    attach_controllers(simulation, session, controllers);
+  };
+  sim::RunResult ran;
   {
     py::gil_scoped_release release;
-    simulation.run();
+    ran = sim::run_scenario(resolved, options);
   }
-  result.status = simulation.status();
-  result.stop_reason = simulation.stop_reason();
-  result.time = simulation.time_s();
-  const std::string metrics_json = simulation.metrics_json();
-  result.output_dir = writer ? py::object(py::str(writer->dir().string())) : py::none();
+  session->simulation = nullptr;
+  result.status = ran.status;
+  result.stop_reason = ran.message;
+  result.time = ran.stopped_at_s;
+  const std::string metrics_json = sim::to_json(ran.metrics);
+  result.output_dir =
+      options.output_dir.empty() ? py::none() : py::object(py::str(options.output_dir.string()));
   session->raise_if_failed();  // KeyboardInterrupt: the files (if any) end where it stopped
   result.metrics = json_loads(metrics_json);
   result.robots = recorder.robots();

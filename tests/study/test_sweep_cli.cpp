@@ -1,5 +1,6 @@
 // `fleetform sweep` end to end: the program, local jobs against MPI ranks, exit statuses, an
 // interrupt followed by --resume, and the listing of built-in studies.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -12,32 +13,22 @@
 #include <sstream>
 #include <thread>
 
+#include "sweep_program.hpp"
 #include "test_files.hpp"
 
+using fleetform::testing::kProgram;
+using fleetform::testing::output_of;
 using fleetform::testing::read_file;
+using fleetform::testing::write_study;
 
 namespace {
-
-const std::filesystem::path kProgram = std::filesystem::path(FLEETFORM_BINARY_DIR) / "fleetform";
 
 std::filesystem::path fresh_dir(const std::string& name) {
   return fleetform::testing::fresh_dir(std::filesystem::path("sweep") / name);
 }
 
 int run(const std::string& command) {
-  const int status = std::system((command + " >/dev/null 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string output_of(const std::string& command) {
-  std::string out;
-  if (FILE* p = popen(command.c_str(), "r")) {
-    char buffer[4096];
-    std::size_t n;
-    while ((n = fread(buffer, 1, sizeof buffer, p)) > 0) out.append(buffer, n);
-    pclose(p);
-  }
-  return out;
+  return fleetform::testing::exit_status(command);
 }
 
 /// results.csv without the timing column (the last one).
@@ -46,12 +37,6 @@ std::string without_timing(const std::string& csv) {
   std::string line, out;
   while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
   return out;
-}
-
-std::filesystem::path write_study(const std::filesystem::path& dir, const std::string& text) {
-  const auto path = dir / "study.in.yaml";
-  std::ofstream(path) << text;
-  return path;
 }
 
 const char* kStudy =
@@ -121,13 +106,15 @@ TEST(SweepCli, InterruptThenResumeGivesTheSameFiles) {
   const std::string base = kProgram.string() + " sweep " + study.string() + " -q --no-figures -o ";
   ASSERT_EQ(run(base + (dir / "full").string()), 0);
 
-  const std::string out = (dir / "cut").string();
+  const std::string out = (dir / "cut").string(), log = (dir / "cut.stdout").string();
   const pid_t child = fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
     signal(SIGINT, SIG_DFL);
-    execl(kProgram.c_str(), "fleetform", "sweep", study.c_str(), "-q", "--no-figures", "-o",
-          out.c_str(), "--jobs", "1", static_cast<char*>(nullptr));
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 1);
+    execl(kProgram.c_str(), "fleetform", "sweep", study.c_str(), "--no-figures", "-o", out.c_str(),
+          "--jobs", "1", static_cast<char*>(nullptr));
     _exit(127);
   }
   // Wait for the first finished run in the journal, then interrupt.
@@ -142,6 +129,7 @@ TEST(SweepCli, InterruptThenResumeGivesTheSameFiles) {
   waitpid(child, &status, 0);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_EQ(read_file(log).find("wrote"), std::string::npos) << "an interrupted study is not done";
   const std::string partial = read_file(dir / "cut" / "results.csv");
   EXPECT_LT(std::count(partial.begin(), partial.end(), '\n'), 13) << "the study was not cut";
 
