@@ -51,7 +51,12 @@ py::dict sweep(py::handle study_arg, py::handle output_dir, py::handle jobs, py:
         stop.store(true);
       }
     }
-    result = running.get();  // rethrows what run_study threw (with the GIL back, on unwinding)
+    try {
+      result = running.get();  // rethrows what run_study threw (with the GIL back, on unwinding)
+    } catch (const st::PlanningStopped&) {
+      // Stopped by the Ctrl-C caught above: Python sees the KeyboardInterrupt, not the stop.
+      if (!interrupt) throw;
+    }
   }
   if (interrupt) raise_exception(std::move(interrupt));
 
