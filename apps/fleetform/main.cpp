@@ -83,17 +83,12 @@ std::string printable(std::string_view text) {
   return out;
 }
 
-/// A figure file that its writer left incomplete.
-struct IncompleteFile : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
 /// A failure to write output (exit status 4): our own WriteError, a file-system error of a
 /// library (e.g. creating plots/), or an incomplete figure.
 bool is_write_failure(const std::exception& e) {
   return dynamic_cast<const fleetform::io::WriteError*>(&e) ||
          dynamic_cast<const std::filesystem::filesystem_error*>(&e) ||
-         dynamic_cast<const IncompleteFile*>(&e);
+         dynamic_cast<const fleetform::plot::IncompleteFile*>(&e);
 }
 
 std::string format_value(const std::optional<double>& value, double scale = 1.0,
@@ -189,62 +184,11 @@ int command_validate(const std::string& file) {
   }
 }
 
-/// True when `path` ends as a complete file of its kind does: a PNG with its IEND chunk, an SVG
-/// or HTML page with its closing tag. (The figures' writers do not report every failed write, e.g.
-/// on a full disk, so their files are checked before they are moved into the run folder.)
-bool looks_complete(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) return false;
-  const std::streamoff size = in.tellg();
-  const std::streamoff tail = std::min<std::streamoff>(size, 64);
-  std::string end(static_cast<std::size_t>(tail), '\0');
-  in.seekg(size - tail);
-  in.read(end.data(), tail);
-  if (!in) return false;
-  const std::string ext = path.extension().string();
-  if (ext == ".png") {
-    static constexpr char kIend[] = {'I', 'E', 'N', 'D', '\xae', '\x42', '\x60', '\x82'};
-    return end.size() >= sizeof kIend &&
-           end.compare(end.size() - sizeof kIend, sizeof kIend, kIend, sizeof kIend) == 0;
-  }
-  if (ext == ".svg") return end.find("</svg>") != std::string::npos;
-  if (ext == ".html") return end.find("</html>") != std::string::npos;
-  return size > 0;
-}
-
-/// Draws plots/ and replay.html of the run folder `run` (read from wherever it is) into `out_dir`,
-/// then checks and flushes (fsync) each file drawn. @throws std::runtime_error naming a file that
-/// is incomplete (IncompleteFile), io::WriteError.
-void draw_figures(fleetform::plot::RunData run, const std::filesystem::path& out_dir, bool plots,
-                  bool replay) {
-  run.dir = out_dir;
-  std::vector<std::filesystem::path> files;
-  if (plots) {
-    for (const std::string& name : fleetform::plot::render_figures(run)) {
-      for (const char* ext : {".png", ".svg"}) {
-        const std::filesystem::path file = out_dir / "plots" / (name + ext);
-        if (std::filesystem::exists(file)) files.push_back(file);
-      }
-    }
-  }
-  if (replay) {
-    fleetform::plot::write_replay(run);
-    files.push_back(out_dir / "replay.html");
-  }
-  for (const std::filesystem::path& file : files) {
-    if (!looks_complete(file)) {
-      throw IncompleteFile("cannot write " + file.string() +
-                           ": the file is incomplete (is the disk full?)");
-    }
-    fleetform::io::sync_file(file);
-  }
-}
-
 int command_plot(const std::string& dir) {
   const fleetform::plot::RunData run = fleetform::plot::load_run(dir);
   // The figures are drawn next to the folder and moved in, each file complete, when all are done.
   fleetform::io::StagedFolder staged(dir);
-  draw_figures(run, staged.staging(), true, true);
+  fleetform::plot::draw_run_folder(run, staged.staging());
   staged.commit(fleetform::sim::figure_files());
   std::cout << "wrote " << (std::filesystem::path(dir) / "plots").string() << " and replay.html\n";
   return 0;
@@ -310,8 +254,7 @@ int command_run(const RunArgs& args) {
   if (figures) {
     options.before_commit = [&](const std::filesystem::path& staging) {
       try {
-        draw_figures(fleetform::plot::load_run(staging), staging, sc.output.plots,
-                     sc.output.replay);
+        fleetform::plot::draw_run_folder(staging, staging, {sc.output.plots, sc.output.replay});
       } catch (const std::exception& e) {
         figure_error = e.what();
         figure_write_failure = is_write_failure(e);

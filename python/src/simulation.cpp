@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "common.hpp"
+#include "fleetform/io/run_folder_schema.hpp"
 #include "fleetform/scenario/document.hpp"
 #include "fleetform/sim/run_folder_writer.hpp"
 #include "fleetform/sim/simulation.hpp"
@@ -15,10 +16,8 @@ namespace fleetform::python {
 namespace {
 
 namespace fs = fleetform::scenario;
+namespace schema = fleetform::io::run_folder;
 using sim::Status;
-
-constexpr std::array<const char*, 11> kStateFields = {
-    "x", "y", "theta", "v", "omega", "px", "py", "pdx", "pdy", "tau_r", "tau_l"};
 
 /// Columns of numbers collected row by row, handed to Python as a dict of NumPy arrays.
 struct Table {
@@ -32,6 +31,15 @@ struct Table {
     data.emplace_back();
     integer.push_back(is_int);
     boolean.push_back(is_bool);
+  }
+  /// The numeric columns of a run-folder CSV file, named and typed as the schema has them (its
+  /// text columns, such as robots.csv's role, are left to the caller).
+  void add_columns(const schema::CsvFile& file) {
+    for (const schema::Column& c : file.columns) {
+      if (c.type == schema::ColumnType::text) continue;
+      add_column(std::string(c.name), c.type == schema::ColumnType::integer,
+                 c.type == schema::ColumnType::flag);
+    }
   }
   bool empty() const { return columns.empty(); }
 
@@ -60,6 +68,11 @@ struct Table {
   }
 };
 
+/// robots.csv's one text column, and the column it follows.
+constexpr std::size_t kRoleColumn = schema::kRobots.index("role");
+constexpr std::string_view kRole = schema::kRobotsColumns[kRoleColumn].name;
+constexpr std::string_view kRoleAfter = schema::kRobotsColumns[kRoleColumn - 1].name;
+
 /// Collects what robots.csv, formation.csv and slam.csv hold, at every log tick, in memory.
 class Recorder final : public sim::Observer {
  public:
@@ -71,24 +84,9 @@ class Recorder final : public sim::Observer {
       roles_.emplace_back(to_string(r.role));
       any_group = any_group || r.group >= 0;
     }
-    robots_.add_column("t");
-    robots_.add_column("robot", true);
-    for (const char* f : kStateFields) robots_.add_column(f);
-    if (any_group) {
-      for (const char* c : {"t", "radius_error_rms_m", "radius_error_max_m",
-                            "spacing_error_max_m", "min_robot_distance_m"}) {
-        formation_.add_column(c);
-      }
-      formation_.add_column("in_formation", false, true);
-    }
-    if (s.slam()) {
-      for (const char* c : {"t", "x", "y", "theta", "x_est", "y_est", "theta_est", "cov_xx",
-                            "cov_xy", "cov_xtheta", "cov_yy", "cov_ytheta", "cov_thetatheta",
-                            "nees"}) {
-        slam_.add_column(c);
-      }
-      slam_.add_column("landmarks_mapped", true);
-    }
+    robots_.add_columns(schema::kRobots);
+    if (any_group) formation_.add_columns(schema::kFormation);
+    if (s.slam()) slam_.add_columns(schema::kSlam);
   }
 
   void on_log(const sim::Simulation& s) override {
@@ -110,6 +108,7 @@ class Recorder final : public sim::Observer {
                             r.desired_point.y(),
                             r.torques.x(),
                             r.torques.y()};
+      static_assert(std::size(row) + 1 == std::size(schema::kRobotsColumns));  // + role
       for (std::size_t c = 0; c < std::size(row); ++c) robots_.data[c].push_back(row[c]);
       role_index_.push_back(static_cast<int>(i));
       if (r.has_estimate) leader = &r;
@@ -119,6 +118,7 @@ class Recorder final : public sim::Observer {
         const double row[] = {t, f->radius_error_rms_m, f->radius_error_max_m,
                               f->spacing_error_max_m, f->min_robot_distance_m,
                               f->in_formation ? 1.0 : 0.0};
+        static_assert(std::size(row) == std::size(schema::kFormationColumns));
         for (std::size_t c = 0; c < std::size(row); ++c) formation_.data[c].push_back(row[c]);
       }
     }
@@ -129,6 +129,7 @@ class Recorder final : public sim::Observer {
                             e.x(),   e.y(),           e.z(),           p(0, 0),
                             p(0, 1), p(0, 2),         p(1, 1),         p(1, 2),
                             p(2, 2), s.slam_nees(),   static_cast<double>(s.slam()->landmark_count())};
+      static_assert(std::size(row) == std::size(schema::kSlamColumns));
       for (std::size_t c = 0; c < std::size(row); ++c) slam_.data[c].push_back(row[c]);
     }
   }
@@ -139,16 +140,16 @@ class Recorder final : public sim::Observer {
     py::dict out;
     for (auto kv : columns) {
       out[kv.first] = kv.second;
-      if (kv.first.cast<std::string>() == "robot") {
+      if (kv.first.cast<std::string>() == kRoleAfter) {
         py::list roles;
         for (int i : role_index_) roles.append(roles_[static_cast<std::size_t>(i)]);
-        out["role"] = py::module_::import("numpy").attr("array")(roles, "U");
+        out[py::str(std::string(kRole))] =
+            py::module_::import("numpy").attr("array")(roles, "U");
       }
     }
     if (robots_.empty()) {  // never started
-      for (const char* c : {"t", "robot", "role", "x", "y", "theta", "v", "omega", "px", "py",
-                            "pdx", "pdy", "tau_r", "tau_l"}) {
-        out[c] = py::array_t<double>(0);
+      for (const schema::Column& c : schema::kRobots.columns) {
+        out[py::str(std::string(c.name))] = py::array_t<double>(0);
       }
     }
     return out;

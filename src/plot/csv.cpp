@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -77,10 +78,28 @@ bool parse_number(std::string_view f, double& v) {
   return ec == std::errc() && ptr == f.data() + f.size();
 }
 
+/// Throws "<file>:<line>: ..." unless `names` are exactly the schema's columns, in order.
+void check_header(const std::vector<std::string_view>& names, const Schema& schema,
+                  const std::string& file, std::size_t line) {
+  const std::size_t n = schema.columns.size();
+  for (std::size_t c = 0; c < std::min(names.size(), n); ++c) {
+    if (names[c] != schema.columns[c].name)
+      throw std::runtime_error(
+          fmt::format("{}:{}: header column {} is '{}' where the run-folder schema has '{}' "
+                      "(expected header: {})",
+                      file, line, c + 1, names[c], schema.columns[c].name, schema.header()));
+  }
+  if (names.size() != n)
+    throw std::runtime_error(fmt::format(
+        "{}:{}: header has {} columns where the run-folder schema has {} (expected header: {})",
+        file, line, names.size(), n, schema.header()));
+}
+
 }  // namespace
 
-void scan_csv(const std::filesystem::path& path, const std::vector<std::string>& numeric,
-              const std::vector<std::string>& text, CsvSink& sink) {
+void scan_csv(const std::filesystem::path& path, const Schema& schema,
+              const std::vector<std::string>& numeric, const std::vector<std::string>& text,
+              CsvSink& sink) {
   const std::string file = path.filename().string();
   const MappedFile mapped(path, file);
   const std::string_view data = mapped.view();
@@ -106,12 +125,14 @@ void scan_csv(const std::filesystem::path& path, const std::vector<std::string>&
         if (comma == std::string_view::npos) break;
         b = comma + 1;
       }
+      check_header(names, schema, file, line);
       ncols = names.size();
       role.assign(ncols, -1);
       auto find = [&](const std::string& name) -> std::size_t {
-        for (std::size_t c = 0; c < ncols; ++c)
-          if (names[c] == name) return c;
-        throw std::runtime_error(fmt::format("{}:{}: header has no column '{}'", file, line, name));
+        if (!schema.has(name))
+          throw std::logic_error(
+              fmt::format("{}: the run-folder schema has no column '{}'", file, name));
+        return schema.index(name);
       };
       for (std::size_t k = 0; k < numeric.size(); ++k)
         role[find(numeric[k])] = static_cast<int>(2 * k);
@@ -151,8 +172,8 @@ void scan_csv(const std::filesystem::path& path, const std::vector<std::string>&
   if (role.empty()) throw std::runtime_error(fmt::format("{}:1: empty file, no header row", file));
 }
 
-CsvTable::CsvTable(const std::filesystem::path& path, const std::vector<std::string>& numeric,
-                   const std::vector<std::string>& text)
+CsvTable::CsvTable(const std::filesystem::path& path, const Schema& schema,
+                   const std::vector<std::string>& numeric, const std::vector<std::string>& text)
     : file_(path.filename().string()), numeric_names_(numeric), text_names_(text) {
   numeric_.resize(numeric.size());
   text_.resize(text.size());
@@ -169,8 +190,22 @@ CsvTable::CsvTable(const std::filesystem::path& path, const std::vector<std::str
       t->line_of_row_.push_back(r.line);
     }
   } sink(this);
-  scan_csv(path, numeric, text, sink);
+  scan_csv(path, schema, numeric, text, sink);
 }
+
+namespace {
+
+std::vector<std::string> columns_of(const Schema& schema, bool text) {
+  std::vector<std::string> names;
+  for (const io::run_folder::Column& c : schema.columns)
+    if ((c.type == io::run_folder::ColumnType::text) == text) names.emplace_back(c.name);
+  return names;
+}
+
+}  // namespace
+
+CsvTable::CsvTable(const std::filesystem::path& path, const Schema& schema)
+    : CsvTable(path, schema, columns_of(schema, false), columns_of(schema, true)) {}
 
 const std::vector<double>& CsvTable::numbers(const std::string& name) const {
   for (std::size_t k = 0; k < numeric_names_.size(); ++k)

@@ -9,7 +9,11 @@
 #include <string_view>
 #include <vector>
 
+#include "fleetform/io/run_folder_schema.hpp"
+
 namespace fleetform::plot::detail {
+
+using Schema = io::run_folder::CsvFile;
 
 /// One data row as seen by a CsvSink: the requested numeric fields (in request order) and text
 /// fields (views into the file, valid only during the call).
@@ -28,17 +32,24 @@ class CsvSink {
   virtual void row(const CsvRow& row) = 0;
 };
 
-/// Streams `path` into `sink`; every column in `numeric` and `text` must be in the header, every
-/// data row must have as many fields as the header, and every `numeric` field must be a number
-/// (or nan). Throws std::runtime_error("<file>:<line>: ...").
-void scan_csv(const std::filesystem::path& path, const std::vector<std::string>& numeric,
-              const std::vector<std::string>& text, CsvSink& sink);
+/// Streams `path` into `sink`. The header must be exactly `schema`'s columns in order (a file
+/// of another layout is refused, naming the first column that differs), every data row must have
+/// as many fields as the header, and every `numeric` field must be a number (or nan). Throws
+/// std::runtime_error("<file>:<line>: ..."); std::logic_error when `numeric` or `text` names a
+/// column the schema lacks.
+void scan_csv(const std::filesystem::path& path, const Schema& schema,
+              const std::vector<std::string>& numeric, const std::vector<std::string>& text,
+              CsvSink& sink);
 
 /// The whole requested columns of a (small or medium) file.
 class CsvTable {
  public:
-  CsvTable(const std::filesystem::path& path, const std::vector<std::string>& numeric,
-           const std::vector<std::string>& text = {});
+  /// Reads every column of `path` (text columns as text, the others as numbers), whose header
+  /// must be `schema`'s (see scan_csv).
+  CsvTable(const std::filesystem::path& path, const Schema& schema);
+  /// Reads the requested columns of `path`, whose header must be `schema`'s (see scan_csv).
+  CsvTable(const std::filesystem::path& path, const Schema& schema,
+           const std::vector<std::string>& numeric, const std::vector<std::string>& text = {});
 
   std::size_t rows() const { return line_of_row_.size(); }
   /// A numeric column (must be in `numeric`).

@@ -11,16 +11,75 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "fleetform/io/run_folder_schema.hpp"
 #include "fleetform/plot/plot.hpp"
 #include "plot/figure_kit.hpp"
+#include "plot/replay_panel.hpp"
 #include "plot/replay_template.hpp"
 
 namespace fleetform::plot {
 
 namespace fs = std::filesystem;
+namespace schema = io::run_folder;
 using nlohmann::json;
 
 namespace {
+
+// The rows the page gets, by column name: the page finds each value by its name in the data's
+// "columns" (never by a position of its own), and the names are the run-folder schema's. A row
+// built from a CSV file lists that file's columns (checked below at compile time), plus values
+// the page derives from them (the 95 % ellipse of a covariance: ellipse_*).
+/// Per frame, formation.csv's columns after t.
+constexpr std::string_view kFormationRow[] = {"radius_error_rms_m", "radius_error_max_m",
+                                              "spacing_error_max_m", "min_robot_distance_m",
+                                              "in_formation"};
+/// Per frame, the SLAM estimate of slam.csv with the 95 % ellipse of its position covariance.
+constexpr std::string_view kSlamRow[] = {"x_est",       "y_est",           "theta_est",
+                                         "ellipse_a_m", "ellipse_b_m",     "ellipse_angle_rad",
+                                         "nees",        "landmarks_mapped"};
+/// Per mapped landmark of landmarks.csv: the estimate, its 95 % ellipse and its id.
+constexpr std::string_view kLandmarkRow[] = {
+    "x_est", "y_est", "ellipse_a_m", "ellipse_b_m", "ellipse_angle_rad", "id"};
+/// Per fault and per outage of events.csv.
+constexpr std::string_view kFaultRow[] = {"t_s", "kind", "robot", "successor"};
+constexpr std::string_view kOutageRow[] = {"t_s", "t_end_s"};
+
+/// True when every name of `row` is a column of `file` or a derived ellipse value.
+constexpr bool columns_of(std::span<const std::string_view> row, const schema::CsvFile& file) {
+  for (std::string_view name : row)
+    if (!file.has(name) && !name.starts_with("ellipse_")) return false;
+  return true;
+}
+/// True when `row` is exactly `file`'s columns after the time.
+constexpr bool columns_after_time(std::span<const std::string_view> row,
+                                  const schema::CsvFile& file) {
+  if (row.size() + 1 != file.columns.size()) return false;
+  for (std::size_t c = 0; c < row.size(); ++c)
+    if (row[c] != file.columns[c + 1].name) return false;
+  return true;
+}
+static_assert(columns_after_time(kFormationRow, schema::kFormation));
+static_assert(columns_of(kSlamRow, schema::kSlam));
+static_assert(columns_of(kLandmarkRow, schema::kLandmarks));
+static_assert(columns_of(kFaultRow, schema::kEvents) && columns_of(kOutageRow, schema::kEvents));
+
+json names_json(std::span<const std::string_view> names) {
+  json out = json::array();
+  for (std::string_view n : names) out.push_back(std::string(n));
+  return out;
+}
+
+/// "columns" (the names of the rows' entries, by table), "kinds" (events.csv's kinds) and
+/// "roles" (fleet.csv's roles): the page's only source for the positions and words it uses.
+void add_schema(json& d) {
+  d["columns"] = {{"formation", names_json(kFormationRow)},
+                  {"slam", names_json(kSlamRow)},
+                  {"landmarks_est", names_json(kLandmarkRow)},
+                  {"faults", names_json(kFaultRow)},
+                  {"outages", names_json(kOutageRow)}};
+  d["kinds"] = names_json(schema::kEventKinds);
+  d["roles"] = names_json(schema::kRoles);
+}
 
 constexpr std::size_t kMaxFrames = 600;
 constexpr std::size_t kRobotFrameBudget = 300000;  // robots x frames kept in the file
@@ -250,6 +309,7 @@ json replay_data(const RunData& run) {
   const MapWindow w = compute_map_window(run);
   d["window"] = {w.x_min, w.x_max, w.y_min, w.y_max};
   d["metrics"] = run.metrics;
+  add_schema(d);
   add_events(d, run);
   if (run.messages && run.messages->size() > 0) add_messages(d, *run.messages);
   return d;
@@ -280,14 +340,19 @@ void fill_event_hooks(std::string& html, bool events) {
   }
 }
 
-/// The page: the template with the data and the (HTML-safe) run name filled in.
-std::string replay_html(const std::string& data, const std::string& run_name, bool events) {
+/// The page: the template with the data, the metrics panel and the (HTML-safe) run name filled in.
+std::string replay_html(const std::string& data, const std::string& run_name, bool events,
+                        const std::string& metrics_panel) {
   std::string html(detail::kReplayTemplate);
   fill_event_hooks(html, events);
   const std::string marker = "@@FLEETFORM_DATA@@";
   const std::size_t at = html.find(marker);
   if (at == std::string::npos) throw std::logic_error("replay template has no data marker");
   html.replace(at, marker.size(), script_safe(data));
+  const std::string metrics_marker = "@@FLEETFORM_METRICS@@";
+  const std::size_t mt = html.find(metrics_marker);
+  if (mt == std::string::npos) throw std::logic_error("replay template has no metrics marker");
+  html.replace(mt, metrics_marker.size(), metrics_panel);
   const std::string title_marker = "@@FLEETFORM_TITLE@@";
   if (const std::size_t tt = html.find(title_marker); tt != std::string::npos) {
     std::string name;
@@ -304,7 +369,8 @@ void write_replay(const fs::path& run_dir) {
 }
 
 void write_replay(const RunData& run) {
-  const std::string html = replay_html(replay_data(run).dump(), run.name, has_events(run));
+  const std::string html = replay_html(replay_data(run).dump(), run.name, has_events(run),
+                                       detail::metrics_panel_html(run));
   const fs::path out = run.dir / "replay.html";
   std::ofstream f(out, std::ios::binary);
   if (!f) throw std::runtime_error(fmt::format("{}: cannot write", out.string()));

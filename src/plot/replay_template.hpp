@@ -32,6 +32,10 @@ table{table-layout:fixed}
 td{padding:1px 4px;border-bottom:1px solid #eee;vertical-align:top;overflow-wrap:anywhere}
 td:first-child{width:62%}
 td:last-child{text-align:right}
+th{text-align:left;padding:1px 4px;border-bottom:1px solid #ccc;font-weight:600}
+h2{font-size:13px;margin:10px 0 2px;color:#444}
+#ff-faults td:first-child{width:auto}
+#ff-faults td,#ff-faults th{text-align:left}
 #ff-errors{color:#b00;white-space:pre-wrap}
 #ff-selftest{display:none}
 @media (max-width:700px){#app{flex-direction:column}#side{width:100%;height:45%}}
@@ -52,7 +56,8 @@ td:last-child{text-align:right}
 <label><input type="checkbox" id="slamck" checked> SLAM</label></div>
 <div class="row" style="color:#666">wheel: zoom, drag: pan, double-click: reset</div>
 <h1>Now</h1><table id="now"></table>
-<h1>Run metrics</h1><table id="metrics"></table>
+<h1>Run metrics</h1><div id="metrics">
+@@FLEETFORM_METRICS@@</div>
 <div id="ff-errors"></div>
 <pre id="ff-selftest"></pre>
 </div></div>
@@ -68,6 +73,11 @@ const cerr = console.error.bind(console);
 console.error = function(){ report(Array.from(arguments).join(' ')); cerr.apply(null, arguments); };
 
 const D = JSON.parse(document.getElementById('ff-data').textContent);
+// Positions in the data's rows by column name (C.formation.in_formation, ...), and the words of
+// events.csv and fleet.csv (KIND.stop, ROLE.leader): all from the run-folder schema in D.
+const C = {};
+for (const k of Object.keys(D.columns)) { C[k] = {}; D.columns[k].forEach((n, i) => { C[k][n] = i; }); }
+const KIND = Object.fromEntries(D.kinds.map(k => [k, k])), ROLE = Object.fromEntries(D.roles.map(r => [r, r]));
 const NF = D.t.length, NR = D.robots.length;
 FF.frames = NF; FF.robots = NR;
 // Poses: delta-encoded integers of mm / mrad per robot.
@@ -82,7 +92,7 @@ const groups = new Map();
 D.robots.forEach((r, i) => { if (r.group < 0) return;
   if (!groups.has(r.group)) groups.set(r.group, {leader:-1, followers:[]});
   const g = groups.get(r.group);
-  if (r.role === 'leader' || r.role === 'virtual_leader') g.leader = i; else g.followers.push(i); });
+  if (r.role === ROLE.leader || r.role === ROLE.virtual_leader) g.leader = i; else g.followers.push(i); });
 const many = NR > 20;
 const colors = D.robots.map(r => r.color);
 const rgb = colors.map(c => [parseInt(c.substr(1,2),16), parseInt(c.substr(3,2),16), parseInt(c.substr(5,2),16)]);
@@ -136,7 +146,9 @@ function draw(){
   ctx.strokeStyle = '#282828'; ctx.lineWidth = 1.5*dpr;
   for (const l of D.landmarks_true) cross(l[0], l[1], 5*dpr, false);
   if (opt.slam) { ctx.strokeStyle = '#c80078'; ctx.lineWidth = dpr;
-    for (const l of D.landmarks_est) { cross(l[0], l[1], 4*dpr, true); ellipse(l[0], l[1], l[2], l[3], l[4]); } }
+    const L = C.landmarks_est;
+    for (const l of D.landmarks_est) { const x = l[L.x_est], y = l[L.y_est]; cross(x, y, 4*dpr, true);
+      ellipse(x, y, l[L.ellipse_a_m], l[L.ellipse_b_m], l[L.ellipse_angle_rad]); } }
   if (NF === 0) return;
   if (opt.sense && D.sensing_range) { ctx.strokeStyle = 'rgba(0,0,0,0.15)'; ctx.lineWidth = dpr;
     for (let i = 0; i < NR; i++) { const p = ctrl(f, i); ctx.beginPath(); ctx.arc(sx(p[0]), sy(p[1]), D.sensing_range*scale, 0, 2*Math.PI); ctx.stroke(); } }
@@ -156,16 +168,17 @@ function draw(){
   // Bodies: opaque discs in the robot's colour (the self-test counts these pixels) + heading.
   for (let i = 0; i < NR; i++) {
     const k = f*NR+i, r = D.robots[i], X0 = sx(X[k]), Y0 = sy(Y[k]), c = Math.cos(TH[k]), s = Math.sin(TH[k]);
-    if (r.role === 'virtual_leader') { const h = 7*dpr; ctx.fillStyle = '#000'; ctx.beginPath();
+    if (r.role === ROLE.virtual_leader) { const h = 7*dpr; ctx.fillStyle = '#000'; ctx.beginPath();
       ctx.moveTo(X0+h, Y0); ctx.lineTo(X0, Y0-h); ctx.lineTo(X0-h, Y0); ctx.lineTo(X0, Y0+h); ctx.closePath(); ctx.fill(); continue; }
     const R = Math.max(r.r*scale, 2*dpr);
 @@FF_EVENTS_BODY@@    ctx.beginPath(); ctx.arc(X0, Y0, R, 0, 2*Math.PI); ctx.fillStyle = colors[i]; ctx.fill();
     if (!many || R > 4*dpr) { ctx.strokeStyle = 'rgba(0,0,0,0.7)'; ctx.lineWidth = dpr; ctx.stroke();
       ctx.strokeStyle = '#fff'; ctx.lineWidth = Math.max(1.5*dpr, R*0.12); ctx.beginPath(); ctx.moveTo(X0, Y0); ctx.lineTo(X0 + R*c, Y0 - R*s); ctx.stroke(); }
   }
-@@FF_EVENTS_MESSAGES@@  if (opt.slam && D.slam) { const s = D.slam[f];
-    if (s && s[0] != null) { ctx.strokeStyle = '#c80078'; ctx.lineWidth = 1.5*dpr; cross(s[0], s[1], 6*dpr, true); ellipse(s[0], s[1], s[3], s[4], s[5]);
-      ctx.beginPath(); ctx.moveTo(sx(s[0]), sy(s[1])); ctx.lineTo(sx(s[0]) + 14*dpr*Math.cos(s[2]), sy(s[1]) - 14*dpr*Math.sin(s[2])); ctx.stroke(); } }
+@@FF_EVENTS_MESSAGES@@  if (opt.slam && D.slam) { const s = D.slam[f], S = C.slam;
+    if (s && s[S.x_est] != null) { const x = s[S.x_est], y = s[S.y_est], th = s[S.theta_est];
+      ctx.strokeStyle = '#c80078'; ctx.lineWidth = 1.5*dpr; cross(x, y, 6*dpr, true); ellipse(x, y, s[S.ellipse_a_m], s[S.ellipse_b_m], s[S.ellipse_angle_rad]);
+      ctx.beginPath(); ctx.moveTo(sx(x), sy(y)); ctx.lineTo(sx(x) + 14*dpr*Math.cos(th), sy(y) - 14*dpr*Math.sin(th)); ctx.stroke(); } }
   ctx.fillStyle = '#000'; ctx.font = 'bold '+(14*dpr)+'px sans-serif'; ctx.fillText('t = '+D.t[f].toFixed(2)+' s', 10*dpr, 20*dpr);
   FF.draws++; FF.frame = f;
   if (!FF.ready) { FF.ready = true; document.title = 'fleetform replay: ' + D.name + ' [ready]'; }
@@ -177,21 +190,14 @@ function updatePanel(){
   $('fr').textContent = 'frame ' + (frame+1) + ' / ' + NF;
   slider.value = String(frame);
   const rows = [];
-  if (D.formation) { const r = D.formation[frame];
-    rows.push(['radius error rms', fmtv(r[0], 'm')], ['radius error max', fmtv(r[1], 'm')], ['spacing error max', fmtv(r[2], 'm')],
-              ['min robot distance', fmtv(r[3], 'm', 3)], ['in formation', r[4] == null ? '–' : (r[4] ? 'yes' : 'no')]); }
-  if (D.slam) { const s = D.slam[frame]; rows.push(['pose NEES', fmtv(s[6], '', 2)], ['landmarks mapped', fmtv(s[7], '', 0)]); }
+  if (D.formation) { const r = D.formation[frame], F = C.formation, inf = r[F.in_formation];
+    rows.push(['radius error rms', fmtv(r[F.radius_error_rms_m], 'm')], ['radius error max', fmtv(r[F.radius_error_max_m], 'm')],
+              ['spacing error max', fmtv(r[F.spacing_error_max_m], 'm')], ['min robot distance', fmtv(r[F.min_robot_distance_m], 'm', 3)],
+              ['in formation', inf == null ? '–' : (inf ? 'yes' : 'no')]); }
+  if (D.slam) { const s = D.slam[frame]; rows.push(['pose NEES', fmtv(s[C.slam.nees], '', 2)], ['landmarks mapped', fmtv(s[C.slam.landmarks_mapped], '', 0)]); }
 @@FF_EVENTS_PANEL@@  $('now').innerHTML = '';
   for (const [k, v] of rows) { const tr = document.createElement('tr'); tr.innerHTML = '<td></td><td></td>';
     tr.children[0].textContent = k; tr.children[1].textContent = v; $('now').appendChild(tr); }
-}
-function metricsTable(){
-  const out = [];
-  (function walk(o, pre){ for (const k of Object.keys(o||{})) { const v = o[k];
-    if (v && typeof v === 'object' && !Array.isArray(v)) walk(v, pre + k + '.'); else out.push([pre + k, v]); } })(D.metrics, '');
-  for (const [k, v] of out) { const tr = document.createElement('tr'); tr.innerHTML = '<td></td><td></td>';
-    tr.children[0].textContent = k; tr.children[1].textContent = (typeof v === 'number') ? String(+v.toPrecision(6)) : JSON.stringify(v);
-    $('metrics').appendChild(tr); }
 }
 function frameAt(t){ let lo = 0, hi = NF-1; while (lo < hi) { const m = (lo+hi+1) >> 1; if (D.t[m] <= t + 1e-9) lo = m; else hi = m-1; } return lo; }
 function setFrame(k){ frame = Math.max(0, Math.min(NF-1, k|0)); simT = NF ? D.t[frame] : 0; draw(); updatePanel(); }
@@ -201,9 +207,9 @@ FF.setFrame = setFrame; FF.play = play; FF.pause = pause;
 FF.robotPixels = function(){
   // Pixels exactly of a robot body colour, and the area the bodies should cover (for tests).
   const img = ctx.getImageData(0, 0, cv.width, cv.height).data, want = new Set();
-  D.robots.forEach((r, i) => { if (r.role !== 'virtual_leader') want.add((rgb[i][0]<<16)|(rgb[i][1]<<8)|rgb[i][2]); });
+  D.robots.forEach((r, i) => { if (r.role !== ROLE.virtual_leader) want.add((rgb[i][0]<<16)|(rgb[i][1]<<8)|rgb[i][2]); });
   let n = 0; for (let p = 0; p < img.length; p += 4) if (want.has((img[p]<<16)|(img[p+1]<<8)|img[p+2])) n++;
-  let area = 0; D.robots.forEach(r => { if (r.role !== 'virtual_leader') { const R = Math.max(r.r*scale, 2*dpr); area += Math.PI*R*R; } });
+  let area = 0; D.robots.forEach(r => { if (r.role !== ROLE.virtual_leader) { const R = Math.max(r.r*scale, 2*dpr); area += Math.PI*R*R; } });
   return {pixels:n, expected:Math.round(area), width:cv.width, height:cv.height};
 };
 
@@ -242,7 +248,6 @@ window.addEventListener('resize', draw);
 document.addEventListener('keydown', e => { if (e.key === ' ') { e.preventDefault(); FF.playing ? pause() : play(); }
   else if (e.key === 'ArrowRight') setFrame(frame+1); else if (e.key === 'ArrowLeft') setFrame(frame-1); });
 
-metricsTable();
 setFrame(0);
 const hash = location.hash || '';
 const fm = /frame=(last|\d+)/.exec(hash);
@@ -276,14 +281,16 @@ struct ReplayHook {
 };
 inline constexpr ReplayHook kReplayEvents[] = {
     {"@@FF_EVENTS_SETUP@@",
-     R"JS(// Faults (D.faults: [t, kind, robot, successor]), sensor outages (D.outages: [t0, t1]) and the
-// leaders' messages (D.messages: sent, arrival (null: lost), group, leader), from events.csv and
-// messages.csv.
+     R"JS(// Faults (D.faults, rows of C.faults: t_s, kind, robot, successor), sensor outages (D.outages,
+// rows of C.outages: t_s, t_end_s) and the leaders' messages (D.messages: sent, arrival (null:
+// lost), group, leader), from events.csv and messages.csv.
 const EV = (function(){
   const faults = D.faults || [], outages = D.outages || [], M = D.messages || null, eps = 1e-6;
   const stopT = new Array(NR).fill(Infinity), removeT = new Array(NR).fill(Infinity), joinT = new Array(NR).fill(-Infinity);
-  for (const [t, kind, i] of faults) { if (kind === 'stop') stopT[i] = Math.min(stopT[i], t);
-    else if (kind === 'remove') removeT[i] = Math.min(removeT[i], t); else if (kind === 'join') joinT[i] = t; }
+  const FC = C.faults, t0 = o => o[C.outages.t_s], t1 = o => o[C.outages.t_end_s];
+  for (const e of faults) { const t = e[FC.t_s], kind = e[FC.kind], i = e[FC.robot];
+    if (kind === KIND.stop) stopT[i] = Math.min(stopT[i], t);
+    else if (kind === KIND.remove) removeT[i] = Math.min(removeT[i], t); else if (kind === KIND.join) joinT[i] = t; }
   const present = (i, t) => t >= joinT[i] - eps && t < removeT[i] - eps;
   const failed = (i, t) => t >= stopT[i] - eps;
   // The groups of fleet.csv; at time t a successor leads and the followers still in formation are
@@ -291,7 +298,8 @@ const EV = (function(){
   const base = Array.from(groups.entries()).map(([k, g]) => [k, g.leader, g.followers.slice()]);
   function regroup(t){ groups.clear();
     for (const [k, leader0, followers0] of base) { let leader = leader0;
-      for (const [ft, , i, succ] of faults) if (succ >= 0 && ft <= t + eps && D.robots[i].group === k) leader = succ;
+      for (const e of faults) { const succ = e[FC.successor];
+        if (succ >= 0 && e[FC.t_s] <= t + eps && D.robots[e[FC.robot]].group === k) leader = succ; }
       groups.set(k, {leader, followers: followers0.filter(i => i !== leader && present(i, t) && !failed(i, t))}); } }
   const NM = M ? M.sent.length : 0;
   let span = 0; for (let m = 0; m < NM; m++) if (M.arrival[m] != null) span = Math.max(span, M.arrival[m] - M.sent[m]);
@@ -320,7 +328,7 @@ const EV = (function(){
   function panelRows(rows, t){
     if (faults.length) rows.push(['stopped', names(i => failed(i, t) && present(i, t))], ['removed', names(i => t >= removeT[i] - eps)],
                                  ['not joined yet', names(i => t < joinT[i] - eps)]);
-    if (outages.length) rows.push(['landmark sensor', outages.some(o => t >= o[0] - eps && t <= o[1] + eps) ? 'outage' : 'on']);
+    if (outages.length) rows.push(['landmark sensor', outages.some(o => t >= t0(o) - eps && t <= t1(o) + eps) ? 'outage' : 'on']);
     if (NM) rows.push(['messages in flight', String(inFlight(t).length)], ['messages lost so far', String(lostBy(t))]); }
   FF.events = {present, failed, inFlight, lostRecently};
   return {present, failed, regroup, drawFailed, drawMessages, panelRows};

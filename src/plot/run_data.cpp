@@ -14,13 +14,18 @@
 namespace fleetform::plot {
 
 namespace fs = std::filesystem;
+namespace schema = io::run_folder;
 using detail::CsvTable;
 
 namespace {
 
+template <std::size_t N>
+bool one_of(std::string_view word, const std::string_view (&words)[N]) {
+  return std::find(std::begin(words), std::end(words), word) != std::end(words);
+}
+
 std::vector<RobotInfo> load_fleet(const fs::path& file) {
-  CsvTable csv(file, {"robot", "group", "body_radius_m", "lookahead_m"},
-               {"name", "role", "controller"});
+  CsvTable csv(file, schema::kFleet);
   const auto index = csv.integers("robot");
   const auto name = csv.strings("name");
   const auto role = csv.strings("role");
@@ -34,8 +39,7 @@ std::vector<RobotInfo> load_fleet(const fs::path& file) {
     if (index[r] != static_cast<int>(r))
       throw std::runtime_error(
           fmt::format("{}: robot index {} where {} was expected", csv.where(r), index[r], r));
-    if (role[r] != "leader" && role[r] != "virtual_leader" && role[r] != "follower" &&
-        role[r] != "robot")
+    if (!one_of(role[r], schema::kRoles))
       throw std::runtime_error(fmt::format("{}: unknown role '{}'", csv.where(r), role[r]));
     fleet[r] = RobotInfo{index[r], name[r], role[r], group[r], body[r], look[r], ctrl[r]};
   }
@@ -81,15 +85,14 @@ RobotSeries load_robots(const fs::path& file, std::size_t n_robots) {
       for (std::size_t k = 0; k < 9; ++k) (*cols[k])[cell] = r.numbers[2 + k];
     }
   } sink(n_robots, file.filename().string());
-  detail::scan_csv(file,
+  detail::scan_csv(file, schema::kRobots,
                    {"t", "robot", "x", "y", "theta", "px", "py", "pdx", "pdy", "tau_r", "tau_l"},
                    {}, sink);
   return std::move(sink.s);
 }
 
 FormationSeries load_formation(const fs::path& file) {
-  CsvTable csv(file, {"t", "radius_error_rms_m", "radius_error_max_m", "spacing_error_max_m",
-                      "min_robot_distance_m", "in_formation"});
+  CsvTable csv(file, schema::kFormation);
   return FormationSeries{csv.numbers("t"),
                          csv.numbers("radius_error_rms_m"),
                          csv.numbers("radius_error_max_m"),
@@ -99,7 +102,7 @@ FormationSeries load_formation(const fs::path& file) {
 }
 
 NnSeries load_nn(const fs::path& file, std::size_t n_robots) {
-  CsvTable csv(file, {"t", "robot", "w_norm", "v_norm"});
+  CsvTable csv(file, schema::kNn);
   NnSeries s{csv.numbers("t"), csv.numbers("w_norm"), csv.numbers("v_norm"), csv.integers("robot")};
   for (std::size_t r = 0; r < s.robot.size(); ++r)
     if (s.robot[r] < 0 || static_cast<std::size_t>(s.robot[r]) >= n_robots)
@@ -109,9 +112,7 @@ NnSeries load_nn(const fs::path& file, std::size_t n_robots) {
 }
 
 SlamSeries load_slam(const fs::path& file) {
-  CsvTable csv(
-      file, {"t", "x", "y", "theta", "x_est", "y_est", "theta_est", "cov_xx", "cov_xy",
-             "cov_xtheta", "cov_yy", "cov_ytheta", "cov_thetatheta", "nees", "landmarks_mapped"});
+  CsvTable csv(file, schema::kSlam);
   return SlamSeries{csv.numbers("t"),
                     csv.numbers("x"),
                     csv.numbers("y"),
@@ -130,7 +131,7 @@ SlamSeries load_slam(const fs::path& file) {
 }
 
 std::vector<LandmarkRow> load_landmarks(const fs::path& file) {
-  CsvTable csv(file, {"id", "x_true", "y_true", "x_est", "y_est", "cov_xx", "cov_xy", "cov_yy"});
+  CsvTable csv(file, schema::kLandmarks);
   const auto id = csv.integers("id");
   const auto xt = csv.numbers("x_true"), yt = csv.numbers("y_true");
   const auto xe = csv.numbers("x_est"), ye = csv.numbers("y_est");
@@ -142,14 +143,13 @@ std::vector<LandmarkRow> load_landmarks(const fs::path& file) {
 }
 
 EventKind parse_event_kind(const std::string& text, const std::string& where) {
-  for (EventKind k :
-       {EventKind::stop, EventKind::remove, EventKind::join, EventKind::sensor_outage})
-    if (text == to_string(k)) return k;
+  EventKind k{};
+  if (parse_enum(std::string_view(text), k)) return k;
   throw std::runtime_error(fmt::format("{}: unknown event kind '{}'", where, text));
 }
 
 std::vector<EventRow> load_events(const fs::path& file, std::size_t n_robots) {
-  CsvTable csv(file, {"t_s", "t_end_s", "robot", "successor"}, {"kind"});
+  CsvTable csv(file, schema::kEvents);
   const auto& t = csv.numbers("t_s");
   const auto& t_end = csv.numbers("t_end_s");
   const auto robot = csv.integers("robot");
@@ -173,8 +173,11 @@ std::vector<EventRow> load_events(const fs::path& file, std::size_t n_robots) {
   return out;
 }
 
+/// The status of a message that never arrived.
+constexpr std::string_view kLost = schema::kMessageStatuses[1];
+
 MessageSeries load_messages(const fs::path& file) {
-  CsvTable csv(file, {"t_sent_s", "t_arrival_s", "group", "leader"}, {"status"});
+  CsvTable csv(file, schema::kMessages);
   MessageSeries m{csv.numbers("t_sent_s"),
                   csv.numbers("t_arrival_s"),
                   csv.integers("group"),
@@ -183,9 +186,9 @@ MessageSeries load_messages(const fs::path& file) {
   const auto& status = csv.strings("status");
   m.lost.resize(csv.rows());
   for (std::size_t r = 0; r < csv.rows(); ++r) {
-    if (status[r] != "delivered" && status[r] != "lost")
+    if (!one_of(status[r], schema::kMessageStatuses))
       throw std::runtime_error(fmt::format("{}: unknown status '{}'", csv.where(r), status[r]));
-    m.lost[r] = status[r] == "lost" ? 1 : 0;
+    m.lost[r] = status[r] == kLost ? 1 : 0;
   }
   return m;
 }
@@ -244,25 +247,27 @@ RunData load_run(const fs::path& run_dir) {
         fmt::format("{}: not a run folder (no such directory)", run_dir.string()));
   RunData run;
   run.dir = run_dir;
-  run.fleet = load_fleet(run_dir / "fleet.csv");
-  run.robots = load_robots(run_dir / "robots.csv", run.fleet.size());
+  const auto path = [&](std::string_view name) { return run_dir / name; };
+  const auto present = [&](std::string_view name) { return fs::exists(run_dir / name); };
+  run.fleet = load_fleet(path(schema::kFleet.name));
+  run.robots = load_robots(path(schema::kRobots.name), run.fleet.size());
   const std::size_t n = run.fleet.size();
-  if (fs::exists(run_dir / "formation.csv"))
-    run.formation = load_formation(run_dir / "formation.csv");
-  if (fs::exists(run_dir / "nn.csv")) run.nn = load_nn(run_dir / "nn.csv", n);
-  if (fs::exists(run_dir / "slam.csv")) run.slam = load_slam(run_dir / "slam.csv");
-  if (fs::exists(run_dir / "landmarks.csv"))
-    run.landmarks = load_landmarks(run_dir / "landmarks.csv");
-  if (fs::exists(run_dir / "events.csv")) run.events = load_events(run_dir / "events.csv", n);
-  if (fs::exists(run_dir / "messages.csv")) run.messages = load_messages(run_dir / "messages.csv");
-  if (fs::exists(run_dir / "scenario.yaml")) run.world = load_world(run_dir / "scenario.yaml");
-  if (fs::exists(run_dir / "metrics.json")) {
-    std::ifstream in(run_dir / "metrics.json");
+  if (present(schema::kFormation.name))
+    run.formation = load_formation(path(schema::kFormation.name));
+  if (present(schema::kNn.name)) run.nn = load_nn(path(schema::kNn.name), n);
+  if (present(schema::kSlam.name)) run.slam = load_slam(path(schema::kSlam.name));
+  if (present(schema::kLandmarks.name))
+    run.landmarks = load_landmarks(path(schema::kLandmarks.name));
+  if (present(schema::kEvents.name)) run.events = load_events(path(schema::kEvents.name), n);
+  if (present(schema::kMessages.name)) run.messages = load_messages(path(schema::kMessages.name));
+  if (present(schema::kScenarioFile)) run.world = load_world(path(schema::kScenarioFile));
+  if (present(schema::kMetricsFile)) {
+    std::ifstream in(path(schema::kMetricsFile));
     try {
       run.metrics = nlohmann::json::parse(in);
     } catch (const nlohmann::json::parse_error& e) {
       // nlohmann reports a byte offset; turn it into a line for the message.
-      std::ifstream again(run_dir / "metrics.json");
+      std::ifstream again(path(schema::kMetricsFile));
       std::string text((std::istreambuf_iterator<char>(again)), std::istreambuf_iterator<char>());
       std::size_t line = 1;
       for (std::size_t i = 0; i < std::min(e.byte, text.size()); ++i) line += text[i] == '\n';
@@ -278,17 +283,8 @@ RunData load_run(const fs::path& run_dir) {
 }
 
 const char* to_string(EventKind kind) {
-  switch (kind) {
-    case EventKind::stop:
-      return "stop";
-    case EventKind::remove:
-      return "remove";
-    case EventKind::join:
-      return "join";
-    case EventKind::sensor_outage:
-      return "sensor_outage";
-  }
-  return "?";
+  const std::string_view name = fleetform::to_string(kind);  // a literal of the schema
+  return name.empty() ? "?" : name.data();
 }
 
 double metric_or_nan(const RunData& run, const std::string& json_pointer) {

@@ -14,6 +14,7 @@
 
 #include "fleetform/io/csv_writer.hpp"
 #include "fleetform/io/files.hpp"
+#include "fleetform/io/run_folder_schema.hpp"
 #include "fleetform/io/staged_folder.hpp"
 #include "fleetform/slam/map_match.hpp"
 
@@ -22,19 +23,28 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-/// The files RunFolderWriter writes (metrics.json, written last, is also committed last).
-constexpr const char* kDataFiles[] = {"scenario.yaml", "robots.csv",  "fleet.csv",     "nn.csv",
-                                      "formation.csv", "slam.csv",    "landmarks.csv", "events.csv",
-                                      "messages.csv",  "metrics.json"};
-/// The figures of fleetform::plot (render_figures), each as .png and .svg.
-constexpr const char* kFigures[] = {"map",        "formation_errors", "tracking_error", "torques",
-                                    "nn_weights", "slam_error",       "slam_nees"};
+namespace schema = io::run_folder;
+
+// The words this writer puts into the files are the schema's (the enums of the simulation and of
+// the scenario are spelled as the schema lists them).
+static_assert(schema::spelled_as<Role>(schema::kRoles));
+static_assert(schema::spelled_as<MessageStatus>(schema::kMessageStatuses));
+static_assert(schema::spelled_as<scenario::FaultKind>(schema::kEventKinds));
+constexpr std::string_view kSensorOutage =
+    to_string(schema::EventKind::sensor_outage);  // the one event kind that is not a fault
+
+/// Opens `file` of the schema in `dir` with its header.
+std::unique_ptr<io::CsvWriter> open_csv(const std::filesystem::path& dir,
+                                        const schema::CsvFile& file) {
+  return std::make_unique<io::CsvWriter>(dir / file.name, file.header());
+}
 
 std::vector<std::filesystem::path> make_figure_files() {
-  std::vector<std::filesystem::path> files = {"replay.html"};
-  for (const char* f : kFigures) {
-    for (const char* ext : {".png", ".svg"}) {
-      files.push_back(std::filesystem::path("plots") / (std::string(f) + ext));
+  std::vector<std::filesystem::path> files = {std::filesystem::path(schema::kReplayFile)};
+  for (std::string_view f : schema::kFigures) {
+    for (std::string_view ext : schema::kFigureExtensions) {
+      files.push_back(std::filesystem::path(schema::kPlotsFolder) /
+                      (std::string(f) + std::string(ext)));
     }
   }
   return files;
@@ -73,7 +83,8 @@ const std::vector<std::filesystem::path>& figure_files() {
 
 const std::vector<std::filesystem::path>& run_folder_files() {
   static const std::vector<std::filesystem::path> files = [] {
-    std::vector<std::filesystem::path> all(std::begin(kDataFiles), std::end(kDataFiles));
+    std::vector<std::filesystem::path> all(std::begin(schema::kDataFiles),
+                                           std::end(schema::kDataFiles));
     for (const auto& f : figure_files()) all.push_back(f);
     return all;
   }();
@@ -112,19 +123,18 @@ bool RunFolderWriter::committed() const {
 
 void RunFolderWriter::commit() {
   if (!files_->finished) throw std::logic_error("RunFolderWriter::commit: the run has not ended");
-  files_->staged->commit(run_folder_files(), "metrics.json");
+  files_->staged->commit(run_folder_files(), schema::kMetricsFile);
 }
 
 void RunFolderWriter::on_start(const Simulation& sim) {
   files_->staged = std::make_unique<io::StagedFolder>(dir_);
   const std::filesystem::path& dir = files_->dir = files_->staged->staging();
   const scenario::Scenario& sc = sim.scenario();
-  io::write_file(dir / "scenario.yaml", scenario::to_yaml(sc));
+  io::write_file(dir / schema::kScenarioFile, scenario::to_yaml(sc));
 
   const std::vector<RobotView>& robots = sim.robots();
   {
-    io::CsvWriter csv(dir / "fleet.csv",
-                      "robot,name,role,group,body_radius_m,lookahead_m,controller");
+    io::CsvWriter csv(dir / schema::kFleet.name, schema::kFleet.header());
     for (std::size_t i = 0; i < robots.size(); ++i) {
       const RobotView& r = robots[i];
       csv.field(static_cast<int>(i)).field(r.name).field(to_string(r.role)).field(r.group);
@@ -134,8 +144,7 @@ void RunFolderWriter::on_start(const Simulation& sim) {
     csv.close();
   }
   if (sc.output.robots_csv) {
-    files_->robots = std::make_unique<io::CsvWriter>(
-        dir / "robots.csv", "t,robot,role,x,y,theta,v,omega,px,py,pdx,pdy,tau_r,tau_l");
+    files_->robots = open_csv(dir, schema::kRobots);
   }
   const std::size_t chunks = (robots.size() + kRowChunk - 1) / kRowChunk;
   files_->robot_rows.resize(chunks);
@@ -146,26 +155,19 @@ void RunFolderWriter::on_start(const Simulation& sim) {
   bool any_network = false;
   for (const RobotView& r : robots) any_network = any_network || r.weight_norms.has_value();
   if (any_network) {
-    files_->nn = std::make_unique<io::CsvWriter>(dir / "nn.csv", "t,robot,w_norm,v_norm");
+    files_->nn = open_csv(dir, schema::kNn);
   }
   bool any_group = false;
   for (const RobotView& r : robots) any_group = any_group || r.group >= 0;
   if (any_group) {
-    files_->formation = std::make_unique<io::CsvWriter>(
-        dir / "formation.csv",
-        "t,radius_error_rms_m,radius_error_max_m,spacing_error_max_m,min_robot_distance_m,"
-        "in_formation");
+    files_->formation = open_csv(dir, schema::kFormation);
   }
   if (sim.slam()) {
-    files_->slam = std::make_unique<io::CsvWriter>(
-        dir / "slam.csv",
-        "t,x,y,theta,x_est,y_est,theta_est,cov_xx,cov_xy,cov_xtheta,cov_yy,cov_ytheta,"
-        "cov_thetatheta,nees,landmarks_mapped");
+    files_->slam = open_csv(dir, schema::kSlam);
   }
   // Only over a non-ideal radio: fault-free runs over an ideal one keep exactly today's files.
   if (any_group && !sc.communication.ideal()) {
-    files_->messages = std::make_unique<io::CsvWriter>(dir / "messages.csv",
-                                                       "t_sent_s,t_arrival_s,group,leader,status");
+    files_->messages = open_csv(dir, schema::kMessages);
   }
   read_events(sim);  // the events of t = 0
 }
@@ -192,11 +194,11 @@ void RunFolderWriter::write_events(const Simulation& sim) {
     rows.push_back({f.t_s, kNaN, to_string(f.kind), f.robot, f.successor});
   }
   const int leader = slam_leader(sim.robots());
-  for (const Vec2& o : outages(sim)) rows.push_back({o.x(), o.y(), "sensor_outage", leader, -1});
+  for (const Vec2& o : outages(sim)) rows.push_back({o.x(), o.y(), kSensorOutage, leader, -1});
   if (rows.empty() && sim.scenario().faults.empty()) return;  // no events.csv without events
   std::stable_sort(rows.begin(), rows.end(),
                    [](const EventRow& a, const EventRow& b) { return a.t_s < b.t_s; });
-  io::CsvWriter csv(files_->dir / "events.csv", "t_s,t_end_s,kind,robot,successor");
+  io::CsvWriter csv(files_->dir / schema::kEvents.name, schema::kEvents.header());
   for (const EventRow& r : rows) {
     csv.field(r.t_s).field(r.t_end_s).field(r.kind).field(r.robot).field(r.successor);
     csv.end_row();
@@ -287,8 +289,7 @@ void RunFolderWriter::on_finish(const Simulation& sim, Status) {
     // One row per true landmark (with its map entry) and one per extra entry.
     const std::span<const Vec2> truth = sim.true_landmarks();
     const slam::MapMatch match = slam::match_map(*filter, truth.size());
-    io::CsvWriter csv(files_->dir / "landmarks.csv",
-                      "id,x_true,y_true,x_est,y_est,cov_xx,cov_xy,cov_yy");
+    io::CsvWriter csv(files_->dir / schema::kLandmarks.name, schema::kLandmarks.header());
     for (std::size_t id = 0; id < truth.size(); ++id) {
       csv.field(static_cast<int>(id)).field(truth[id].x()).field(truth[id].y());
       const int k = match.entry_of_true[id];
@@ -310,7 +311,7 @@ void RunFolderWriter::on_finish(const Simulation& sim, Status) {
     }
     csv.close();
   }
-  io::write_file(files_->dir / "metrics.json", sim.metrics_json());
+  io::write_file(files_->dir / schema::kMetricsFile, sim.metrics_json());
   files_->finished = true;
   if (commit_ == Commit::on_finish) commit();
 }

@@ -322,6 +322,28 @@ TEST(Figures, MissingOptionalFilesSkipTheirFigures) {
   EXPECT_EQ(render_figures(dir).size(), 3u);
 }
 
+TEST(Figures, RefusesAFileWhoseHeaderIsNotTheSchemas) {
+  const fs::path dir = temp_dir("header");
+  // Every column present, two of them swapped: the layout is not the run folder's.
+  test::write_synthetic_run(dir, {});
+  replace_line(dir / "robots.csv", 1, "t,robot,role,y,x,theta,v,omega,px,py,pdx,pdy,tau_r,tau_l");
+  EXPECT_NE(error_of(dir).find("robots.csv:1: header column 4 is 'y' where the run-folder schema "
+                               "has 'x'"),
+            std::string::npos)
+      << error_of(dir);
+  // An extra column at the end.
+  test::write_synthetic_run(dir, {});
+  std::string nn = "t,robot,w_norm,v_norm,extra\n";
+  test::write_file(dir / "nn.csv", nn);
+  EXPECT_NE(error_of(dir).find("nn.csv:1: header has 5 columns where the run-folder schema has 4 "
+                               "(expected header: t,robot,w_norm,v_norm)"),
+            std::string::npos)
+      << error_of(dir);
+  // The schema's header itself is accepted.
+  test::write_synthetic_run(dir, {});
+  EXPECT_EQ(error_of(dir), "");
+}
+
 TEST(Figures, PngOnlyOrSvgOnly) {
   const fs::path dir = temp_dir("devices");
   test::write_synthetic_run(dir, {});

@@ -1,14 +1,21 @@
 // replay.html: self-contained, bounded size, and it plays in headless Chromium without JS errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
+#include <span>
 #include <sstream>
 #include <string>
+#include <vector>
 
+#include "fleetform/io/run_folder_schema.hpp"
 #include "fleetform/plot/plot.hpp"
 #include "plot/png_decode.hpp"
 #include "plot/synthetic_run.hpp"
@@ -126,6 +133,165 @@ TEST(Replay, CarriesFaultsOutagesAndMessagesOnlyWhenTheRunHasThem) {
     EXPECT_EQ(m["group"][k], 0);
   }
   EXPECT_EQ(lost, 33);
+}
+
+/// The "Run metrics" panel of a page: the HTML between its opening and closing tags.
+std::string metrics_panel(const std::string& html) {
+  const std::string open = "<div id=\"metrics\">";
+  const std::size_t b = html.find(open);
+  const std::size_t e = html.find("</div>", b);
+  if (b == std::string::npos || e == std::string::npos) return "";
+  return html.substr(b + open.size(), e - b - open.size());
+}
+
+TEST(Replay, MetricsPanelReadsLikeAReport) {
+  const fs::path dir = temp_dir("panel");
+  test::write_synthetic_run(dir, {});
+  test::write_synthetic_events(dir);
+  // metrics.json as a run with faults writes it, with the float noise of sums of steps.
+  nlohmann::json m = nlohmann::json::parse(slurp(dir / "metrics.json"));
+  m["faults"] = nlohmann::json::parse(
+      R"([{"robot": "f2", "at": 4.0, "kind": "stop", "reformation_time_s": 10.050000000000004},
+          {"robot": "f3", "at": 6.5, "kind": "remove", "reformation_time_s": null},
+          {"robot": "leader0", "at": 7, "kind": "stop", "successor": "f1",
+           "reformation_time_s": 2.5}])");
+  m["formation"]["time_to_formation_s"] = 4.2500000000000009;
+  m["tracking"]["rms_m"] = 0.010000000000000002;
+  m["safety"] = {{"obstacle_collisions", 0}, {"min_obstacle_clearance_m", 0.30000000000000004}};
+  test::write_file(dir / "metrics.json", m.dump());
+  write_replay(dir);
+  const std::string panel = metrics_panel(slurp(dir / "replay.html"));
+  ASSERT_FALSE(panel.empty());
+  // Faults as a table: robot (its name), kind, time, re-formation time.
+  EXPECT_NE(panel.find("<table id=\"ff-faults\">\n<tr><th>robot</th><th>kind</th><th>time</th>"
+                       "<th>re-formation</th></tr>\n"
+                       "<tr><td>f2</td><td>stop</td><td>4.00 s</td><td>10.05 s</td></tr>\n"
+                       "<tr><td>f3</td><td>remove</td><td>6.50 s</td><td>not re-formed</td></tr>\n"
+                       "<tr><td>leader0</td><td>stop → f1</td><td>7.00 s</td><td>2.50 s</td></tr>\n"
+                       "</table>"),
+            std::string::npos)
+      << panel;
+  // Sections in report order, with units and rounding.
+  const std::size_t formation = panel.find("<h2>formation</h2>"),
+                    tracking = panel.find("<h2>tracking</h2>"),
+                    safety = panel.find("<h2>safety</h2>"), slam = panel.find("<h2>slam</h2>"),
+                    control = panel.find("<h2>control</h2>");
+  ASSERT_NE(formation, std::string::npos) << panel;
+  EXPECT_LT(formation, tracking);
+  EXPECT_LT(tracking, safety);
+  EXPECT_LT(safety, slam);
+  EXPECT_LT(slam, control);
+  EXPECT_NE(panel.find("<tr><td>time to formation</td><td>4.25 s</td></tr>"), std::string::npos);
+  EXPECT_NE(panel.find("<tr><td>rms</td><td>0.01 m</td></tr>"), std::string::npos);
+  EXPECT_NE(panel.find("<tr><td>min obstacle clearance</td><td>0.3 m</td></tr>"),
+            std::string::npos);
+  EXPECT_NE(panel.find("<tr><td>collisions</td><td>0</td></tr>"), std::string::npos);
+  EXPECT_NE(panel.find("<tr><td>saturation</td><td>0 %</td></tr>"), std::string::npos);
+  EXPECT_NE(panel.find("<tr><td>torque rms</td><td>3 N m</td></tr>"), std::string::npos);
+  EXPECT_NE(panel.find("<tr><td>enabled</td><td>yes</td></tr>"), std::string::npos);
+  EXPECT_NE(panel.find("<tr><td>scenario</td><td>synthetic</td></tr>"), std::string::npos);
+  // No float noise, no raw JSON, no dotted keys.
+  EXPECT_EQ(panel.find("0000000000"), std::string::npos) << panel;
+  EXPECT_EQ(panel.find("9999999"), std::string::npos) << panel;
+  EXPECT_EQ(panel.find("{\""), std::string::npos) << panel;
+  EXPECT_EQ(panel.find("formation.time"), std::string::npos) << panel;
+}
+
+TEST(Replay, MetricsPanelWithoutFaultsHasNoFaultTable) {
+  const fs::path dir = temp_dir("panel-plain");
+  test::write_synthetic_run(dir, {});
+  write_replay(dir);
+  const std::string panel = metrics_panel(slurp(dir / "replay.html"));
+  EXPECT_EQ(panel.find("ff-faults"), std::string::npos);
+  EXPECT_NE(panel.find("<h2>formation</h2>"), std::string::npos) << panel;
+}
+
+/// Every name `page` uses as `<alias>.<name>` for an alias of `C.<table>` (or as C.<table>.<name>),
+/// by table; and the words it uses as KIND.<word> and ROLE.<word>.
+std::map<std::string, std::set<std::string>> names_used(const std::string& page) {
+  std::map<std::string, std::set<std::string>> used;
+  std::map<std::string, std::string> alias;  // alias -> table
+  const std::regex alias_re(R"(\b([A-Za-z_]\w*) = C\.(\w+)\b(?!\.))");
+  for (auto it = std::sregex_iterator(page.begin(), page.end(), alias_re);
+       it != std::sregex_iterator(); ++it)
+    alias[(*it)[1]] = (*it)[2];
+  const std::regex direct_re(R"(\bC\.(\w+)\.(\w+))");
+  for (auto it = std::sregex_iterator(page.begin(), page.end(), direct_re);
+       it != std::sregex_iterator(); ++it)
+    used[(*it)[1]].insert((*it)[2]);
+  for (const auto& [a, table] : alias) {
+    const std::regex use_re("(^|[^\\w.])" + a + R"(\.(\w+))");
+    for (auto it = std::sregex_iterator(page.begin(), page.end(), use_re);
+         it != std::sregex_iterator(); ++it)
+      used[table].insert((*it)[2]);
+  }
+  for (const char* words : {"KIND", "ROLE"}) {
+    const std::regex word_re(std::string("\\b") + words + R"(\.(\w+))");
+    for (auto it = std::sregex_iterator(page.begin(), page.end(), word_re);
+         it != std::sregex_iterator(); ++it)
+      used[words].insert((*it)[1]);
+  }
+  return used;
+}
+
+std::vector<std::string> schema_names(std::span<const std::string_view> names) {
+  return {names.begin(), names.end()};
+}
+
+TEST(Replay, PageDataAndScriptAgreeWithTheRunFolderSchema) {
+  namespace schema = fleetform::io::run_folder;
+  const fs::path dir = temp_dir("schema");
+  test::write_synthetic_run(dir, {});
+  test::write_synthetic_events(dir);
+  write_replay(dir);
+  const std::string html = slurp(dir / "replay.html");
+  const nlohmann::json d = embedded_data(html);
+  ASSERT_TRUE(d.is_object());
+  const nlohmann::json& columns = d["columns"];
+  // The data's words and rows are the schema's.
+  EXPECT_EQ(d["kinds"].get<std::vector<std::string>>(), schema_names(schema::kEventKinds));
+  EXPECT_EQ(d["roles"].get<std::vector<std::string>>(), schema_names(schema::kRoles));
+  std::vector<std::string> formation;
+  for (std::size_t c = 1; c < schema::kFormation.columns.size(); ++c)
+    formation.emplace_back(schema::kFormation.columns[c].name);
+  EXPECT_EQ(columns["formation"].get<std::vector<std::string>>(), formation);
+  const std::map<std::string, const schema::CsvFile*> source = {
+      {"formation", &schema::kFormation},
+      {"slam", &schema::kSlam},
+      {"landmarks_est", &schema::kLandmarks},
+      {"faults", &schema::kEvents},
+      {"outages", &schema::kEvents}};
+  for (const auto& [table, file] : source) {
+    SCOPED_TRACE(table);
+    ASSERT_TRUE(columns.contains(table));
+    for (const auto& name : columns[table]) {
+      const std::string n = name.get<std::string>();
+      EXPECT_TRUE(file->has(n) || n.rfind("ellipse_", 0) == 0) << n;
+    }
+    ASSERT_TRUE(d.contains(table));
+    for (const auto& row : d[table]) EXPECT_EQ(row.size(), columns[table].size());
+  }
+  // Every name the script looks up is in the data.
+  const auto used = names_used(html);
+  for (const char* table : {"formation", "slam", "landmarks_est", "faults", "outages"}) {
+    ASSERT_TRUE(used.count(table)) << table << " is never read by name";
+    const auto have = columns[table].get<std::vector<std::string>>();
+    for (const std::string& n : used.at(table))
+      EXPECT_NE(std::find(have.begin(), have.end(), n), have.end()) << table << "." << n;
+  }
+  for (const auto& [words, list] : {std::pair{"KIND", d["kinds"]}, std::pair{"ROLE", d["roles"]}}) {
+    ASSERT_TRUE(used.count(words));
+    const auto have = list.get<std::vector<std::string>>();
+    for (const std::string& w : used.at(words))
+      EXPECT_NE(std::find(have.begin(), have.end(), w), have.end()) << words << "." << w;
+  }
+  // The script holds no quoted event kind or role of its own.
+  const std::size_t script = html.find("<script>\n");
+  ASSERT_NE(script, std::string::npos);
+  for (std::string_view w : schema::kEventKinds)
+    EXPECT_EQ(html.find("'" + std::string(w) + "'", script), std::string::npos) << w;
+  for (std::string_view w : schema::kRoles)
+    EXPECT_EQ(html.find("'" + std::string(w) + "'", script), std::string::npos) << w;
 }
 
 TEST(Replay, LongRunsAreDecimatedToAtMost600Frames) {

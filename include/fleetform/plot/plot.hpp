@@ -4,6 +4,7 @@
 // Both read only the run folder (docs/outputs.md + metrics.json, docs/design.md §6) and never
 // the simulator's memory, so `fleetform plot DIR` can redraw any saved run.
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,38 @@ std::vector<std::string> render_figures(const RunData& run, const PlotOptions& o
 void write_replay(const std::filesystem::path& run_dir);
 /// Same, from an already loaded run folder; writes run.dir/replay.html.
 void write_replay(const RunData& run);
+
+/// What draw_run_folder draws.
+struct DrawOptions {
+  bool figures = true;  // plots/<figure>.png and .svg
+  bool replay = true;   // replay.html
+  PlotOptions plot;     // how the figures are drawn
+};
+
+/// A drawn file that is not whole (a PNG without its end chunk, an SVG or HTML page without its
+/// closing tag): the disk was full or a write failed unreported.
+struct IncompleteFile : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Draws the figures and replay.html of the run folder `run` (loaded from wherever it is) into
+/// `out_dir` (plots/ and replay.html there), then checks that each file drawn is whole and flushes
+/// it to the disk (fsync). This is what `fleetform run` and `fleetform plot DIR` do; `out_dir` may
+/// be a staging folder (io::StagedFolder) that is moved into place afterwards.
+/// Returns the files written. @throws std::runtime_error on malformed input, IncompleteFile for a
+/// file that is not whole, io::WriteError when flushing fails, std::filesystem::filesystem_error
+/// when plots/ cannot be created.
+std::vector<std::filesystem::path> draw_run_folder(RunData run,
+                                                   const std::filesystem::path& out_dir,
+                                                   const DrawOptions& options = {});
+/// Same, loading the run folder `run_dir` first (load_run).
+std::vector<std::filesystem::path> draw_run_folder(const std::filesystem::path& run_dir,
+                                                   const std::filesystem::path& out_dir,
+                                                   const DrawOptions& options = {});
+
+/// True when `path` ends as a complete file of its kind does: a PNG with its IEND chunk, an SVG
+/// or HTML page with its closing tag, any other file non-empty.
+bool looks_complete(const std::filesystem::path& path);
 
 /// The world window [x_min, x_max] x [y_min, y_max] (metres) of the map figure: it covers every
 /// robot path with its bodies, obstacles, landmarks (true and estimated, with 95 % ellipses) and

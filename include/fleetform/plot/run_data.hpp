@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "fleetform/common/types.hpp"
+#include "fleetform/io/run_folder_schema.hpp"
 
 namespace fleetform::plot {
 
@@ -71,13 +72,8 @@ struct LandmarkRow {
   double cov_xx = kNaN, cov_xy = kNaN, cov_yy = kNaN;
 };
 
-/// What a row of events.csv records.
-enum class EventKind {
-  stop,           // the robot halted and stays an obstacle
-  remove,         // the robot left the world
-  join,           // the robot entered the world
-  sensor_outage,  // the SLAM leader's landmark sensor saw nothing over [t_s, t_end_s]
-};
+/// What a row of events.csv records (stop, remove, join, sensor_outage): the run-folder schema's.
+using EventKind = io::run_folder::EventKind;
 
 /// One row of events.csv: a fault that took effect, or a sensor outage.
 struct EventRow {
