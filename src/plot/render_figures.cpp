@@ -33,6 +33,7 @@ std::vector<std::string> render_figures(const RunData& run, const PlotOptions& o
   bool has_robots = run.robots.ticks() > 0;
   // The map's page follows the world's shape (plus the legend column or rows).
   const double map_aspect = map_layout(compute_map_window(run)).page_aspect;
+  // The names and order of io::run_folder::kFigures (tests/plot checks that a full run gives them).
   const std::vector<Fig> figs = {
       {"map", map_aspect, true, figure_map},
       {"formation_errors", 0.6, has_formation, figure_formation_errors},

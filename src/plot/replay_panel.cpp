@@ -142,8 +142,14 @@ std::string format_metric(std::string_view key, const json& value) {
   if (value.is_number()) {
     const double v = value.get<double>();
     if (!std::isfinite(v)) return fmt::format("{}", v);
-    if (const Unit* u = unit_of(key))
-      return fmt::format(fmt::runtime(u->format), v * u->scale) + " " + std::string(u->unit);
+    if (const Unit* u = unit_of(key)) {
+      const double shown = v * u->scale;
+      // Three significant digits, but whole numbers rather than an exponent from 1000 on.
+      const std::string number = std::fabs(shown) >= 1000.0
+                                     ? fmt::format("{:.0f}", shown)
+                                     : fmt::format(fmt::runtime(u->format), shown);
+      return number + " " + std::string(u->unit);
+    }
     return plain_number(v);
   }
   if (value.is_array()) {

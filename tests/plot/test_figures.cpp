@@ -10,6 +10,7 @@
 #include <string>
 
 #include "fleetform/common/types.hpp"
+#include "fleetform/io/run_folder_schema.hpp"
 #include "fleetform/plot/plot.hpp"
 #include "plot/png_decode.hpp"
 #include "plot/synthetic_run.hpp"
@@ -36,9 +37,9 @@ std::uint32_t be32(const std::string& s, std::size_t at) {
          (std::uint32_t(std::uint8_t(s[at + 2])) << 8) | std::uint32_t(std::uint8_t(s[at + 3]));
 }
 
-const std::vector<std::string> kAll = {"map",      "formation_errors", "tracking_error",
-                                       "torques",  "nn_weights",       "slam_error",
-                                       "slam_nees"};
+// Every figure of the run-folder schema, in its order: what render_figures draws for a full run.
+const std::vector<std::string> kAll(std::begin(fleetform::io::run_folder::kFigures),
+                                    std::end(fleetform::io::run_folder::kFigures));
 
 // Replaces 1-based line `line` of a file.
 void replace_line(const fs::path& p, int line, const std::string& text) {

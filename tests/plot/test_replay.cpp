@@ -157,6 +157,7 @@ TEST(Replay, MetricsPanelReadsLikeAReport) {
            "reformation_time_s": 2.5}])");
   m["formation"]["time_to_formation_s"] = 4.2500000000000009;
   m["tracking"]["rms_m"] = 0.010000000000000002;
+  m["formation"]["spacing_m"] = 1234.56;  // whole metres, not 1.23e+03
   m["safety"] = {{"obstacle_collisions", 0}, {"min_obstacle_clearance_m", 0.30000000000000004}};
   test::write_file(dir / "metrics.json", m.dump());
   write_replay(dir);
@@ -183,6 +184,7 @@ TEST(Replay, MetricsPanelReadsLikeAReport) {
   EXPECT_LT(slam, control);
   EXPECT_NE(panel.find("<tr><td>time to formation</td><td>4.25 s</td></tr>"), std::string::npos);
   EXPECT_NE(panel.find("<tr><td>rms</td><td>0.01 m</td></tr>"), std::string::npos);
+  EXPECT_NE(panel.find("<tr><td>spacing</td><td>1235 m</td></tr>"), std::string::npos);
   EXPECT_NE(panel.find("<tr><td>min obstacle clearance</td><td>0.3 m</td></tr>"),
             std::string::npos);
   EXPECT_NE(panel.find("<tr><td>collisions</td><td>0</td></tr>"), std::string::npos);

@@ -78,7 +78,9 @@ TEST(RunFolderSchema, EveryWrittenFileHasTheSchemasHeaderAndRowWidth) {
         const schema::Column& col = file.columns[c];
         if (col.type == schema::ColumnType::text) {
           const std::set<std::string> words = words_of(col);
-          if (!words.empty()) EXPECT_TRUE(words.count(fields[c])) << col.name << " " << fields[c];
+          if (!words.empty()) {
+            EXPECT_TRUE(words.count(fields[c])) << col.name << " " << fields[c];
+          }
         } else if (col.type == schema::ColumnType::flag) {
           EXPECT_TRUE(fields[c] == "0" || fields[c] == "1") << col.name << " " << fields[c];
         } else if (col.type == schema::ColumnType::integer) {
