@@ -254,7 +254,7 @@ int command_run(const RunArgs& args) {
   if (figures) {
     options.before_commit = [&](const std::filesystem::path& staging) {
       try {
-        fleetform::plot::draw_run_folder(staging, staging, {sc.output.plots, sc.output.replay});
+        fleetform::plot::draw_run_folder(staging, staging, {sc.output.plots, sc.output.replay, {}});
       } catch (const std::exception& e) {
         figure_error = e.what();
         figure_write_failure = is_write_failure(e);

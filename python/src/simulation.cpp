@@ -19,6 +19,16 @@ namespace fs = fleetform::scenario;
 namespace schema = fleetform::io::run_folder;
 using sim::Status;
 
+/// The columns of Simulation.states(): robots.csv's state columns, x to tau_l.
+constexpr std::size_t kFirstState = schema::kRobots.index("x");
+constexpr auto kStateFields = [] {
+  std::array<std::string_view, std::size(schema::kRobotsColumns) - kFirstState> names{};
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    names[c] = schema::kRobotsColumns[kFirstState + c].name;
+  }
+  return names;
+}();
+
 /// Columns of numbers collected row by row, handed to Python as a dict of NumPy arrays.
 struct Table {
   std::vector<std::string> columns;
@@ -346,6 +356,7 @@ class PySimulation {
                             r.state.v,           r.state.omega,       r.control_point.x(),
                             r.control_point.y(), r.desired_point.x(), r.desired_point.y(),
                             r.torques.x(),       r.torques.y()};
+      static_assert(std::size(row) == kStateFields.size());
       for (std::size_t c = 0; c < kStateFields.size(); ++c) {
         w(static_cast<py::ssize_t>(i), static_cast<py::ssize_t>(c)) = row[c];
       }
@@ -538,7 +549,7 @@ RunResult run(py::handle scenario, py::object output_dir, py::object duration, p
 
 void bind_simulation(py::module_& m) {
   py::tuple fields(kStateFields.size());
-  for (std::size_t i = 0; i < kStateFields.size(); ++i) fields[i] = py::str(kStateFields[i]);
+  for (std::size_t i = 0; i < kStateFields.size(); ++i) fields[i] = py::str(std::string(kStateFields[i]));
 
   py::class_<PySimulation> cls(m, "Simulation", R"doc(
 A fleet simulation stepped from Python, one control tick (dt.control) at a time.
