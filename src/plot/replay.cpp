@@ -11,75 +11,18 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "fleetform/io/run_folder_schema.hpp"
 #include "fleetform/plot/plot.hpp"
 #include "plot/figure_kit.hpp"
+#include "plot/replay_columns.hpp"
 #include "plot/replay_panel.hpp"
 #include "plot/replay_template.hpp"
 
 namespace fleetform::plot {
 
 namespace fs = std::filesystem;
-namespace schema = io::run_folder;
 using nlohmann::json;
 
 namespace {
-
-// The rows the page gets, by column name: the page finds each value by its name in the data's
-// "columns" (never by a position of its own), and the names are the run-folder schema's. A row
-// built from a CSV file lists that file's columns (checked below at compile time), plus values
-// the page derives from them (the 95 % ellipse of a covariance: ellipse_*).
-/// Per frame, formation.csv's columns after t.
-constexpr std::string_view kFormationRow[] = {"radius_error_rms_m", "radius_error_max_m",
-                                              "spacing_error_max_m", "min_robot_distance_m",
-                                              "in_formation"};
-/// Per frame, the SLAM estimate of slam.csv with the 95 % ellipse of its position covariance.
-constexpr std::string_view kSlamRow[] = {"x_est",       "y_est",           "theta_est",
-                                         "ellipse_a_m", "ellipse_b_m",     "ellipse_angle_rad",
-                                         "nees",        "landmarks_mapped"};
-/// Per mapped landmark of landmarks.csv: the estimate, its 95 % ellipse and its id.
-constexpr std::string_view kLandmarkRow[] = {
-    "x_est", "y_est", "ellipse_a_m", "ellipse_b_m", "ellipse_angle_rad", "id"};
-/// Per fault and per outage of events.csv.
-constexpr std::string_view kFaultRow[] = {"t_s", "kind", "robot", "successor"};
-constexpr std::string_view kOutageRow[] = {"t_s", "t_end_s"};
-
-/// True when every name of `row` is a column of `file` or a derived ellipse value.
-constexpr bool columns_of(std::span<const std::string_view> row, const schema::CsvFile& file) {
-  for (std::string_view name : row)
-    if (!file.has(name) && !name.starts_with("ellipse_")) return false;
-  return true;
-}
-/// True when `row` is exactly `file`'s columns after the time.
-constexpr bool columns_after_time(std::span<const std::string_view> row,
-                                  const schema::CsvFile& file) {
-  if (row.size() + 1 != file.columns.size()) return false;
-  for (std::size_t c = 0; c < row.size(); ++c)
-    if (row[c] != file.columns[c + 1].name) return false;
-  return true;
-}
-static_assert(columns_after_time(kFormationRow, schema::kFormation));
-static_assert(columns_of(kSlamRow, schema::kSlam));
-static_assert(columns_of(kLandmarkRow, schema::kLandmarks));
-static_assert(columns_of(kFaultRow, schema::kEvents) && columns_of(kOutageRow, schema::kEvents));
-
-json names_json(std::span<const std::string_view> names) {
-  json out = json::array();
-  for (std::string_view n : names) out.push_back(std::string(n));
-  return out;
-}
-
-/// "columns" (the names of the rows' entries, by table), "kinds" (events.csv's kinds) and
-/// "roles" (fleet.csv's roles): the page's only source for the positions and words it uses.
-void add_schema(json& d) {
-  d["columns"] = {{"formation", names_json(kFormationRow)},
-                  {"slam", names_json(kSlamRow)},
-                  {"landmarks_est", names_json(kLandmarkRow)},
-                  {"faults", names_json(kFaultRow)},
-                  {"outages", names_json(kOutageRow)}};
-  d["kinds"] = names_json(schema::kEventKinds);
-  d["roles"] = names_json(schema::kRoles);
-}
 
 constexpr std::size_t kMaxFrames = 600;
 constexpr std::size_t kRobotFrameBudget = 300000;  // robots x frames kept in the file
@@ -204,7 +147,8 @@ std::vector<std::size_t> rows_for_frames(const RobotSeries& rs,
   return out;
 }
 
-/// Per frame: radius error rms and max, spacing error max, minimum robot distance, in formation.
+/// Per frame: radius error rms and max, spacing error max, minimum robot distance, in formation
+/// (the entries of replay_columns::kFormationRow, in its order).
 json formation_json(const FormationSeries& f, const std::vector<std::size_t>& rows) {
   json out = json::array();
   for (std::size_t r : rows)
@@ -216,7 +160,8 @@ json formation_json(const FormationSeries& f, const std::vector<std::size_t>& ro
   return out;
 }
 
-/// Per frame: the leader's estimated pose, its 95 % position ellipse, NEES and landmarks mapped.
+/// Per frame: the leader's estimated pose, its 95 % position ellipse, NEES and landmarks mapped
+/// (replay_columns::kSlamRow).
 json slam_json(const SlamSeries& s, const std::vector<std::size_t>& rows) {
   json out = json::array();
   for (std::size_t r : rows) {
@@ -230,7 +175,7 @@ json slam_json(const SlamSeries& s, const std::vector<std::size_t>& rows) {
 }
 
 /// "landmarks_true" (the world's list, else the true positions in landmarks.csv) and
-/// "landmarks_est" (estimates with their 95 % ellipses and ids).
+/// "landmarks_est" (estimates with their 95 % ellipses and ids: replay_columns::kLandmarkRow).
 void add_landmarks(json& d, const RunData& run) {
   json lm_true = json::array(), lm_est = json::array();
   for (const auto& [x, y] : run.world.landmarks)
@@ -256,7 +201,7 @@ json obstacles_json(const RunData& run) {
   return out;
 }
 
-/// "faults" ([t, kind, robot, successor]) and "outages" ([t0, t1]) from events.csv.
+/// "faults" (replay_columns::kFaultRow) and "outages" (kOutageRow) from events.csv.
 void add_events(json& d, const RunData& run) {
   json faults = json::array(), outages = json::array();
   for (const EventRow& e : run.events) {
@@ -309,7 +254,7 @@ json replay_data(const RunData& run) {
   const MapWindow w = compute_map_window(run);
   d["window"] = {w.x_min, w.x_max, w.y_min, w.y_max};
   d["metrics"] = run.metrics;
-  add_schema(d);
+  detail::replay_columns::add_schema(d);
   add_events(d, run);
   if (run.messages && run.messages->size() > 0) add_messages(d, *run.messages);
   return d;
