@@ -178,33 +178,11 @@ int command_validate(const std::string& file) {
   }
 }
 
-/// Draws plots/ and replay.html of the run folder `run` (read from wherever it is) into `out_dir`,
-/// then checks and flushes (fsync) each file drawn. @throws std::runtime_error naming a file that
-/// is incomplete (IncompleteFile), io::WriteError.
-void draw_figures(fleetform::plot::RunData run, const std::filesystem::path& out_dir, bool plots,
-                  bool replay) {
-  run.dir = out_dir;
-  std::vector<std::filesystem::path> files;
-  if (plots) {
-    for (const std::string& name : fleetform::plot::render_figures(run)) {
-      for (const char* ext : {".png", ".svg"}) {
-        const std::filesystem::path file = out_dir / "plots" / (name + ext);
-        if (std::filesystem::exists(file)) files.push_back(file);
-      }
-    }
-  }
-  if (replay) {
-    fleetform::plot::write_replay(run);
-    files.push_back(out_dir / "replay.html");
-  }
-  fleetform::cli::check_figures(files);
-}
-
 int command_plot(const std::string& dir) {
   const fleetform::plot::RunData run = fleetform::plot::load_run(dir);
   // The figures are drawn next to the folder and moved in, each file complete, when all are done.
   fleetform::io::StagedFolder staged(dir);
-  draw_figures(run, staged.staging(), true, true);
+  fleetform::plot::draw_run_folder(run, staged.staging());
   staged.commit(fleetform::sim::figure_files());
   std::cout << "wrote " << (std::filesystem::path(dir) / "plots").string() << " and replay.html\n";
   return 0;
@@ -270,8 +248,7 @@ int command_run(const RunArgs& args) {
   if (figures) {
     options.before_commit = [&](const std::filesystem::path& staging) {
       try {
-        draw_figures(fleetform::plot::load_run(staging), staging, sc.output.plots,
-                     sc.output.replay);
+        fleetform::plot::draw_run_folder(staging, staging, {sc.output.plots, sc.output.replay, {}});
       } catch (const std::exception& e) {
         figure_error = e.what();
         figure_write_failure = is_write_failure(e);

@@ -12,6 +12,7 @@
 
 #include "figure_files.hpp"
 #include "fleetform/io/files.hpp"
+#include "fleetform/plot/plot.hpp"
 #include "fleetform/plot/study_plots.hpp"
 #include "fleetform/study/study.hpp"
 #ifdef FLEETFORM_WITH_MPI
@@ -78,14 +79,14 @@ int interrupt_status() {
 }
 
 /// Draws plots/ and checks every figure; an incomplete one is removed (none is left empty).
-/// @throws like cli::check_figures, or what the plotting library throws.
+/// @throws like plot::check_figures, or what the plotting library throws.
 void draw_study_figures(const std::filesystem::path& dir) {
   try {
-    check_figures(plot::render_study_plots(dir));
+    plot::check_figures(plot::render_study_plots(dir));
   } catch (const std::exception&) {
     std::error_code ec;
     for (const auto& entry : std::filesystem::directory_iterator(dir / "plots", ec)) {
-      if (entry.is_regular_file(ec) && !looks_complete(entry.path())) {
+      if (entry.is_regular_file(ec) && !plot::looks_complete(entry.path())) {
         std::filesystem::remove(entry.path(), ec);
       }
     }

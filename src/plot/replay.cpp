@@ -13,6 +13,8 @@
 
 #include "fleetform/plot/plot.hpp"
 #include "plot/figure_kit.hpp"
+#include "plot/replay_columns.hpp"
+#include "plot/replay_panel.hpp"
 #include "plot/replay_template.hpp"
 
 namespace fleetform::plot {
@@ -145,7 +147,8 @@ std::vector<std::size_t> rows_for_frames(const RobotSeries& rs,
   return out;
 }
 
-/// Per frame: radius error rms and max, spacing error max, minimum robot distance, in formation.
+/// Per frame: radius error rms and max, spacing error max, minimum robot distance, in formation
+/// (the entries of replay_columns::kFormationRow, in its order).
 json formation_json(const FormationSeries& f, const std::vector<std::size_t>& rows) {
   json out = json::array();
   for (std::size_t r : rows)
@@ -157,7 +160,8 @@ json formation_json(const FormationSeries& f, const std::vector<std::size_t>& ro
   return out;
 }
 
-/// Per frame: the leader's estimated pose, its 95 % position ellipse, NEES and landmarks mapped.
+/// Per frame: the leader's estimated pose, its 95 % position ellipse, NEES and landmarks mapped
+/// (replay_columns::kSlamRow).
 json slam_json(const SlamSeries& s, const std::vector<std::size_t>& rows) {
   json out = json::array();
   for (std::size_t r : rows) {
@@ -171,7 +175,7 @@ json slam_json(const SlamSeries& s, const std::vector<std::size_t>& rows) {
 }
 
 /// "landmarks_true" (the world's list, else the true positions in landmarks.csv) and
-/// "landmarks_est" (estimates with their 95 % ellipses and ids).
+/// "landmarks_est" (estimates with their 95 % ellipses and ids: replay_columns::kLandmarkRow).
 void add_landmarks(json& d, const RunData& run) {
   json lm_true = json::array(), lm_est = json::array();
   for (const auto& [x, y] : run.world.landmarks)
@@ -197,7 +201,7 @@ json obstacles_json(const RunData& run) {
   return out;
 }
 
-/// "faults" ([t, kind, robot, successor]) and "outages" ([t0, t1]) from events.csv.
+/// "faults" (replay_columns::kFaultRow) and "outages" (kOutageRow) from events.csv.
 void add_events(json& d, const RunData& run) {
   json faults = json::array(), outages = json::array();
   for (const EventRow& e : run.events) {
@@ -250,6 +254,7 @@ json replay_data(const RunData& run) {
   const MapWindow w = compute_map_window(run);
   d["window"] = {w.x_min, w.x_max, w.y_min, w.y_max};
   d["metrics"] = run.metrics;
+  detail::replay_columns::add_schema(d);
   add_events(d, run);
   if (run.messages && run.messages->size() > 0) add_messages(d, *run.messages);
   return d;
@@ -280,14 +285,19 @@ void fill_event_hooks(std::string& html, bool events) {
   }
 }
 
-/// The page: the template with the data and the (HTML-safe) run name filled in.
-std::string replay_html(const std::string& data, const std::string& run_name, bool events) {
+/// The page: the template with the data, the metrics panel and the (HTML-safe) run name filled in.
+std::string replay_html(const std::string& data, const std::string& run_name, bool events,
+                        const std::string& metrics_panel) {
   std::string html(detail::kReplayTemplate);
   fill_event_hooks(html, events);
   const std::string marker = "@@FLEETFORM_DATA@@";
   const std::size_t at = html.find(marker);
   if (at == std::string::npos) throw std::logic_error("replay template has no data marker");
   html.replace(at, marker.size(), script_safe(data));
+  const std::string metrics_marker = "@@FLEETFORM_METRICS@@";
+  const std::size_t mt = html.find(metrics_marker);
+  if (mt == std::string::npos) throw std::logic_error("replay template has no metrics marker");
+  html.replace(mt, metrics_marker.size(), metrics_panel);
   const std::string title_marker = "@@FLEETFORM_TITLE@@";
   if (const std::size_t tt = html.find(title_marker); tt != std::string::npos) {
     std::string name;
@@ -304,7 +314,8 @@ void write_replay(const fs::path& run_dir) {
 }
 
 void write_replay(const RunData& run) {
-  const std::string html = replay_html(replay_data(run).dump(), run.name, has_events(run));
+  const std::string html = replay_html(replay_data(run).dump(), run.name, has_events(run),
+                                       detail::metrics_panel_html(run));
   const fs::path out = run.dir / "replay.html";
   std::ofstream f(out, std::ios::binary);
   if (!f) throw std::runtime_error(fmt::format("{}: cannot write", out.string()));

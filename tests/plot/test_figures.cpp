@@ -10,6 +10,7 @@
 #include <string>
 
 #include "fleetform/common/types.hpp"
+#include "fleetform/io/run_folder_schema.hpp"
 #include "fleetform/plot/plot.hpp"
 #include "plot/png_decode.hpp"
 #include "plot/synthetic_run.hpp"
@@ -36,9 +37,9 @@ std::uint32_t be32(const std::string& s, std::size_t at) {
          (std::uint32_t(std::uint8_t(s[at + 2])) << 8) | std::uint32_t(std::uint8_t(s[at + 3]));
 }
 
-const std::vector<std::string> kAll = {"map",      "formation_errors", "tracking_error",
-                                       "torques",  "nn_weights",       "slam_error",
-                                       "slam_nees"};
+// Every figure of the run-folder schema, in its order: what render_figures draws for a full run.
+const std::vector<std::string> kAll(std::begin(fleetform::io::run_folder::kFigures),
+                                    std::end(fleetform::io::run_folder::kFigures));
 
 // Replaces 1-based line `line` of a file.
 void replace_line(const fs::path& p, int line, const std::string& text) {
@@ -320,6 +321,28 @@ TEST(Figures, MissingOptionalFilesSkipTheirFigures) {
   fs::remove(dir / "metrics.json");
   fs::remove(dir / "scenario.yaml");
   EXPECT_EQ(render_figures(dir).size(), 3u);
+}
+
+TEST(Figures, RefusesAFileWhoseHeaderIsNotTheSchemas) {
+  const fs::path dir = temp_dir("header");
+  // Every column present, two of them swapped: the layout is not the run folder's.
+  test::write_synthetic_run(dir, {});
+  replace_line(dir / "robots.csv", 1, "t,robot,role,y,x,theta,v,omega,px,py,pdx,pdy,tau_r,tau_l");
+  EXPECT_NE(error_of(dir).find("robots.csv:1: header column 4 is 'y' where the run-folder schema "
+                               "has 'x'"),
+            std::string::npos)
+      << error_of(dir);
+  // An extra column at the end.
+  test::write_synthetic_run(dir, {});
+  std::string nn = "t,robot,w_norm,v_norm,extra\n";
+  test::write_file(dir / "nn.csv", nn);
+  EXPECT_NE(error_of(dir).find("nn.csv:1: header has 5 columns where the run-folder schema has 4 "
+                               "(expected header: t,robot,w_norm,v_norm)"),
+            std::string::npos)
+      << error_of(dir);
+  // The schema's header itself is accepted.
+  test::write_synthetic_run(dir, {});
+  EXPECT_EQ(error_of(dir), "");
 }
 
 TEST(Figures, PngOnlyOrSvgOnly) {
