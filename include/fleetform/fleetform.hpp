@@ -19,6 +19,7 @@
 #include "fleetform/scenario/document.hpp"
 #include "fleetform/scenario/scenario.hpp"
 #include "fleetform/sim/metrics.hpp"
+#include "fleetform/sim/model.hpp"
 #include "fleetform/sim/run.hpp"
 #include "fleetform/sim/run_folder_writer.hpp"
 #include "fleetform/sim/simulation.hpp"

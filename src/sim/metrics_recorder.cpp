@@ -1,4 +1,4 @@
-#include "metrics_recorder.hpp"
+#include "sim/metrics_recorder.hpp"
 
 #include <cmath>
 #include <limits>
@@ -20,10 +20,12 @@ std::optional<double> finite_or_empty(double value) {
 
 /// Tracking counts only robots whose p_d is not their own P by construction (direct-mode
 /// followers have p_d = P, so their "error" is zero by definition and would dilute the metric).
-bool has_tracking_reference(const RobotRuntime& r, const scenario::Scenario& sc) {
+bool has_tracking_reference(const Model& m, const Data& d, std::size_t i) {
+  const RobotData& r = d.robots[i];
+  const scenario::Scenario& sc = m.scenario;
   // A robot stopped by a fault tracks nothing any more: its path going on without it is not a
   // tracking error (the fault's own metrics say how the fleet coped).
-  if (!r.has_body() || r.halted) return false;
+  if (!m.robots[i].has_body() || r.halted) return false;
   if (r.role == Role::follower) {
     return sc.formation.reference_mode == formation::ReferenceMode::virtual_point;
   }
@@ -32,34 +34,37 @@ bool has_tracking_reference(const RobotRuntime& r, const scenario::Scenario& sc)
 
 }  // namespace
 
-MetricsRecorder::MetricsRecorder(const scenario::Scenario& sc, const Fleet& fleet)
-    : scenario_(&sc),
+MetricsRecorder::MetricsRecorder(const Model& model, const Data& data)
+    : scenario_(&model.scenario),
       min_obstacle_clearance_(std::numeric_limits<double>::infinity()),
       last_nees_(kNaN) {
+  const std::size_t n = data.robots.size();
   double max_body = 0.0;
-  for (const RobotRuntime& r : fleet.robots) max_body = std::max(max_body, r.body_radius_m());
-  axles_.resize(fleet.robots.size());
-  body_radii_.resize(fleet.robots.size());
-  for (const Group& g : fleet.groups) {
-    trackers_.emplace_back(g.target_radius_m, sc.formation.spacing);
+  for (std::size_t i = 0; i < n; ++i) {
+    max_body = std::max(max_body, world_body_radius_m(model, data, i));
   }
-  group_in_formation_.assign(fleet.groups.size(), 0);
-  contacts_ =
-      std::make_unique<formation::ContactMonitor>(fleet.robots.size(), std::max(max_body, 1e-3));
+  axles_.resize(n);
+  body_radii_.resize(n);
+  for (const GroupData& g : data.groups) {
+    trackers_.emplace_back(g.target_radius_m, model.scenario.formation.spacing);
+  }
+  group_in_formation_.assign(data.groups.size(), 0);
+  contacts_ = std::make_unique<formation::ContactMonitor>(n, std::max(max_body, 1e-3));
 }
 
-void MetricsRecorder::check_obstacles(const Fleet& fleet) {
+void MetricsRecorder::check_obstacles(const Model& model, const Data& data) {
   const std::vector<scenario::Obstacle>& obstacles = scenario_->world.obstacles;
   if (obstacles.empty()) return;
   std::swap(prev_obstacle_contacts_, obstacle_contacts_);
   obstacle_contacts_.clear();
-  for (std::size_t i = 0; i < fleet.robots.size(); ++i) {
-    const RobotRuntime& r = fleet.robots[i];
-    if (!r.has_body()) continue;
-    const Vec2 axle(r.state.x, r.state.y);
+  for (std::size_t i = 0; i < data.robots.size(); ++i) {
+    if (!model.robots[i].has_body()) continue;
+    const model::RobotState& s = data.robots[i].state;
+    const Vec2 axle(s.x, s.y);
+    const double body_radius_m = world_body_radius_m(model, data, i);
     for (std::size_t k = 0; k < obstacles.size(); ++k) {
       const double gap =
-          (axle - obstacles[k].center).norm() - obstacles[k].radius_m - r.body_radius_m();
+          (axle - obstacles[k].center).norm() - obstacles[k].radius_m - body_radius_m;
       min_obstacle_clearance_ = std::min(min_obstacle_clearance_, gap);
       if (gap < 0.0) obstacle_contacts_.emplace_back(static_cast<int>(i), static_cast<int>(k));
     }
@@ -87,24 +92,25 @@ void MetricsRecorder::add_fault(double t_s, const scenario::Fault& fault, int gr
   faults_.push_back({fault, t_s, kNaN, true, group});
 }
 
-void MetricsRecorder::control_tick(const Fleet& fleet) {
-  check_obstacles(fleet);
-  for (const RobotRuntime& r : fleet.robots) {
-    if (!r.has_body() || r.ideal_kinematic) continue;
+void MetricsRecorder::control_tick(const Model& model, const Data& data) {
+  check_obstacles(model, data);
+  for (std::size_t i = 0; i < data.robots.size(); ++i) {
+    const RobotData& r = data.robots[i];
+    if (!model.robots[i].has_body() || r.ideal_kinematic) continue;
     torque_sum_sq_ += r.torques.squaredNorm();
     torque_count_ += 2;
-    const double limit = r.params.max_wheel_torque * (1.0 - 1e-12);
+    const double limit = model.robots[i].params.max_wheel_torque * (1.0 - 1e-12);
     saturated_count_ += (std::abs(r.torques.x()) >= limit) + (std::abs(r.torques.y()) >= limit);
   }
 }
 
-void MetricsRecorder::log(double t, const Fleet& fleet, const std::optional<SlamView>& slam) {
+void MetricsRecorder::log(double t, const Model& model, const Data& data) {
   const bool late = t >= 0.5 * scenario_->duration;
   double tick_max = 0.0;
-  for (std::size_t i = 0; i < fleet.robots.size(); ++i) {
-    const RobotRuntime& r = fleet.robots[i];
-    if (has_tracking_reference(r, *scenario_)) {
-      const double e2 = (r.control_point() - r.reference.point).squaredNorm();
+  for (std::size_t i = 0; i < data.robots.size(); ++i) {
+    const RobotData& r = data.robots[i];
+    if (has_tracking_reference(model, data, i)) {
+      const double e2 = (control_point(model, data, i) - r.reference.point).squaredNorm();
       track_sum_sq_ += e2;
       ++track_count_;
       if (late) {
@@ -114,23 +120,25 @@ void MetricsRecorder::log(double t, const Fleet& fleet, const std::optional<Slam
       tick_max = std::max(tick_max, std::sqrt(e2));
     }
     axles_[i] = Vec2(r.state.x, r.state.y);
-    body_radii_[i] = r.body_radius_m();
+    body_radii_[i] = world_body_radius_m(model, data, i);
   }
   track_final_max_ = tick_max;
   const formation::ContactMonitor::Tick contact = contacts_->add(axles_, body_radii_);
-  check_obstacles(fleet);  // also here: no control tick sees the final state
+  check_obstacles(model, data);  // also here: no control tick sees the final state
 
-  if (!fleet.groups.empty()) {
+  if (!data.groups.empty()) {
     double sum_sq = 0.0;
     std::size_t n = 0;
     FormationTick tick;
     tick.in_formation = true;
-    for (std::size_t g = 0; g < fleet.groups.size(); ++g) {
-      const Group& group = fleet.groups[g];
+    for (std::size_t g = 0; g < data.groups.size(); ++g) {
+      const GroupData& group = data.groups[g];
       scratch_points_.clear();
-      for (int f : group.followers) scratch_points_.push_back(fleet.robots[f].control_point());
-      const formation::FormationSample s =
-          trackers_[g].add(t, scratch_points_, fleet.robots[group.leader].control_point());
+      for (int f : group.followers) {
+        scratch_points_.push_back(control_point(model, data, static_cast<std::size_t>(f)));
+      }
+      const formation::FormationSample s = trackers_[g].add(
+          t, scratch_points_, control_point(model, data, static_cast<std::size_t>(group.leader)));
       sum_sq += s.radius_error_rms_m * s.radius_error_rms_m * group.followers.size();
       n += group.followers.size();
       tick.radius_error_max_m = std::max(tick.radius_error_max_m, s.radius_error_max_m);
@@ -153,13 +161,14 @@ void MetricsRecorder::log(double t, const Fleet& fleet, const std::optional<Slam
     last_formation_ = tick;
   }
 
-  if (slam) {
-    const RobotRuntime& leader = *slam->leader;
-    const Vec3 truth(leader.state.x, leader.state.y, leader.state.theta);
-    const Vec3 est = slam->filter->pose();
+  if (data.slam.filter) {
+    const slam::EkfSlam& filter = *data.slam.filter;
+    const model::RobotState& leader = data.robots[model.slam_leader.index()].state;
+    const Vec3 truth(leader.x, leader.y, leader.theta);
+    const Vec3 est = filter.pose();
     const Vec3 err(truth.x() - est.x(), truth.y() - est.y(), wrap_angle(truth.z() - est.z()));
     // Infinite while P is singular (the start pose is known exactly): such ticks are skipped.
-    last_nees_ = slam::pose_nees(truth, est, slam->filter->pose_covariance());
+    last_nees_ = slam::pose_nees(truth, est, filter.pose_covariance());
     pose_sum_sq_ += err.head<2>().squaredNorm();
     heading_sum_sq_ += err.z() * err.z();
     if (std::isfinite(last_nees_)) {
@@ -169,19 +178,19 @@ void MetricsRecorder::log(double t, const Fleet& fleet, const std::optional<Slam
   }
 }
 
-Metrics MetricsRecorder::metrics(double t_end, const Fleet& fleet,
-                                 const std::optional<SlamView>& slam) const {
+Metrics MetricsRecorder::metrics(double t_end, const Model& model, const Data& data) const {
   Metrics m;
   m.scenario = scenario_->name;
   m.seed = scenario_->seed;
   m.sim_time_s = t_end;
 
-  if (!fleet.groups.empty()) {
+  const std::vector<GroupData>& groups = data.groups;
+  if (!groups.empty()) {
     FormationMetrics f;
     double ttf = 0.0, sum_sq = 0.0;
     std::size_t weight = 0;
-    for (std::size_t g = 0; g < fleet.groups.size(); ++g) {
-      const std::size_t n = fleet.groups[g].followers.size();
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      const std::size_t n = groups[g].followers.size();
       f.followers += static_cast<int>(n);
       const double group_ttf = trackers_[g].time_to_formation_s();
       ttf = std::isnan(ttf) || std::isnan(group_ttf) ? kNaN : std::max(ttf, group_ttf);
@@ -193,8 +202,8 @@ Metrics MetricsRecorder::metrics(double t_end, const Fleet& fleet,
       f.spacing_error_final_max_m =
           std::max(f.spacing_error_final_max_m, trackers_[g].last().spacing_error_max_m);
     }
-    f.groups = static_cast<int>(fleet.groups.size());
-    f.target_radius_m = fleet.groups.front().target_radius_m;
+    f.groups = static_cast<int>(groups.size());
+    f.target_radius_m = groups.front().target_radius_m;
     f.spacing_m = scenario_->formation.spacing;
     f.radius_error_rms_m = weight ? std::sqrt(sum_sq / weight) : 0.0;
     f.time_to_formation_s = finite_or_empty(ttf);
@@ -209,7 +218,7 @@ Metrics MetricsRecorder::metrics(double t_end, const Fleet& fleet,
     fm.at_s = f.at_s;
     fm.kind = std::string(to_string(f.fault.kind));
     fm.successor = f.fault.successor;
-    if (!fleet.groups.empty() && std::isfinite(f.recovered_s)) {
+    if (!groups.empty() && std::isfinite(f.recovered_s)) {
       fm.reformation_time_s = f.recovered_s - f.at_s;
     }
     m.faults.push_back(fm);
@@ -221,21 +230,22 @@ Metrics MetricsRecorder::metrics(double t_end, const Fleet& fleet,
   m.tracking.rms_second_half_m =
       track_count_late_ ? std::sqrt(track_sum_sq_late_ / track_count_late_) : 0.0;
 
-  if (slam) {
-    const slam::EkfSlam& filter = *slam->filter;
+  if (data.slam.filter) {
+    const slam::EkfSlam& filter = *data.slam.filter;
+    const std::vector<Vec2>& landmarks = model.landmarks;
     SlamMetrics s;
     s.association = filter.config().association;
     s.pose_rmse_m = slam_count_ ? std::sqrt(pose_sum_sq_ / slam_count_) : 0.0;
     s.heading_rmse_rad = slam_count_ ? std::sqrt(heading_sum_sq_ / slam_count_) : 0.0;
     s.nees_mean = slam_count_ ? nees_sum_ / slam_count_ : 0.0;
     s.nees_samples = slam_count_;
-    s.landmarks_true = static_cast<int>(slam->landmarks.size());
-    s.landmarks_observed = slam->observed_landmarks;
-    const slam::MapMatch match = slam::match_map(filter, slam->landmarks.size());
+    s.landmarks_true = static_cast<int>(landmarks.size());
+    s.landmarks_observed = data.slam.observed_count;
+    const slam::MapMatch match = slam::match_map(filter, landmarks.size());
     double lm_sum_sq = 0.0;
-    for (std::size_t id = 0; id < slam->landmarks.size(); ++id) {
+    for (std::size_t id = 0; id < landmarks.size(); ++id) {
       const int k = match.entry_of_true[id];
-      if (k >= 0) lm_sum_sq += (filter.landmark(k) - slam->landmarks[id]).squaredNorm();
+      if (k >= 0) lm_sum_sq += (filter.landmark(k) - landmarks[id]).squaredNorm();
     }
     s.landmarks_mapped = match.mapped();
     s.map_entries = filter.landmark_count();

@@ -7,33 +7,26 @@
 #include <utility>
 #include <vector>
 
-#include "fleet.hpp"
 #include "fleetform/formation/metrics.hpp"
 #include "fleetform/scenario/scenario.hpp"
 #include "fleetform/sim/metrics.hpp"
+#include "fleetform/sim/model.hpp"
 #include "fleetform/sim/simulation.hpp"
-#include "fleetform/slam/ekf_slam.hpp"
+#include "sim/data.hpp"
 
 namespace fleetform::sim {
 
-/// The leader's SLAM state as the recorder sees it.
-struct SlamView {
-  const slam::EkfSlam* filter = nullptr;
-  const RobotRuntime* leader = nullptr;
-  std::span<const Vec2> landmarks;  // true
-  int observed_landmarks = 0;       // true landmarks seen at least once by the sensor
-};
-
 class MetricsRecorder {
  public:
-  MetricsRecorder(const scenario::Scenario& scenario, const Fleet& fleet);
+  /// For `model` with its data at t = 0 (the formations and bodies at the start).
+  MetricsRecorder(const Model& model, const Data& data);
 
   /// One log tick at time t_s: formation, tracking and SLAM sums.
-  void log(double t_s, const Fleet& fleet, const std::optional<SlamView>& slam);
+  void log(double t_s, const Model& model, const Data& data);
   /// Every control tick: torque statistics.
-  void control_tick(const Fleet& fleet);
+  void control_tick(const Model& model, const Data& data);
   /// The metrics so far, at simulated time t_end_s (wall time and divergence left to the caller).
-  Metrics metrics(double t_end_s, const Fleet& fleet, const std::optional<SlamView>& slam) const;
+  Metrics metrics(double t_end_s, const Model& model, const Data& data) const;
 
   /// The polygon of group g changed (a fault): measure against the new radius from now on.
   void set_target_radius(std::size_t g, double target_radius_m);
@@ -58,7 +51,7 @@ class MetricsRecorder {
   long long track_count_ = 0, track_count_late_ = 0;
   double track_final_max_ = 0.0;
   // safety: robot-obstacle overlaps, sorted (robot, obstacle) pairs of this and the last check
-  void check_obstacles(const Fleet& fleet);
+  void check_obstacles(const Model& model, const Data& data);
   std::vector<std::pair<int, int>> obstacle_contacts_, prev_obstacle_contacts_;
   int obstacle_collisions_ = 0;
   double min_obstacle_clearance_;

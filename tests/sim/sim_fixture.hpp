@@ -1,5 +1,6 @@
 #pragma once
 // Shared helpers for the simulation tests: run a scenario from YAML text into a fresh folder.
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -8,6 +9,7 @@
 
 #include "fleetform/scenario/scenario.hpp"
 #include "fleetform/sim/run.hpp"
+#include "fleetform/sim/simulation.hpp"
 #include "test_files.hpp"
 
 namespace fleetform::testing {
@@ -34,6 +36,49 @@ inline TestRun run_quiet(const scenario::Scenario& sc, const std::filesystem::pa
   std::ifstream in(dir / "metrics.json", std::ios::binary);
   run.metrics = nlohmann::ordered_json::parse(in);
   return run;
+}
+
+/// Everything observable of a run, as bytes: at every log tick every robot view and the
+/// formation and SLAM quality; at the end the metrics (wall time aside) and the stop reason.
+class ByteCapture final : public sim::Observer {
+ public:
+  void on_log(const sim::Simulation& sim) override {
+    put(sim.time_s());
+    for (const sim::RobotView& v : sim.robots()) {
+      bytes += v.name + v.controller;
+      put(v.state.x, v.state.y, v.state.theta, v.state.v, v.state.omega);
+      put(v.control_point.x(), v.control_point.y(), v.desired_point.x(), v.desired_point.y());
+      put(v.desired_velocity.x(), v.desired_velocity.y(), v.torques.x(), v.torques.y());
+      if (v.weight_norms) put(v.weight_norms->w, v.weight_norms->v);
+      if (v.has_estimate) {
+        put(v.estimate.x(), v.estimate.y(), v.estimate.z());
+        for (int k = 0; k < 9; ++k) put(v.estimate_covariance(k));
+      }
+    }
+    if (const auto f = sim.formation_tick()) {
+      put(f->radius_error_rms_m, f->radius_error_max_m, f->spacing_error_max_m,
+          f->min_robot_distance_m);
+    }
+    put(sim.slam_nees());
+  }
+  std::string bytes;
+
+ private:
+  template <class... D>
+  void put(D... values) {
+    for (double d : {static_cast<double>(values)...}) {
+      char raw[sizeof d];
+      std::memcpy(raw, &d, sizeof d);
+      bytes.append(raw, sizeof raw);
+    }
+  }
+};
+
+/// What a run ends with, as bytes: the metrics (wall time aside) and the stop reason.
+inline std::string final_bytes(const sim::Simulation& sim) {
+  sim::Metrics m = sim.metrics();
+  m.wall_time_s = 0.0;
+  return sim::to_json(m) + sim.stop_reason();
 }
 
 inline bool sanitizer_build() {

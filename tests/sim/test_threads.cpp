@@ -53,50 +53,12 @@ fs::Scenario builtin(const std::string& name) {
   return fs::parse_scenario(fs::find_builtin(name)->yaml, name);
 }
 
-/// Everything observable of a run, as bytes: at every log tick every robot view and the
-/// formation and SLAM quality; at the end the metrics (wall time aside) and the stop reason.
-class Capture final : public fsim::Observer {
- public:
-  void on_log(const fsim::Simulation& sim) override {
-    put(sim.time_s());
-    for (const fsim::RobotView& v : sim.robots()) {
-      bytes += v.name + v.controller;
-      put(v.state.x, v.state.y, v.state.theta, v.state.v, v.state.omega);
-      put(v.control_point.x(), v.control_point.y(), v.desired_point.x(), v.desired_point.y());
-      put(v.desired_velocity.x(), v.desired_velocity.y(), v.torques.x(), v.torques.y());
-      if (v.weight_norms) put(v.weight_norms->w, v.weight_norms->v);
-      if (v.has_estimate) {
-        put(v.estimate.x(), v.estimate.y(), v.estimate.z());
-        for (int k = 0; k < 9; ++k) put(v.estimate_covariance(k));
-      }
-    }
-    if (const auto f = sim.formation_tick()) {
-      put(f->radius_error_rms_m, f->radius_error_max_m, f->spacing_error_max_m,
-          f->min_robot_distance_m);
-    }
-    put(sim.slam_nees());
-  }
-  std::string bytes;
-
- private:
-  template <class... D>
-  void put(D... values) {
-    for (double d : {static_cast<double>(values)...}) {
-      char raw[sizeof d];
-      std::memcpy(raw, &d, sizeof d);
-      bytes.append(raw, sizeof raw);
-    }
-  }
-};
-
 std::string run_bytes(const fs::Scenario& sc, const fsim::SimulationOptions& options) {
   fsim::Simulation sim(sc, options);
-  Capture capture;
+  ft::ByteCapture capture;
   sim.add_observer(capture);
   sim.run();
-  fsim::Metrics m = sim.metrics();
-  m.wall_time_s = 0.0;
-  return capture.bytes + fsim::to_json(m) + sim.stop_reason();
+  return capture.bytes + ft::final_bytes(sim);
 }
 
 fsim::SimulationOptions with(int threads, int grain = 0, bool batched = false) {

@@ -1,9 +1,9 @@
 #pragma once
 // The simulation engine: one Simulation steps a whole fleet in memory, one control tick at a time,
-// through the stages sense -> estimate -> reference -> track -> actuate -> physics -> record
-// (docs/design.md §1). It writes nothing: observers attached to it see every tick and may write
-// files (RunFolderWriter writes the run folder of `fleetform run`), draw progress bars, or collect
-// data. See docs/library.md for a walk-through.
+// through a fixed sequence of stages over a compiled Model (immutable, shareable) and its own
+// mutable data (docs/design.md "The engine"). It writes nothing: observers attached to it see every
+// tick and may write files (RunFolderWriter writes the run folder of `fleetform run`), draw
+// progress bars, or collect data. See docs/library.md for a walk-through.
 #include <atomic>
 #include <cstddef>
 #include <limits>
@@ -11,6 +11,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "fleetform/common/named_enum.hpp"
@@ -19,6 +20,7 @@
 #include "fleetform/model/plant.hpp"
 #include "fleetform/scenario/scenario.hpp"
 #include "fleetform/sim/metrics.hpp"
+#include "fleetform/sim/model.hpp"
 #include "fleetform/slam/ekf_slam.hpp"
 
 namespace fleetform::sim {
@@ -30,9 +32,6 @@ enum class Status {
   diverged,  // a command or a state became non-finite (or absurdly large): see stop_reason()
   stopped,   // request_stop() was called: see stop_reason()
 };
-
-/// What a robot is in the fleet.
-enum class Role { robot, leader, virtual_leader, follower };
 
 /// The fate of one message of a leader's broadcast.
 enum class MessageStatus { delivered, lost };
@@ -46,14 +45,6 @@ struct fleetform::EnumNames<fleetform::sim::Status> {
       std::pair{sim::Status::finished, std::string_view("finished")},
       std::pair{sim::Status::diverged, std::string_view("diverged")},
       std::pair{sim::Status::stopped, std::string_view("stopped")}};
-};
-template <>
-struct fleetform::EnumNames<fleetform::sim::Role> {
-  static constexpr std::array values = {
-      std::pair{sim::Role::robot, std::string_view("robot")},
-      std::pair{sim::Role::leader, std::string_view("leader")},
-      std::pair{sim::Role::virtual_leader, std::string_view("virtual_leader")},
-      std::pair{sim::Role::follower, std::string_view("follower")}};
 };
 template <>
 struct fleetform::EnumNames<fleetform::sim::MessageStatus> {
@@ -104,6 +95,8 @@ struct FaultEvent {
   int robot = -1;    // index in robots()
   scenario::FaultKind kind = scenario::FaultKind::stop;
   int successor = -1;  // the follower that took over a fallen leader's path; -1 for none
+  RobotId robot_id;    // the same robots as typed handles (successor_id invalid for none)
+  RobotId successor_id;
 };
 
 /// One message of a leader's broadcast to its followers (scenario key `communication`), as
@@ -116,6 +109,7 @@ struct MessageEvent {
   int group = -1;   // the formation whose leader sent it
   int leader = -1;  // index in robots() of the sender (a successor once it took over)
   MessageStatus status = MessageStatus::delivered;
+  RobotId leader_id;  // `leader` as a typed handle
 };
 
 class Simulation;
@@ -173,6 +167,12 @@ class Simulation {
   ///         std::runtime_error when the world cannot be built (e.g. generated landmarks that do
   ///         not fit their rectangle).
   explicit Simulation(scenario::Scenario scenario, SimulationOptions options = {});
+  /// A simulation of a compiled model (Model::compile), which several simulations may share:
+  /// each has its own data (states, controllers, random streams), so each gives the same outputs
+  /// as a simulation built from the scenario. Computes the commands at t = 0.
+  /// @pre model is not null; options.threads >= 0 and options.grain >= 0.
+  /// @throws std::invalid_argument otherwise.
+  explicit Simulation(std::shared_ptr<const Model> model, SimulationOptions options = {});
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
@@ -183,7 +183,9 @@ class Simulation {
   /// `running`. The first call notifies observers' on_start and records t = 0.
   Status step();
   /// Steps until time_s() reaches t_s (rounded to the control grid) or the duration, whichever is
-  /// first. @pre t_s is finite. @throws std::invalid_argument otherwise.
+  /// first: any t_s at or beyond the duration (however large, e.g. 1e300) steps to the end; one at
+  /// or before time_s() (negative ones included) steps nothing.
+  /// @pre t_s is finite. @throws std::invalid_argument otherwise.
   Status advance_to(double t_s);
   /// Steps to the scenario's duration (or until divergence or a stop request).
   Status run();
@@ -204,6 +206,8 @@ class Simulation {
 
   /// The scenario, as validated (defaults resolved).
   const scenario::Scenario& scenario() const;
+  /// The compiled model it runs (shared with any other simulation built from it).
+  const std::shared_ptr<const Model>& model() const;
   /// The options it was built with, `threads` resolved (0 and counts above the number of cores
   /// replaced by the number of cores).
   const SimulationOptions& options() const;
@@ -211,6 +215,11 @@ class Simulation {
   /// followers). The reference stays valid for the life of the simulation; its contents are
   /// refreshed to the current time by every call.
   const std::vector<RobotView>& robots() const;
+  /// The robot called `name` (squads: `follower1-2`, ...), or nullopt.
+  std::optional<RobotId> find_robot(std::string_view name) const;
+  /// The view of one robot, as robots()[id.index()].
+  /// @pre id.valid() and id.index() < robots().size(). @throws std::invalid_argument otherwise.
+  const RobotView& robot(RobotId id) const;
   /// The leader's EKF-SLAM filter (its map, covariance, ...), or nullptr without SLAM.
   const slam::EkfSlam* slam() const;
   /// The true landmarks of the world (generated ones included).
@@ -247,6 +256,10 @@ class Simulation {
   /// @pre robot < robots().size(); that robot has a body (is not a virtual leader); controller is
   ///      not null. @throws std::invalid_argument otherwise.
   void set_controller(std::size_t robot, std::unique_ptr<control::DynamicController> controller,
+                      std::string name = "custom");
+  /// The same for a typed handle. @pre id.valid(); otherwise as above.
+  /// @throws std::invalid_argument otherwise.
+  void set_controller(RobotId id, std::unique_ptr<control::DynamicController> controller,
                       std::string name = "custom");
   /// Attaches an observer (not owned; it must outlive the simulation's stepping).
   /// @pre the simulation has not been stepped yet. @throws std::logic_error otherwise.

@@ -1,0 +1,99 @@
+#pragma once
+// The stages of one control tick, each a function over (const Model&, Data&) in a file of its own
+// (docs/design.md "The engine"). Simulation runs them in the fixed order of its tick table
+// (src/sim/simulation.cpp); a stage returns false when the run must stop (Data::divergence says
+// why). Stages that loop over robots share them out through the StageContext.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <cstddef>
+
+#include "fleetform/sim/model.hpp"
+#include "fleetform/sim/simulation.hpp"
+#include "sim/data.hpp"
+
+namespace fleetform::sim {
+
+/// How the stages run: the options and the thread arena (null when serial).
+struct StageContext {
+  const SimulationOptions* options = nullptr;
+  tbb::task_arena* arena = nullptr;
+
+  /// The grain of a stage: its own, or the one of the options.
+  std::size_t grain_or(std::size_t stage_grain) const {
+    return options->grain > 0 ? static_cast<std::size_t>(options->grain) : stage_grain;
+  }
+  /// Runs f(begin, end) over [0, count): in parallel chunks of at least `grain` in the arena,
+  /// or at once on this thread when serial or when there is too little work to share.
+  template <class F>
+  void for_ranges(std::size_t count, std::size_t grain, F&& f) const {
+    if (!arena || count <= grain) {
+      if (count > 0) f(std::size_t{0}, count);
+      return;
+    }
+    arena->execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, grain),
+                        [&](const tbb::blocked_range<std::size_t>& r) { f(r.begin(), r.end()); });
+    });
+  }
+};
+
+using StageFn = bool (*)(const Model&, Data&, const StageContext&);
+
+/// One entry of a tick table: a name (for the docs and error messages) and its function.
+struct Stage {
+  const char* name;
+  StageFn run;
+};
+
+// Robots per parallel task (at least): a task should cost tens of microseconds, so that the
+// scheduling (about a microsecond per task) stays small next to it.
+constexpr std::size_t kPrepareGrain = 256;  // estimate copy, paths, control points
+constexpr std::size_t kControlGrain = 16;   // field + controller: about 1 us per robot
+
+namespace stages {
+
+// --- After the commands of a tick, towards the next one -------------------------------------
+/// record (events.cpp): torque and obstacle statistics of the commands about to be applied.
+bool record_control(const Model&, Data&, const StageContext&);
+/// plant (plant.cpp): RK4 over the physics sub-steps with the torques held; the SLAM leader's
+/// odometry reading of the period.
+bool plant(const Model&, Data&, const StageContext&);
+/// divergence (plant.cpp): stops the run when a new state is not finite (lowest index first).
+bool check_states(const Model&, Data&, const StageContext&);
+/// estimation (estimation.cpp): the SLAM leader predicts with its odometry and fuses a scan when
+/// one is due at the next tick (serial: one filter).
+bool estimation(const Model&, Data&, const StageContext&);
+/// clock (estimation.cpp): the next control tick.
+bool advance_clock(const Model&, Data&, const StageContext&);
+
+// --- The commands at the current tick (also run once at t = 0) ------------------------------
+/// events (events.cpp): empties the events of the last tick.
+bool begin_events(const Model&, Data&, const StageContext&);
+/// faults (faults.cpp): the faults due at this tick, in time order (they change the groups).
+bool faults(const Model&, Data&, const StageContext&);
+/// sensing (sensing.cpp): a halted robot holds its pose; every robot but the SLAM leader knows its
+/// own pose (the SLAM leader's estimate came from its filter).
+bool sensing(const Model&, Data&, const StageContext&);
+/// reference (sensing.cpp): the leaders' and standalone robots' path references, the virtual
+/// leaders' points, then the control points and axles the field reads.
+bool reference(const Model&, Data&, const StageContext&);
+/// communication (communication.cpp): the neighbour grid, each group's broadcast and radio.
+bool communication(const Model&, Data&, const StageContext&);
+/// formation field (formation_field.cpp): the followers' references from the potential field.
+bool formation_field(const Model&, Data&, const StageContext&);
+/// control (control.cpp): kinematic law + dynamic controller + saturation of every moving body.
+bool control(const Model&, Data&, const StageContext&);
+
+}  // namespace stages
+
+// Helpers of the stages that Data's set-up and Simulation also use.
+/// One landmark scan of the SLAM leader, fused into its filter.
+void scan_landmarks(const Model& m, Data& d);
+/// The robots that join later are out of the world until then (faults.cpp).
+void schedule_joins(const Model& m, Data& d);
+/// The lowest robot index flagged in Data::failed, or -1.
+int first_failed(const Data& d);
+
+}  // namespace fleetform::sim
