@@ -22,6 +22,13 @@ fs::Scenario builtin(const std::string& name, double duration) {
   return sc;
 }
 
+/// fault-leader-loss without its fault, `duration` s long (dt.control = 10 ms).
+fs::Scenario no_faults(double duration) {
+  fs::Scenario sc = builtin("fault-leader-loss", duration);
+  sc.faults.clear();
+  return sc;
+}
+
 std::string independent_bytes(const fs::Scenario& sc) {
   fsim::Simulation sim(sc);
   ft::ByteCapture capture;
@@ -69,7 +76,8 @@ TEST(Model, CompileValidatesAndResolvesTheFaultSchedule) {
   fs::Scenario bad = builtin("fault-leader-loss", 10.0);
   bad.dt.control = -1.0;
   EXPECT_THROW(fsim::Model::compile(bad), fs::ScenarioError);
-  EXPECT_THROW(fsim::Simulation(std::shared_ptr<const fsim::Model>()), std::invalid_argument);
+  EXPECT_THROW({ fsim::Simulation null_model{std::shared_ptr<const fsim::Model>()}; },
+               std::invalid_argument);
 
   const auto model = fsim::Model::compile(builtin("fault-leader-loss", 100.0));
   ASSERT_EQ(model->faults.size(), 1u);
@@ -94,8 +102,8 @@ TEST(Model, RobotIdsFindViewAndReplaceControllers) {
   EXPECT_THROW(sim.robot(fsim::RobotId()), std::invalid_argument);
   EXPECT_THROW(sim.robot(fsim::RobotId(99)), std::invalid_argument);
 
-  fleetform::control::DynamicControllerConfig pd;
-  pd.type = "pd";
+  const fleetform::control::DynamicControllerConfig pd =
+      fleetform::control::dynamic_controller_config("pd");
   EXPECT_THROW(sim.set_controller(fsim::RobotId(), nullptr), std::invalid_argument);
   sim.set_controller(*follower, fleetform::control::make_controller(pd, {}, 1), "mine");
   EXPECT_EQ(sim.robot(*follower).controller, "mine");
@@ -119,11 +127,11 @@ TEST(Model, RobotIdsFindViewAndReplaceControllers) {
 TEST(Model, AdvanceToFarBeyondTheRunStepsToTheEnd) {
   for (double t : {1e17, 1e300, 3.0}) {
     SCOPED_TRACE(t);
-    fsim::Simulation sim(builtin("fault-leader-loss", 2.0));
+    fsim::Simulation sim(no_faults(2.0));
     EXPECT_EQ(sim.advance_to(t), fsim::Status::finished);
     EXPECT_EQ(sim.tick(), 200);
   }
-  fsim::Simulation sim(builtin("fault-leader-loss", 2.0));
+  fsim::Simulation sim(no_faults(2.0));
   EXPECT_EQ(sim.advance_to(-1e300), fsim::Status::running);
   EXPECT_EQ(sim.tick(), 0);
   EXPECT_EQ(sim.advance_to(1.0), fsim::Status::running);
