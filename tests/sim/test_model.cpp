@@ -155,12 +155,10 @@ TEST(Model, OneFollowerLeftAfterAFaultKeepsTheRadiusOfOneFollower) {
 // follower1 is removed at 5 s and named as the successor of the leader that stops at 10 s. If
 // the scenario is accepted, follower1 must not take over; refusing it up front is as good.
 TEST(Model, AnAbsentSuccessorIsNeverPromoted) {
-  fs::Scenario sc;
+  fs::Scenario sc = builtin("fault-leader-loss", 12.0);
+  sc.faults = {{"follower1", 5.0, fs::FaultKind::remove, ""},
+               {"leader", 10.0, fs::FaultKind::stop, "follower1"}};
   try {
-    sc = ring_with_faults(4,
-                          "[{robot: follower1, at: 5.0, kind: remove},"
-                          " {robot: leader, at: 10.0, kind: stop, successor: follower1}]",
-                          12.0);
     fsim::Simulation sim(sc);
     bool leader_fault = false;
     while (sim.step() == fsim::Status::running) {
