@@ -19,7 +19,12 @@ ScenarioError syntax_error(const std::string& file, const YAML::Exception& e,
   d.file = file;
   d.line = e.mark.line >= 0 ? e.mark.line + 1 : 0;
   d.column = e.mark.column >= 0 ? e.mark.column + 1 : 0;
-  d.message = what + ": YAML syntax error: " + e.msg;
+  if (const auto* limit = dynamic_cast<const YamlLimitError*>(&e)) {
+    d.key = limit->key;
+    d.message = what + ": " + e.msg;
+  } else {
+    d.message = what + ": YAML syntax error: " + e.msg;
+  }
   return ScenarioError({d});
 }
 
@@ -218,7 +223,7 @@ void ScenarioDocument::set(std::string_view key_path, std::string_view yaml_valu
   const std::string path(key_path);
   YAML::Node value;
   try {
-    value = YAML::Load(std::string(yaml_value));
+    value = load_value(std::string(yaml_value));
   } catch (const YAML::Exception& e) {
     throw syntax_error(path, e, "the value '" + std::string(yaml_value) + "'");
   }

@@ -1,7 +1,5 @@
 #include "yaml_archive.hpp"
 
-#include <yaml-cpp/eventhandler.h>
-
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -11,24 +9,6 @@
 
 namespace fleetform::scenario {
 namespace {
-
-/// Records where each document starts; ignores everything else.
-class DocumentStarts : public YAML::EventHandler {
- public:
-  YAML::Mark last;
-  void OnDocumentStart(const YAML::Mark& mark) override { last = mark; }
-  void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                       YAML::EmitterStyle::value) override {}
-  void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                  YAML::EmitterStyle::value) override {}
-  void OnMapEnd() override {}
-};
 
 std::string type_name(const YAML::Node& node) {
   switch (node.Type()) {
@@ -612,6 +592,10 @@ bool report_unterminated_quote(const YAML::Node& root, const std::string& text,
 }
 
 void report_syntax_error(const YAML::Exception& e, const std::string& text, DiagnosticSink& sink) {
+  if (const auto* limit = dynamic_cast<const YamlLimitError*>(&e)) {
+    sink.report(e.mark, limit->key, e.msg);
+    return;
+  }
   std::string message = "YAML syntax error: " + e.msg;
   const std::size_t at = offset_of(e.mark, text);
   const bool at_end =
@@ -677,34 +661,6 @@ YAML::Mark locate(const YAML::Node& map, const std::string& dotted_key) {
   return mark;
 }
 
-// YAML::LoadAll, which in yaml-cpp 0.7 never returns (and allocates without bound) when a token
-// that cannot start a value stands where a document's value should ("," or "!tag ,"): its parser
-// makes an empty document there without consuming the token, again and again. Every document
-// consumes at least one token, so a document starting where the previous one started is that
-// loop: reported as a syntax error at the token.
-std::vector<YAML::Node> load_all(const std::string& text) {
-  std::istringstream in(text);
-  YAML::Parser parser(in);
-  DocumentStarts starts;
-  int previous = -1;
-  while (parser.HandleNextDocument(starts)) {
-    if (starts.last.pos == previous) {
-      throw YAML::ParserException(starts.last, "unexpected token: it cannot start a value");
-    }
-    previous = starts.last.pos;
-  }
-  return YAML::LoadAll(text);
-}
-
-std::string embedded_description(const std::string& yaml) {
-  try {
-    const YAML::Node root = YAML::Load(yaml);
-    return root["description"] ? root["description"].as<std::string>() : std::string();
-  } catch (const YAML::Exception&) {
-    return "(invalid YAML)";
-  }
-}
-
 namespace {
 void report_duplicates(const YAML::Node& node, const std::string& key_path, DiagnosticSink& sink) {
   if (node.IsMap()) {
@@ -722,19 +678,6 @@ void report_duplicates(const YAML::Node& node, const std::string& key_path, Diag
 void report_structure(const YAML::Node& root, const std::string& text, DiagnosticSink& sink) {
   if (report_unterminated_quote(root, text, sink)) return;
   report_duplicates(root, "", sink);
-}
-
-bool load_single_document(const std::string& text, DiagnosticSink& sink, YAML::Node& root) {
-  const std::vector<YAML::Node> documents = load_all(text);
-  if (!documents.empty()) root.reset(documents.front());
-  // Content after a `---` would be silently ignored.
-  for (std::size_t i = 1; i < documents.size(); ++i) {
-    if (documents[i].IsNull()) continue;  // a trailing `---` with nothing after it
-    sink.report(documents[i].Mark(), "",
-                "a second YAML document (after '---'): a scenario file holds one document");
-    return false;
-  }
-  return true;
 }
 
 }  // namespace fleetform::scenario

@@ -18,6 +18,7 @@
 #include "fleetform/control/dynamic_controller.hpp"
 #include "fleetform/formation/formation_config.hpp"
 #include "fleetform/scenario/scenario.hpp"
+#include "yaml_load.hpp"
 
 namespace fleetform::scenario {
 
@@ -109,12 +110,6 @@ void report_structure(const YAML::Node& root, const std::string& text, Diagnosti
 /// The `description` of a built-in (embedded) scenario or study file, "" without one, or
 /// "(invalid YAML)".
 std::string embedded_description(const std::string& yaml);
-
-/// Every document of `text` (YAML::LoadAll), but a token that cannot start a value where a
-/// document's value should be ("," or "!tag ,") is a YAML::ParserException at the token: yaml-cpp
-/// 0.7's LoadAll would loop there forever, making an empty document without consuming it.
-/// @throws YAML::Exception for a syntax error.
-std::vector<YAML::Node> load_all(const std::string& text);
 
 /// The YAML syntax error of `e` (thrown while parsing `text`), placed at the mark; when the mark is
 /// at the end of the file, at an opening quote that is never closed if there is one, else with the

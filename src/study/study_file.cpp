@@ -111,7 +111,7 @@ Study parse_checked(const std::string& text, const std::string& file, Diagnostic
     }
     if (!documents.empty()) root = documents[0];
   } catch (const YAML::Exception& e) {
-    sink.report(e.mark, "", "YAML syntax error: " + e.msg);
+    scenario::report_syntax_error(e, text, sink);
     return study;
   }
   if (!root.IsDefined() || root.IsNull()) {

@@ -1,0 +1,5 @@
+scenario: square
+parameters: &p
+  robot.mass: [10, 12]
+  again: *p
+self: &s [*s]
