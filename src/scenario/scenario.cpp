@@ -281,7 +281,12 @@ Scenario parse_checked(const std::string& yaml_text, DiagnosticSink& sink) {
     } else {
       for (std::size_t i = 0; i < faults.size(); ++i) {
         Fault f;
-        top.read_into(faults[i], "faults[" + std::to_string(i) + "]", f);
+        const std::string key = "faults[" + std::to_string(i) + "]";
+        // Fault::at has a default for faults built in code; a file states when.
+        if (faults[i].IsMap() && !child_of(faults[i], "at").IsDefined()) {
+          sink.report(faults[i].Mark(), key + ".at", "missing: a fault needs the time `at` (s)");
+        }
+        top.read_into(faults[i], key, f);
         sc.faults.push_back(f);
       }
     }

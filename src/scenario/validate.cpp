@@ -166,7 +166,7 @@ void validate_under(const T& value, const std::string& prefix, ConfigErrors& err
 
 /// The defaults' own errors, which robot entries do not repeat.
 struct Inherited {
-  ConfigErrors robot, kinematic, dynamic;
+  ConfigErrors robot, kinematic, dynamic, nominal;
 };
 
 /// Points and lengths of a path in the world.
@@ -199,6 +199,11 @@ void validate_entry(const RobotSpec& spec, const std::string& prefix, const Inhe
   validate_under(spec.control.kinematic, prefix + ".control.kinematic", errors,
                  &inherited.kinematic);
   validate_under(spec.control.dynamic, prefix + ".control.dynamic", errors, &inherited.dynamic);
+  // The nominal parameters start from the robot's own: what they inherit from it or from the
+  // default control.nominal is reported there, once.
+  ConfigErrors known = errors_of(spec.params);
+  known.insert(known.end(), inherited.nominal.begin(), inherited.nominal.end());
+  validate_under(spec.control.nominal, prefix + ".control.nominal", errors, &known);
   if (spec.path) check_path(*spec.path, prefix + ".path", errors);
 }
 
@@ -367,107 +372,6 @@ void validate_sizes(const Scenario& sc, ConfigErrors& errors) {
 
 }  // namespace
 
-namespace {
-
-/// Faults name robots that exist, at times inside the run; a successor is a follower of the same
-/// formation; a robot joins at most once and before any other fault of its own.
-void validate_faults(const Scenario& sc, ConfigErrors& errors) {
-  // An impossible squads.count is reported at that key; the names are not listed then.
-  if (sc.faults.empty() || sc.squads.count < 1 || sc.squads.count > kMaxRobots) return;
-  // With squads every formation robot carries its squad's number, as in the run (leader-2,
-  // follower3-2, ...); a fault names one robot of one squad.
-  const int squads = sc.squads.count;
-  auto in_squad = [&](const std::string& name, int squad) {
-    return squads > 1 ? name + "-" + std::to_string(squad + 1) : name;
-  };
-  std::vector<std::string> names, followers;
-  std::vector<int> follower_squad;
-  for (int q = 0; q < squads; ++q) {
-    if (sc.leader) names.push_back(in_squad(sc.leader->robot.name, q));
-    for (const RobotSpec& f : sc.followers) {
-      followers.push_back(in_squad(f.name, q));
-      follower_squad.push_back(q);
-    }
-  }
-  names.insert(names.end(), followers.begin(), followers.end());
-  for (const RobotSpec& r : sc.robots) names.push_back(r.name);
-  auto exists = [&](const std::string& name) {
-    return std::find(names.begin(), names.end(), name) != names.end();
-  };
-  auto squad_of_follower = [&](const std::string& name) {
-    const auto it = std::find(followers.begin(), followers.end(), name);
-    return it == followers.end() ? -1
-                                 : follower_squad[static_cast<std::size_t>(it - followers.begin())];
-  };
-  auto squad_of_leader = [&](const std::string& name) {
-    for (int q = 0; sc.leader && q < squads; ++q) {
-      if (name == in_squad(sc.leader->robot.name, q)) return q;
-    }
-    return -1;
-  };
-  std::vector<std::string> gone;  // robots already stopped or removed
-  std::vector<const Fault*> sorted;
-  for (const Fault& f : sc.faults) sorted.push_back(&f);
-  std::stable_sort(sorted.begin(), sorted.end(),
-                   [](const Fault* a, const Fault* b) { return a->at < b->at; });
-  for (std::size_t i = 0; i < sc.faults.size(); ++i) {
-    const Fault& f = sc.faults[i];
-    const std::string key = "faults[" + std::to_string(i) + "]";
-    if (!exists(f.robot)) {
-      const std::string hint = closest_spelling(f.robot, names);
-      errors.push_back(
-          {key + ".robot", "no robot named '" + f.robot + "'" +
-                               (hint.empty() ? "" : " (did you mean '" + hint + "'?)")});
-      continue;
-    }
-    require(errors, std::isfinite(f.at) && f.at >= 0.0 && f.at <= sc.duration, key + ".at",
-            "must be a time within the run, 0 to duration s");
-    require(errors, to_string(f.kind).size() > 0, key + ".kind",
-            "must be " + enum_choices<FaultKind>());
-    const int leader_squad = squad_of_leader(f.robot);
-    const bool leader = leader_squad >= 0;
-    if (!f.successor.empty()) {
-      require(errors, leader, key + ".successor", "only a leader's fault has a successor");
-      const int successor_squad = squad_of_follower(f.successor);
-      require(errors, successor_squad >= 0, key + ".successor",
-              "must name a follower (got '" + f.successor + "')");
-      require(errors, !leader || successor_squad < 0 || successor_squad == leader_squad,
-              key + ".successor",
-              "must be a follower of the same squad as the leader (got '" + f.successor + "')");
-      require(errors, f.kind != FaultKind::join, key + ".successor",
-              "a joining robot has no successor");
-    }
-    if (f.kind == FaultKind::join) {
-      require(errors, squad_of_follower(f.robot) >= 0, key + ".kind", "only followers can join");
-    }
-    if (leader) {
-      require(errors, sc.leader->type == LeaderType::robot || f.kind != FaultKind::stop,
-              key + ".kind", "a virtual leader cannot stop; remove it instead");
-    }
-  }
-  for (const Fault* f : sorted) {
-    if (std::find(gone.begin(), gone.end(), f->robot) != gone.end()) {
-      errors.push_back({"faults", "robot '" + f->robot + "' has a fault after it was already " +
-                                      "stopped or removed"});
-      continue;
-    }
-    if (f->kind != FaultKind::join) gone.push_back(f->robot);
-  }
-  for (const Fault* f : sorted) {
-    if (f->kind != FaultKind::join) continue;
-    const bool first =
-        std::find_if(sorted.begin(), sorted.end(),
-                     [&](const Fault* g) { return g->robot == f->robot; }) != sorted.end() &&
-        (*std::find_if(sorted.begin(), sorted.end(),
-                       [&](const Fault* g) { return g->robot == f->robot; })) == f;
-    if (!first) {
-      errors.push_back({"faults", "robot '" + f->robot + "' joins after another fault of its own"});
-    }
-  }
-}
-
-}  // namespace
-
 ConfigErrors validation_errors(const Scenario& sc) {
   ConfigErrors errors;
   require(errors, std::isfinite(sc.duration) && sc.duration > 0.0, "duration", "must be > 0 s");
@@ -480,6 +384,8 @@ ConfigErrors validation_errors(const Scenario& sc) {
   append_under(inherited.robot, "robot", errors);
   append_under(inherited.kinematic, "control.kinematic", errors);
   append_under(inherited.dynamic, "control.dynamic", errors);
+  inherited.nominal = errors_of(sc.control.nominal);
+  append_under(inherited.nominal, "control.nominal", errors, &inherited.robot);
   if (sc.leader) {
     const LeaderSpec& leader = *sc.leader;
     require(errors, !to_string(leader.type).empty(), "leader.type",
@@ -489,6 +395,9 @@ ConfigErrors validation_errors(const Scenario& sc) {
     require(errors, !(leader.type == LeaderType::virtual_point && leader.slam.enabled),
             "leader.slam.enabled", "a virtual leader has no body and cannot run SLAM");
     validate_scan_rate(sc, errors);
+    require(errors, leader.slam.enabled || leader.slam.sensor.outages.empty(),
+            "leader.slam.sensor.outages",
+            "sensor outages need leader.slam.enabled (the landmark sensor only runs for SLAM)");
   }
   for (std::size_t i = 0; i < sc.followers.size(); ++i) {
     validate_entry(sc.followers[i], index_key("followers", i), inherited, errors);

@@ -31,6 +31,9 @@ inline constexpr double kMaxFleetHiddenUnits = 1e7;
 /// A number for a message: "1e19" for large ones, "3.33" or "120" otherwise.
 std::string format_number(double value);
 
+/// The fault schedule's problems (validate_faults.cpp), keyed as validation_errors keys them.
+void validate_faults(const Scenario& scenario, ConfigErrors& errors);
+
 /// Every problem of the scenario, keyed by its full key path ("followers[1].mass").
 ConfigErrors validation_errors(const Scenario& scenario);
 

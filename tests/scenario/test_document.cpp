@@ -129,7 +129,7 @@ TEST(Faults, AreReadWrittenAndChecked) {
   const fs::Scenario sc =
       fs::parse_scenario(base +
                              "faults:\n"
-                             "  - {robot: follower2, at: 40.0, kind: stop}\n"
+                             "  - {robot: follower5, at: 40.0, kind: join}\n"
                              "  - {robot: leader, at: 60.0, kind: remove, successor: follower1}\n"
                              "communication: {latency: 0.2, rate: 10.0, loss: 0.3}\n",
                          "f.yaml");
