@@ -117,7 +117,7 @@ ScenarioDocument::ScenarioDocument() : tree_(std::make_unique<Tree>()) {
 }
 ScenarioDocument::~ScenarioDocument() = default;
 ScenarioDocument::ScenarioDocument(const ScenarioDocument& other)
-    : tree_(std::make_unique<Tree>()), file_(other.file_) {
+    : tree_(std::make_unique<Tree>()), file_(other.file_), overrides_(other.overrides_) {
   tree_->root = YAML::Clone(other.tree_->root);
 }
 ScenarioDocument& ScenarioDocument::operator=(const ScenarioDocument& other) {
@@ -125,6 +125,7 @@ ScenarioDocument& ScenarioDocument::operator=(const ScenarioDocument& other) {
     tree_ = std::make_unique<Tree>();
     tree_->root = YAML::Clone(other.tree_->root);
     file_ = other.file_;
+    overrides_ = other.overrides_;
   }
   return *this;
 }
@@ -218,60 +219,107 @@ std::string ScenarioDocument::get(std::string_view key_path) const {
   return flow_text(node);
 }
 
-void ScenarioDocument::set(std::string_view key_path, std::string_view yaml_value) {
-  const std::vector<KeyPathPart> parts = split_key_path(key_path);
-  const std::string path(key_path);
-  YAML::Node value;
-  try {
-    value = load_value(std::string(yaml_value));
-  } catch (const YAML::Exception& e) {
-    throw syntax_error(path, e, "the value '" + std::string(yaml_value) + "'");
+namespace {
+
+void check_list_index(const YAML::Node& node, long long index, const std::string& path) {
+  if (!node.IsSequence()) {
+    throw KeyPathError(path,
+                       "'[" + std::to_string(index) + "]' indexes a value that is not a list");
   }
+  if (index >= static_cast<long long>(node.size())) {
+    throw KeyPathError(path, "index " + std::to_string(index) + " is out of range (the list has " +
+                                 std::to_string(node.size()) + " entries)");
+  }
+}
+
+/// `current` made a map that can hold `key` (a null or missing value becomes one; `=` on a
+/// YAML::Node overwrites the node in the tree, which is the point here).
+void make_map(YAML::Node& current, const std::string& key, const std::string& path) {
+  if (current.IsNull() || !current.IsDefined()) current = YAML::Node(YAML::NodeType::Map);
+  if (!current.IsMap())
+    throw KeyPathError(path, "'" + key + "' is under a value that is not a map");
+}
+
+/// Puts `value` at `parts` under `root`, creating the maps on the way.
+void set_at(const YAML::Node& root, const std::vector<KeyPathPart>& parts, const YAML::Node& value,
+            const std::string& path) {
   YAML::Node current;
-  current.reset(tree_->root);
+  current.reset(root);
   for (std::size_t i = 0; i < parts.size(); ++i) {
     const KeyPathPart& part = parts[i];
     const bool last = i + 1 == parts.size();
+    YAML::Node next;
     if (part.index >= 0) {
-      if (!current.IsSequence()) {
-        throw KeyPathError(path, "'[" + std::to_string(part.index) +
-                                     "]' indexes a value that "
-                                     "is not a list");
-      }
-      if (part.index >= static_cast<long long>(current.size())) {
-        throw KeyPathError(path, "index " + std::to_string(part.index) +
-                                     " is out of range (the "
-                                     "list has " +
-                                     std::to_string(current.size()) + " entries)");
-      }
+      check_list_index(current, part.index, path);
+      const auto index = static_cast<std::size_t>(part.index);
       if (last) {
-        current[static_cast<std::size_t>(part.index)] = value;
+        current[index] = value;
         return;
       }
-      YAML::Node next;
-      next.reset(current[static_cast<std::size_t>(part.index)]);
-      current.reset(next);
-      continue;
+      next.reset(current[index]);
+    } else {
+      make_map(current, part.key, path);
+      if (last) {
+        current[part.key] = value;
+        return;
+      }
+      next.reset(current[part.key]);  // created (null) when missing
+      if (next.IsNull() && parts[i + 1].index < 0) next = YAML::Node(YAML::NodeType::Map);
     }
-    if (current.IsNull() || !current.IsDefined()) current = YAML::Node(YAML::NodeType::Map);
-    if (!current.IsMap()) {
-      throw KeyPathError(path, "'" + part.key + "' is under a value that is not a map");
-    }
-    if (last) {
-      current[part.key] = value;
-      return;
-    }
-    YAML::Node next;
-    next.reset(current[part.key]);  // created (null) when missing
-    if (next.IsNull() && parts[i + 1].index < 0) next = YAML::Node(YAML::NodeType::Map);
     current.reset(next);
   }
+}
+
+/// True when `key` is `outer` or lies under it ("robot" holds "robot.mass", "a" holds "a[2]").
+bool holds(const std::string& outer, const std::string& key) {
+  return key.compare(0, outer.size(), outer) == 0 &&
+         (key.size() == outer.size() || key[outer.size()] == '.' || key[outer.size()] == '[');
+}
+
+/// A value given to set() that is not YAML (or is beyond the limits of load_value).
+ScenarioError override_error(const std::string& file, const std::string& path,
+                             const std::string& value, const YAML::Exception& e) {
+  Diagnostic d;
+  d.file = file;
+  d.key = path;
+  d.message = "the override " + path + "=" + value + ": ";
+  if (dynamic_cast<const YamlLimitError*>(&e)) {
+    d.message += e.msg;
+  } else {
+    d.message += "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ", column " +
+                 std::to_string(e.mark.column + 1) + " of the value: " + e.msg;
+  }
+  return ScenarioError({d});
+}
+
+}  // namespace
+
+void ScenarioDocument::set(std::string_view key_path, std::string_view yaml_value) {
+  const std::vector<KeyPathPart> parts = split_key_path(key_path);
+  const std::string path(key_path);
+  const std::string text(yaml_value);
+  YAML::Node value;
+  try {
+    value = load_value(text);
+  } catch (const YAML::Exception& e) {
+    throw override_error(file_, path, text, e);
+  }
+  set_at(tree_->root, parts, value, path);
+  forget_overrides(path);
+  overrides_.emplace_back(path, text);
+}
+
+void ScenarioDocument::forget_overrides(const std::string& key_path) {
+  std::erase_if(overrides_, [&](const auto& entry) { return holds(key_path, entry.first); });
 }
 
 void ScenarioDocument::erase(std::string_view key_path) {
   std::vector<KeyPathPart> parts = split_key_path(key_path);
   const KeyPathPart last = parts.back();
   parts.pop_back();
+  // Removing a list entry renumbers the ones after it: the overrides of that list are forgotten.
+  const std::string path(key_path);
+  forget_overrides(last.index >= 0 ? path.substr(0, path.rfind('[')) : path);
   YAML::Node parent = find(tree_->root, parts);
   if (!parent.IsDefined()) return;
   if (last.index >= 0) {
@@ -281,8 +329,34 @@ void ScenarioDocument::erase(std::string_view key_path) {
   }
 }
 
+Diagnostic ScenarioDocument::placed(Diagnostic d) const {
+  if (d.key.empty()) return d;
+  const std::pair<std::string, std::string>* best = nullptr;
+  for (const auto& entry : overrides_) {
+    if (holds(entry.first, d.key) && (!best || entry.first.size() > best->first.size())) {
+      best = &entry;
+    }
+  }
+  if (best) {
+    d.line = d.column = 0;
+    d.message += " (set by the override " + best->first + "=" + best->second + ")";
+    return d;
+  }
+  // to_yaml() moved every line; the nodes read from the file keep their marks in that text.
+  const YAML::Mark mark = locate(tree_->root, d.key);
+  d.line = mark.line >= 0 ? mark.line + 1 : 0;
+  d.column = mark.column >= 0 ? mark.column + 1 : 0;
+  return d;
+}
+
 Scenario ScenarioDocument::resolve() const {
-  return parse_scenario(to_yaml(), file_);
+  try {
+    return parse_scenario(to_yaml(), file_);
+  } catch (const ScenarioError& e) {
+    std::vector<Diagnostic> list;
+    for (const Diagnostic& d : e.diagnostics()) list.push_back(placed(d));
+    throw ScenarioError(std::move(list));
+  }
 }
 
 }  // namespace fleetform::scenario

@@ -213,23 +213,85 @@ World read_world(YamlReader& top, const YAML::Node& root, DiagnosticSink& sink) 
   return world;
 }
 
-Scenario parse_checked(const std::string& yaml_text, DiagnosticSink& sink) {
-  Scenario sc;
-  YAML::Node root;
+/// The one map of a scenario text, or false with the problem reported: a syntax error, a second
+/// document, an unterminated quote or an empty text.
+bool load_root(const std::string& yaml_text, DiagnosticSink& sink, YAML::Node& root) {
   try {
-    if (!load_single_document(yaml_text, sink, root)) return sc;
+    if (!load_single_document(yaml_text, sink, root)) return false;
   } catch (const YAML::Exception& e) {
     report_syntax_error(e, yaml_text, sink);
-    return sc;
+    return false;
   }
-  if (report_unterminated_quote(root, yaml_text, sink)) return sc;
+  if (report_unterminated_quote(root, yaml_text, sink)) return false;
   if (root.IsNull()) {
     sink.report(YAML::Mark(), "", "the scenario is empty");
-    return sc;
+    return false;
   }
-  YamlReader top(root, "", sink);
-  if (!top.ok()) return sc;
+  return true;
+}
 
+/// `followers:` as a list of robot entries, or as a generator (a map) of that list. A generator
+/// needs the formation, so it runs after `formation` is read: the returned generator.
+std::optional<FollowerGenerator> read_followers(YamlReader& top, const YAML::Node& root,
+                                                const Defaults& defaults, Scenario& sc,
+                                                DiagnosticSink& sink) {
+  const YAML::Node follower_node = child_of(root, "followers");
+  if (!follower_node.IsDefined() || !follower_node.IsMap()) {
+    sc.followers = read_entries(top, root, "followers", false, "follower", defaults, sink);
+    return std::nullopt;
+  }
+  top.skip("followers");
+  FollowerGenerator generator;
+  YamlReader reader(follower_node, "followers", sink);
+  fields(reader, generator);
+  reader.finish();
+  return generator;
+}
+
+/// The followers a `followers:` generator makes, with the defaults of every robot entry.
+void generate(const FollowerGenerator& generator, const YAML::Node& root, const Defaults& defaults,
+              Scenario& sc, DiagnosticSink& sink) {
+  const YAML::Node follower_node = child_of(root, "followers");
+  ConfigErrors errors;
+  generator.validate(errors);
+  for (const ConfigError& e : errors) {
+    sink.report(locate(follower_node, e.key), "followers." + e.key, e.message);
+  }
+  if (!errors.empty()) return;
+  RobotSpec entry;
+  entry.params = defaults.robot;
+  entry.control = defaults.control;
+  try {
+    sc.followers = generate_followers(generator, sc, entry);
+  } catch (const std::exception& e) {
+    sink.report(follower_node.Mark(), "followers", e.what());
+  }
+}
+
+std::vector<Fault> read_faults(YamlReader& top, const YAML::Node& root, DiagnosticSink& sink) {
+  std::vector<Fault> out;
+  top.skip("faults");
+  const YAML::Node faults = child_of(root, "faults");
+  if (!faults.IsDefined() || faults.IsNull()) return out;
+  if (!faults.IsSequence()) {
+    sink.report(faults.Mark(), "faults", "expected a list of {robot, at, kind}");
+    return out;
+  }
+  for (std::size_t i = 0; i < faults.size(); ++i) {
+    Fault f;
+    const std::string key = "faults[" + std::to_string(i) + "]";
+    // Fault::at has a default for faults built in code; a file states when.
+    if (faults[i].IsMap() && !child_of(faults[i], "at").IsDefined()) {
+      sink.report(faults[i].Mark(), key + ".at", "missing: a fault needs the time `at` (s)");
+    }
+    top.read_into(faults[i], key, f);
+    out.push_back(f);
+  }
+  return out;
+}
+
+/// Every key of the top level, in the order their values depend on one another.
+void read_sections(YamlReader& top, const YAML::Node& root, Scenario& sc, DiagnosticSink& sink) {
   top("name", sc.name);
   top("description", sc.description);
   top("duration", sc.duration);
@@ -239,60 +301,25 @@ Scenario parse_checked(const std::string& yaml_text, DiagnosticSink& sink) {
   sc.robot = defaults.robot;
   sc.control = defaults.control;
   sc.leader = read_leader(top, root, defaults, sink);
-  const YAML::Node follower_node = child_of(root, "followers");
-  std::optional<FollowerGenerator> generator;
-  if (follower_node.IsDefined() && follower_node.IsMap()) {  // a generator, not a list
-    top.skip("followers");
-    generator.emplace();
-    YamlReader reader(follower_node, "followers", sink);
-    fields(reader, *generator);
-    reader.finish();
-  } else {
-    sc.followers = read_entries(top, root, "followers", false, "follower", defaults, sink);
-  }
+  const std::optional<FollowerGenerator> generator = read_followers(top, root, defaults, sc, sink);
   sc.robots = read_entries(top, root, "robots", true, "robot", defaults, sink);
   top("formation", sc.formation);
-  if (generator) {
-    ConfigErrors errors;
-    generator->validate(errors);
-    for (const ConfigError& e : errors) {
-      sink.report(locate(follower_node, e.key), "followers." + e.key, e.message);
-    }
-    if (errors.empty()) {
-      RobotSpec entry;
-      entry.params = defaults.robot;
-      entry.control = defaults.control;
-      try {
-        sc.followers = generate_followers(*generator, sc, entry);
-      } catch (const std::exception& e) {
-        sink.report(follower_node.Mark(), "followers", e.what());
-      }
-    }
-  }
+  if (generator) generate(*generator, root, defaults, sc, sink);
   top("squads", sc.squads);
   sc.world = read_world(top, root, sink);
   top("output", sc.output);
   top("communication", sc.communication);
-  top.skip("faults");
-  const YAML::Node faults = child_of(root, "faults");
-  if (faults.IsDefined() && !faults.IsNull()) {
-    if (!faults.IsSequence()) {
-      sink.report(faults.Mark(), "faults", "expected a list of {robot, at, kind}");
-    } else {
-      for (std::size_t i = 0; i < faults.size(); ++i) {
-        Fault f;
-        const std::string key = "faults[" + std::to_string(i) + "]";
-        // Fault::at has a default for faults built in code; a file states when.
-        if (faults[i].IsMap() && !child_of(faults[i], "at").IsDefined()) {
-          sink.report(faults[i].Mark(), key + ".at", "missing: a fault needs the time `at` (s)");
-        }
-        top.read_into(faults[i], key, f);
-        sc.faults.push_back(f);
-      }
-    }
-  }
+  sc.faults = read_faults(top, root, sink);
   top.finish();
+}
 
+Scenario parse_checked(const std::string& yaml_text, DiagnosticSink& sink) {
+  Scenario sc;
+  YAML::Node root;
+  if (!load_root(yaml_text, sink, root)) return sc;
+  YamlReader top(root, "", sink);
+  if (!top.ok()) return sc;
+  read_sections(top, root, sc, sink);
   // The values are read: the same checks as for a scenario built in code, placed in the file.
   for (const ConfigError& e : validation_errors(sc)) {
     sink.report(locate(root, e.key), e.key, e.message);

@@ -372,33 +372,73 @@ void validate_sizes(const Scenario& sc, ConfigErrors& errors) {
 
 }  // namespace
 
+namespace {
+
+/// The defaults' errors, reported once at their keys (robot entries do not repeat them).
+Inherited validate_defaults(const Scenario& sc, ConfigErrors& errors) {
+  Inherited inherited;
+  inherited.robot = errors_of(sc.robot);
+  inherited.kinematic = errors_of(sc.control.kinematic);
+  inherited.dynamic = errors_of(sc.control.dynamic);
+  inherited.nominal = errors_of(sc.control.nominal);
+  append_under(inherited.robot, "robot", errors);
+  append_under(inherited.kinematic, "control.kinematic", errors);
+  append_under(inherited.dynamic, "control.dynamic", errors);
+  append_under(inherited.nominal, "control.nominal", errors, &inherited.robot);
+  return inherited;
+}
+
+void validate_leader(const Scenario& sc, const Inherited& inherited, ConfigErrors& errors) {
+  const LeaderSpec& leader = *sc.leader;
+  require(errors, !to_string(leader.type).empty(), "leader.type",
+          "must be " + enum_choices<LeaderType>());
+  validate_entry(leader.robot, "leader", inherited, errors);
+  validate_under(leader.slam, "leader.slam", errors);
+  require(errors, !(leader.type == LeaderType::virtual_point && leader.slam.enabled),
+          "leader.slam.enabled", "a virtual leader has no body and cannot run SLAM");
+  validate_scan_rate(sc, errors);
+  require(errors, leader.slam.enabled || leader.slam.sensor.outages.empty(),
+          "leader.slam.sensor.outages",
+          "sensor outages need leader.slam.enabled (the landmark sensor only runs for SLAM)");
+}
+
+/// SLAM maps the world's landmarks into a preallocated state.
+void validate_slam_landmarks(const Scenario& sc, ConfigErrors& errors) {
+  if (!sc.leader || !sc.leader->slam.enabled) return;
+  require(errors, !sc.world.landmarks.empty() || sc.world.generate_landmarks.count > 0,
+          "leader.slam.enabled",
+          "SLAM needs landmarks: give world.landmarks or world.generate_landmarks");
+  const long long total = static_cast<long long>(sc.world.landmarks.size()) +
+                          std::max(0, sc.world.generate_landmarks.count);
+  require(errors, total <= sc.leader->slam.max_landmarks, "leader.slam.max_landmarks",
+          "is smaller than the number of landmarks in the world (" + std::to_string(total) + ")");
+}
+
+/// The polygon at the start (the faults' polygons are checked by validate_faults).
+void validate_formation(const Scenario& sc, ConfigErrors& errors) {
+  if (sc.followers.empty()) return;
+  require(errors, sc.leader.has_value(), "followers",
+          "followers need a leader (add a `leader:` section; `type: virtual` for a point)");
+  ConfigErrors geometry;
+  const bool leader_has_body = sc.leader && sc.leader->type == LeaderType::robot;
+  formation::validate_geometry(
+      sc.formation, static_cast<int>(sc.followers.size()), sc.robot.body_radius, sc.robot.lookahead,
+      leader_has_body ? sc.leader->robot.params.body_radius : 0.0, geometry);
+  for (ConfigError& e : geometry) {
+    e.key = "formation." + e.key;
+    errors.push_back(std::move(e));
+  }
+}
+
+}  // namespace
+
 ConfigErrors validation_errors(const Scenario& sc) {
   ConfigErrors errors;
   require(errors, std::isfinite(sc.duration) && sc.duration > 0.0, "duration", "must be > 0 s");
   validate_under(sc.dt, "dt", errors);
   validate_ticks(sc, errors);
-  Inherited inherited;
-  inherited.robot = errors_of(sc.robot);
-  inherited.kinematic = errors_of(sc.control.kinematic);
-  inherited.dynamic = errors_of(sc.control.dynamic);
-  append_under(inherited.robot, "robot", errors);
-  append_under(inherited.kinematic, "control.kinematic", errors);
-  append_under(inherited.dynamic, "control.dynamic", errors);
-  inherited.nominal = errors_of(sc.control.nominal);
-  append_under(inherited.nominal, "control.nominal", errors, &inherited.robot);
-  if (sc.leader) {
-    const LeaderSpec& leader = *sc.leader;
-    require(errors, !to_string(leader.type).empty(), "leader.type",
-            "must be " + enum_choices<LeaderType>());
-    validate_entry(leader.robot, "leader", inherited, errors);
-    validate_under(leader.slam, "leader.slam", errors);
-    require(errors, !(leader.type == LeaderType::virtual_point && leader.slam.enabled),
-            "leader.slam.enabled", "a virtual leader has no body and cannot run SLAM");
-    validate_scan_rate(sc, errors);
-    require(errors, leader.slam.enabled || leader.slam.sensor.outages.empty(),
-            "leader.slam.sensor.outages",
-            "sensor outages need leader.slam.enabled (the landmark sensor only runs for SLAM)");
-  }
+  const Inherited inherited = validate_defaults(sc, errors);
+  if (sc.leader) validate_leader(sc, inherited, errors);
   for (std::size_t i = 0; i < sc.followers.size(); ++i) {
     validate_entry(sc.followers[i], index_key("followers", i), inherited, errors);
   }
@@ -413,33 +453,10 @@ ConfigErrors validation_errors(const Scenario& sc) {
   validate_under(sc.communication, "communication", errors);
   validate_faults(sc, errors);
   validate_sizes(sc, errors);
-
-  // Checks across components.
-  if (!sc.followers.empty()) {
-    require(errors, sc.leader.has_value(), "followers",
-            "followers need a leader (add a `leader:` section; `type: virtual` for a point)");
-    ConfigErrors geometry;
-    const bool leader_has_body = sc.leader && sc.leader->type == LeaderType::robot;
-    formation::validate_geometry(
-        sc.formation, static_cast<int>(sc.followers.size()), sc.robot.body_radius,
-        sc.robot.lookahead, leader_has_body ? sc.leader->robot.params.body_radius : 0.0, geometry);
-    for (ConfigError& e : geometry) {
-      e.key = "formation." + e.key;
-      errors.push_back(std::move(e));
-    }
-  }
-  if (sc.leader && sc.leader->slam.enabled) {
-    require(errors, !sc.world.landmarks.empty() || sc.world.generate_landmarks.count > 0,
-            "leader.slam.enabled",
-            "SLAM needs landmarks: give world.landmarks or world.generate_landmarks");
-    const long long total = static_cast<long long>(sc.world.landmarks.size()) +
-                            std::max(0, sc.world.generate_landmarks.count);
-    require(errors, total <= sc.leader->slam.max_landmarks, "leader.slam.max_landmarks",
-            "is smaller than the number of landmarks in the world (" + std::to_string(total) + ")");
-  }
-  if (sc.squads.count > 1) {
-    require(errors, sc.leader.has_value(), "squads", "squads copy a formation: it needs a leader");
-  }
+  validate_formation(sc, errors);
+  validate_slam_landmarks(sc, errors);
+  require(errors, sc.squads.count <= 1 || sc.leader.has_value(), "squads",
+          "squads copy a formation: it needs a leader");
   return errors;
 }
 

@@ -15,8 +15,7 @@ namespace {
 /// The name of the alias at `mark` ("*a"), read from the text: yaml-cpp's events only carry the
 /// anchor's number.
 std::string alias_name(const std::string& text, const YAML::Mark& mark) {
-  const std::size_t bom = text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;
-  std::size_t begin = mark.pos < 0 ? text.size() : static_cast<std::size_t>(mark.pos) + bom;
+  const std::size_t begin = std::min(offset_in(mark, text), text.size());
   std::size_t end = begin;
   while (end < text.size() && std::string_view(" \t\r\n,[]{}").find(text[end]) == std::string::npos)
     ++end;
@@ -170,6 +169,11 @@ void LimitCheck::too_deep(const YAML::Mark& mark) const {
 }
 
 }  // namespace
+
+std::size_t offset_in(const YAML::Mark& mark, const std::string& text) {
+  const std::size_t bom = text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;
+  return mark.pos < 0 ? std::string::npos : static_cast<std::size_t>(mark.pos) + bom;
+}
 
 std::vector<YAML::Node> load_all(const std::string& text) {
   std::istringstream in(text);

@@ -29,6 +29,10 @@ class YamlLimitError : public YAML::ParserException {
   std::string key;
 };
 
+/// The offset in `text` of yaml-cpp's mark (whose positions count from after a byte order
+/// mark); npos for a mark without a position.
+std::size_t offset_in(const YAML::Mark& mark, const std::string& text);
+
 /// Every document of `text` (YAML::LoadAll), checked first: an alias that refers to a list or
 /// map containing it (a cycle), more than kMaxAliasNodes nodes reached through aliases, or more
 /// than kMaxYamlDepth nested levels is a YamlLimitError at the alias or collection; a token that

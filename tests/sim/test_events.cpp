@@ -136,6 +136,8 @@ TEST(MessageEvents, MessagesCsvListsEveryMessage) {
 TEST(FaultEvents, ReportTheTickEachFaultTookEffectAt) {
   fs::ScenarioDocument doc = fs::ScenarioDocument::load("paper-fig5b");
   doc.set("duration", "9");
+  // The schedule ends with two followers, whose polygon (rho = L / 2) must clear the leader's body.
+  doc.set("formation.spacing", "2.6");
   // 3.003 s takes effect at the next control tick, 3.01 s.
   doc.set("faults",
           "[{robot: follower2, at: 3.003, kind: stop}, {robot: follower3, at: 6.0, kind: remove},"

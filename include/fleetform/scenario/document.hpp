@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "fleetform/scenario/scenario.hpp"
@@ -54,19 +55,26 @@ class ScenarioDocument {
   /// "{count: 5, layout: ring}"), creating the maps on the way. List entries must exist
   /// (`followers[3]` needs four followers). @throws KeyPathError for a malformed path, an index
   /// out of range or a path through a value that is not a map; ScenarioError when yaml_value is
-  /// not YAML.
+  /// not YAML (or beyond the limits on aliases and nesting), naming the override.
   void set(std::string_view key_path, std::string_view yaml_value);
   /// Removes the value at `key_path` (it returns to its default); no-op when absent.
   void erase(std::string_view key_path);
 
-  /// The resolved, validated scenario. @throws ScenarioError listing every problem; lines and
-  /// columns refer to to_yaml() (an edited document is not the file it was read from).
+  /// The resolved, validated scenario. @throws ScenarioError listing every problem: one at or
+  /// under a key path that set() gave a value names that override ("(set by the override
+  /// robot.mass=-5)", without a line); any other is placed at its line and column in the text
+  /// the document was read from (the map that would hold a key the text lacks).
   Scenario resolve() const;
 
  private:
   struct Tree;
+  /// Forgets the overrides at or under `key_path` (a new value or an erase replaced them).
+  void forget_overrides(const std::string& key_path);
+  /// `d` (a problem of to_yaml()) placed where the document's author wrote it (see resolve()).
+  Diagnostic placed(Diagnostic d) const;
   std::unique_ptr<Tree> tree_;
   std::string file_ = "<text>";
+  std::vector<std::pair<std::string, std::string>> overrides_;  // (key path, value) per set()
 };
 
 /// Splits "a.b[2].c" into its parts ("a", "b", 2, "c"). @throws KeyPathError when malformed
