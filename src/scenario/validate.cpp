@@ -166,7 +166,7 @@ void validate_under(const T& value, const std::string& prefix, ConfigErrors& err
 
 /// The defaults' own errors, which robot entries do not repeat.
 struct Inherited {
-  ConfigErrors robot, kinematic, dynamic;
+  ConfigErrors robot, kinematic, dynamic, nominal;
 };
 
 /// Points and lengths of a path in the world.
@@ -199,6 +199,11 @@ void validate_entry(const RobotSpec& spec, const std::string& prefix, const Inhe
   validate_under(spec.control.kinematic, prefix + ".control.kinematic", errors,
                  &inherited.kinematic);
   validate_under(spec.control.dynamic, prefix + ".control.dynamic", errors, &inherited.dynamic);
+  // The nominal parameters start from the robot's own: what they inherit from it or from the
+  // default control.nominal is reported there, once.
+  ConfigErrors known = errors_of(spec.params);
+  known.insert(known.end(), inherited.nominal.begin(), inherited.nominal.end());
+  validate_under(spec.control.nominal, prefix + ".control.nominal", errors, &known);
   if (spec.path) check_path(*spec.path, prefix + ".path", errors);
 }
 
@@ -369,100 +374,59 @@ void validate_sizes(const Scenario& sc, ConfigErrors& errors) {
 
 namespace {
 
-/// Faults name robots that exist, at times inside the run; a successor is a follower of the same
-/// formation; a robot joins at most once and before any other fault of its own.
-void validate_faults(const Scenario& sc, ConfigErrors& errors) {
-  // An impossible squads.count is reported at that key; the names are not listed then.
-  if (sc.faults.empty() || sc.squads.count < 1 || sc.squads.count > kMaxRobots) return;
-  // With squads every formation robot carries its squad's number, as in the run (leader-2,
-  // follower3-2, ...); a fault names one robot of one squad.
-  const int squads = sc.squads.count;
-  auto in_squad = [&](const std::string& name, int squad) {
-    return squads > 1 ? name + "-" + std::to_string(squad + 1) : name;
-  };
-  std::vector<std::string> names, followers;
-  std::vector<int> follower_squad;
-  for (int q = 0; q < squads; ++q) {
-    if (sc.leader) names.push_back(in_squad(sc.leader->robot.name, q));
-    for (const RobotSpec& f : sc.followers) {
-      followers.push_back(in_squad(f.name, q));
-      follower_squad.push_back(q);
-    }
-  }
-  names.insert(names.end(), followers.begin(), followers.end());
-  for (const RobotSpec& r : sc.robots) names.push_back(r.name);
-  auto exists = [&](const std::string& name) {
-    return std::find(names.begin(), names.end(), name) != names.end();
-  };
-  auto squad_of_follower = [&](const std::string& name) {
-    const auto it = std::find(followers.begin(), followers.end(), name);
-    return it == followers.end() ? -1
-                                 : follower_squad[static_cast<std::size_t>(it - followers.begin())];
-  };
-  auto squad_of_leader = [&](const std::string& name) {
-    for (int q = 0; sc.leader && q < squads; ++q) {
-      if (name == in_squad(sc.leader->robot.name, q)) return q;
-    }
-    return -1;
-  };
-  std::vector<std::string> gone;  // robots already stopped or removed
-  std::vector<const Fault*> sorted;
-  for (const Fault& f : sc.faults) sorted.push_back(&f);
-  std::stable_sort(sorted.begin(), sorted.end(),
-                   [](const Fault* a, const Fault* b) { return a->at < b->at; });
-  for (std::size_t i = 0; i < sc.faults.size(); ++i) {
-    const Fault& f = sc.faults[i];
-    const std::string key = "faults[" + std::to_string(i) + "]";
-    if (!exists(f.robot)) {
-      const std::string hint = closest_spelling(f.robot, names);
-      errors.push_back(
-          {key + ".robot", "no robot named '" + f.robot + "'" +
-                               (hint.empty() ? "" : " (did you mean '" + hint + "'?)")});
-      continue;
-    }
-    require(errors, std::isfinite(f.at) && f.at >= 0.0 && f.at <= sc.duration, key + ".at",
-            "must be a time within the run, 0 to duration s");
-    require(errors, to_string(f.kind).size() > 0, key + ".kind",
-            "must be " + enum_choices<FaultKind>());
-    const int leader_squad = squad_of_leader(f.robot);
-    const bool leader = leader_squad >= 0;
-    if (!f.successor.empty()) {
-      require(errors, leader, key + ".successor", "only a leader's fault has a successor");
-      const int successor_squad = squad_of_follower(f.successor);
-      require(errors, successor_squad >= 0, key + ".successor",
-              "must name a follower (got '" + f.successor + "')");
-      require(errors, !leader || successor_squad < 0 || successor_squad == leader_squad,
-              key + ".successor",
-              "must be a follower of the same squad as the leader (got '" + f.successor + "')");
-      require(errors, f.kind != FaultKind::join, key + ".successor",
-              "a joining robot has no successor");
-    }
-    if (f.kind == FaultKind::join) {
-      require(errors, squad_of_follower(f.robot) >= 0, key + ".kind", "only followers can join");
-    }
-    if (leader) {
-      require(errors, sc.leader->type == LeaderType::robot || f.kind != FaultKind::stop,
-              key + ".kind", "a virtual leader cannot stop; remove it instead");
-    }
-  }
-  for (const Fault* f : sorted) {
-    if (std::find(gone.begin(), gone.end(), f->robot) != gone.end()) {
-      errors.push_back({"faults", "robot '" + f->robot + "' has a fault after it was already " +
-                                      "stopped or removed"});
-      continue;
-    }
-    if (f->kind != FaultKind::join) gone.push_back(f->robot);
-  }
-  for (const Fault* f : sorted) {
-    if (f->kind != FaultKind::join) continue;
-    const bool first =
-        std::find_if(sorted.begin(), sorted.end(),
-                     [&](const Fault* g) { return g->robot == f->robot; }) != sorted.end() &&
-        (*std::find_if(sorted.begin(), sorted.end(),
-                       [&](const Fault* g) { return g->robot == f->robot; })) == f;
-    if (!first) {
-      errors.push_back({"faults", "robot '" + f->robot + "' joins after another fault of its own"});
-    }
+/// The defaults' errors, reported once at their keys (robot entries do not repeat them).
+Inherited validate_defaults(const Scenario& sc, ConfigErrors& errors) {
+  Inherited inherited;
+  inherited.robot = errors_of(sc.robot);
+  inherited.kinematic = errors_of(sc.control.kinematic);
+  inherited.dynamic = errors_of(sc.control.dynamic);
+  inherited.nominal = errors_of(sc.control.nominal);
+  append_under(inherited.robot, "robot", errors);
+  append_under(inherited.kinematic, "control.kinematic", errors);
+  append_under(inherited.dynamic, "control.dynamic", errors);
+  append_under(inherited.nominal, "control.nominal", errors, &inherited.robot);
+  return inherited;
+}
+
+void validate_leader(const Scenario& sc, const Inherited& inherited, ConfigErrors& errors) {
+  const LeaderSpec& leader = *sc.leader;
+  require(errors, !to_string(leader.type).empty(), "leader.type",
+          "must be " + enum_choices<LeaderType>());
+  validate_entry(leader.robot, "leader", inherited, errors);
+  validate_under(leader.slam, "leader.slam", errors);
+  require(errors, !(leader.type == LeaderType::virtual_point && leader.slam.enabled),
+          "leader.slam.enabled", "a virtual leader has no body and cannot run SLAM");
+  validate_scan_rate(sc, errors);
+  require(errors, leader.slam.enabled || leader.slam.sensor.outages.empty(),
+          "leader.slam.sensor.outages",
+          "sensor outages need leader.slam.enabled (the landmark sensor only runs for SLAM)");
+}
+
+/// SLAM maps the world's landmarks into a preallocated state.
+void validate_slam_landmarks(const Scenario& sc, ConfigErrors& errors) {
+  if (!sc.leader || !sc.leader->slam.enabled) return;
+  require(errors, !sc.world.landmarks.empty() || sc.world.generate_landmarks.count > 0,
+          "leader.slam.enabled",
+          "SLAM needs landmarks: give world.landmarks or world.generate_landmarks");
+  const long long total = static_cast<long long>(sc.world.landmarks.size()) +
+                          std::max(0, sc.world.generate_landmarks.count);
+  require(errors, total <= sc.leader->slam.max_landmarks, "leader.slam.max_landmarks",
+          "is smaller than the number of landmarks in the world (" + std::to_string(total) + ")");
+}
+
+/// The polygon at the start (the faults' polygons are checked by validate_faults).
+void validate_formation(const Scenario& sc, ConfigErrors& errors) {
+  if (sc.followers.empty()) return;
+  require(errors, sc.leader.has_value(), "followers",
+          "followers need a leader (add a `leader:` section; `type: virtual` for a point)");
+  ConfigErrors geometry;
+  const bool leader_has_body = sc.leader && sc.leader->type == LeaderType::robot;
+  formation::validate_geometry(
+      sc.formation, static_cast<int>(sc.followers.size()), sc.robot.body_radius, sc.robot.lookahead,
+      leader_has_body ? sc.leader->robot.params.body_radius : 0.0, geometry);
+  for (ConfigError& e : geometry) {
+    e.key = "formation." + e.key;
+    errors.push_back(std::move(e));
   }
 }
 
@@ -473,23 +437,8 @@ ConfigErrors validation_errors(const Scenario& sc) {
   require(errors, std::isfinite(sc.duration) && sc.duration > 0.0, "duration", "must be > 0 s");
   validate_under(sc.dt, "dt", errors);
   validate_ticks(sc, errors);
-  Inherited inherited;
-  inherited.robot = errors_of(sc.robot);
-  inherited.kinematic = errors_of(sc.control.kinematic);
-  inherited.dynamic = errors_of(sc.control.dynamic);
-  append_under(inherited.robot, "robot", errors);
-  append_under(inherited.kinematic, "control.kinematic", errors);
-  append_under(inherited.dynamic, "control.dynamic", errors);
-  if (sc.leader) {
-    const LeaderSpec& leader = *sc.leader;
-    require(errors, !to_string(leader.type).empty(), "leader.type",
-            "must be " + enum_choices<LeaderType>());
-    validate_entry(leader.robot, "leader", inherited, errors);
-    validate_under(leader.slam, "leader.slam", errors);
-    require(errors, !(leader.type == LeaderType::virtual_point && leader.slam.enabled),
-            "leader.slam.enabled", "a virtual leader has no body and cannot run SLAM");
-    validate_scan_rate(sc, errors);
-  }
+  const Inherited inherited = validate_defaults(sc, errors);
+  if (sc.leader) validate_leader(sc, inherited, errors);
   for (std::size_t i = 0; i < sc.followers.size(); ++i) {
     validate_entry(sc.followers[i], index_key("followers", i), inherited, errors);
   }
@@ -504,33 +453,10 @@ ConfigErrors validation_errors(const Scenario& sc) {
   validate_under(sc.communication, "communication", errors);
   validate_faults(sc, errors);
   validate_sizes(sc, errors);
-
-  // Checks across components.
-  if (!sc.followers.empty()) {
-    require(errors, sc.leader.has_value(), "followers",
-            "followers need a leader (add a `leader:` section; `type: virtual` for a point)");
-    ConfigErrors geometry;
-    const bool leader_has_body = sc.leader && sc.leader->type == LeaderType::robot;
-    formation::validate_geometry(
-        sc.formation, static_cast<int>(sc.followers.size()), sc.robot.body_radius,
-        sc.robot.lookahead, leader_has_body ? sc.leader->robot.params.body_radius : 0.0, geometry);
-    for (ConfigError& e : geometry) {
-      e.key = "formation." + e.key;
-      errors.push_back(std::move(e));
-    }
-  }
-  if (sc.leader && sc.leader->slam.enabled) {
-    require(errors, !sc.world.landmarks.empty() || sc.world.generate_landmarks.count > 0,
-            "leader.slam.enabled",
-            "SLAM needs landmarks: give world.landmarks or world.generate_landmarks");
-    const long long total = static_cast<long long>(sc.world.landmarks.size()) +
-                            std::max(0, sc.world.generate_landmarks.count);
-    require(errors, total <= sc.leader->slam.max_landmarks, "leader.slam.max_landmarks",
-            "is smaller than the number of landmarks in the world (" + std::to_string(total) + ")");
-  }
-  if (sc.squads.count > 1) {
-    require(errors, sc.leader.has_value(), "squads", "squads copy a formation: it needs a leader");
-  }
+  validate_formation(sc, errors);
+  validate_slam_landmarks(sc, errors);
+  require(errors, sc.squads.count <= 1 || sc.leader.has_value(), "squads",
+          "squads copy a formation: it needs a leader");
   return errors;
 }
 
