@@ -42,6 +42,7 @@ find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)  # oneTBB: the parallel tick of fleetform_sim
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # the frames of the videos (fleetform::plot)
 
 add_library(fleetform_warnings INTERFACE)
 target_compile_options(fleetform_warnings INTERFACE -Wall -Wextra -Wpedantic
@@ -98,7 +99,7 @@ add_custom_command(
   COMMENT "Embedding built-in scenarios")
 target_sources(fleetform_scenario PRIVATE ${builtin_scenarios_cpp})
 fleetform_area(io DEPS fleetform_common nlohmann_json::nlohmann_json fmt::fmt)
-fleetform_area(plot DEPS fleetform_common fleetform_slam nlohmann_json::nlohmann_json yaml-cpp fmt::fmt PkgConfig::PLPLOT)
+fleetform_area(plot DEPS fleetform_common fleetform_slam nlohmann_json::nlohmann_json yaml-cpp fmt::fmt PkgConfig::PLPLOT PkgConfig::CAIRO)
 fleetform_area(sim DEPS fleetform_scenario fleetform_io nlohmann_json::nlohmann_json TBB::tbb)
 # Studies (`fleetform sweep`): plans, a thread pool over Simulation, statistics, result files; the
 # built-in studies of studies/ are embedded like the scenarios.
@@ -122,13 +123,15 @@ if(FLEETFORM_WITH_MPI)
 endif()
 
 
-# The library users link: everything but the figures (fleetform::plot, which needs PLplot/cairo).
+# The library users link: everything but the figures and videos (fleetform::plot, which needs
+# PLplot and cairo).
 add_library(fleetform INTERFACE)
 target_link_libraries(fleetform INTERFACE fleetform_sim fleetform_study)
 add_library(fleetform::fleetform ALIAS fleetform)
 add_library(fleetform::plot ALIAS fleetform_plot)
 
-add_executable(fleetform_cli apps/fleetform/main.cpp apps/fleetform/sweep_command.cpp)
+add_executable(fleetform_cli apps/fleetform/main.cpp apps/fleetform/sweep_command.cpp
+                            apps/fleetform/video_command.cpp)
 set_target_properties(fleetform_cli PROPERTIES OUTPUT_NAME fleetform RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(fleetform_cli PRIVATE fleetform::fleetform fleetform::plot CLI11::CLI11 fmt::fmt fleetform_warnings)
 if(FLEETFORM_WITH_MPI)

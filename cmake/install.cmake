@@ -73,7 +73,7 @@ list(REMOVE_ITEM fleetform_plot_deps ${fleetform_library_deps})
 
 # The find_dependency() calls of the package config, one per package of an imported target the
 # exported libraries link (<Package>::<name>, or yaml-cpp), with the version the top-level
-# CMakeLists.txt asks for. PkgConfig:: targets are PLplot's: the config finds it itself.
+# CMakeLists.txt asks for. PkgConfig:: targets (PLplot, cairo) the config finds itself.
 set(fleetform_dependency_args_Eigen3 "3.3 NO_MODULE")
 set(fleetform_dependency_args_nlohmann_json "3")
 function(fleetform_dependency_calls out macro)

@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libtbb-dev
   libplplot-dev plplot-driver-cairo libcairo2-dev
+  ffmpeg
   chromium
   pybind11-dev python3-dev python3-numpy python3-pytest python3-pandas python3-matplotlib
   python3-venv python3-setuptools python3-pip python3-wheel

@@ -3,7 +3,7 @@
 // could not be written, 130 / 143 stopped by SIGINT / SIGTERM (the results up to then are kept).
 //   fleetform run [SCENARIO] [-o DIR] [--seed N] [--duration S] [--quiet] [--no-figures]
 //   fleetform sweep STUDY [-o DIR] [--jobs N] [--resume] [--quiet] [--no-figures]
-//   fleetform list [--studies] | show NAME | validate FILE | plot DIR
+//   fleetform list [--studies] | show NAME | validate FILE | plot DIR [--video [FILE]] [--gif [FILE]]
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -27,6 +27,7 @@
 #include "fleetform/study/study.hpp"
 #include "progress.hpp"
 #include "sweep_command.hpp"
+#include "video_command.hpp"
 
 namespace fs = fleetform::scenario;
 namespace sim = fleetform::sim;
@@ -415,8 +416,11 @@ int main(int argc, char** argv) {
   CLI::App* validate = app.add_subcommand("validate", "Check a scenario file, print every problem");
   validate->add_option("file", validate_file, "Scenario file or built-in name")->required();
   std::string plot_dir;
-  CLI::App* plot = app.add_subcommand("plot", "Redraw plots/ and replay.html of a run folder");
+  CLI::App* plot = app.add_subcommand(
+      "plot", "Redraw plots/ and replay.html of a run folder, or make videos of it (--video, --gif)");
   plot->add_option("dir", plot_dir, "Run folder")->required();
+  fleetform::cli::VideoArgs video_args;
+  fleetform::cli::add_video_options(*plot, video_args);
 
   try {
     app.parse(argc, argv);
@@ -431,6 +435,19 @@ int main(int argc, char** argv) {
     if (*sweep) return fleetform::cli::command_sweep(sweep_args);
     if (*show) return command_show(show_name);
     if (*validate) return command_validate(validate_file);
+    if (*plot && fleetform::cli::video_options_without_video(video_args)) {
+      std::cerr << "fleetform: plot: --fps, --speed, --video-size, --trail and --quiet need --video "
+                   "or --gif\n";
+      return kExitBadInput;
+    }
+    if (*plot && video_args.wanted()) {
+      install_stop_handlers();
+      const int status = fleetform::cli::command_video(plot_dir, video_args, g_stop);
+      if (status >= 0) return status;
+      std::cerr << fmt::format("fleetform: interrupted by {}; no video written\n",
+                               signal_name(g_signal));
+      return 128 + (g_signal != 0 ? g_signal : SIGINT);
+    }
     if (*plot) return command_plot(plot_dir);
     if (*run) return command_run(run_args);
   } catch (const fs::ScenarioError& e) {

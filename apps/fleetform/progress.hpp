@@ -1,7 +1,8 @@
 #pragma once
-// A progress bar on stderr for runs that take more than a moment: an observer of the simulation,
-// drawn only when enabled (stderr is a terminal and not --quiet), at most ~10 times a second, and
-// never for runs shorter than half a second.
+// Progress bars on stderr for work that takes more than a moment: drawn only when enabled (stderr
+// is a terminal and not --quiet), at most ~10 times a second, and never for work shorter than
+// half a second. FractionBar draws a fraction done; ProgressBar is one for a simulation (an
+// observer).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,23 +11,19 @@
 
 namespace fleetform::cli {
 
-class ProgressBar final : public sim::Observer {
+class FractionBar {
  public:
-  explicit ProgressBar(bool enabled) : enabled_(enabled) {}
+  explicit FractionBar(bool enabled) : enabled_(enabled) { restart(); }
 
-  void on_start(const sim::Simulation& sim) override {
-    const auto& sc = sim.scenario();
-    total_ = std::llround(sc.duration / sc.dt.control);
-    start_ = last_ = std::chrono::steady_clock::now();
-  }
-  void on_tick(const sim::Simulation& sim) override {
+  void restart() { start_ = last_ = std::chrono::steady_clock::now(); }
+  /// Draws `fraction` (0..1) done, with the time left estimated from the time so far.
+  void update(double fraction) {
     if (!enabled_) return;
     const auto now = std::chrono::steady_clock::now();
     if (now - last_ < std::chrono::milliseconds(100)) return;
     if (!shown_ && now - start_ < std::chrono::milliseconds(500)) return;  // a moment: no bar
     last_ = now;
     shown_ = true;
-    const double fraction = total_ > 0 ? static_cast<double>(sim.tick()) / total_ : 1.0;
     const int width = 40;
     const int filled = static_cast<int>(fraction * width);
     const double elapsed = std::chrono::duration<double>(now - start_).count();
@@ -36,8 +33,7 @@ class ProgressBar final : public sim::Observer {
                  eta);
     std::fflush(stderr);
   }
-  void on_finish(const sim::Simulation&, sim::Status) override { clear(); }
-  /// Erases the bar (e.g. before an error message when the run failed mid-way).
+  /// Erases the bar (e.g. before an error message when the work failed mid-way).
   void clear() {
     if (shown_) {
       std::fprintf(stderr, "\r%*s\r", 70, "");
@@ -49,8 +45,28 @@ class ProgressBar final : public sim::Observer {
  private:
   bool enabled_;
   bool shown_ = false;
-  long long total_ = 0;
   std::chrono::steady_clock::time_point start_, last_;
+};
+
+class ProgressBar final : public sim::Observer {
+ public:
+  explicit ProgressBar(bool enabled) : bar_(enabled) {}
+
+  void on_start(const sim::Simulation& sim) override {
+    const auto& sc = sim.scenario();
+    total_ = std::llround(sc.duration / sc.dt.control);
+    bar_.restart();
+  }
+  void on_tick(const sim::Simulation& sim) override {
+    bar_.update(total_ > 0 ? static_cast<double>(sim.tick()) / total_ : 1.0);
+  }
+  void on_finish(const sim::Simulation&, sim::Status) override { clear(); }
+  /// Erases the bar (e.g. before an error message when the run failed mid-way).
+  void clear() { bar_.clear(); }
+
+ private:
+  FractionBar bar_;
+  long long total_ = 0;
 };
 
 }  // namespace fleetform::cli
