@@ -28,7 +28,8 @@ std::optional<std::pair<int, int>> parse_size(const std::string& text) {
   const char* end = begin + text.size();
   const auto [p1, e1] = std::from_chars(begin, mid, w);
   const auto [p2, e2] = std::from_chars(mid + 1, end, h);
-  if (e1 != std::errc() || p1 != mid || e2 != std::errc() || p2 != end || x == 0) return std::nullopt;
+  if (e1 != std::errc() || p1 != mid || e2 != std::errc() || p2 != end || x == 0)
+    return std::nullopt;
   return std::pair{w, h};
 }
 
@@ -38,13 +39,15 @@ void add_video_options(CLI::App& plot, VideoArgs& a) {
   a.video = plot.add_option("--video", a.video_file,
                             "Write an MP4 (H.264) of the run (default FILE: RUN/video.mp4)")
                 ->expected(0, 1);
-  a.gif = plot.add_option("--gif", a.gif_file, "Write a GIF of the run (default FILE: RUN/video.gif)")
-              ->expected(0, 1);
+  a.gif =
+      plot.add_option("--gif", a.gif_file, "Write a GIF of the run (default FILE: RUN/video.gif)")
+          ->expected(0, 1);
   a.video_only = {
       plot.add_option("--fps", a.fps, "Video frames per second, 1 to 240 (default 30)"),
       plot.add_option("--speed", a.speed,
                       "Simulated seconds per video second (default 1; 10: ten times faster)"),
-      plot.add_option("--video-size", a.size, "Video frame size WxH, even, 64 to 7680 (default 1280x720)"),
+      plot.add_option("--video-size", a.size,
+                      "Video frame size WxH, even, 64 to 7680 (default 1280x720)"),
       plot.add_option("--trail", a.trail_s,
                       "Trail length in simulated seconds (default 20; inf: the whole path)"),
       plot.add_flag("-q,--quiet", a.quiet, "No progress bar"),
@@ -91,9 +94,9 @@ int command_video(const std::string& run_dir, const VideoArgs& a, const std::ato
                          Job{a.gif->count() > 0, plot::VideoFormat::gif, a.gif_file}}) {
     if (!job.wanted) continue;
     options.format = job.format;
-    const std::filesystem::path file =
-        job.file.empty() ? plot::default_video_path(run_dir, job.format)
-                         : std::filesystem::path(job.file);
+    const std::filesystem::path file = job.file.empty()
+                                           ? plot::default_video_path(run_dir, job.format)
+                                           : std::filesystem::path(job.file);
     bar.restart();
     try {
       plot::write_video(run, file, options);
@@ -110,7 +113,8 @@ int command_video(const std::string& run_dir, const VideoArgs& a, const std::ato
       return kExitWriteFailed;
     } catch (const std::filesystem::filesystem_error& e) {
       bar.clear();
-      std::cerr << "fleetform: cannot write " << file.string() << ": " << e.code().message() << "\n";
+      std::cerr << "fleetform: cannot write " << file.string() << ": " << e.code().message()
+                << "\n";
       return kExitWriteFailed;
     }
     bar.clear();

@@ -8,8 +8,8 @@
 namespace fleetform::cli {
 
 struct VideoArgs {
-  CLI::Option* video = nullptr;  // --video [FILE]
-  CLI::Option* gif = nullptr;    // --gif [FILE]
+  CLI::Option* video = nullptr;      // --video [FILE]
+  CLI::Option* gif = nullptr;        // --gif [FILE]
   std::string video_file, gif_file;  // empty: RUN/video.mp4, RUN/video.gif
   int fps = 30;
   double speed = 1.0;
@@ -31,7 +31,6 @@ bool video_options_without_video(const VideoArgs& args);
 /// Writes the videos asked for. Exit status: 0 written; 2 bad options; 4 ffmpeg missing or
 /// failing, or the file cannot be written; -1 stopped by `stop` (the caller reports the signal).
 /// Nothing is left under a video's final name unless it is complete.
-int command_video(const std::string& run_dir, const VideoArgs& args,
-                  const std::atomic<bool>& stop);
+int command_video(const std::string& run_dir, const VideoArgs& args, const std::atomic<bool>& stop);
 
 }  // namespace fleetform::cli

@@ -42,11 +42,13 @@ class TempFiles {
 
 /// ffmpeg's arguments for raw BGRA frames of the options' size and rate on its input.
 std::vector<std::string> raw_input_args(const VideoOptions& o) {
-  return {"-hide_banner", "-nostdin",  "-loglevel",  "error",
-          "-f",           "rawvideo",  "-pix_fmt",   "bgra",
+  return {"-hide_banner", "-nostdin",
+          "-loglevel",    "error",
+          "-f",           "rawvideo",
+          "-pix_fmt",     "bgra",
           "-video_size",  fmt::format("{}x{}", o.width_px, o.height_px),
-          "-framerate",   std::to_string(o.fps),     "-i",
-          "-"};
+          "-framerate",   std::to_string(o.fps),
+          "-i",           "-"};
 }
 
 std::vector<std::string> mp4_args(const VideoOptions& o, const fs::path& out) {
@@ -62,8 +64,8 @@ std::vector<std::string> mp4_args(const VideoOptions& o, const fs::path& out) {
 
 std::vector<std::string> palette_args(const VideoOptions& o, const fs::path& palette) {
   std::vector<std::string> a = raw_input_args(o);
-  for (const char* s : {"-vf", "palettegen=stats_mode=full", "-frames:v", "1", "-f", "image2",
-                        "-c:v", "png", "-y"})
+  for (const char* s :
+       {"-vf", "palettegen=stats_mode=full", "-frames:v", "1", "-f", "image2", "-c:v", "png", "-y"})
     a.emplace_back(s);
   a.push_back(palette.string());
   return a;
@@ -74,8 +76,8 @@ std::vector<std::string> gif_args(const VideoOptions& o, const fs::path& palette
   std::vector<std::string> a = raw_input_args(o);
   a.emplace_back("-i");
   a.push_back(palette.string());
-  for (const char* s : {"-lavfi", "[0:v][1:v]paletteuse=dither=bayer:bayer_scale=4", "-f", "gif",
-                        "-y"})
+  for (const char* s :
+       {"-lavfi", "[0:v][1:v]paletteuse=dither=bayer:bayer_scale=4", "-f", "gif", "-y"})
     a.emplace_back(s);
   a.push_back(out.string());
   return a;
@@ -96,9 +98,10 @@ void check_stop(const VideoOptions& o) {
 }
 
 /// Draws frames `frames` (indices into the video's frames) and pipes them to `encoder`.
-void encode_frames(const RunData& run, const VideoOptions& o, const std::vector<std::size_t>& frames,
-                   std::size_t total_progress, std::size_t progress_offset,
-                   detail::FfmpegProcess& encoder, detail::FrameRenderer& renderer) {
+void encode_frames(const RunData& run, const VideoOptions& o,
+                   const std::vector<std::size_t>& frames, std::size_t total_progress,
+                   std::size_t progress_offset, detail::FfmpegProcess& encoder,
+                   detail::FrameRenderer& renderer) {
   std::vector<unsigned char> buffer;
   const double t0 = run.robots.t.front();
   const double dt_video = o.speed / o.fps;  // simulated seconds per video frame
@@ -126,8 +129,8 @@ void VideoOptions::validate() const {
         fmt::format("video speed: {} is not a finite number > 0 (simulated s per video s)", speed));
   for (const auto& [name, v] : {std::pair{"width", width_px}, std::pair{"height", height_px}}) {
     if (v < kMinSidePx || v > kMaxSidePx)
-      throw std::invalid_argument(fmt::format("video {}: {} px is not in [{}, {}]", name, v,
-                                              kMinSidePx, kMaxSidePx));
+      throw std::invalid_argument(
+          fmt::format("video {}: {} px is not in [{}, {}]", name, v, kMinSidePx, kMaxSidePx));
     if (v % 2 != 0)
       throw std::invalid_argument(fmt::format(
           "video {}: {} px is odd (H.264 in yuv420p needs an even frame size)", name, v));
@@ -168,8 +171,7 @@ void write_video(const RunData& run, const fs::path& path, const VideoOptions& o
                  log = dir / (stem + ".log");
   TempFiles cleanup({temp, palette, log});
 
-  const std::size_t n =
-      video_frame_count(run.robots.t.back() - run.robots.t.front(), options);
+  const std::size_t n = video_frame_count(run.robots.t.back() - run.robots.t.front(), options);
   std::vector<std::size_t> all(n);
   for (std::size_t j = 0; j < n; ++j) all[j] = j;
   detail::FrameRenderer renderer(run, options);

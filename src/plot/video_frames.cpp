@@ -68,12 +68,11 @@ VideoView video_view(const RunData& run, int width_px, int height_px) {
 
 std::array<std::uint8_t, 3> video_robot_rgb(const RunData& run, std::size_t robot) {
   if (robot >= run.fleet.size())
-    throw std::out_of_range(fmt::format("video_robot_rgb: robot {} of a fleet of {}", robot,
-                                        run.fleet.size()));
+    throw std::out_of_range(
+        fmt::format("video_robot_rgb: robot {} of a fleet of {}", robot, run.fleet.size()));
   int r = 0, g = 0, b = 0;
   detail::color_rgb(robot_color_indices(run)[robot], r, g, b);
-  return {static_cast<std::uint8_t>(r), static_cast<std::uint8_t>(g),
-          static_cast<std::uint8_t>(b)};
+  return {static_cast<std::uint8_t>(r), static_cast<std::uint8_t>(g), static_cast<std::uint8_t>(b)};
 }
 
 namespace detail {
@@ -91,8 +90,8 @@ FrameRenderer::FrameRenderer(const RunData& run, const VideoOptions& options)
   if (rs.ticks() == 0) throw std::invalid_argument("video: the run has no log tick");
   const std::size_t n = run.fleet.size();
   if (rs.n_robots != n)
-    throw std::invalid_argument(fmt::format(
-        "video: robots.csv has {} robots, fleet.csv {}", rs.n_robots, run.fleet.size()));
+    throw std::invalid_argument(fmt::format("video: robots.csv has {} robots, fleet.csv {}",
+                                            rs.n_robots, run.fleet.size()));
 
   for (int index : robot_color_indices(run)) {
     int r = 0, g = 0, b = 0;

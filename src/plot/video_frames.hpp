@@ -73,16 +73,16 @@ class FrameRenderer {
   cairo_surface_t* surface_ = nullptr;
   cairo_t* cr_ = nullptr;
 
-  std::vector<Rgb> colors_;             // per robot
+  std::vector<Rgb> colors_;  // per robot
   std::vector<double> stop_t_, remove_t_, join_t_;
-  std::vector<Group> groups_;           // by fleet.csv group number
-  std::vector<std::size_t> trail_ticks_;  // the ticks trails pass through (a fixed stride)
-  std::vector<std::string> fault_labels_;            // per events.csv row (faults only)
+  std::vector<Group> groups_;              // by fleet.csv group number
+  std::vector<std::size_t> trail_ticks_;   // the ticks trails pass through (a fixed stride)
+  std::vector<std::string> fault_labels_;  // per events.csv row (faults only)
 
   // Per frame: the tick at or before t and the interpolation weight towards the next one.
   std::size_t tick_ = 0;
   double alpha_ = 0.0;
-  std::vector<Pose> poses_;             // per robot, reused every frame
+  std::vector<Pose> poses_;                         // per robot, reused every frame
   std::vector<std::pair<double, double>> polygon_;  // reused
 };
 
