@@ -3,7 +3,8 @@
 // could not be written, 130 / 143 stopped by SIGINT / SIGTERM (the results up to then are kept).
 //   fleetform run [SCENARIO] [-o DIR] [--seed N] [--duration S] [--quiet] [--no-figures]
 //   fleetform sweep STUDY [-o DIR] [--jobs N] [--resume] [--quiet] [--no-figures]
-//   fleetform list [--studies] | show NAME | validate FILE | plot DIR [--video [FILE]] [--gif [FILE]]
+//   fleetform list [--studies] | show NAME | validate FILE
+//   fleetform plot DIR [--video [FILE]] [--gif [FILE]] [--fps N] [--speed X] [--video-size WxH]
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -417,7 +418,8 @@ int main(int argc, char** argv) {
   validate->add_option("file", validate_file, "Scenario file or built-in name")->required();
   std::string plot_dir;
   CLI::App* plot = app.add_subcommand(
-      "plot", "Redraw plots/ and replay.html of a run folder, or make videos of it (--video, --gif)");
+      "plot",
+      "Redraw plots/ and replay.html of a run folder, or make videos of it (--video, --gif)");
   plot->add_option("dir", plot_dir, "Run folder")->required();
   fleetform::cli::VideoArgs video_args;
   fleetform::cli::add_video_options(*plot, video_args);
@@ -436,8 +438,9 @@ int main(int argc, char** argv) {
     if (*show) return command_show(show_name);
     if (*validate) return command_validate(validate_file);
     if (*plot && fleetform::cli::video_options_without_video(video_args)) {
-      std::cerr << "fleetform: plot: --fps, --speed, --video-size, --trail and --quiet need --video "
-                   "or --gif\n";
+      std::cerr
+          << "fleetform: plot: --fps, --speed, --video-size, --trail and --quiet need --video "
+             "or --gif\n";
       return kExitBadInput;
     }
     if (*plot && video_args.wanted()) {
