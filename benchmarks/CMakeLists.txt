@@ -7,3 +7,8 @@ foreach(src ${bench_sources})
   target_link_libraries(fleetform_${name} PRIVATE fleetform benchmark::benchmark_main fleetform_warnings)
   target_compile_definitions(fleetform_${name} PRIVATE FLEETFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+# The video benchmark draws with fleetform::plot and reuses the plot tests' synthetic run folders.
+if(TARGET fleetform_bench_video)
+  target_link_libraries(fleetform_bench_video PRIVATE fleetform_plot)
+  target_include_directories(fleetform_bench_video PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+endif()
