@@ -2,10 +2,14 @@
 // synthetic run encoded to MP4 and GIF, decoded again with ffprobe / ffmpeg: frame count, size,
 // codec, and robots at the pixels where robots.csv puts them.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +17,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "fleetform/plot/video.hpp"
@@ -423,4 +428,44 @@ TEST(VideoCli, WritesTheDefaultFileAndRefusesBadOptions) {
   EXPECT_EQ(status, 4);
   EXPECT_NE(msg.find("ffmpeg"), std::string::npos) << msg;
   EXPECT_FALSE(fs::exists(dir / "video.gif"));
+}
+
+TEST(VideoCli, CtrlCStopsTheVideoAndLeavesNoFile) {
+  const fs::path dir = synthetic("sigint");
+  const fs::path file = dir / "video.mp4";
+  const std::string exe = std::string(FLEETFORM_BINARY_DIR) + "/fleetform";
+  // 5 s at 240 fps in slow motion (x0.05): 24,001 frames, far more than the second it runs.
+  std::vector<std::string> args = {exe,           "plot",         dir.string(), "--video",
+                                   file.string(), "--fps",        "240",        "--speed",
+                                   "0.05",        "--video-size", "160x120",    "-q"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t defaults;
+  sigemptyset(&defaults);
+  sigaddset(&defaults, SIGINT);  // SIGINT handled by the program, whatever this process does
+  posix_spawnattr_setsigdefault(&attr, &defaults);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF);
+  pid_t pid = -1;
+  ASSERT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, &attr, argv.data(), environ), 0);
+  posix_spawnattr_destroy(&attr);
+  // Wait until the encoding is under way (its temporary file exists), then press Ctrl-C.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  bool started = false;
+  while (!started && std::chrono::steady_clock::now() < deadline) {
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().filename().string().find(".tmp-") != std::string::npos) started = true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_TRUE(started) << "no temporary video appeared";
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_FALSE(fs::exists(file));
+  EXPECT_TRUE(only_run_files(dir, {}));
 }
