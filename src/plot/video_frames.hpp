@@ -4,7 +4,8 @@
 // estimate, faults and the time, as replay.html draws them. Private to fleetform_plot.
 //
 // Everything that does not depend on t (colours, fault times, trail sampling, the groups) is
-// prepared once in the constructor; draw() allocates nothing but cairo's own path buffers.
+// prepared once in the constructor; draw() reuses its buffers (only the overlay's few strings
+// are made per frame).
 #include <cairo.h>
 
 #include <cstddef>
@@ -16,6 +17,11 @@
 #include "fleetform/plot/video.hpp"
 
 namespace fleetform::plot::detail {
+
+/// A fault at t counts from t on (as in the replay), up to this rounding of the times.
+inline constexpr double kEventEps_s = 1e-6;
+/// A fault's label stays this long in the video (seconds of video, not of simulated time).
+inline constexpr double kFaultLabelVideo_s = 3.0;
 
 class FrameRenderer {
  public:
@@ -58,8 +64,8 @@ class FrameRenderer {
   void draw_polygons(double t_s);
   void draw_bodies(double t_s);
   void draw_slam(double t_s);
-  void draw_overlay(double t_s);
-  void draw_legend();
+  void draw_overlay(double t_s);  // video_overlay.cpp
+  void draw_legend();             // video_overlay.cpp
   void set_rgb(const Rgb& c, double alpha = 1.0);
   void text(double x, double y, const std::string& s, double size_px, bool bold);
 
