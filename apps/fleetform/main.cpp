@@ -3,6 +3,7 @@
 // could not be written, 130 / 143 stopped by SIGINT / SIGTERM (the results up to then are kept).
 //   fleetform run [SCENARIO] [-o DIR] [--seed N] [--duration S] [--quiet] [--no-figures]
 //   fleetform sweep STUDY [-o DIR] [--jobs N] [--resume] [--quiet] [--no-figures]
+//   fleetform slam LOG [-o DIR] [--association known|nearest|jcbb] [--estimate-noise] ...
 //   fleetform list [--studies] | show NAME | validate FILE | plot DIR
 #include <fmt/format.h>
 #include <unistd.h>
@@ -26,6 +27,7 @@
 #include "fleetform/sim/run_folder_writer.hpp"
 #include "fleetform/study/study.hpp"
 #include "progress.hpp"
+#include "slam_command.hpp"
 #include "sweep_command.hpp"
 
 namespace fs = fleetform::scenario;
@@ -405,6 +407,9 @@ int main(int argc, char** argv) {
   sweep->add_flag("-q,--quiet", sweep_args.quiet, "No progress and no summary");
   sweep->add_flag("--no-figures", sweep_args.no_figures, "Skip plots/");
 
+  fleetform::cli::SlamArgs slam_args;
+  CLI::App* slam = fleetform::cli::add_slam_command(app, slam_args);
+
   bool list_studies = false;
   CLI::App* list = app.add_subcommand("list", "List the built-in scenarios (or studies)");
   list->add_flag("--studies", list_studies, "List the built-in studies instead");
@@ -429,6 +434,7 @@ int main(int argc, char** argv) {
   try {
     if (*list) return command_list(list_studies);
     if (*sweep) return fleetform::cli::command_sweep(sweep_args);
+    if (*slam) return fleetform::cli::command_slam(slam_args);
     if (*show) return command_show(show_name);
     if (*validate) return command_validate(validate_file);
     if (*plot) return command_plot(plot_dir);

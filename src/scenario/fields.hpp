@@ -85,10 +85,19 @@ void fields(A& a, RangeBearingSensorConfig& s) {
   a("outages", s.outages);
 }
 template <class A>
+void fields(A& a, JcbbConfig& j) {
+  a("joint_confidence", j.joint_confidence);
+  a("confirmations", j.confirmations);
+  a("window_scans", j.window_scans);
+  a("max_tentative", j.max_tentative);
+  a("max_nodes", j.max_nodes);
+}
+template <class A>
 void fields(A& a, SlamConfig& s) {
   a("enabled", s.enabled);
   a("association", s.association);
   a("sensor", s.sensor);
+  a("jcbb", s.jcbb);
   a("odometry_noise", s.odometry_noise);
   a("odometry_noise_floor", s.odometry_noise_floor);
   a("gate_chi2", s.gate_chi2);

@@ -10,8 +10,6 @@
 namespace fleetform::slam {
 namespace {
 constexpr double kDegToRad = kPi / 180.0;
-// Ranges below this (m) make the bearing Jacobian singular; such observations are discarded.
-constexpr double kMinRange = 1e-6;
 }  // namespace
 
 EkfSlam::EkfSlam(const SlamConfig& config, double half_track_m, const Vec3& initial_pose)
@@ -49,6 +47,15 @@ EkfSlam::EkfSlam(const SlamConfig& config, double half_track_m, const Vec3& init
   work_w_.resize(n_max, 2);
   work_k_.resize(n_max, 2);
   work_c_.resize(n_max, 2);
+  if (config.association == DataAssociation::jcbb) {
+    const auto cap = static_cast<std::size_t>(capacity_);
+    jc_zhat_.resize(cap);
+    jc_Hr_.resize(cap);
+    jc_Hm_.resize(cap);
+    jc_used_.assign(cap, 0);
+    tentative_.resize(static_cast<std::size_t>(config.jcbb.max_tentative));
+    ensure_scan_capacity(16);
+  }
 }
 
 Mat3 EkfSlam::pose_covariance() const {
@@ -138,6 +145,7 @@ void EkfSlam::fuse(const Vec2& z, int index) {
   K.noalias() = W * S_inv;
   Vec2 nu = z - z_hat;
   nu(1) = wrap_angle(nu(1));  // bearing innovation wrapped
+  if (innovations_ != nullptr) innovations_->push_back({index, nu, S});
   mean_.head(n).noalias() += K * nu;
   mean_(2) = wrap_angle(mean_(2));
 
@@ -174,6 +182,7 @@ void EkfSlam::add_landmark(const Vec2& z, int true_id) {
 }
 
 UpdateStats EkfSlam::update(std::span<const LandmarkObservation> observations) {
+  if (config_.association == DataAssociation::jcbb) return update_jcbb(observations);
   UpdateStats stats;
   ++scan_;
   for (const LandmarkObservation& obs : observations) {

@@ -27,12 +27,25 @@ void RangeBearingSensorConfig::validate(ConfigErrors& errors) const {
   require(errors, std::isfinite(rate) && rate > 0.0, "rate", "must be > 0 Hz");
 }
 
+void JcbbConfig::validate(ConfigErrors& errors) const {
+  require(errors, std::isfinite(joint_confidence) && joint_confidence > 0.0 && joint_confidence < 1.0,
+          "joint_confidence", "must be in (0, 1)");
+  require(errors, confirmations >= 1, "confirmations", "must be >= 1");
+  require(errors, window_scans >= confirmations, "window_scans", "must be >= confirmations");
+  require(errors, max_tentative >= 0 && max_tentative <= 10000, "max_tentative",
+          "must be in [0, 10000]");
+  require(errors, max_nodes >= 1, "max_nodes", "must be >= 1");
+}
+
 void SlamConfig::validate(ConfigErrors& errors) const {
   require(errors, !to_string(association).empty(), "association",
           "must be " + enum_choices<DataAssociation>());
   const std::size_t first = errors.size();
   sensor.validate(errors);
   prefix_errors(errors, first, "sensor");
+  const std::size_t first_jcbb = errors.size();
+  jcbb.validate(errors);
+  prefix_errors(errors, first_jcbb, "jcbb");
   require(errors, std::isfinite(odometry_noise) && odometry_noise >= 0.0 && odometry_noise < 1.0,
           "odometry_noise", "must be in [0, 1) (relative std of each wheel's speed)");
   require(errors, std::isfinite(odometry_noise_floor) && odometry_noise_floor >= 0.0,

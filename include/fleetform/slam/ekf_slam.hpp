@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "fleetform/common/types.hpp"
+#include "fleetform/slam/models.hpp"
 #include "fleetform/slam/sensors.hpp"
 #include "fleetform/slam/slam_config.hpp"
 
@@ -21,6 +22,15 @@ struct UpdateStats {
   int created = 0;    // initialised a new landmark
   int discarded = 0;  // ambiguous (gate_chi2 < d^2 <= new_landmark_chi2), or degenerate range
   int dropped = 0;    // would have been new, but the map is full (max_landmarks)
+  int tentative = 0;  // jcbb: started or re-observed a tentative landmark (not in the map yet)
+};
+
+/// One fused innovation, recorded when EkfSlam::record_innovations was given a log: the map entry,
+/// nu = z - h(x) (bearing wrapped; m, rad) and S = H P H^T + R before the update.
+struct Innovation {
+  int entry = -1;
+  Vec2 nu = Vec2::Zero();
+  Mat2 S = Mat2::Zero();
 };
 
 class EkfSlam {
@@ -44,8 +54,33 @@ class EkfSlam {
   /// true_id; `nearest` takes the mapped landmark of smallest Mahalanobis distance d^2 (each map
   /// entry at most once per scan), updates it if d^2 <= gate_chi2, creates a new landmark if
   /// d^2 > new_landmark_chi2 (or the map is empty), and otherwise discards the observation.
-  /// Ranges (m) <= 1e-6 are discarded. O(n^2) per observation, no allocation, never throws.
+  /// `jcbb` pairs the whole scan at once (associate_jcbb), fuses the pairs in the given order, and
+  /// passes the detections far from every map entry through the tentative stage (JcbbConfig).
+  /// Ranges (m) <= 1e-6 are discarded. O(n^2) per observation, no allocation (jcbb: except when a
+  /// scan holds more detections than any before, which grows the search workspace); never throws
+  /// except std::bad_alloc.
   UpdateStats update(std::span<const LandmarkObservation> observations);
+
+  /// Joint compatibility branch and bound (Neira & Tardos 2001) of one scan against the current
+  /// map, without changing the estimate: `out[i]` = the map entry paired with observation i, or
+  /// -1. The hypothesis has the most pairings among those whose every pair passes gate_chi2 and
+  /// whose stacked innovation nu_H passes nu_H^T S_H^-1 nu_H <= chi2_quantile(joint_confidence,
+  /// 2k) (S_H = H P H^T + R of the k pairs, the cross terms included); ties go to the smaller
+  /// joint d^2. Usable in every association mode (the search reads only the map).
+  /// @throws std::invalid_argument if out.size() != observations.size().
+  void associate_jcbb(std::span<const LandmarkObservation> observations, std::span<int> out);
+  /// Joint d^2 of the last associate_jcbb hypothesis (0 when nothing was paired).
+  double last_joint_d2() const { return best_d2_; }
+
+  /// Tentative landmarks waiting for confirmation (jcbb) and their positions (m).
+  int tentative_count() const { return tentative_count_; }
+  Vec2 tentative_position(int index) const {
+    return tentative_[static_cast<std::size_t>(index)].xy;
+  }
+
+  /// Appends every fused innovation to `log` from now on (nullptr stops it; appending allocates:
+  /// for evaluation and noise estimation, not for the per-tick path).
+  void record_innovations(std::vector<Innovation>* log) { innovations_ = log; }
 
   /// Estimated axle pose (m, m, rad, heading in (-pi, pi]) and its 3x3 covariance.
   Vec3 pose() const { return mean_.head<3>(); }
@@ -69,12 +104,31 @@ class EkfSlam {
   const SlamConfig& config() const { return config_; }
 
  private:
+  // Ranges below this (m) make the bearing Jacobian singular; such observations are discarded.
+  static constexpr double kMinRange = 1e-6;
   /// d^2 of the innovation of observation z against map entry `index`.
   double mahalanobis(const Vec2& z, int index) const;
   /// EKF update of map entry `index` with observation z (Joseph form, O(n^2)).
   void fuse(const Vec2& z, int index);
   /// Appends a landmark initialised from z with the inverse-measurement Jacobians.
   void add_landmark(const Vec2& z, int true_id);
+
+  // jcbb (jcbb.cpp).
+  struct Tentative {
+    Vec2 xy = Vec2::Zero();
+    Mat2 cov = Mat2::Identity();
+    int count = 0;
+    int first_scan = 0;
+    int last_scan = 0;
+  };
+  UpdateStats update_jcbb(std::span<const LandmarkObservation> observations);
+  void ensure_scan_capacity(int observations);
+  void jcbb_search(int obs, int pairs, double d2);
+  /// Adds pair (obs, entry) at depth `pairs` of the incremental Cholesky factor of S_H; returns
+  /// the joint d^2 with it, or +inf if S_H is not positive definite.
+  double extend_joint(int obs, int entry, int pairs, double d2);
+  /// Tentative stage of an unpaired detection far from every map entry.
+  void handle_unpaired(const LandmarkObservation& obs, UpdateStats& stats);
 
   SlamConfig config_;
   double half_track_m_;
@@ -90,6 +144,35 @@ class EkfSlam {
   Eigen::Matrix<double, Eigen::Dynamic, 2> work_w_;  // P H^T
   Eigen::Matrix<double, Eigen::Dynamic, 2> work_k_;  // gain
   Eigen::Matrix<double, Eigen::Dynamic, 2> work_c_;  // P H^T - K S / 2
+  std::vector<Innovation>* innovations_ = nullptr;
+
+  // jcbb workspace: per map entry the predicted measurement and its Jacobians; per observation
+  // its candidates (entry, individual d^2, sorted by d^2); the search path and its Cholesky
+  // factor L of S_H with y = L^-1 nu_H, so that d^2 = |y|^2 grows by O(k^2) per node.
+  std::vector<Vec2> jc_zhat_;
+  std::vector<Mat23> jc_Hr_;
+  std::vector<Mat2> jc_Hm_;
+  std::vector<char> jc_used_;
+  std::vector<int> cand_begin_;
+  std::vector<std::pair<int, double>> cand_;
+  std::vector<double> d2_min_;
+  std::vector<Vec2> jc_z_;
+  std::vector<int> path_entry_;  // per observation: the entry on the current path or -1
+  std::vector<int> path_obs_;    // per depth: the observation of that pairing
+  std::vector<int> best_;
+  std::vector<int> assign_;
+  std::vector<double> chi2_joint_;  // per pairing count k: chi2_quantile(confidence, 2k)
+  Eigen::MatrixXd jc_L_;
+  Eigen::VectorXd jc_y_;
+  Eigen::Matrix<double, Eigen::Dynamic, 2> jc_X_;
+  Mat3 jc_Prr_ = Mat3::Zero();
+  int jc_scan_size_ = 0;
+  int jc_m_ = 0;  // observations of the scan being searched
+  int best_pairs_ = 0;
+  double best_d2_ = 0.0;
+  long nodes_ = 0;
+  std::vector<Tentative> tentative_;
+  int tentative_count_ = 0;
 };
 
 }  // namespace fleetform::slam

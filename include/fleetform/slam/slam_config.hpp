@@ -32,6 +32,8 @@ struct RangeBearingSensorConfig {
 enum class DataAssociation {
   known,    // the sensor reports true landmark ids
   nearest,  // ids unknown: Mahalanobis nearest neighbour with a chi-square gate
+  jcbb,     // ids unknown: joint compatibility branch and bound over each scan, new landmarks
+            // only after a tentative stage (JcbbConfig)
 };
 }  // namespace fleetform::slam
 
@@ -39,10 +41,33 @@ template <>
 struct fleetform::EnumNames<fleetform::slam::DataAssociation> {
   static constexpr std::array values = {
       std::pair{slam::DataAssociation::known, std::string_view("known")},
-      std::pair{slam::DataAssociation::nearest, std::string_view("nearest")}};
+      std::pair{slam::DataAssociation::nearest, std::string_view("nearest")},
+      std::pair{slam::DataAssociation::jcbb, std::string_view("jcbb")}};
 };
 
 namespace fleetform::slam {
+
+/// The `jcbb` association (scenario keys under `leader.slam.jcbb`; docs/slam.md). A scan's
+/// detections are paired jointly (Neira & Tardos 2001): the hypothesis with the most pairings
+/// whose stacked innovation passes the chi-square test of `joint_confidence` with 2k degrees of
+/// freedom (k pairings), ties broken by the smaller joint d^2; each pair must also pass gate_chi2
+/// on its own. A detection left unpaired and within new_landmark_chi2 of a map entry is discarded;
+/// one far from every entry enters a tentative list (outside the filter state), and becomes a map
+/// entry only when it was seen `confirmations` times (counting the first) within `window_scans`
+/// scans (calls of EkfSlam::update); a tentative landmark not confirmed within the window is
+/// dropped. So a spurious detection never touches the map.
+struct JcbbConfig {
+  double joint_confidence = 0.99;  // of the joint chi-square test, in (0, 1)
+  int confirmations = 3;           // sightings (>= 1) that make a tentative landmark a map entry
+  int window_scans = 20;           // scans (>= confirmations) a tentative landmark may wait
+  int max_tentative = 64;          // tentative landmarks kept at once (preallocated), >= 0
+  /// Bound on the search: after this many nodes the best hypothesis so far is used (the search is
+  /// exponential in the worst case; individually gated candidates keep it small in practice).
+  int max_nodes = 200000;
+
+  /// Appends one error per invalid field (key = YAML key); never throws.
+  void validate(ConfigErrors& errors) const;
+};
 
 struct SlamConfig {
   bool enabled = false;
@@ -50,6 +75,8 @@ struct SlamConfig {
   /// neighbour with a chi-square gate.
   DataAssociation association = DataAssociation::known;
   RangeBearingSensorConfig sensor;
+  /// Parameters of the `jcbb` association (unused by `known` and `nearest`).
+  JcbbConfig jcbb;
   /// Relative std of each wheel's measured speed: u_meas = u (1 + odometry_noise N(0,1)).
   double odometry_noise = 0.05;
   /// Absolute std floor of each wheel's rim speed (m/s), added in quadrature, so that a standing
