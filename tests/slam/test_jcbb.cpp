@@ -162,8 +162,10 @@ TEST(Jcbb, AssociateChecksTheOutputSize) {
 }
 
 /// A 3 x 3 grid of landmarks 1 m apart seen from the start; then the filter drifts (odometry with
-/// a large noise floor while the robot's belief stays put) and the true pose is 0.55 m, 0.45 m
-/// off when it sees the grid again: the loop closure.
+/// a large noise floor while the robot's belief stays put: the position std grows to 0.45 m along
+/// the heading) and the true pose is 0.7 m ahead when it sees the grid again: the loop closure.
+/// The far columns come first in each scan, so a one-by-one nearest neighbour pairs them with
+/// the column in front.
 struct LoopResult {
   int entries = 0;
   double pose_error_m = 0.0;
@@ -180,7 +182,7 @@ LoopResult loop_closure(DataAssociation association) {
   const double half_track = 20.0;  // heading drift small against the position drift
   std::vector<Vec2> grid;
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) grid.emplace_back(3.0 + c, -1.0 + r);
+    for (int c = 0; c < 3; ++c) grid.emplace_back(5.0 - c, -1.0 + r);
   Vec3 truth(0.0, 0.0, 0.0);
   EkfSlam f(config, half_track, truth);
   RangeBearingSensorConfig sensor = config.sensor;
@@ -192,7 +194,7 @@ LoopResult loop_closure(DataAssociation association) {
     f.update(scan);
   }
   for (int k = 0; k < 1000; ++k) f.predict({0.0, 0.0}, 0.1);  // position std ~0.45 m
-  truth = Vec3(0.55, 0.45, 0.0);
+  truth = Vec3(0.7, 0.0, 0.0);
   for (int k = 0; k < 3; ++k) {
     sense_landmarks(truth, grid, sensor, rng, scan);
     f.update(scan);
@@ -235,7 +237,9 @@ TEST(Jcbb, SpuriousDetectionsNeverReachTheMapAndRealOnesAreConfirmed) {
     scan.push_back({rng.uniform(1.0, 5.0), rng.uniform(-kPi, kPi), -1});
     const UpdateStats s = f.update(scan);
     tentative_seen += s.tentative;
-    if (k < 2) EXPECT_EQ(f.landmark_count(), 0) << "not confirmed yet after " << k + 1 << " scans";
+    if (k < 2) {
+      EXPECT_EQ(f.landmark_count(), 0) << "not confirmed yet after " << k + 1 << " scans";
+    }
   }
   EXPECT_EQ(f.landmark_count(), 3);
   for (int i = 0; i < 3; ++i) EXPECT_GE(f.landmark_true_id(i), 0);
