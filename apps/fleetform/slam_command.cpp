@@ -38,8 +38,8 @@ void read_noise_file(const std::string& file, slam::SlamConfig& config) {
     try {
       value = kv.second.as<double>();
     } catch (const YAML::Exception&) {
-      throw BadInput(fmt::format("{}:{}:{}: {}: must be a number", file, mark.line + 1,
-                                 mark.column + 1, key));
+      throw BadInput(
+          fmt::format("{}:{}:{}: {}: must be a number", file, mark.line + 1, mark.column + 1, key));
     }
     if (key == "odometry_noise") {
       config.odometry_noise = value;
@@ -80,6 +80,10 @@ slam::LogRunOptions options_from(const SlamArgs& args) {
   if (args.odometry_noise_floor) o.slam.odometry_noise_floor = *args.odometry_noise_floor;
   if (args.range_noise) o.slam.sensor.range_noise = *args.range_noise;
   if (args.bearing_noise_deg) o.slam.sensor.bearing_noise_deg = *args.bearing_noise_deg;
+  if (args.gate_chi2) o.slam.gate_chi2 = *args.gate_chi2;
+  if (args.new_landmark_chi2) o.slam.new_landmark_chi2 = *args.new_landmark_chi2;
+  if (args.confirmations) o.slam.jcbb.confirmations = *args.confirmations;
+  if (args.window_scans) o.slam.jcbb.window_scans = *args.window_scans;
   ConfigErrors errors;
   o.validate(errors);
   if (!errors.empty()) {
@@ -102,13 +106,17 @@ CLI::App* add_slam_command(CLI::App& app, SlamArgs& a) {
       ->check(CLI::IsMember({"known", "nearest", "jcbb"}));
   c->add_flag("--estimate-noise", a.estimate_noise,
               "Fit the odometry and sensor noise from the innovations first");
-  c->add_option("--robot", a.robot, "MRCLAM: the robot (1..5, default 1)")
-      ->check(CLI::Range(1, 5));
+  c->add_option("--robot", a.robot, "MRCLAM: the robot (1..5, default 1)")->check(CLI::Range(1, 5));
   c->add_option("--half-track", a.half_track_m, "Half the wheel track R (m, default 0.13)");
   c->add_option("--odometry-noise", a.odometry_noise, "Relative std of each wheel's speed");
   c->add_option("--odometry-noise-floor", a.odometry_noise_floor, "Wheel speed std floor (m/s)");
   c->add_option("--range-noise", a.range_noise, "Range std (m)");
   c->add_option("--bearing-noise-deg", a.bearing_noise_deg, "Bearing std (deg)");
+  c->add_option("--gate-chi2", a.gate_chi2, "Association gate on d^2 (default 9.21)");
+  c->add_option("--new-landmark-chi2", a.new_landmark_chi2,
+                "d^2 to every entry above which a detection is new (default 25)");
+  c->add_option("--confirmations", a.confirmations, "jcbb: sightings that confirm a landmark (3)");
+  c->add_option("--window-scans", a.window_scans, "jcbb: scans a tentative landmark waits (20)");
   c->add_option("--noise", a.noise_file, "YAML file of the noise keys (e.g. DIR/noise.yaml)");
   c->add_option("--truth", a.truth, "CSV logs: landmark truth id,x,y");
   c->add_option("--trajectory-truth", a.trajectory_truth, "CSV logs: trajectory truth t,x,y,theta");
@@ -161,8 +169,8 @@ int command_slam(const SlamArgs& args) {
     const slam::LogMetrics& m = result.metrics;
     std::cout << fmt::format(
         "fleetform slam: {} ({}): {} scans, {} map entries for {} landmarks{}{}{}; wrote {}\n",
-        log.source, to_string(result.config.association), m.scans, m.map_entries,
-        m.true_landmarks, m.extra_entries >= 0 ? fmt::format(", {} extra", m.extra_entries) : "",
+        log.source, to_string(result.config.association), m.scans, m.map_entries, m.true_landmarks,
+        m.extra_entries >= 0 ? fmt::format(", {} extra", m.extra_entries) : "",
         m.map_rmse_m >= 0 ? fmt::format(", map RMSE {:.3f} m", m.map_rmse_m) : "",
         noise_passes > 0 ? fmt::format(", noise fitted in {} passes", noise_passes) : "",
         dir.string());

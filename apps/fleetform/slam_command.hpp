@@ -21,6 +21,10 @@ struct SlamArgs {
   std::optional<double> odometry_noise_floor;
   std::optional<double> range_noise;
   std::optional<double> bearing_noise_deg;
+  std::optional<double> gate_chi2;
+  std::optional<double> new_landmark_chi2;
+  std::optional<int> confirmations;
+  std::optional<int> window_scans;
   std::string noise_file;
   std::string truth;             // CSV logs: landmark truth id,x,y
   std::string trajectory_truth;  // CSV logs: t,x,y,theta

@@ -76,17 +76,17 @@ Box map_box(const slam::SlamLog& log, const Aligned& a) {
   return {b.x0 - m, b.x1 + m, b.y0 - m, b.y1 + m};
 }
 
-void figure_map(Page& page, const slam::SlamLog& log, const slam::LogRunResult& r,
-                const Aligned& a, const Box& b, const PlotOptions& options) {
+void figure_map(Page& page, const slam::SlamLog& log, const slam::LogRunResult& r, const Aligned& a,
+                const Box& b, const PlotOptions& options) {
   plstream& s = page.s();
   const bool truth = !log.landmark_truth.empty();
-  draw_axes(page, 0.1, 0.95, 0.1, 0.9, b.x0, b.x1, b.y0, b.y1, "x [m]", "y [m]",
-            fmt::format("EKF-SLAM map ({}): {} entries for {} landmarks{}",
-                        fleetform::to_string(r.config.association), r.metrics.map_entries,
-                        r.metrics.true_landmarks,
-                        r.metrics.map_rmse_m >= 0
-                            ? fmt::format(", RMSE {:.3f} m", r.metrics.map_rmse_m)
-                            : std::string()));
+  draw_axes(
+      page, 0.1, 0.95, 0.1, 0.9, b.x0, b.x1, b.y0, b.y1, "x [m]", "y [m]",
+      fmt::format("EKF-SLAM map ({}): {} entries for {} landmarks{}",
+                  fleetform::to_string(r.config.association), r.metrics.map_entries,
+                  r.metrics.true_landmarks,
+                  r.metrics.map_rmse_m >= 0 ? fmt::format(", RMSE {:.3f} m", r.metrics.map_rmse_m)
+                                            : std::string()));
   std::vector<LegendEntry> legend;
   const std::size_t max_points = static_cast<std::size_t>(options.max_points);
   if (!log.trajectory_truth.empty()) {

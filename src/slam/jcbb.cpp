@@ -26,7 +26,8 @@ void EkfSlam::ensure_scan_capacity(int observations) {
   assign_.assign(um, -1);
   chi2_joint_.assign(um + 1, 0.0);
   for (int k = 1; k <= m; ++k) {
-    chi2_joint_[static_cast<std::size_t>(k)] = chi2_quantile(config_.jcbb.joint_confidence, 2.0 * k);
+    chi2_joint_[static_cast<std::size_t>(k)] =
+        chi2_quantile(config_.jcbb.joint_confidence, 2.0 * k);
   }
   jc_L_ = Eigen::MatrixXd::Zero(2 * m, 2 * m);
   jc_y_ = Eigen::VectorXd::Zero(2 * m);
@@ -56,8 +57,8 @@ double EkfSlam::extend_joint(int obs, int entry, int pairs, double d2) {
       const Mat23& Hr_a = jc_Hr_[static_cast<std::size_t>(ea)];
       const Mat2& Hm_a = jc_Hm_[static_cast<std::size_t>(ea)];
       const Mat32 P_ra = cov_.block<3, 2>(0, La);
-      const Mat2 P_ab = La < Lb ? Mat2(cov_.block<2, 2>(La, Lb))
-                                : Mat2(cov_.block<2, 2>(Lb, La).transpose());
+      const Mat2 P_ab =
+          La < Lb ? Mat2(cov_.block<2, 2>(La, Lb)) : Mat2(cov_.block<2, 2>(Lb, La).transpose());
       const Mat2 B = Hr_a * jc_Prr_ * Hr_b.transpose() + Hr_a * P_rb * Hm_b.transpose() +
                      Hm_a * P_ra.transpose() * Hr_b.transpose() + Hm_a * P_ab * Hm_b.transpose();
       X.middleRows<2>(2 * a) = B;
@@ -112,7 +113,8 @@ void EkfSlam::jcbb_search(int obs, int pairs, double d2) {
 void EkfSlam::associate_jcbb(std::span<const LandmarkObservation> observations,
                              std::span<int> out) {
   if (out.size() != observations.size()) {
-    throw std::invalid_argument("EkfSlam::associate_jcbb: out.size() must equal observations.size()");
+    throw std::invalid_argument(
+        "EkfSlam::associate_jcbb: out.size() must equal observations.size()");
   }
   const int m = static_cast<int>(observations.size());
   if (jc_zhat_.size() < static_cast<std::size_t>(capacity_)) {
@@ -128,8 +130,8 @@ void EkfSlam::associate_jcbb(std::span<const LandmarkObservation> observations,
   jc_Prr_ = pose_covariance();
   for (int j = 0; j < count_; ++j) {
     const auto uj = static_cast<std::size_t>(j);
-    jc_zhat_[uj] = range_bearing(mean_.head<3>(), mean_.segment<2>(3 + 2 * j), &jc_Hr_[uj],
-                                 &jc_Hm_[uj]);
+    jc_zhat_[uj] =
+        range_bearing(mean_.head<3>(), mean_.segment<2>(3 + 2 * j), &jc_Hr_[uj], &jc_Hm_[uj]);
     jc_used_[uj] = 0;
   }
   // Individual compatibility: candidates of each observation, most likely first (so that good
@@ -148,10 +150,9 @@ void EkfSlam::associate_jcbb(std::span<const LandmarkObservation> observations,
       d2_min_[ui] = std::min(d2_min_[ui], d2);
       if (d2 <= config_.gate_chi2) cand_[static_cast<std::size_t>(c++)] = {j, d2};
     }
-    std::sort(cand_.begin() + cand_begin_[ui], cand_.begin() + c,
-              [](const auto& a, const auto& b) {
-                return a.second < b.second || (a.second == b.second && a.first < b.first);
-              });
+    std::sort(cand_.begin() + cand_begin_[ui], cand_.begin() + c, [](const auto& a, const auto& b) {
+      return a.second < b.second || (a.second == b.second && a.first < b.first);
+    });
   }
   cand_begin_[static_cast<std::size_t>(m)] = c;
   best_pairs_ = 0;

@@ -65,7 +65,8 @@ class LineReader {
       if (i >= line_.size() || line_[i] == '#') break;
       const std::size_t start = i;
       while (i < line_.size() && line_[i] != ' ' && line_[i] != '\t') ++i;
-      fields.push_back({std::string_view(line_).substr(start, i - start), static_cast<int>(start) + 1});
+      fields.push_back(
+          {std::string_view(line_).substr(start, i - start), static_cast<int>(start) + 1});
     }
     return fields;
   }
@@ -84,7 +85,8 @@ class LineReader {
     if (ec != std::errc() || ptr != end) {
       fail(f.column, fmt::format("{}: '{}' is not a number", what, f.text));
     }
-    if (!std::isfinite(value)) fail(f.column, fmt::format("{}: must be finite, got {}", what, f.text));
+    if (!std::isfinite(value))
+      fail(f.column, fmt::format("{}: must be finite, got {}", what, f.text));
     return value;
   }
   /// An integer in field `k`.
@@ -114,7 +116,8 @@ class LineReader {
 };
 
 void expect_header(LineReader& r, const std::vector<std::string_view>& names) {
-  if (!r.next()) r.fail(1, "empty file: the header " + fmt::format("{}", fmt::join(names, ",")) + " is missing");
+  if (!r.next())
+    r.fail(1, "empty file: the header " + fmt::format("{}", fmt::join(names, ",")) + " is missing");
   const std::vector<Field> fields = r.csv_fields();
   for (std::size_t k = 0; k < names.size(); ++k) {
     if (k >= fields.size() || fields[k].text != names[k]) {
@@ -154,7 +157,9 @@ void read_trajectory_truth_csv(const fs::path& file, SlamLog& log) {
   }
 }
 
-std::string num(double v) { return fmt::format("{}", v); }
+std::string num(double v) {
+  return fmt::format("{}", v);
+}
 
 }  // namespace
 
@@ -306,7 +311,8 @@ SlamLog read_mrclam(const fs::path& folder, int robot) {
       const int subject = r.integer(f, 0, "subject");
       const Vec2 xy(r.number(f, 1, "x"), r.number(f, 2, "y"));
       r.expect_at_most(f, 5);
-      if (log.index_of(subject) >= 0) r.fail(f[0].column, fmt::format("subject {} appears twice", subject));
+      if (log.index_of(subject) >= 0)
+        r.fail(f[0].column, fmt::format("subject {} appears twice", subject));
       log.landmark_ids.push_back(subject);
       log.landmark_truth.push_back(xy);
     }
@@ -343,7 +349,8 @@ SlamLog read_mrclam(const fs::path& folder, int robot) {
       r.expect_at_most(f, 4);
       const auto it = subject_of_barcode.find(barcode);
       if (it == subject_of_barcode.end()) {
-        r.fail(f[1].column, fmt::format("barcode: {} is not in Barcodes.dat", barcode));
+        ++log.skipped_detections;  // a misread barcode
+        continue;
       }
       const int index = log.index_of(it->second);
       if (index < 0) continue;  // another robot (subjects 1..5), not a landmark

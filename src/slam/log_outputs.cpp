@@ -21,7 +21,9 @@ void close(std::ofstream& out, const fs::path& file) {
 }
 
 /// A metric that is -1 when the log cannot tell it, as null.
-nlohmann::json optional(double v) { return v < 0.0 ? nlohmann::json() : nlohmann::json(v); }
+nlohmann::json optional(double v) {
+  return v < 0.0 ? nlohmann::json() : nlohmann::json(v);
+}
 
 }  // namespace
 
@@ -81,6 +83,7 @@ void write_log_outputs(const fs::path& dir, const SlamLog& log, const LogRunResu
   slam["scans"] = m.scans;
   slam["detections"] = m.detections;
   slam["odometry_records"] = log.odometry.size();
+  slam["skipped_detections"] = log.skipped_detections;
   slam["map_entries"] = m.map_entries;
   slam["true_landmarks"] = m.true_landmarks;
   slam["mapped_landmarks"] = log.has_ids ? nlohmann::json(m.mapped_landmarks) : nlohmann::json();
@@ -97,8 +100,10 @@ void write_log_outputs(const fs::path& dir, const SlamLog& log, const LogRunResu
   slam["heading_rmse_rad"] = optional(m.heading_rmse_rad);
   slam["mean_pose_nees"] = optional(m.mean_pose_nees);
   slam["mean_nis"] = optional(m.mean_nis);
-  slam["updates"] = {{"updated", m.totals.updated},     {"created", m.totals.created},
-                     {"discarded", m.totals.discarded}, {"dropped", m.totals.dropped},
+  slam["updates"] = {{"updated", m.totals.updated},
+                     {"created", m.totals.created},
+                     {"discarded", m.totals.discarded},
+                     {"dropped", m.totals.dropped},
                      {"tentative", m.totals.tentative}};
   const SlamConfig& c = result.config;
   slam["noise"] = {{"odometry_noise", c.odometry_noise},

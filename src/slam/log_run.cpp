@@ -195,8 +195,8 @@ LogRunResult run_slam_log(const SlamLog& log, const LogRunOptions& options) {
   }
   filter.record_innovations(nullptr);
   for (int k = 0; k < filter.landmark_count(); ++k) {
-    result.map.push_back({filter.landmark(k), filter.landmark_covariance(k),
-                          filter.landmark_true_id(k)});
+    result.map.push_back(
+        {filter.landmark(k), filter.landmark_covariance(k), filter.landmark_true_id(k)});
   }
   result.final_mean = filter.mean();
   result.final_covariance = filter.covariance();
@@ -204,8 +204,7 @@ LogRunResult run_slam_log(const SlamLog& log, const LogRunOptions& options) {
   return result;
 }
 
-NoiseEstimate estimate_noise(const SlamLog& log, const LogRunOptions& options,
-                             int max_iterations) {
+NoiseEstimate estimate_noise(const SlamLog& log, const LogRunOptions& options, int max_iterations) {
   NoiseEstimate estimate;
   LogRunOptions run = options;
   constexpr double kDeg = kPi / 180.0;

@@ -28,7 +28,8 @@ void RangeBearingSensorConfig::validate(ConfigErrors& errors) const {
 }
 
 void JcbbConfig::validate(ConfigErrors& errors) const {
-  require(errors, std::isfinite(joint_confidence) && joint_confidence > 0.0 && joint_confidence < 1.0,
+  require(errors,
+          std::isfinite(joint_confidence) && joint_confidence > 0.0 && joint_confidence < 1.0,
           "joint_confidence", "must be in (0, 1)");
   require(errors, confirmations >= 1, "confirmations", "must be >= 1");
   require(errors, window_scans >= confirmations, "window_scans", "must be >= confirmations");

@@ -28,7 +28,9 @@ void write(const fs::path& file, const std::string& text) {
   std::ofstream(file) << text;
 }
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
 
 /// A robot on a circle through a landmark field, recorded the way a real log is: odometry at
 /// 64 Hz (1/64 s is exact in binary, so the log's time differences are the simulator's dt), a scan
@@ -83,8 +85,7 @@ TEST_P(SimulatedLog, ReplaysToTheSimulatorsEstimateBitForBit) {
   const Recorded rec = record_run(config, 0.3);
   const fs::path dir = fresh_dir("sim-" + std::string(to_string(GetParam())));
   write_csv_log(rec.log, dir / "log.csv", dir / "landmarks.csv", dir / "trajectory.csv");
-  const SlamLog log =
-      read_csv_log(dir / "log.csv", dir / "landmarks.csv", dir / "trajectory.csv");
+  const SlamLog log = read_csv_log(dir / "log.csv", dir / "landmarks.csv", dir / "trajectory.csv");
   LogRunOptions options;
   options.slam = config;
   options.half_track_m = 0.3;
@@ -199,7 +200,8 @@ TEST(Mrclam, ParsesSyntheticFiles) {
   const std::string head = "# UTIAS MRCLAM-format test data\n# Subject #    Barcode #\n";
   write(dir / "Barcodes.dat", head + "  1 \t   5\n  2 \t  14\n  6 \t  72\n  7 \t  27\n");
   write(dir / "Landmark_Groundtruth.dat",
-        "# Subject # x y sx sy\n  6 \t 5.5 \t 4.0 \t 0.0003 \t 0.0004\n  7 \t 1.0 \t -2.0 \t 0 \t 0\n");
+        "# Subject # x y sx sy\n  6 \t 5.5 \t 4.0 \t 0.0003 \t 0.0004\n  7 \t 1.0 \t -2.0 \t 0 \t "
+        "0\n");
   write(dir / "Robot2_Odometry.dat",
         "# Time [s] v w\n1000.000 \t 0.1 \t 0.0\n1000.500 \t 0.1 \t 0.2\n1001.000 \t 0 \t 0\n");
   write(dir / "Robot2_Measurement.dat",
@@ -224,14 +226,19 @@ TEST(Mrclam, ParsesSyntheticFiles) {
   EXPECT_DOUBLE_EQ(r.trajectory.front().pose.x(), 1.0);
   EXPECT_TRUE(r.trajectory.back().has_truth);
 
-  write(dir / "Robot2_Measurement.dat", "# t b r b\n1000.250 \t 27 \t 2.0 \t 0.1\n1000.3 \t 33 \t 2 \t 0\n");
+  EXPECT_EQ(log.skipped_detections, 0);
+  write(dir / "Robot2_Measurement.dat",
+        "# t b r b\n1000.250 \t 27 \t 2.0 \t 0.1\n1000.3 \t 33 \t 2 \t 0\n");
+  EXPECT_EQ(read_mrclam(dir, 2).skipped_detections, 1) << "a misread barcode is skipped";
+  write(dir / "Robot2_Measurement.dat",
+        "# t b r b\n1000.250 \t 27 \t 2.0 \t 0.1\n1000.3 \t 27 \t 2m \t 0\n");
   try {
     read_mrclam(dir, 2);
-    FAIL() << "an unknown barcode must be refused";
+    FAIL() << "a malformed row must be refused";
   } catch (const LogError& e) {
-    EXPECT_NE(std::string(e.what()).find("Robot2_Measurement.dat:3:10: barcode: 33 is not in "
-                                         "Barcodes.dat"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("Robot2_Measurement.dat:3:15: range: '2m' is not a number"),
+        std::string::npos)
         << e.what();
   }
   EXPECT_THROW(read_mrclam(dir, 3), LogError);  // no Robot3 files

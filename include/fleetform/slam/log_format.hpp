@@ -43,8 +43,10 @@ struct SlamLog {
   /// The user's landmark id of each index (CSV: the id column; MRCLAM: the subject number). With
   /// landmark truth, in the order of the truth file; otherwise in order of first detection.
   std::vector<int> landmark_ids;
-  std::vector<Vec2> landmark_truth;        // empty, or one position (m) per landmark_ids entry
+  std::vector<Vec2> landmark_truth;          // empty, or one position (m) per landmark_ids entry
   std::vector<PoseRecord> trajectory_truth;  // empty, or times increasing
+  /// MRCLAM: detections of barcodes that Barcodes.dat does not know (misreads), skipped.
+  int skipped_detections = 0;
   /// Index of a user landmark id, or -1.
   int index_of(int id) const;
 };
@@ -71,9 +73,10 @@ void write_csv_log(const SlamLog& log, const std::filesystem::path& file,
 /// Landmark_Groundtruth.dat (subject, x, y, sx, sy), RobotN_Odometry.dat (t, v, omega),
 /// RobotN_Measurement.dat (t, barcode, range, bearing) and, if present, RobotN_Groundtruth.dat
 /// (t, x, y, theta); whitespace-separated, '#' comments. Barcodes are mapped to subjects;
-/// detections of subjects that are not landmarks (the robots, 1..5) are skipped. Times are made
-/// relative to the first odometry record.
-/// @throws LogError on a missing file, a malformed row, unsorted times or an unknown barcode.
+/// detections of subjects that are not landmarks (the robots, 1..5) are skipped, and so are
+/// barcodes Barcodes.dat does not list (misreads of the real data; counted in
+/// skipped_detections). Times are made relative to the first odometry record.
+/// @throws LogError on a missing file, a malformed row or unsorted times.
 SlamLog read_mrclam(const std::filesystem::path& folder, int robot);
 
 /// True when `path` is a folder holding Barcodes.dat (an MRCLAM dataset).

@@ -53,15 +53,15 @@ struct LogMetrics {
   int detections = 0;
   UpdateStats totals;  // summed over the scans
   int map_entries = 0;
-  int true_landmarks = 0;       // in the truth (or ids seen, without truth)
-  int mapped_landmarks = 0;     // true landmarks with an entry (by the ids, evaluation only)
-  int extra_entries = -1;       // entries beyond one per true landmark; -1 without ids
-  double map_rmse_m = -1.0;     // after the rigid alignment; -1 without truth and ids
-  RigidTransform2 alignment;    // map frame -> truth frame
-  double trajectory_rmse_m = -1.0;     // position, -1 without trajectory truth
+  int true_landmarks = 0;           // in the truth (or ids seen, without truth)
+  int mapped_landmarks = 0;         // true landmarks with an entry (by the ids, evaluation only)
+  int extra_entries = -1;           // entries beyond one per true landmark; -1 without ids
+  double map_rmse_m = -1.0;         // after the rigid alignment; -1 without truth and ids
+  RigidTransform2 alignment;        // map frame -> truth frame
+  double trajectory_rmse_m = -1.0;  // position, -1 without trajectory truth
   double heading_rmse_rad = -1.0;
-  double mean_pose_nees = -1.0;        // over the trajectory records with truth
-  double mean_nis = -1.0;              // nu^T S^-1 nu over the fused innovations (2 if consistent)
+  double mean_pose_nees = -1.0;  // over the trajectory records with truth
+  double mean_nis = -1.0;        // nu^T S^-1 nu over the fused innovations (2 if consistent)
 };
 
 struct LogRunResult {
@@ -83,7 +83,7 @@ struct LogRunResult {
 LogRunResult run_slam_log(const SlamLog& log, const LogRunOptions& options);
 
 struct NoiseEstimate {
-  SlamConfig config;     // options.slam with the fitted odometry_noise and sensor noise
+  SlamConfig config;  // options.slam with the fitted odometry_noise and sensor noise
   int iterations = 0;
   double mean_nis = -1;  // of the last run
 };
