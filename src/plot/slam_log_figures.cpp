@@ -141,7 +141,8 @@ void figure_trajectory(Page& page, const slam::LogRunResult& r, const PlotOption
   if (tr.empty()) return;
   const double t0 = tr.front().t_s, t1 = std::max(tr.back().t_s, t0 + 1e-9);
   const char* labels[3] = {"x [m]", "y [m]", "θ [rad]"};
-  const auto idx = stride_indices(tr.size(), static_cast<std::size_t>(options.max_points));
+  // Time series of a long log: a few thousand points per line keep the SVG small.
+  const auto idx = stride_indices(tr.size(), std::min<std::size_t>(options.max_points, 4000));
   for (int c = 0; c < 3; ++c) {
     std::vector<double> t, est, lo, hi, truth;
     double y0 = std::numeric_limits<double>::infinity(), y1 = -y0;
@@ -186,7 +187,7 @@ void figure_innovations(Page& page, const slam::LogRunResult& r, const PlotOptio
   double t0 = r.trajectory.empty() ? 0.0 : r.trajectory.front().t_s;
   double t1 = r.trajectory.empty() ? 1.0 : std::max(r.trajectory.back().t_s, t0 + 1e-9);
   const char* labels[2] = {"range innovation [m]", "bearing innovation [rad]"};
-  const auto idx = stride_indices(in.size(), static_cast<std::size_t>(options.max_points) / 3);
+  const auto idx = stride_indices(in.size(), std::min<std::size_t>(options.max_points, 4000));
   for (int c = 0; c < 2; ++c) {
     double y = 1e-9;
     for (std::size_t k : idx) {

@@ -2,7 +2,9 @@
 // replays to the same estimate bit for bit, bad logs are refused at line and column, MRCLAM
 // folders are parsed, and the rigid alignment of the map evaluation is exact.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -274,6 +276,53 @@ TEST(NoiseEstimate, RecoversTheSensorNoiseOfASimulatedLog) {
   EXPECT_NEAR(e.config.sensor.range_noise, 0.1, 0.02);
   EXPECT_NEAR(e.config.sensor.bearing_noise_deg, 2.0, 0.4);
   EXPECT_NEAR(e.mean_nis, 2.0, 0.5);
+}
+
+}  // namespace
+}  // namespace fleetform::slam
+
+namespace fleetform::slam {
+namespace {
+
+/// The fleetform program on a log: exit status (and its stderr in `err`).
+int run_cli(const std::string& args, std::string& err) {
+  const fs::path dir = fresh_dir("cli-err");
+  const std::string cmd = std::string(FLEETFORM_BINARY_DIR) + "/fleetform slam " + args + " 2> " +
+                          (dir / "err.txt").string() + " > /dev/null";
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(dir / "err.txt");
+  err.assign(std::istreambuf_iterator<char>(in), {});
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(SlamCommand, WritesTheFolderAndRefusesABadLogWithExit2) {
+  const fs::path dir = fresh_dir("cli");
+  write(dir / "log.csv",
+        "t,kind,a,b,c\n0,odometry,0.2,0,\n0.5,detection,2,0.1,4\n0.5,detection,3,-1,5\n"
+        "1,odometry,0.2,0.1,\n1.5,detection,1.9,0.1,4\n2,detection,2.9,-1.05,5\n");
+  write(dir / "lm.csv", "id,x,y\n4,2,0.2\n5,1.6,-2.5\n");
+  std::string err;
+  ASSERT_EQ(run_cli((dir / "log.csv").string() + " --truth " + (dir / "lm.csv").string() +
+                        " --association known --no-figures -o " + (dir / "out").string(),
+                    err),
+            0)
+      << err;
+  for (const char* f :
+       {"map.csv", "trajectory.csv", "innovations.csv", "metrics.json", "noise.yaml"}) {
+    EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+  }
+  std::ifstream map(dir / "out" / "map.csv");
+  std::string header, row;
+  std::getline(map, header);
+  std::getline(map, row);
+  EXPECT_EQ(header, "entry,x_m,y_m,var_x,cov_xy,var_y,true_id");
+  EXPECT_EQ(row.substr(row.rfind(',') + 1), "4");
+  write(dir / "bad.csv", "t,kind,a,b,c\n0,odometry,0.2,0,\n0,sonar,1,2,\n");
+  EXPECT_EQ(run_cli((dir / "bad.csv").string() + " --no-figures -o " + (dir / "o2").string(), err),
+            2);
+  EXPECT_NE(err.find("bad.csv:3:3: kind: unknown 'sonar'"), std::string::npos) << err;
+  EXPECT_EQ(run_cli((dir / "log.csv").string() + " --range-noise -1 --no-figures", err), 2);
+  EXPECT_NE(err.find("slam.sensor.range_noise"), std::string::npos) << err;
 }
 
 }  // namespace
