@@ -87,7 +87,7 @@ fleetform_area(model DEPS fleetform_common)
 fleetform_area(reference DEPS fleetform_common)
 fleetform_area(control DEPS fleetform_model fleetform_reference nlohmann_json::nlohmann_json)
 fleetform_area(formation DEPS fleetform_common)
-fleetform_area(slam DEPS fleetform_common)
+fleetform_area(slam DEPS fleetform_common nlohmann_json::nlohmann_json fmt::fmt)
 fleetform_area(scenario DEPS fleetform_reference fleetform_model fleetform_control fleetform_formation fleetform_slam yaml-cpp)
 file(GLOB builtin_scenario_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.yaml)
 set(builtin_scenarios_cpp ${PROJECT_BINARY_DIR}/generated/builtin_scenarios.cpp)
@@ -131,7 +131,8 @@ add_library(fleetform::fleetform ALIAS fleetform)
 add_library(fleetform::plot ALIAS fleetform_plot)
 
 add_executable(fleetform_cli apps/fleetform/main.cpp apps/fleetform/sweep_command.cpp
-                             apps/fleetform/figure_files.cpp apps/fleetform/video_command.cpp)
+                             apps/fleetform/figure_files.cpp apps/fleetform/video_command.cpp
+                             apps/fleetform/slam_command.cpp)
 set_target_properties(fleetform_cli PROPERTIES OUTPUT_NAME fleetform RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(fleetform_cli PRIVATE fleetform::fleetform fleetform::plot CLI11::CLI11 fmt::fmt fleetform_warnings)
 # `fleetform --version` (and fleetform.__version__, python/CMakeLists.txt) is project()'s VERSION.
