@@ -16,8 +16,10 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <optional>
+#include <variant>
 
 #include "figure_files.hpp"
 #include "fleetform/common/types.hpp"
@@ -201,7 +203,9 @@ std::optional<std::uint64_t> parse_seed(const std::string& text) {
   return value;
 }
 
-int command_run(const RunArgs& args) {
+/// The scenario of `fleetform run` with --seed and --duration applied, or the exit status of a
+/// bad command line or scenario (the problems printed).
+std::variant<fs::Scenario, int> run_scenario_of(const RunArgs& args) {
   std::optional<std::uint64_t> seed;
   if (args.seed) {
     seed = parse_seed(*args.seed);
@@ -223,74 +227,42 @@ int command_run(const RunArgs& args) {
   }
   if (seed) sc.seed = *seed;
   if (args.duration) sc.duration = *args.duration;
-  std::filesystem::path dir = args.output_dir;
-  if (dir.empty()) {
-    const std::string folder = fleetform::io::safe_path_component(sc.name);
-    if (folder.empty()) {
-      std::cerr << fmt::format(
-          "fleetform: the scenario's `name` (\"{}\") leaves no usable folder name for out/<name>; "
-          "use letters, digits, '.', '_' or '-' in `name`, or choose the folder with -o DIR\n",
-          printable(sc.name));
-      return kExitBadInput;
-    }
-    dir = std::filesystem::path("out") / folder;
-  }
+  return sc;
+}
 
-  sim::RunOptions options;
-  options.output_dir = dir;
-  options.simulation.threads = args.threads;
-  options.simulation.batched_plant = args.plant == "batched";
-  fleetform::cli::ProgressBar progress(!args.quiet && isatty(2));
-  options.observers.push_back(&progress);
-  options.stop = &g_stop;
-  // Figures are drawn into the staging folder, before the swap. If they fail, the run's data
-  // files are still moved into place (without figures) and the failure is reported.
-  std::optional<std::string> figure_error;
-  bool figure_write_failure = false;
-  const bool figures =
-      !args.no_figures && (sc.output.plots || sc.output.replay) && sc.output.robots_csv;
-  if (figures) {
-    options.before_commit = [&](const std::filesystem::path& staging) {
-      try {
-        fleetform::plot::draw_run_folder(staging, staging, {sc.output.plots, sc.output.replay, {}});
-      } catch (const std::exception& e) {
-        figure_error = e.what();
-        figure_write_failure = is_write_failure(e);
-        std::error_code ec;
-        std::filesystem::remove_all(staging / "plots", ec);
-        std::filesystem::remove(staging / "replay.html", ec);
-      }
-    };
+/// The run folder: -o DIR, or out/<name> when the name gives a safe folder name (else nothing,
+/// the problem printed).
+std::optional<std::filesystem::path> run_folder_of(const RunArgs& args, const fs::Scenario& sc) {
+  if (!args.output_dir.empty()) return std::filesystem::path(args.output_dir);
+  const std::string folder = fleetform::io::safe_path_component(sc.name);
+  if (folder.empty()) {
+    std::cerr << fmt::format(
+        "fleetform: the scenario's `name` (\"{}\") leaves no usable folder name for out/<name>; "
+        "use letters, digits, '.', '_' or '-' in `name`, or choose the folder with -o DIR\n",
+        printable(sc.name));
+    return std::nullopt;
   }
-  install_stop_handlers();
-  sim::RunResult result;
-  try {
-    result = sim::run_scenario(sc, options);
-  } catch (const fs::ScenarioError&) {
-    throw;
-  } catch (const std::exception& e) {
-    progress.clear();
-    // A failure before the swap (in the staging folder) leaves the run folder as it was.
-    const std::string staging_tag = ".tmp-" + std::to_string(getpid());
-    const auto* write_error = dynamic_cast<const fleetform::io::WriteError*>(&e);
-    const bool before_swap =
-        write_error && write_error->path().string().find(staging_tag) != std::string::npos;
-    std::string outcome;
-    if (before_swap) {
-      outcome = std::filesystem::exists(dir) ? "; " + dir.string() + " is unchanged"
-                                             : "; " + dir.string() + " was not created";
-    }
-    std::cerr << "fleetform: " << e.what() << outcome << "\n";
-    return is_write_failure(e) ? kExitWriteFailed : kExitError;
+  return std::filesystem::path("out") / folder;
+}
+
+/// Reports a run that threw (not a diverging one: that is a result) and gives its exit status. A
+/// failure before the swap (in the staging folder) leaves the run folder as it was.
+int report_run_failure(const std::exception& e, const std::filesystem::path& dir) {
+  const std::string staging_tag = ".tmp-" + std::to_string(getpid());
+  const auto* write_error = dynamic_cast<const fleetform::io::WriteError*>(&e);
+  const bool before_swap =
+      write_error && write_error->path().string().find(staging_tag) != std::string::npos;
+  std::string outcome;
+  if (before_swap) {
+    outcome = std::filesystem::exists(dir) ? "; " + dir.string() + " is unchanged"
+                                           : "; " + dir.string() + " was not created";
   }
-  if (figure_error) {
-    std::cerr << "fleetform: cannot draw the figures: " << *figure_error
-              << "; the run's data files "
-              << "are in " << dir.string() << " without figures (`fleetform plot " << dir.string()
-              << "` draws them again)\n";
-    return figure_write_failure ? kExitWriteFailed : kExitError;
-  }
-  if (!args.quiet) print_summary(sc, result.metrics, dir);
+  std::cerr << "fleetform: " << e.what() << outcome << "\n";
+  return is_write_failure(e) ? kExitWriteFailed : kExitError;
+}
+
+/// The exit status of a run that ended (finished, stopped or diverged), with its message.
+int run_exit_status(const sim::RunResult& result, const std::filesystem::path& dir) {
   const int signal = g_signal;
   if (result.stopped()) {
     std::cerr << fmt::format(
@@ -311,6 +283,68 @@ int command_run(const RunArgs& args) {
     return 128 + signal;
   }
   return 0;
+}
+
+/// Figures drawn into the staging folder before the swap. If they fail, the run's data files are
+/// still moved into place (without figures) and the failure is reported after the run.
+struct FigureStep {
+  std::optional<std::string> error;
+  bool write_failure = false;
+
+  std::function<void(const std::filesystem::path&)> hook(const fs::Scenario& sc) {
+    return [this, plots = sc.output.plots,
+            replay = sc.output.replay](const std::filesystem::path& staging) {
+      try {
+        fleetform::plot::draw_run_folder(staging, staging, {plots, replay, {}});
+      } catch (const std::exception& e) {
+        error = e.what();
+        write_failure = is_write_failure(e);
+        std::error_code ec;
+        std::filesystem::remove_all(staging / "plots", ec);
+        std::filesystem::remove(staging / "replay.html", ec);
+      }
+    };
+  }
+};
+
+int command_run(const RunArgs& args) {
+  std::variant<fs::Scenario, int> loaded = run_scenario_of(args);
+  if (const int* status = std::get_if<int>(&loaded)) return *status;
+  const fs::Scenario& sc = std::get<fs::Scenario>(loaded);
+  const std::optional<std::filesystem::path> folder = run_folder_of(args, sc);
+  if (!folder) return kExitBadInput;
+  const std::filesystem::path& dir = *folder;
+
+  sim::RunOptions options;
+  options.output_dir = dir;
+  options.simulation.threads = args.threads;
+  options.simulation.batched_plant = args.plant == "batched";
+  fleetform::cli::ProgressBar progress(!args.quiet && isatty(2));
+  options.observers.push_back(&progress);
+  options.stop = &g_stop;
+  FigureStep figures;
+  if (!args.no_figures && (sc.output.plots || sc.output.replay) && sc.output.robots_csv) {
+    options.before_commit = figures.hook(sc);
+  }
+  install_stop_handlers();
+  sim::RunResult result;
+  try {
+    result = sim::run_scenario(sc, options);
+  } catch (const fs::ScenarioError&) {
+    throw;
+  } catch (const std::exception& e) {
+    progress.clear();
+    return report_run_failure(e, dir);
+  }
+  if (figures.error) {
+    std::cerr << "fleetform: cannot draw the figures: " << *figures.error
+              << "; the run's data files "
+              << "are in " << dir.string() << " without figures (`fleetform plot " << dir.string()
+              << "` draws them again)\n";
+    return figures.write_failure ? kExitWriteFailed : kExitError;
+  }
+  if (!args.quiet) print_summary(sc, result.metrics, dir);
+  return run_exit_status(result, dir);
 }
 
 }  // namespace

@@ -184,7 +184,9 @@ def test_simulation_of_an_invalid_scenario_raises_with_diagnostics():
     keys = {d.key for d in err.value.diagnostics}
     assert "robot.mass" in keys
     assert all(isinstance(d, ff.Diagnostic) for d in err.value.diagnostics)
-    assert all(d.line > 0 for d in err.value.diagnostics if d.key == "robot.mass")
+    # A key set in Python has no line in any file: the message names the assignment instead.
+    mass = [d for d in err.value.diagnostics if d.key == "robot.mass"]
+    assert all(d.line == 0 and "override robot.mass" in d.message for d in mass)
     assert "robot.mass" in str(err.value)
     with pytest.raises(ValueError):
         ff.run(sc)

@@ -7,8 +7,8 @@
 #include <optional>
 #include <thread>
 
-#include "study/outputs.hpp"
-#include "study/study_folder.hpp"
+#include "fleetform/study/outputs.hpp"
+#include "fleetform/study/study_folder.hpp"
 
 namespace fleetform::cluster {
 namespace {

@@ -1,7 +1,7 @@
 // Built-in scenarios: the files of scenarios/, embedded at build time
 // (cmake/embed_scenarios.cmake).
 #include "fleetform/scenario/scenario.hpp"
-#include "yaml_archive.hpp"
+#include "fleetform/scenario/yaml_archive.hpp"
 
 namespace fleetform::scenario {
 

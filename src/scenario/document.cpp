@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "yaml_archive.hpp"
+#include "fleetform/scenario/yaml_archive.hpp"
 
 namespace fleetform::scenario {
 namespace {

@@ -12,7 +12,7 @@
 #include "fleetform/model/plant.hpp"
 #include "follower_generator.hpp"
 #include "validate.hpp"
-#include "yaml_archive.hpp"
+#include "fleetform/scenario/yaml_archive.hpp"
 
 namespace fleetform::scenario {
 

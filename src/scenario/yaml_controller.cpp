@@ -1,6 +1,6 @@
 // Reading `control.dynamic`: a controller's type, then its own keys, each with the kind of its
 // default (yaml_archive.hpp).
-#include "yaml_archive.hpp"
+#include "fleetform/scenario/yaml_archive.hpp"
 
 namespace fleetform::scenario {
 namespace {

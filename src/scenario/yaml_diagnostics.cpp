@@ -2,7 +2,7 @@
 // author can see them, duplicate keys anywhere, and where a key of a validation error sits.
 #include <cstdlib>
 
-#include "yaml_archive.hpp"
+#include "fleetform/scenario/yaml_archive.hpp"
 
 namespace fleetform::scenario {
 namespace {

@@ -1,5 +1,5 @@
 // YAML text -> nodes with bounded work (yaml_load.hpp).
-#include "yaml_load.hpp"
+#include "fleetform/scenario/yaml_load.hpp"
 
 #include <yaml-cpp/eventhandler.h>
 
@@ -7,7 +7,7 @@
 #include <sstream>
 #include <string_view>
 
-#include "yaml_archive.hpp"
+#include "fleetform/scenario/yaml_archive.hpp"
 
 namespace fleetform::scenario {
 namespace {

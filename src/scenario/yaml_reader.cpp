@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "yaml_archive.hpp"
+#include "fleetform/scenario/yaml_archive.hpp"
 
 namespace fleetform::scenario {
 namespace {

@@ -4,7 +4,7 @@
 #include <charconv>
 #include <cmath>
 
-#include "yaml_archive.hpp"
+#include "fleetform/scenario/yaml_archive.hpp"
 
 namespace fleetform::scenario {
 std::string format_double(double value) {

@@ -4,18 +4,14 @@
 #include <nlohmann/json.hpp>
 
 #include "fleetform/common/named_enum.hpp"
+#include "fleetform/io/json_number.hpp"
 
 namespace fleetform::sim {
 namespace {
 
 using Json = nlohmann::ordered_json;
 
-Json number_or_null(double value) {
-  return std::isfinite(value) ? Json(value) : Json(nullptr);
-}
-Json number_or_null(const std::optional<double>& value) {
-  return value ? number_or_null(*value) : Json(nullptr);
-}
+using io::number_or_null;
 
 Json formation_json(const FormationMetrics& f) {
   Json j;

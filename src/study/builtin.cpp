@@ -1,6 +1,6 @@
 // Built-in studies: the files of studies/, embedded at build time (cmake/embed_scenarios.cmake).
 #include "fleetform/study/study.hpp"
-#include "scenario/yaml_archive.hpp"
+#include "fleetform/scenario/yaml_archive.hpp"
 
 namespace fleetform::study {
 

@@ -1,4 +1,4 @@
-#include "study/outputs.hpp"
+#include "fleetform/study/outputs.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -16,6 +16,7 @@
 
 #include "fleetform/io/csv_writer.hpp"
 #include "fleetform/io/files.hpp"
+#include "fleetform/io/json_number.hpp"
 
 namespace fleetform::study {
 namespace {
@@ -95,9 +96,7 @@ Json json_value(const std::string& text) {
   return text;
 }
 
-Json number_or_null(double v) {
-  return std::isfinite(v) ? Json(v) : Json(nullptr);
-}
+using io::number_or_null;
 
 std::string journal_header(const Plan& plan) {
   return std::string(kJournalTag) + plan.fingerprint + " " + std::to_string(plan.runs.size());

@@ -11,8 +11,8 @@
 #include "fleetform/io/files.hpp"
 #include "fleetform/sim/run.hpp"
 #include "fleetform/study/study.hpp"
-#include "study/outputs.hpp"
-#include "study/study_folder.hpp"
+#include "fleetform/study/outputs.hpp"
+#include "fleetform/study/study_folder.hpp"
 
 namespace fleetform::study {
 namespace {

@@ -8,7 +8,7 @@
 
 #include "fleetform/scenario/document.hpp"
 #include "fleetform/study/study.hpp"
-#include "scenario/yaml_archive.hpp"
+#include "fleetform/scenario/yaml_archive.hpp"
 
 namespace fleetform::study {
 

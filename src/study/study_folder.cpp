@@ -1,4 +1,4 @@
-#include "study/study_folder.hpp"
+#include "fleetform/study/study_folder.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>

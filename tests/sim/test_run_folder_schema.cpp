@@ -37,6 +37,8 @@ std::filesystem::path run_everything() {
   doc.set("duration", "2.0");
   doc.set("leader.slam.sensor.outages", "[[0.5, 1.0]]");
   doc.set("faults", "[{robot: follower3, at: 1.0, kind: stop}]");
+  // Three followers leave two after the fault: their polygon needs room for the leader's body.
+  doc.set("formation.spacing", "2.6");
   doc.set("communication", "{latency: 0.2, rate: 10.0, loss: 0.3, timeout: 1.0}");
   const auto dir = ft::fresh_dir("schema-every-file");
   fsim::Simulation sim(doc.resolve());

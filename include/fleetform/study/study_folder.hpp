@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "fleetform/study/study.hpp"
-#include "study/outputs.hpp"
+#include "fleetform/study/outputs.hpp"
 
 namespace fleetform::study {
 

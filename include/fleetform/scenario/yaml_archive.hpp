@@ -18,7 +18,7 @@
 #include "fleetform/control/dynamic_controller.hpp"
 #include "fleetform/formation/formation_config.hpp"
 #include "fleetform/scenario/scenario.hpp"
-#include "yaml_load.hpp"
+#include "fleetform/scenario/yaml_load.hpp"
 
 namespace fleetform::scenario {
 
