@@ -7,8 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "fleetform/plot/slam_log_figures.hpp"
+#include "fleetform/scenario/yaml_load.hpp"
 #include "fleetform/slam/log_outputs.hpp"
 
 namespace fleetform::cli {
@@ -16,6 +18,8 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr int kExitBadInput = 2;
+/// A noise file holds four numbers; anything far larger is not one (and is not read whole).
+constexpr std::uintmax_t kMaxNoiseFileBytes = 1 << 20;
 
 /// A bad noise file or option: "file:line:column: key: message" or "option: message".
 struct BadInput : std::runtime_error {
@@ -23,10 +27,32 @@ struct BadInput : std::runtime_error {
 };
 
 /// Reads a noise file (YAML mapping with the keys of metrics.json's slam.noise) into `config`.
+/// The text of the --noise file, refused (naming --noise) when it is not a readable regular file
+/// of at most kMaxNoiseFileBytes.
+std::string noise_file_text(const std::string& file) {
+  std::error_code ec;
+  if (fs::is_directory(file, ec)) throw BadInput(fmt::format("--noise: {}: is a directory", file));
+  if (!fs::exists(file, ec)) throw BadInput(fmt::format("--noise: {}: no such file", file));
+  if (!fs::is_regular_file(file, ec)) {
+    throw BadInput(fmt::format("--noise: {}: not a regular file", file));
+  }
+  const std::uintmax_t size = fs::file_size(file, ec);
+  if (ec || size > kMaxNoiseFileBytes) {
+    throw BadInput(fmt::format("--noise: {}: larger than {} bytes", file, kMaxNoiseFileBytes));
+  }
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream text;
+  if (in) text << in.rdbuf();
+  if (!in || in.bad()) throw BadInput(fmt::format("--noise: {}: cannot read the file", file));
+  return text.str();
+}
+
 void read_noise_file(const std::string& file, slam::SlamConfig& config) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(file);
+    // The bounded loader: a deeply nested or alias-bomb file is refused at its line and column.
+    const std::vector<YAML::Node> documents = scenario::load_all(noise_file_text(file));
+    if (!documents.empty()) root = documents.front();
   } catch (const YAML::Exception& e) {
     throw BadInput(fmt::format("{}:{}:{}: {}", file, e.mark.line + 1, e.mark.column + 1, e.msg));
   }
@@ -130,7 +156,10 @@ int command_slam(const SlamArgs& args) {
   slam::LogRunOptions options;
   try {
     options = options_from(args);
-    if (slam::is_mrclam_folder(args.log)) {
+    std::error_code ec;
+    // Any folder is read as MRCLAM, so that one without the dataset files is told which are
+    // missing.
+    if (fs::is_directory(args.log, ec)) {
       if (!args.truth.empty() || !args.trajectory_truth.empty()) {
         throw BadInput("--truth/--trajectory-truth: an MRCLAM folder brings its own truth");
       }

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <charconv>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <map>
 #include <string_view>
@@ -19,10 +21,47 @@ struct Field {
   int column = 1;
 };
 
+// Physical limits of a recorded log: beyond them a value is a corrupt row, and letting it through
+// would fill trajectory.csv with inf/nan (x += v dt with v = 1e300). Generous for any robot.
+constexpr double kMaxSpeed_mps = 100.0;
+constexpr double kMaxAngle_rad = 100.0;  // turn rates (rad/s), bearings and headings (rad)
+constexpr double kMaxRange_m = 1e4;
+constexpr double kMaxPosition_m = 1e6;   // landmark and trajectory truth coordinates
+constexpr double kMaxTimeSpan_s = 1e12;  // any time, counted from the first time of the file
+
+/// A time as whole seconds and nanoseconds, each exact for the text: MRCLAM times are epoch
+/// seconds (1.2e9 s) whose double has a 2.4e-7 s step, so subtracting two of them as doubles
+/// leaves visible noise (0.1 s read as 0.10000014 s). The difference of the integer parts, divided
+/// once, is the double nearest to the decimal difference.
+struct SplitTime {
+  double value = 0.0;  // the time as parsed
+  double whole = 0.0;  // integer seconds (exact below 2^53)
+  std::int64_t nanoseconds = 0;
+  bool exact = false;  // plain decimal with at most 9 fraction digits
+  /// Seconds from `origin`.
+  double since(const SplitTime& origin) const {
+    const double whole_s = whole - origin.whole;
+    if (exact && origin.exact && std::abs(whole_s) < 4e6) {  // the sum stays below 2^53 ns
+      const std::int64_t ns =
+          static_cast<std::int64_t>(whole_s) * 1000000000 + (nanoseconds - origin.nanoseconds);
+      return static_cast<double>(ns) / 1e9;
+    }
+    return value - origin.value;
+  }
+};
+
 /// Reads a text file line by line and reports problems at file:line:column.
 class LineReader {
  public:
-  explicit LineReader(const fs::path& file) : file_(file), in_(file) {
+  explicit LineReader(const fs::path& file) : file_(file) {
+    std::error_code ec;
+    if (fs::is_directory(file, ec)) {
+      throw LogError(fmt::format("{}:1:1: is a directory, not a file", file.string()));
+    }
+    if (fs::exists(file, ec) && !fs::is_regular_file(file, ec)) {
+      throw LogError(fmt::format("{}:1:1: not a regular file", file.string()));
+    }
+    in_.open(file);
     if (!in_) throw LogError(fmt::format("{}:1:1: cannot open the file", file.string()));
   }
   /// Next line that is neither blank nor a '#' comment; false at the end.
@@ -32,9 +71,18 @@ class LineReader {
       if (!line_.empty() && line_.back() == '\r') line_.pop_back();
       const auto first = line_.find_first_not_of(" \t");
       if (first == std::string::npos || line_[first] == '#') continue;
+      ++records_;
       return true;
     }
     return false;
+  }
+  /// After the last next(): a file that must hold rows but has none (empty, or only '#' and blank
+  /// lines) is refused, since reading on would silently give an empty or motionless log.
+  void expect_records(const char* what) const {
+    if (records_ == 0) {
+      throw LogError(
+          fmt::format("{}:1:1: holds no {} (only blank or '#' lines)", file_.string(), what));
+    }
   }
   const std::string& line() const { return line_; }
   int number() const { return number_; }
@@ -89,11 +137,68 @@ class LineReader {
       fail(f.column, fmt::format("{}: must be finite, got {}", what, f.text));
     return value;
   }
+  /// A number in field `k` with |value| <= limit (in `unit`).
+  double bounded(const std::vector<Field>& fields, std::size_t k, const char* what, double limit,
+                 const char* unit) const {
+    const double v = number(fields, k, what);
+    if (std::abs(v) > limit) {
+      fail(fields[k].column, fmt::format("{}: {} is out of range (at most {} {} in magnitude)",
+                                         what, fields[k].text, limit, unit));
+    }
+    return v;
+  }
+  /// A range in field `k`: > 0 and at most kMaxRange_m.
+  double range(const std::vector<Field>& fields, std::size_t k) const {
+    const double v = number(fields, k, "range");
+    if (v <= 0.0) fail(fields[k].column, "range: must be > 0 m");
+    if (v > kMaxRange_m) {
+      fail(fields[k].column,
+           fmt::format("range: {} is out of range (at most {} m)", fields[k].text, kMaxRange_m));
+    }
+    return v;
+  }
+  /// The time in field `k` as whole seconds and nanoseconds (see SplitTime).
+  SplitTime split_time(const std::vector<Field>& fields, std::size_t k, const char* what) const {
+    SplitTime t;
+    t.value = number(fields, k, what);
+    std::string_view text = fields[k].text;
+    const bool negative = text.front() == '-';
+    if (text.front() == '-' || text.front() == '+') text.remove_prefix(1);
+    const std::size_t dot = std::min(text.find('.'), text.size());
+    const std::string_view whole = text.substr(0, dot);
+    const std::string_view fraction = text.substr(std::min(dot + 1, text.size()));
+    const auto digits = [](std::string_view s) {
+      return s.find_first_not_of("0123456789") == std::string_view::npos;
+    };
+    if (whole.empty() || !digits(whole) || !digits(fraction) || fraction.size() > 9) return t;
+    std::from_chars(whole.data(), whole.data() + whole.size(), t.whole);
+    std::int64_t ns = 0;
+    for (std::size_t d = 0; d < 9; ++d)
+      ns = ns * 10 + (d < fraction.size() ? fraction[d] - '0' : 0);
+    t.nanoseconds = negative ? -ns : ns;
+    if (negative) t.whole = -t.whole;
+    t.exact = t.whole < 9e15 && t.whole > -9e15;
+    return t;
+  }
+  /// A time `t` must not decrease and must lie within kMaxTimeSpan_s of the file's first time
+  /// `first` (set by the first call).
+  void check_time(double t, double& last, std::optional<double>& first, int column) const {
+    if (!first) first = t;
+    if (std::abs(t - *first) > kMaxTimeSpan_s) {
+      fail(column, fmt::format("t: {} is out of range (more than {:g} s from the first time {})", t,
+                               kMaxTimeSpan_s, *first));
+    }
+    check_time(t, last, column);
+  }
   /// An integer in field `k`.
   int integer(const std::vector<Field>& fields, std::size_t k, const char* what) const {
     const double v = number(fields, k, what);
-    if (v != std::floor(v) || std::abs(v) > 1e9) {
+    if (v != std::floor(v)) {
       fail(fields[k].column, fmt::format("{}: must be an integer, got {}", what, fields[k].text));
+    }
+    if (v < static_cast<double>(INT_MIN) || v > static_cast<double>(INT_MAX)) {
+      fail(fields[k].column,
+           fmt::format("{}: {} is out of range ({}..{})", what, fields[k].text, INT_MIN, INT_MAX));
     }
     return static_cast<int>(v);
   }
@@ -113,6 +218,7 @@ class LineReader {
   std::ifstream in_;
   std::string line_;
   int number_ = 0;
+  int records_ = 0;
 };
 
 void expect_header(LineReader& r, const std::vector<std::string_view>& names) {
@@ -134,7 +240,8 @@ void read_landmark_truth(const fs::path& file, SlamLog& log) {
   while (r.next()) {
     const auto f = r.csv_fields();
     const int id = r.integer(f, 0, "id");
-    const Vec2 xy(r.number(f, 1, "x"), r.number(f, 2, "y"));
+    const Vec2 xy(r.bounded(f, 1, "x", kMaxPosition_m, "m"),
+                  r.bounded(f, 2, "y", kMaxPosition_m, "m"));
     r.expect_at_most(f, 3);
     if (log.index_of(id) >= 0) r.fail(f[0].column, fmt::format("id: {} appears twice", id));
     log.landmark_ids.push_back(id);
@@ -146,12 +253,15 @@ void read_trajectory_truth_csv(const fs::path& file, SlamLog& log) {
   LineReader r(file);
   expect_header(r, {"t", "x", "y", "theta"});
   double last = -std::numeric_limits<double>::infinity();
+  std::optional<double> first;
   while (r.next()) {
     const auto f = r.csv_fields();
     PoseRecord p;
     p.t_s = r.number(f, 0, "t");
-    r.check_time(p.t_s, last, f[0].column);
-    p.pose = Vec3(r.number(f, 1, "x"), r.number(f, 2, "y"), r.number(f, 3, "theta"));
+    r.check_time(p.t_s, last, first, f[0].column);
+    p.pose =
+        Vec3(r.bounded(f, 1, "x", kMaxPosition_m, "m"), r.bounded(f, 2, "y", kMaxPosition_m, "m"),
+             r.bounded(f, 3, "theta", kMaxAngle_rad, "rad"));
     r.expect_at_most(f, 4);
     log.trajectory_truth.push_back(p);
   }
@@ -178,11 +288,12 @@ SlamLog read_csv_log(const fs::path& file, const std::optional<fs::path>& landma
   LineReader r(file);
   expect_header(r, {"t", "kind", "a", "b", "c"});
   double last = -std::numeric_limits<double>::infinity();
+  std::optional<double> first;
   int with_id = 0, without_id = 0;
   while (r.next()) {
     const auto f = r.csv_fields();
     const double t = r.number(f, 0, "t");
-    r.check_time(t, last, f[0].column);
+    r.check_time(t, last, first, f[0].column);
     if (f.size() < 2 || f[1].text.empty()) {
       r.fail(f.size() < 2 ? static_cast<int>(r.line().size()) + 1 : f[1].column,
              "missing column 2 (kind)");
@@ -192,16 +303,15 @@ SlamLog read_csv_log(const fs::path& file, const std::optional<fs::path>& landma
     if (kind == "odometry") {
       OdometryRecord o;
       o.t_s = t;
-      o.reading.v = r.number(f, 2, "v");
-      o.reading.omega = r.number(f, 3, "omega");
+      o.reading.v = r.bounded(f, 2, "v", kMaxSpeed_mps, "m/s");
+      o.reading.omega = r.bounded(f, 3, "omega", kMaxAngle_rad, "rad/s");
       if (f.size() > 4 && !f[4].text.empty()) r.fail(f[4].column, "c: must be empty for odometry");
       log.odometry.push_back(o);
     } else if (kind == "detection") {
       DetectionRecord d;
       d.t_s = t;
-      d.obs.range_m = r.number(f, 2, "range");
-      d.obs.bearing_rad = r.number(f, 3, "bearing");
-      if (d.obs.range_m <= 0.0) r.fail(f[2].column, "range: must be > 0 m");
+      d.obs.range_m = r.range(f, 2);
+      d.obs.bearing_rad = r.bounded(f, 3, "bearing", kMaxAngle_rad, "rad");
       if (f.size() > 4 && !f[4].text.empty()) {
         const int id = r.integer(f, 4, "id");
         int index = log.index_of(id);
@@ -289,6 +399,22 @@ SlamLog read_mrclam(const fs::path& folder, int robot) {
   if (robot < 1 || robot > 5) {
     throw LogError(fmt::format("{}:1:1: robot must be 1..5, got {}", folder.string(), robot));
   }
+  const std::string prefix = fmt::format("Robot{}_", robot);
+  {
+    // Name every missing file at once: a folder without them is not a dataset at all.
+    std::vector<std::string> missing;
+    for (const std::string& name :
+         {std::string("Barcodes.dat"), std::string("Landmark_Groundtruth.dat"),
+          prefix + "Odometry.dat", prefix + "Measurement.dat"}) {
+      std::error_code ec;
+      if (!fs::exists(folder / name, ec)) missing.push_back(name);
+    }
+    if (!missing.empty()) {
+      throw LogError(fmt::format(
+          "{}: a folder that is neither a CSV log nor an MRCLAM dataset for robot {}: missing {}",
+          folder.string(), robot, fmt::join(missing, ", ")));
+    }
+  }
   SlamLog log;
   log.source = folder.string();
   std::map<int, int> subject_of_barcode;
@@ -303,50 +429,61 @@ SlamLog read_mrclam(const fs::path& folder, int robot) {
         r.fail(f[1].column, fmt::format("barcode: {} appears twice", barcode));
       }
     }
+    r.expect_records("barcodes");
   }
   {
     LineReader r(folder / "Landmark_Groundtruth.dat");
     while (r.next()) {
       const auto f = r.ws_fields();
       const int subject = r.integer(f, 0, "subject");
-      const Vec2 xy(r.number(f, 1, "x"), r.number(f, 2, "y"));
+      const Vec2 xy(r.bounded(f, 1, "x", kMaxPosition_m, "m"),
+                    r.bounded(f, 2, "y", kMaxPosition_m, "m"));
       r.expect_at_most(f, 5);
       if (log.index_of(subject) >= 0)
         r.fail(f[0].column, fmt::format("subject {} appears twice", subject));
       log.landmark_ids.push_back(subject);
       log.landmark_truth.push_back(xy);
     }
+    r.expect_records("landmarks");
   }
-  const std::string prefix = fmt::format("Robot{}_", robot);
-  double t0 = 0.0;
+  // Times are epoch seconds; all are made relative to the first odometry record, part by part
+  // (SplitTime) so that the result is as exact as the text.
+  SplitTime t0;
   {
     LineReader r(folder / (prefix + "Odometry.dat"));
     double last = -std::numeric_limits<double>::infinity();
+    std::optional<double> first;
     while (r.next()) {
       const auto f = r.ws_fields();
       OdometryRecord o;
-      o.t_s = r.number(f, 0, "time");
-      r.check_time(o.t_s, last, f[0].column);
-      o.reading.v = r.number(f, 1, "forward velocity");
-      o.reading.omega = r.number(f, 2, "angular velocity");
+      const SplitTime t = r.split_time(f, 0, "time");
+      if (log.odometry.empty()) t0 = t;
+      o.t_s = t.since(t0);
+      r.check_time(o.t_s, last, first, f[0].column);
+      o.reading.v = r.bounded(f, 1, "forward velocity", kMaxSpeed_mps, "m/s");
+      o.reading.omega = r.bounded(f, 2, "angular velocity", kMaxAngle_rad, "rad/s");
       r.expect_at_most(f, 3);
       log.odometry.push_back(o);
     }
-    if (!log.odometry.empty()) t0 = log.odometry.front().t_s;
-    for (OdometryRecord& o : log.odometry) o.t_s -= t0;
+    r.expect_records("odometry records");
   }
   {
     LineReader r(folder / (prefix + "Measurement.dat"));
     double last = -std::numeric_limits<double>::infinity();
+    std::optional<double> first;
     while (r.next()) {
       const auto f = r.ws_fields();
       DetectionRecord d;
-      const double t = r.number(f, 0, "time");
-      r.check_time(t, last, f[0].column);
+      d.t_s = r.split_time(f, 0, "time").since(t0);
+      r.check_time(d.t_s, last, first, f[0].column);
       const int barcode = r.integer(f, 1, "barcode");
-      d.obs.range_m = r.number(f, 2, "range");
-      d.obs.bearing_rad = r.number(f, 3, "bearing");
+      d.obs.range_m = r.range(f, 2);
+      d.obs.bearing_rad = r.bounded(f, 3, "bearing", kMaxAngle_rad, "rad");
       r.expect_at_most(f, 4);
+      if (d.t_s < 0.0) {
+        ++log.skipped_before_odometry;  // no pose to attach it to yet
+        continue;
+      }
       const auto it = subject_of_barcode.find(barcode);
       if (it == subject_of_barcode.end()) {
         ++log.skipped_detections;  // a misread barcode
@@ -354,26 +491,30 @@ SlamLog read_mrclam(const fs::path& folder, int robot) {
       }
       const int index = log.index_of(it->second);
       if (index < 0) continue;  // another robot (subjects 1..5), not a landmark
-      d.t_s = t - t0;
       d.obs.true_id = index;
       log.detections.push_back(d);
     }
+    r.expect_records("measurements");
   }
   log.has_ids = true;
   const fs::path truth = folder / (prefix + "Groundtruth.dat");
-  if (fs::exists(truth)) {
+  std::error_code ec;
+  if (fs::exists(truth, ec)) {
     LineReader r(truth);
     double last = -std::numeric_limits<double>::infinity();
+    std::optional<double> first;
     while (r.next()) {
       const auto f = r.ws_fields();
       PoseRecord p;
-      p.t_s = r.number(f, 0, "time");
-      r.check_time(p.t_s, last, f[0].column);
-      p.t_s -= t0;
-      p.pose = Vec3(r.number(f, 1, "x"), r.number(f, 2, "y"), r.number(f, 3, "orientation"));
+      p.t_s = r.split_time(f, 0, "time").since(t0);
+      r.check_time(p.t_s, last, first, f[0].column);
+      p.pose =
+          Vec3(r.bounded(f, 1, "x", kMaxPosition_m, "m"), r.bounded(f, 2, "y", kMaxPosition_m, "m"),
+               r.bounded(f, 3, "orientation", kMaxAngle_rad, "rad"));
       r.expect_at_most(f, 4);
       log.trajectory_truth.push_back(p);
     }
+    r.expect_records("poses");
   }
   return log;
 }

@@ -84,6 +84,7 @@ void write_log_outputs(const fs::path& dir, const SlamLog& log, const LogRunResu
   slam["detections"] = m.detections;
   slam["odometry_records"] = log.odometry.size();
   slam["skipped_detections"] = log.skipped_detections;
+  slam["skipped_before_odometry"] = log.skipped_before_odometry;
   slam["map_entries"] = m.map_entries;
   slam["true_landmarks"] = m.true_landmarks;
   slam["mapped_landmarks"] = log.has_ids ? nlohmann::json(m.mapped_landmarks) : nlohmann::json();

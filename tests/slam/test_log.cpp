@@ -246,6 +246,100 @@ TEST(Mrclam, ParsesSyntheticFiles) {
   EXPECT_THROW(read_mrclam(dir, 3), LogError);  // no Robot3 files
 }
 
+TEST(CsvLog, AbsurdValuesAndIdsAreRefusedWithLineAndColumn) {
+  const std::string h = "t,kind,a,b,c\n";
+  EXPECT_EQ(csv_error(h + "0,odometry,1e300,0,\n"),
+            "log.csv:2:12: v: 1e300 is out of range (at most 100 m/s in magnitude)");
+  EXPECT_EQ(csv_error(h + "0,odometry,1,-101,\n"),
+            "log.csv:2:14: omega: -101 is out of range (at most 100 rad/s in magnitude)");
+  EXPECT_EQ(csv_error(h + "0,detection,2e4,0,\n"),
+            "log.csv:2:13: range: 2e4 is out of range (at most 10000 m)");
+  EXPECT_EQ(csv_error(h + "0,detection,2,1e300,\n"),
+            "log.csv:2:15: bearing: 1e300 is out of range (at most 100 rad in magnitude)");
+  EXPECT_EQ(
+      csv_error(h + "0,odometry,0.3,0.1,\n1e15,detection,2,0.1,\n"),
+      "log.csv:3:1: t: 1000000000000000 is out of range (more than 1e+12 s from the first time 0)");
+  EXPECT_EQ(csv_error(h + "0,detection,2,0.1,2000000000000\n"),
+            "log.csv:2:19: id: 2000000000000 is out of range (-2147483648..2147483647)");
+  EXPECT_EQ(csv_error(h + "0,detection,2,0.1,1.5\n"),
+            "log.csv:2:19: id: must be an integer, got 1.5");
+  EXPECT_EQ(csv_error(h + "0,detection,2,0.1,2000000000\n"), "") << "within int range";
+}
+
+/// A small MRCLAM folder for robot 1 (times as epoch seconds, like the real data).
+fs::path mrclam_folder(const std::string& name) {
+  const fs::path dir = fresh_dir(name);
+  write(dir / "Barcodes.dat", "# subject barcode\n1 5\n6 72\n");
+  write(dir / "Landmark_Groundtruth.dat", "# subject x y sx sy\n6 2.0 0.5 0 0\n");
+  write(dir / "Robot1_Odometry.dat",
+        "# t v w\n1248272272.800 0.1 0.05\n1248272272.900 0.1 0.05\n1248272282.720 0 0\n");
+  write(dir / "Robot1_Measurement.dat", "# t b r b\n1248272272.900 72 2.0 0.1\n");
+  return dir;
+}
+
+std::string mrclam_error(const fs::path& dir) {
+  try {
+    read_mrclam(dir, 1);
+  } catch (const LogError& e) {
+    const std::string m = e.what();
+    return m.substr(m.find(dir.filename().string()) + dir.filename().string().size());
+  }
+  return "";
+}
+
+TEST(Mrclam, EpochTimesBecomeExactRelativeTimes) {
+  const SlamLog log = read_mrclam(mrclam_folder("mr-times"), 1);
+  ASSERT_EQ(log.odometry.size(), 3u);
+  // As doubles, 1248272272.9 - 1248272272.8 is 0.10000014305114746 (a 2.4e-7 s step).
+  EXPECT_EQ(log.odometry[1].t_s, 0.1);
+  EXPECT_EQ(log.odometry[2].t_s, 9.92);
+  EXPECT_EQ(log.detections.at(0).t_s, 0.1);
+  EXPECT_EQ(log.detections[0].obs.range_m, 2.0);
+}
+
+TEST(Mrclam, BrokenFilesAreRefusedWithTheFileName) {
+  const fs::path dir = mrclam_folder("mr-broken");
+  fs::remove(dir / "Robot1_Odometry.dat");
+  fs::create_directory(dir / "Robot1_Odometry.dat");
+  EXPECT_EQ(mrclam_error(dir), "/Robot1_Odometry.dat:1:1: is a directory, not a file");
+  fs::remove(dir / "Robot1_Odometry.dat");
+  write(dir / "Robot1_Odometry.dat", "# Time v w\n");
+  EXPECT_EQ(mrclam_error(dir),
+            "/Robot1_Odometry.dat:1:1: holds no odometry records (only blank or '#' lines)");
+  write(dir / "Robot1_Odometry.dat", "");
+  EXPECT_EQ(mrclam_error(dir),
+            "/Robot1_Odometry.dat:1:1: holds no odometry records (only blank or '#' lines)");
+  write(dir / "Barcodes.dat", "# subject barcode\n");
+  EXPECT_EQ(mrclam_error(dir), "/Barcodes.dat:1:1: holds no barcodes (only blank or '#' lines)");
+
+  const fs::path empty = fresh_dir("mr-empty");
+  EXPECT_EQ(mrclam_error(empty),
+            ": a folder that is neither a CSV log nor an MRCLAM dataset for robot 1: missing "
+            "Barcodes.dat, Landmark_Groundtruth.dat, Robot1_Odometry.dat, Robot1_Measurement.dat");
+}
+
+TEST(Mrclam, BadMeasurementsAreRefusedAndEarlyOnesSkipped) {
+  const fs::path dir = mrclam_folder("mr-meas");
+  write(dir / "Robot1_Measurement.dat", "1248272272.9 72 -1 0.1\n");
+  EXPECT_EQ(mrclam_error(dir), "/Robot1_Measurement.dat:1:17: range: must be > 0 m");
+  write(dir / "Robot1_Measurement.dat", "1248272272.9 72 0 0.1\n");
+  EXPECT_EQ(mrclam_error(dir), "/Robot1_Measurement.dat:1:17: range: must be > 0 m");
+  write(dir / "Robot1_Measurement.dat", "1248272272.9 30 1e308 1e308\n");
+  EXPECT_EQ(mrclam_error(dir),
+            "/Robot1_Measurement.dat:1:17: range: 1e308 is out of range (at most 10000 m)");
+  write(dir / "Robot1_Odometry.dat", "1248272272.8 1e300 0\n");
+  EXPECT_EQ(mrclam_error(dir),
+            "/Robot1_Odometry.dat:1:14: forward velocity: 1e300 is out of range (at most 100 m/s "
+            "in magnitude)");
+  write(dir / "Robot1_Odometry.dat", "1248272272.8 0.1 0\n1248272273.8 0.1 0\n");
+  write(dir / "Robot1_Measurement.dat",
+        "1248271272.8 72 2 0.1\n1248272272.8 72 2 0.1\n1248272273 72 2 0.1\n");
+  const SlamLog log = read_mrclam(dir, 1);
+  EXPECT_EQ(log.skipped_before_odometry, 1) << "a detection before the first odometry";
+  ASSERT_EQ(log.detections.size(), 2u);
+  EXPECT_EQ(log.detections[0].t_s, 0.0);
+}
+
 TEST(RigidAlignment, RecoversARotationAndTranslationExactly) {
   Rng rng(9);
   std::vector<Vec2> from, to;
@@ -323,6 +417,30 @@ TEST(SlamCommand, WritesTheFolderAndRefusesABadLogWithExit2) {
   EXPECT_NE(err.find("bad.csv:3:3: kind: unknown 'sonar'"), std::string::npos) << err;
   EXPECT_EQ(run_cli((dir / "log.csv").string() + " --range-noise -1 --no-figures", err), 2);
   EXPECT_NE(err.find("slam.sensor.range_noise"), std::string::npos) << err;
+}
+
+TEST(SlamCommand, ABadNoiseFileOrFolderIsExit2) {
+  const fs::path dir = fresh_dir("cli-noise");
+  write(dir / "log.csv", "t,kind,a,b,c\n0,odometry,0.2,0,\n0.5,detection,2,0.1,\n");
+  const std::string log = (dir / "log.csv").string() + " --no-figures -o " + (dir / "o").string();
+  std::string err;
+  EXPECT_EQ(run_cli(log + " --noise " + dir.string(), err), 2);
+  EXPECT_NE(err.find("--noise: " + dir.string() + ": is a directory"), std::string::npos) << err;
+  std::string deep = "a: ";
+  for (int k = 0; k < 5000; ++k) deep += "[";
+  write(dir / "deep.yaml", "range_noise: 0.1\n" + deep + "\n");
+  EXPECT_EQ(run_cli(log + " --noise " + (dir / "deep.yaml").string(), err), 2);
+  EXPECT_NE(err.find("deep.yaml:2:"), std::string::npos) << err;
+  EXPECT_NE(err.find("nest"), std::string::npos) << "the bounded loader's message: " << err;
+  EXPECT_EQ(run_cli(log + " --noise " + (dir / "none.yaml").string(), err), 2);
+  EXPECT_NE(err.find("--noise: "), std::string::npos) << err;
+  write(dir / "ok.yaml", "range_noise: 0.1\n");
+  EXPECT_EQ(run_cli(log + " --noise " + (dir / "ok.yaml").string(), err), 0) << err;
+  // A folder that is not an MRCLAM dataset is told what is missing.
+  EXPECT_EQ(run_cli(dir.string() + " --no-figures -o " + (dir / "o2").string(), err), 2);
+  EXPECT_NE(err.find("neither a CSV log nor an MRCLAM dataset for robot 1: missing Barcodes.dat"),
+            std::string::npos)
+      << err;
 }
 
 }  // namespace

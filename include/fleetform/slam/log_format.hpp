@@ -47,6 +47,8 @@ struct SlamLog {
   std::vector<PoseRecord> trajectory_truth;  // empty, or times increasing
   /// MRCLAM: detections of barcodes that Barcodes.dat does not know (misreads), skipped.
   int skipped_detections = 0;
+  /// MRCLAM: detections recorded before the first odometry record (no pose yet), skipped.
+  int skipped_before_odometry = 0;
   /// Index of a user landmark id, or -1.
   int index_of(int id) const;
 };
@@ -56,8 +58,10 @@ struct SlamLog {
 /// and blank lines are skipped. `landmark_truth` (optional) is a CSV `id,x,y` (m);
 /// `trajectory_truth` (optional) a CSV `t,x,y,theta` (s, m, m, rad).
 /// @throws LogError on the first problem (unreadable file, bad header, a missing or non-numeric
-/// column, NaN or infinity, a time earlier than the row before, an unknown kind, an id that is
-/// not in the landmark truth, detections with and without ids mixed).
+/// column, NaN or infinity, a time earlier than the row before or more than 1e12 s from the
+/// first, |v| > 100 m/s, |omega| or |bearing| > 100 rad(/s), a range <= 0 or > 1e4 m, a truth
+/// coordinate beyond 1e6 m, an id beyond int range, an unknown kind, an id that is not in the
+/// landmark truth, detections with and without ids mixed).
 SlamLog read_csv_log(const std::filesystem::path& log,
                      const std::optional<std::filesystem::path>& landmark_truth = std::nullopt,
                      const std::optional<std::filesystem::path>& trajectory_truth = std::nullopt);
@@ -75,8 +79,11 @@ void write_csv_log(const SlamLog& log, const std::filesystem::path& file,
 /// (t, x, y, theta); whitespace-separated, '#' comments. Barcodes are mapped to subjects;
 /// detections of subjects that are not landmarks (the robots, 1..5) are skipped, and so are
 /// barcodes Barcodes.dat does not list (misreads of the real data; counted in
-/// skipped_detections). Times are made relative to the first odometry record.
-/// @throws LogError on a missing file, a malformed row or unsorted times.
+/// skipped_detections). Times are made relative to the first odometry record (exactly, whole
+/// seconds and fraction apart); detections before it are skipped (skipped_before_odometry).
+/// @throws LogError on a missing file (all missing ones named), a file that is a directory or
+/// holds no rows, a malformed row, unsorted times, or a value beyond physical limits (see
+/// read_csv_log).
 SlamLog read_mrclam(const std::filesystem::path& folder, int robot);
 
 /// True when `path` is a folder holding Barcodes.dat (an MRCLAM dataset).
