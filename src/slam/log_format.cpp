@@ -50,6 +50,14 @@ struct SplitTime {
   }
 };
 
+/// A field as echoed in a message: at most 40 characters, so that a megabyte of garbage in one
+/// field does not end up on the terminal.
+std::string shown(std::string_view text) {
+  constexpr std::size_t kMax = 40;
+  if (text.size() <= kMax) return std::string(text);
+  return fmt::format("{}... ({} characters)", text.substr(0, kMax), text.size());
+}
+
 /// Reads a text file line by line and reports problems at file:line:column.
 class LineReader {
  public:
@@ -87,7 +95,9 @@ class LineReader {
   const std::string& line() const { return line_; }
   int number() const { return number_; }
   [[noreturn]] void fail(int column, const std::string& message) const {
-    throw LogError(fmt::format("{}:{}:{}: {}", file_.string(), number_, column, message));
+    // Line 1 for a file without lines (empty), which has no line 0.
+    throw LogError(
+        fmt::format("{}:{}:{}: {}", file_.string(), std::max(number_, 1), column, message));
   }
   /// The comma-separated fields of the line (spaces around a field are not part of it).
   std::vector<Field> csv_fields() const {
@@ -131,10 +141,10 @@ class LineReader {
     if (*begin == '+') ++begin;
     const auto [ptr, ec] = std::from_chars(begin, end, value);
     if (ec != std::errc() || ptr != end) {
-      fail(f.column, fmt::format("{}: '{}' is not a number", what, f.text));
+      fail(f.column, fmt::format("{}: '{}' is not a number", what, shown(f.text)));
     }
     if (!std::isfinite(value))
-      fail(f.column, fmt::format("{}: must be finite, got {}", what, f.text));
+      fail(f.column, fmt::format("{}: must be finite, got {}", what, shown(f.text)));
     return value;
   }
   /// A number in field `k` with |value| <= limit (in `unit`).
@@ -143,7 +153,7 @@ class LineReader {
     const double v = number(fields, k, what);
     if (std::abs(v) > limit) {
       fail(fields[k].column, fmt::format("{}: {} is out of range (at most {} {} in magnitude)",
-                                         what, fields[k].text, limit, unit));
+                                         what, shown(fields[k].text), limit, unit));
     }
     return v;
   }
@@ -152,8 +162,8 @@ class LineReader {
     const double v = number(fields, k, "range");
     if (v <= 0.0) fail(fields[k].column, "range: must be > 0 m");
     if (v > kMaxRange_m) {
-      fail(fields[k].column,
-           fmt::format("range: {} is out of range (at most {} m)", fields[k].text, kMaxRange_m));
+      fail(fields[k].column, fmt::format("range: {} is out of range (at most {} m)",
+                                         shown(fields[k].text), kMaxRange_m));
     }
     return v;
   }
@@ -194,11 +204,12 @@ class LineReader {
   int integer(const std::vector<Field>& fields, std::size_t k, const char* what) const {
     const double v = number(fields, k, what);
     if (v != std::floor(v)) {
-      fail(fields[k].column, fmt::format("{}: must be an integer, got {}", what, fields[k].text));
+      fail(fields[k].column,
+           fmt::format("{}: must be an integer, got {}", what, shown(fields[k].text)));
     }
     if (v < static_cast<double>(INT_MIN) || v > static_cast<double>(INT_MAX)) {
-      fail(fields[k].column,
-           fmt::format("{}: {} is out of range ({}..{})", what, fields[k].text, INT_MIN, INT_MAX));
+      fail(fields[k].column, fmt::format("{}: {} is out of range ({}..{})", what,
+                                         shown(fields[k].text), INT_MIN, INT_MAX));
     }
     return static_cast<int>(v);
   }
@@ -334,7 +345,7 @@ SlamLog read_csv_log(const fs::path& file, const std::optional<fs::path>& landma
       }
       log.detections.push_back(d);
     } else {
-      r.fail(f[1].column, fmt::format("kind: unknown '{}' (odometry or detection)", kind));
+      r.fail(f[1].column, fmt::format("kind: unknown '{}' (odometry or detection)", shown(kind)));
     }
   }
   log.has_ids = with_id > 0;
@@ -458,8 +469,8 @@ SlamLog read_mrclam(const fs::path& folder, int robot) {
       OdometryRecord o;
       const SplitTime t = r.split_time(f, 0, "time");
       if (log.odometry.empty()) t0 = t;
+      r.check_time(t.value, last, first, f[0].column);  // in the file's own numbers
       o.t_s = t.since(t0);
-      r.check_time(o.t_s, last, first, f[0].column);
       o.reading.v = r.bounded(f, 1, "forward velocity", kMaxSpeed_mps, "m/s");
       o.reading.omega = r.bounded(f, 2, "angular velocity", kMaxAngle_rad, "rad/s");
       r.expect_at_most(f, 3);
@@ -474,8 +485,9 @@ SlamLog read_mrclam(const fs::path& folder, int robot) {
     while (r.next()) {
       const auto f = r.ws_fields();
       DetectionRecord d;
-      d.t_s = r.split_time(f, 0, "time").since(t0);
-      r.check_time(d.t_s, last, first, f[0].column);
+      const SplitTime t = r.split_time(f, 0, "time");
+      r.check_time(t.value, last, first, f[0].column);
+      d.t_s = t.since(t0);
       const int barcode = r.integer(f, 1, "barcode");
       d.obs.range_m = r.range(f, 2);
       d.obs.bearing_rad = r.bounded(f, 3, "bearing", kMaxAngle_rad, "rad");
@@ -506,8 +518,9 @@ SlamLog read_mrclam(const fs::path& folder, int robot) {
     while (r.next()) {
       const auto f = r.ws_fields();
       PoseRecord p;
-      p.t_s = r.split_time(f, 0, "time").since(t0);
-      r.check_time(p.t_s, last, first, f[0].column);
+      const SplitTime t = r.split_time(f, 0, "time");
+      r.check_time(t.value, last, first, f[0].column);
+      p.t_s = t.since(t0);
       p.pose =
           Vec3(r.bounded(f, 1, "x", kMaxPosition_m, "m"), r.bounded(f, 2, "y", kMaxPosition_m, "m"),
                r.bounded(f, 3, "orientation", kMaxAngle_rad, "rad"));

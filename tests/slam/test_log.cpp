@@ -264,6 +264,11 @@ TEST(CsvLog, AbsurdValuesAndIdsAreRefusedWithLineAndColumn) {
   EXPECT_EQ(csv_error(h + "0,detection,2,0.1,1.5\n"),
             "log.csv:2:19: id: must be an integer, got 1.5");
   EXPECT_EQ(csv_error(h + "0,detection,2,0.1,2000000000\n"), "") << "within int range";
+  EXPECT_EQ(
+      csv_error(h + "0,odometry," + std::string(100000, '7') + "x,0,\n"),
+      "log.csv:2:12: v: '" + std::string(40, '7') + "... (100001 characters)' is not a number")
+      << "a long field is not echoed whole";
+  EXPECT_EQ(csv_error(""), "log.csv:1:1: empty file: the header t,kind,a,b,c is missing");
 }
 
 /// A small MRCLAM folder for robot 1 (times as epoch seconds, like the real data).
@@ -338,6 +343,11 @@ TEST(Mrclam, BadMeasurementsAreRefusedAndEarlyOnesSkipped) {
   EXPECT_EQ(log.skipped_before_odometry, 1) << "a detection before the first odometry";
   ASSERT_EQ(log.detections.size(), 2u);
   EXPECT_EQ(log.detections[0].t_s, 0.0);
+  write(dir / "Robot1_Odometry.dat", "1248272272.8 0.1 0\n1248272271.9 0.1 0\n");
+  EXPECT_EQ(mrclam_error(dir),
+            "/Robot1_Odometry.dat:2:1: t: 1248272271.9 is earlier than the row before "
+            "(1248272272.8)")
+      << "in the file's own numbers";
 }
 
 TEST(RigidAlignment, RecoversARotationAndTranslationExactly) {
