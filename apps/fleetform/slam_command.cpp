@@ -26,7 +26,6 @@ struct BadInput : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Reads a noise file (YAML mapping with the keys of metrics.json's slam.noise) into `config`.
 /// The text of the --noise file, refused (naming --noise) when it is not a readable regular file
 /// of at most kMaxNoiseFileBytes.
 std::string noise_file_text(const std::string& file) {
@@ -47,6 +46,7 @@ std::string noise_file_text(const std::string& file) {
   return text.str();
 }
 
+/// Reads a noise file (YAML mapping with the keys of metrics.json's slam.noise) into `config`.
 void read_noise_file(const std::string& file, slam::SlamConfig& config) {
   YAML::Node root;
   try {
@@ -58,6 +58,11 @@ void read_noise_file(const std::string& file, slam::SlamConfig& config) {
   }
   if (!root.IsMap()) throw BadInput(fmt::format("{}:1:1: must be a mapping of noise keys", file));
   for (const auto& kv : root) {
+    if (!kv.first.IsScalar()) {
+      const YAML::Mark km = kv.first.Mark();
+      throw BadInput(
+          fmt::format("{}:{}:{}: keys must be noise key names", file, km.line + 1, km.column + 1));
+    }
     const std::string key = kv.first.as<std::string>();
     const YAML::Mark mark = kv.second.Mark();
     double value = 0.0;

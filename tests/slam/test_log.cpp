@@ -444,6 +444,9 @@ TEST(SlamCommand, ABadNoiseFileOrFolderIsExit2) {
   EXPECT_NE(err.find("nest"), std::string::npos) << "the bounded loader's message: " << err;
   EXPECT_EQ(run_cli(log + " --noise " + (dir / "none.yaml").string(), err), 2);
   EXPECT_NE(err.find("--noise: "), std::string::npos) << err;
+  write(dir / "key.yaml", "? [a, b]\n: 1\n");
+  EXPECT_EQ(run_cli(log + " --noise " + (dir / "key.yaml").string(), err), 2);
+  EXPECT_NE(err.find("key.yaml:1:3: keys must be noise key names"), std::string::npos) << err;
   write(dir / "ok.yaml", "range_noise: 0.1\n");
   EXPECT_EQ(run_cli(log + " --noise " + (dir / "ok.yaml").string(), err), 0) << err;
   // A folder that is not an MRCLAM dataset is told what is missing.
