@@ -14,6 +14,8 @@
 #include <charconv>
 #include <cmath>
 #include <csignal>
+#include <cstdint>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -52,23 +54,55 @@ constexpr int kExitWriteFailed = 4;  // an output file could not be written
 volatile std::sig_atomic_t g_signal = 0;
 std::atomic<bool> g_stop{false};
 static_assert(std::atomic<bool>::is_always_lock_free);
+/// CLOCK_MONOTONIC time of the first signal, ns (read and written only by the handler).
+std::atomic<std::int64_t> g_first_signal_ns{0};
+static_assert(std::atomic<std::int64_t>::is_always_lock_free);
 
-void handle_stop_signal(int signal) {
-  if (g_signal == 0) g_signal = signal;
-  g_stop.store(true, std::memory_order_relaxed);
+/// A repeat of the first signal within this time is the same request delivered twice (`timeout`
+/// sends SIGINT to the process and to its group; a terminal's Ctrl-C goes to the whole group too).
+constexpr std::int64_t kRepeatWindowNs = 1'000'000'000;
+
+std::int64_t monotonic_ns() {
+  timespec now{};
+  ::clock_gettime(CLOCK_MONOTONIC, &now);  // async-signal-safe (POSIX)
+  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
 }
 
-/// The first SIGINT or SIGTERM asks the run to stop; a second one (SA_RESETHAND) ends the program
-/// at once, leaving the output folder as it was. A signal ignored when the program started (e.g.
-/// SIGINT of a background job) stays ignored.
+void handle_stop_signal(int signal) {
+  const std::int64_t now = monotonic_ns();
+  if (g_signal == 0) {
+    g_signal = signal;
+    g_first_signal_ns.store(now, std::memory_order_relaxed);
+    g_stop.store(true, std::memory_order_relaxed);
+    return;
+  }
+  if (signal == g_signal &&
+      now - g_first_signal_ns.load(std::memory_order_relaxed) < kRepeatWindowNs)
+    return;  // the same request delivered twice
+  // A second request: end at once by the signal's default action. Only async-signal-safe calls.
+  constexpr char kMessage[] =
+      "fleetform: second signal: stopped at once; unfinished files are left under names with "
+      ".tmp-<pid> next to the output\n";
+  [[maybe_unused]] const ssize_t written = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+  ::signal(signal, SIG_DFL);
+  ::raise(signal);
+}
+
+/// The first SIGINT or SIGTERM asks the run to stop; a repeat of the same signal within 1 s is
+/// ignored; a later (or a different) second one ends the program at once, leaving the output
+/// folder as it was. A signal ignored when the program started (e.g. SIGINT of a background job)
+/// stays ignored.
 void install_stop_handlers() {
   for (const int signal : {SIGINT, SIGTERM}) {
     struct sigaction old {};
     if (sigaction(signal, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
     struct sigaction action {};
     action.sa_handler = handle_stop_signal;
+    // Both signals blocked while the handler runs, so that it is never re-entered.
     sigemptyset(&action.sa_mask);
-    action.sa_flags = SA_RESTART | SA_RESETHAND;
+    sigaddset(&action.sa_mask, SIGINT);
+    sigaddset(&action.sa_mask, SIGTERM);
+    action.sa_flags = SA_RESTART;
     sigaction(signal, &action, nullptr);
   }
 }

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <array>
 #include <charconv>
 #include <filesystem>
 #include <iostream>
@@ -31,6 +32,22 @@ std::optional<std::pair<int, int>> parse_size(const std::string& text) {
   if (e1 != std::errc() || p1 != mid || e2 != std::errc() || p2 != end || x == 0)
     return std::nullopt;
   return std::pair{w, h};
+}
+
+struct Job {
+  bool wanted;
+  plot::VideoFormat format;
+  std::filesystem::path file;
+};
+
+/// The videos asked for, each with its file (the run folder's default when none is given).
+std::array<Job, 2> jobs(const VideoArgs& a, const std::string& run_dir) {
+  const auto file = [&](const std::string& given, plot::VideoFormat format) {
+    return given.empty() ? plot::default_video_path(run_dir, format) : std::filesystem::path(given);
+  };
+  return {
+      Job{a.video->count() > 0, plot::VideoFormat::mp4, file(a.video_file, plot::VideoFormat::mp4)},
+      Job{a.gif->count() > 0, plot::VideoFormat::gif, file(a.gif_file, plot::VideoFormat::gif)}};
 }
 
 }  // namespace
@@ -81,25 +98,32 @@ int command_video(const std::string& run_dir, const VideoArgs& a, const std::ato
     return kExitBadInput;
   }
   const plot::RunData run = plot::load_run(run_dir);
+  try {
+    // Every refusal before any encoding: the frame count, and each target's kind of file.
+    if (run.robots.ticks() > 0)
+      plot::video_frame_count(run.robots.t.back() - run.robots.t.front(), options);
+    for (const Job& job : jobs(a, run_dir)) {
+      if (job.wanted) plot::check_video_target(job.file);
+    }
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "fleetform: " << e.what() << "\n";
+    return kExitBadInput;
+  }
   FractionBar bar(!a.quiet && ::isatty(STDERR_FILENO) == 1);
   options.on_frame = [&bar](std::size_t done, std::size_t total) {
     bar.update(static_cast<double>(done) / static_cast<double>(total));
   };
-  struct Job {
-    bool wanted;
-    plot::VideoFormat format;
-    std::string file;
-  };
-  for (const Job& job : {Job{a.video->count() > 0, plot::VideoFormat::mp4, a.video_file},
-                         Job{a.gif->count() > 0, plot::VideoFormat::gif, a.gif_file}}) {
+  for (const Job& job : jobs(a, run_dir)) {
     if (!job.wanted) continue;
     options.format = job.format;
-    const std::filesystem::path file = job.file.empty()
-                                           ? plot::default_video_path(run_dir, job.format)
-                                           : std::filesystem::path(job.file);
+    const std::filesystem::path& file = job.file;
     bar.restart();
     try {
       plot::write_video(run, file, options);
+    } catch (const std::invalid_argument& e) {
+      bar.clear();
+      std::cerr << "fleetform: " << e.what() << "\n";
+      return kExitBadInput;
     } catch (const plot::VideoInterrupted&) {
       bar.clear();
       return -1;

@@ -6,11 +6,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <stdexcept>
 #include <string_view>
 
+#include "fleetform/io/files.hpp"
 #include "fleetform/plot/plot.hpp"
 #include "plot/figure_kit.hpp"
 #include "plot/replay_columns.hpp"
@@ -316,11 +316,9 @@ void write_replay(const fs::path& run_dir) {
 void write_replay(const RunData& run) {
   const std::string html = replay_html(replay_data(run).dump(), run.name, has_events(run),
                                        detail::metrics_panel_html(run));
-  const fs::path out = run.dir / "replay.html";
-  std::ofstream f(out, std::ios::binary);
-  if (!f) throw std::runtime_error(fmt::format("{}: cannot write", out.string()));
-  f << html;
-  if (!f) throw std::runtime_error(fmt::format("{}: write failed", out.string()));
+  // io::write_file: a full disk or a failed close is an io::WriteError with the system's reason
+  // (the CLI's exit status 4), not a bare "write failed".
+  io::write_file(run.dir / "replay.html", html);
 }
 
 }  // namespace fleetform::plot

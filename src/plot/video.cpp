@@ -144,8 +144,25 @@ std::size_t video_frame_count(double duration_s, const VideoOptions& options) {
   options.validate();
   if (!(duration_s >= 0) || !std::isfinite(duration_s))
     throw std::invalid_argument(fmt::format("video: duration {} s is not >= 0", duration_s));
-  // The small tolerance keeps a frame that lands on the last tick up to rounding.
-  return static_cast<std::size_t>(std::floor(duration_s * options.fps / options.speed + 1e-9)) + 1;
+  // The small tolerance keeps a frame that lands on the last tick up to rounding. In double: a
+  // tiny speed gives a count far beyond any integer type (or infinity), refused before the cast.
+  const double frames = std::floor(duration_s * options.fps / options.speed + 1e-9) + 1;
+  if (!(frames <= static_cast<double>(kMaxVideoFrames)))
+    throw std::invalid_argument(fmt::format(
+        "video: {:.6g} frames ({} s at {} fps and speed {}) is more than the {} a video may have; "
+        "raise --speed or lower --fps",
+        frames, duration_s, options.fps, options.speed, kMaxVideoFrames));
+  return static_cast<std::size_t>(frames);
+}
+
+void check_video_target(const fs::path& path) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);  // follows a link: what the name leads to
+  if (ec || st.type() == fs::file_type::not_found || st.type() == fs::file_type::regular) return;
+  throw std::invalid_argument(fmt::format(
+      "{}: exists and is not a regular file (a device, fifo, folder or a link to one); a video "
+      "is written only to a new file or over a regular one",
+      path.string()));
 }
 
 fs::path default_video_path(const fs::path& run_dir, VideoFormat format) {
@@ -161,6 +178,7 @@ void write_video(const RunData& run, const fs::path& path, const VideoOptions& o
   options.validate();
   if (run.robots.ticks() == 0)
     throw std::invalid_argument(fmt::format("{}: the run has no log tick", run.dir.string()));
+  check_video_target(path);
   const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
   if (!fs::is_directory(dir))
     throw fs::filesystem_error("cannot write the video", path,

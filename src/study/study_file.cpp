@@ -3,12 +3,13 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
 #include "fleetform/scenario/document.hpp"
-#include "fleetform/study/study.hpp"
 #include "fleetform/scenario/yaml_archive.hpp"
+#include "fleetform/study/study.hpp"
 
 namespace fleetform::study {
 
@@ -120,6 +121,66 @@ RandomSampling read_random(const YAML::Node& node, DiagnosticSink& sink) {
     r.ranges.push_back(range);
   }
   return r;
+}
+
+/// A key path as one string with its parts delimited unambiguously ("a.b[2]" -> "a\x1fb\x1f[2]"),
+/// and each of its proper prefixes.
+std::vector<std::string> path_and_prefixes(const std::vector<scenario::KeyPathPart>& parts) {
+  std::vector<std::string> out;
+  std::string text;
+  for (const scenario::KeyPathPart& part : parts) {
+    if (!text.empty()) text += '\x1f';
+    text += part.key.empty() ? "[" + std::to_string(part.index) + "]" : part.key;
+    out.push_back(text);
+  }
+  return out;  // the whole path last
+}
+
+/// A key path that is a part of another one given in the study (robot.mass and robot, in
+/// parameters, zip, random or overrides): the value of one would silently replace the other's
+/// (the runs' labels then no longer say what they ran), so it is refused at the longer key.
+void refuse_overlapping_keys(const Study& study, DiagnosticSink& sink) {
+  struct Key {
+    std::string where;  // "parameters.robot.mass"
+    int line = 0, column = 0;
+  };
+  std::vector<std::pair<std::string, Key>> given;  // key path, where
+  for (const Parameter& p : study.grid)
+    given.push_back({p.key_path, {"parameters." + p.key_path, p.line, p.column}});
+  for (const Parameter& p : study.zip)
+    given.push_back({p.key_path, {"zip." + p.key_path, p.line, p.column}});
+  for (const RandomRange& r : study.random.ranges)
+    given.push_back({r.key_path, {"random.ranges." + r.key_path, r.line, r.column}});
+  for (std::size_t i = 0; i < study.overrides.size(); ++i) {
+    const auto [line, column] = study.override_marks[i];
+    given.push_back(
+        {study.overrides[i].first, {"overrides." + study.overrides[i].first, line, column}});
+  }
+  std::vector<std::vector<std::string>> paths(given.size());
+  std::map<std::string, std::size_t> whole;  // a key path -> its first entry in `given`
+  for (std::size_t i = 0; i < given.size(); ++i) {
+    try {
+      paths[i] = path_and_prefixes(scenario::split_key_path(given[i].first));
+    } catch (const scenario::KeyPathError&) {
+      continue;  // reported where it was read (or when the override is applied)
+    }
+    if (!paths[i].empty()) whole.emplace(paths[i].back(), i);
+  }
+  for (std::size_t i = 0; i < given.size(); ++i) {
+    for (std::size_t k = 0; k + 1 < paths[i].size(); ++k) {
+      const auto found = whole.find(paths[i][k]);
+      if (found == whole.end()) continue;
+      const Key& part = given[i].second;
+      const Key& outer = given[found->second].second;
+      sink.report(YAML::Mark(), part.where,
+                  "overlaps " + outer.where + " (line " + std::to_string(outer.line) +
+                      "): one key path is a part of the other, so one value would replace the "
+                      "other; give either the whole or its parts");
+      sink.diagnostics().back().line = part.line;
+      sink.diagnostics().back().column = part.column;
+      break;
+    }
+  }
 }
 
 Study parse_checked(const std::string& text, const std::string& file, DiagnosticSink& sink) {
@@ -251,6 +312,7 @@ Study parse_checked(const std::string& text, const std::string& file, Diagnostic
   for (const Parameter& p : study.grid) unique_key(p.key_path, p.line, p.column);
   for (const Parameter& p : study.zip) unique_key(p.key_path, p.line, p.column);
   for (const RandomRange& r : study.random.ranges) unique_key(r.key_path, r.line, r.column);
+  refuse_overlapping_keys(study, sink);
   return study;
 }
 

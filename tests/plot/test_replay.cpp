@@ -1,9 +1,15 @@
 // replay.html: self-contained, bounded size, and it plays in headless Chromium without JS errors.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -15,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "fleetform/io/files.hpp"
 #include "fleetform/io/run_folder_schema.hpp"
 #include "fleetform/plot/plot.hpp"
 #include "plot/png_decode.hpp"
@@ -64,6 +71,37 @@ std::string chromium(const fs::path& work, const std::string& args, const std::s
 }
 
 }  // namespace
+
+TEST(Replay, AFileThatCannotBeWrittenIsAWriteErrorWithTheSystemsReason) {
+  const fs::path dir = temp_dir("efbig");
+  fs::remove_all(dir);
+  test::write_synthetic_run(dir, {});
+  const RunData run = load_run(dir);
+  // In a child with a 4 KB file size limit (no root needed): write() fails with EFBIG as it
+  // would with ENOSPC on a full disk. The child's exit status says what write_replay threw.
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{4096, 4096};
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+    try {
+      write_replay(run);
+    } catch (const fleetform::io::WriteError& e) {
+      const bool named = std::string(e.what()).find("replay.html") != std::string::npos &&
+                         std::string(e.what()).find(std::strerror(EFBIG)) != std::string::npos;
+      ::_exit(e.error_number() == EFBIG && named ? 10 : 11);
+    } catch (...) {
+      ::_exit(12);
+    }
+    ::_exit(13);
+  }
+  int raw = 0;
+  ASSERT_EQ(::waitpid(pid, &raw, 0), pid);
+  ASSERT_TRUE(WIFEXITED(raw));
+  EXPECT_EQ(WEXITSTATUS(raw), 10) << "11: another errno or message, 12: not an io::WriteError, "
+                                     "13: nothing thrown";
+}
 
 TEST(Replay, IsSelfContainedWithTheRunAsJson) {
   const fs::path dir = temp_dir("content");

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -262,6 +263,34 @@ TEST(VideoFrameCount, IsDurationTimesFpsOverSpeedPlusOne) {
   EXPECT_THROW(video_frame_count(-1.0, o), std::invalid_argument);
 }
 
+TEST(VideoFrameCount, ACountAboveTheMaximumOrBeyondAnyIntegerIsRefused) {
+  VideoOptions o;
+  o.fps = 1;
+  o.speed = 1e-300;  // 5e300 frames: no integer type holds it
+  EXPECT_THROW(video_frame_count(5.0, o), std::invalid_argument);
+  o.speed = 5e-324;  // the smallest double: the count is infinite
+  EXPECT_THROW(video_frame_count(5.0, o), std::invalid_argument);
+  o.speed = 1e-6;  // 2,000,001 frames
+  EXPECT_THROW(video_frame_count(2.0, o), std::invalid_argument);
+  o.speed = 1.0;
+  EXPECT_EQ(video_frame_count(static_cast<double>(kMaxVideoFrames - 1), o), kMaxVideoFrames);
+  EXPECT_THROW(video_frame_count(static_cast<double>(kMaxVideoFrames), o), std::invalid_argument);
+}
+
+TEST(Video, ATargetThatIsNotARegularFileIsRefusedAndKept) {
+  const fs::path dir = synthetic("fifo");
+  const fs::path fifo = dir.parent_path() / "pipe", link = dir.parent_path() / "link";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  fs::create_symlink(fifo, link);
+  for (const fs::path& target : {fifo, link, dir.parent_path()}) {
+    EXPECT_THROW(write_video(dir, target, small_options(VideoFormat::gif)), std::invalid_argument)
+        << target;
+  }
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_NO_THROW(check_video_target(dir / "new.mp4"));
+}
+
 TEST(Video, Mp4HasTheFramesSizeAndCodecAndShowsTheRobots) {
   const fs::path dir = synthetic("mp4");
   const RunData run = load_run(dir);
@@ -428,6 +457,26 @@ TEST(VideoCli, WritesTheDefaultFileAndRefusesBadOptions) {
   EXPECT_EQ(status, 4);
   EXPECT_NE(msg.find("ffmpeg"), std::string::npos) << msg;
   EXPECT_FALSE(fs::exists(dir / "video.gif"));
+}
+
+TEST(VideoCli, AFifoTargetAndTooManyFramesAreBadInput) {
+  const fs::path dir = synthetic("cli-refusals");
+  const fs::path fifo = dir.parent_path() / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string exe = std::string(FLEETFORM_BINARY_DIR) + "/fleetform";
+  int status = 0;
+  std::string msg =
+      run(exe + " plot '" + dir.string() + "' -q --video '" + fifo.string() + "' 2>&1", status);
+  EXPECT_EQ(status, 2) << msg;
+  EXPECT_NE(msg.find("not a regular file"), std::string::npos) << msg;
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  for (const char* speed : {"1e-300", "1e-6"}) {
+    msg = run(exe + " plot '" + dir.string() + "' -q --gif --fps 1 --speed " + speed + " 2>&1",
+              status);
+    EXPECT_EQ(status, 2) << msg;
+    EXPECT_NE(msg.find("more than the 1000000"), std::string::npos) << msg;
+  }
+  EXPECT_TRUE(only_run_files(dir, {}));
 }
 
 TEST(VideoCli, CtrlCStopsTheVideoAndLeavesNoFile) {

@@ -295,6 +295,24 @@ TEST(OutputsCli, SigintStopsAtATickAndKeepsEveryFileConsistent) {
   EXPECT_TRUE(staging_folders(dir).empty());
 }
 
+// `timeout -s INT` delivers SIGINT to the process and to its group: the same signal twice in a
+// moment is one request, not the "second signal ends at once" one.
+TEST(OutputsCli, TheSameSignalTwiceInAMomentIsOneRequest) {
+  const fsys::path root = ft::fresh_dir("outputs-sigint-twice");
+  const fsys::path dir = root / "run";
+  const Child c = spawn({kProgram, "run", "fleet-1000", "--duration", "60", "--threads", "1",
+                         "--no-figures", "-q", "-o", dir.string()},
+                        root);
+  ASSERT_TRUE(wait_until_writing(c, dir));
+  ::kill(c.pid, SIGINT);
+  ::kill(c.pid, SIGINT);
+  const Ended end = wait_for(c);
+  ASSERT_TRUE(end.exited) << "ended by signal " << end.status;
+  EXPECT_EQ(end.status, 130) << ft::read_file(c.err);
+  EXPECT_EQ(read_json(dir / "metrics.json")["stopped"], "interrupted");
+  EXPECT_TRUE(staging_folders(dir).empty());
+}
+
 TEST(OutputsCli, SigtermStopsDrawsTheFiguresAndThePlotCommandAcceptsTheFolder) {
   const fsys::path root = ft::fresh_dir("outputs-sigterm");
   const fsys::path dir = root / "run";
@@ -381,6 +399,25 @@ TEST(OutputsCli, FiguresThatCannotBeWrittenLeaveTheDataFilesWithoutFigures) {
   EXPECT_FALSE(fsys::exists(dir / "replay.html"));
   EXPECT_FALSE(fsys::exists(dir / "plots" / "map.png"));
   EXPECT_TRUE(staging_folders(dir).empty());
+}
+
+TEST(OutputsCli, AReplayOnAFullDiskIsAWriteFailureWithTheSystemsReason) {
+  const fsys::path root = ft::fresh_dir("outputs-replay-full");
+  if (shell("unshare -rm true", root).status != 0)
+    GTEST_SKIP() << "no user and mount namespaces here (unshare -rm): cannot mount a small tmpfs";
+  // The data files of a 4 s paper-fig5a run (about 84 KB in 4 KB pages) fit in 96 KB, the replay
+  // (28 KB) does not; no plots, so that the replay is the file that meets the full disk.
+  ASSERT_EQ(shell(kProgram + " show paper-fig5a > " + (root / "s.yaml").string(), root).status, 0);
+  { std::ofstream(root / "s.yaml", std::ios::app) << "output: {plots: false, replay: true}\n"; }
+  const fsys::path disk = root / "disk";
+  fsys::create_directories(disk);
+  const Outcome o = shell("unshare -rm sh -c \"mount -t tmpfs -o size=96k tmpfs " + disk.string() +
+                              " && exec " + kProgram + " run " + (root / "s.yaml").string() +
+                              " --duration 4 -q -o " + (disk / "r").string() + "\"",
+                          root);
+  EXPECT_EQ(o.status, 4) << o.err;
+  EXPECT_NE(o.err.find("replay.html"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find(std::strerror(ENOSPC)), std::string::npos) << o.err;
 }
 
 TEST(OutputsCli, AReadOnlyParentFailsWithExit4BeforeRunning) {

@@ -142,3 +142,39 @@ TEST(StudyPlan, ABaseScenarioThatIsAFolderOrEmptyIsRefused) {
 }
 
 }  // namespace
+
+TEST(StudyFile, AKeyPathThatIsAPartOfAnotherIsRefusedAtTheLongerKey) {
+  // robot: [{...}] replaced robot.mass in every run while results.csv still said 11 and 30.
+  auto ds = plan_problems(
+      "name: s\nscenario: track-circle\nduration: 1\nparameters:\n"
+      "  robot.mass: [11, 30]\n"
+      "  robot: [{inertia: 4}]\n");
+  ASSERT_EQ(ds.size(), 1u) << joined(ds);
+  EXPECT_EQ(ds[0].key, "parameters.robot.mass");
+  EXPECT_EQ(ds[0].line, 5);
+  EXPECT_EQ(ds[0].column, 3);
+  EXPECT_NE(ds[0].message.find("overlaps parameters.robot (line 6)"), std::string::npos)
+      << ds[0].message;
+  // Across sections, and with list indices.
+  for (const auto& [sections, key] : std::vector<std::pair<std::string, std::string>>{
+           {"overrides: {robot: {mass: 12}}\nzip: {robot.inertia: [1, 2]}", "zip.robot.inertia"},
+           {"overrides: {robot.mass: 12}\nparameters: {robot: [{mass: 3}]}",
+            "overrides.robot.mass"},
+           {"parameters: {followers: [{count: 2}]}\n"
+            "random: {count: 2, ranges: {followers.count: [1, 3]}}",
+            "random.ranges.followers.count"},
+           {"overrides:\n  formation.offsets: [[1, 0]]\nparameters:\n  formation.offsets[0]: [[2, "
+            "0]]",
+            "parameters.formation.offsets[0]"}}) {
+    ds = plan_problems("name: s\nscenario: track-circle\nduration: 1\n" + sections + "\n");
+    ASSERT_EQ(ds.size(), 1u) << sections << "\n" << joined(ds);
+    EXPECT_EQ(ds[0].key, key) << sections;
+    EXPECT_NE(ds[0].message.find("overlaps"), std::string::npos) << ds[0].message;
+  }
+  // Keys that only share the start of a name do not overlap (robot.mass_x1 is refused as an
+  // unknown key when planning, not here).
+  ds = plan_problems(
+      "name: s\nscenario: track-circle\nduration: 1\n"
+      "parameters: {robot.mass: [10, 12], robot.mass_x1: [1]}\n");
+  EXPECT_EQ(joined(ds).find("overlaps"), std::string::npos) << joined(ds);
+}

@@ -33,6 +33,7 @@ std::vector<std::string> render_figures(const std::filesystem::path& run_dir,
 std::vector<std::string> render_figures(const RunData& run, const PlotOptions& options = {});
 
 /// Writes run_dir/replay.html: a self-contained (offline, file://) canvas replay of the run.
+/// @throws io::WriteError (with the system's reason) when the file cannot be written.
 void write_replay(const std::filesystem::path& run_dir);
 /// Same, from an already loaded run folder; writes run.dir/replay.html.
 void write_replay(const RunData& run);

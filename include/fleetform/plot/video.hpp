@@ -62,14 +62,26 @@ struct VideoInterrupted : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The most frames a video may have (about 9 h at 30 fps): more is a mistake in fps or speed
+/// (e.g. --speed 1e-6), not a video anyone waits for.
+inline constexpr std::size_t kMaxVideoFrames = 1'000'000;
+
 /// Frames of a run of `duration_s` simulated seconds: one at t0 and one every speed / fps
-/// seconds up to the end, floor(duration_s * fps / speed) + 1.
-/// @pre options valid and duration_s >= 0 (finite). @throws std::invalid_argument otherwise.
+/// seconds up to the end, floor(duration_s * fps / speed) + 1 (computed in double, so that no
+/// speed overflows it).
+/// @pre options valid, duration_s >= 0 (finite) and at most kMaxVideoFrames frames.
+/// @throws std::invalid_argument otherwise.
 std::size_t video_frame_count(double duration_s, const VideoOptions& options);
+
+/// Refuses a video file name that exists and is not a regular file (a device, fifo, folder, or a
+/// link to one): the video is renamed onto its name at the end, which would replace it.
+/// @throws std::invalid_argument naming the file.
+void check_video_target(const std::filesystem::path& path);
 
 /// Writes the video of `run` to `path` (format options.format, whatever the file's extension).
 /// @pre options.validate() passes; the run has at least one log tick.
-/// @throws std::invalid_argument (bad options, empty run), VideoEncoderUnavailable,
+/// @throws std::invalid_argument (bad options, empty run, too many frames, `path` not a regular
+/// file: check_video_target), VideoEncoderUnavailable,
 /// VideoEncodingFailed, VideoInterrupted, std::filesystem::filesystem_error (the rename).
 void write_video(const RunData& run, const std::filesystem::path& path,
                  const VideoOptions& options = {});
