@@ -138,11 +138,13 @@ std::vector<std::string> path_and_prefixes(const std::vector<scenario::KeyPathPa
 
 /// A key path that is a part of another one given in the study (robot.mass and robot, in
 /// parameters, zip, random or overrides): the value of one would silently replace the other's
-/// (the runs' labels then no longer say what they ran), so it is refused at the longer key.
+/// (the runs' labels then no longer say what they ran), so it is refused at the longer key. Only
+/// a swept part of an overridden whole is kept: the overrides are applied first.
 void refuse_overlapping_keys(const Study& study, DiagnosticSink& sink) {
   struct Key {
     std::string where;  // "parameters.robot.mass"
     int line = 0, column = 0;
+    bool is_override = false;
   };
   std::vector<std::pair<std::string, Key>> given;  // key path, where
   for (const Parameter& p : study.grid)
@@ -154,7 +156,7 @@ void refuse_overlapping_keys(const Study& study, DiagnosticSink& sink) {
   for (std::size_t i = 0; i < study.overrides.size(); ++i) {
     const auto [line, column] = study.override_marks[i];
     given.push_back(
-        {study.overrides[i].first, {"overrides." + study.overrides[i].first, line, column}});
+        {study.overrides[i].first, {"overrides." + study.overrides[i].first, line, column, true}});
   }
   std::vector<std::vector<std::string>> paths(given.size());
   std::map<std::string, std::size_t> whole;  // a key path -> its first entry in `given`
@@ -172,6 +174,9 @@ void refuse_overlapping_keys(const Study& study, DiagnosticSink& sink) {
       if (found == whole.end()) continue;
       const Key& part = given[i].second;
       const Key& outer = given[found->second].second;
+      // The overrides are applied before the swept values: a swept part of an overridden whole
+      // (overrides: {followers: {...}} with followers.count swept) changes only that part.
+      if (outer.is_override && !part.is_override) continue;
       sink.report(YAML::Mark(), part.where,
                   "overlaps " + outer.where + " (line " + std::to_string(outer.line) +
                       "): one key path is a part of the other, so one value would replace the "

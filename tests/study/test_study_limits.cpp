@@ -157,20 +157,24 @@ TEST(StudyFile, AKeyPathThatIsAPartOfAnotherIsRefusedAtTheLongerKey) {
       << ds[0].message;
   // Across sections, and with list indices.
   for (const auto& [sections, key] : std::vector<std::pair<std::string, std::string>>{
-           {"overrides: {robot: {mass: 12}}\nzip: {robot.inertia: [1, 2]}", "zip.robot.inertia"},
            {"overrides: {robot.mass: 12}\nparameters: {robot: [{mass: 3}]}",
             "overrides.robot.mass"},
            {"parameters: {followers: [{count: 2}]}\n"
             "random: {count: 2, ranges: {followers.count: [1, 3]}}",
             "random.ranges.followers.count"},
-           {"overrides:\n  formation.offsets: [[1, 0]]\nparameters:\n  formation.offsets[0]: [[2, "
-            "0]]",
-            "parameters.formation.offsets[0]"}}) {
+           {"parameters:\n  followers: [[{start: [0, 0, 0]}]]\noverrides:\n  followers[0].start: "
+            "[1, 1, 0]",
+            "overrides.followers[0].start"}}) {
     ds = plan_problems("name: s\nscenario: track-circle\nduration: 1\n" + sections + "\n");
     ASSERT_EQ(ds.size(), 1u) << sections << "\n" << joined(ds);
     EXPECT_EQ(ds[0].key, key) << sections;
     EXPECT_NE(ds[0].message.find("overlaps"), std::string::npos) << ds[0].message;
   }
+  // A swept part of an overridden whole is kept: the overrides are applied first.
+  ds = plan_problems(
+      "name: s\nscenario: track-circle\nduration: 1\n"
+      "overrides: {robot: {mass: 12}}\nzip: {robot.inertia: [1, 2]}\n");
+  EXPECT_EQ(joined(ds).find("overlaps"), std::string::npos) << joined(ds);
   // Keys that only share the start of a name do not overlap (robot.mass_x1 is refused as an
   // unknown key when planning, not here).
   ds = plan_problems(
