@@ -42,6 +42,11 @@ find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)  # oneTBB: the parallel tick of fleetform_sim
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
+# Occupancy-grid map images of the world area: PNG through libpng, PGM through netpbm (which has
+# no CMake package: linked by name, so the installed package refers to no path of this machine).
+find_package(PNG REQUIRED)
+find_library(NETPBM_LIBRARY netpbm REQUIRED)
+find_path(NETPBM_INCLUDE_DIR netpbm/pam.h REQUIRED)
 
 add_library(fleetform_warnings INTERFACE)
 target_compile_options(fleetform_warnings INTERFACE -Wall -Wextra -Wpedantic
@@ -87,6 +92,10 @@ fleetform_area(reference DEPS fleetform_common)
 fleetform_area(control DEPS fleetform_model fleetform_reference nlohmann_json::nlohmann_json)
 fleetform_area(formation DEPS fleetform_common)
 fleetform_area(slam DEPS fleetform_common)
+# World geometry, occupancy-grid maps and the 2-D lidar (docs/world.md).
+fleetform_area(world DEPS fleetform_common yaml-cpp PNG::PNG)
+target_link_libraries(fleetform_world PRIVATE netpbm)
+target_include_directories(fleetform_world PRIVATE ${NETPBM_INCLUDE_DIR})
 fleetform_area(scenario DEPS fleetform_reference fleetform_model fleetform_control fleetform_formation fleetform_slam yaml-cpp)
 file(GLOB builtin_scenario_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.yaml)
 set(builtin_scenarios_cpp ${PROJECT_BINARY_DIR}/generated/builtin_scenarios.cpp)
@@ -124,7 +133,7 @@ endif()
 
 # The library users link: everything but the figures (fleetform::plot, which needs PLplot/cairo).
 add_library(fleetform INTERFACE)
-target_link_libraries(fleetform INTERFACE fleetform_sim fleetform_study)
+target_link_libraries(fleetform INTERFACE fleetform_sim fleetform_study fleetform_world)
 add_library(fleetform::fleetform ALIAS fleetform)
 add_library(fleetform::plot ALIAS fleetform_plot)
 

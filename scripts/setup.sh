@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libtbb-dev
+  libpng-dev libnetpbm-dev
   libplplot-dev plplot-driver-cairo libcairo2-dev
   chromium
   pybind11-dev python3-dev python3-numpy python3-pytest python3-pandas python3-matplotlib
