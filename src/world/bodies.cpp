@@ -104,4 +104,43 @@ double BodyIndex::raycast(const Vec2& o, const Vec2& d, double max_range_m, int 
   return best <= max_range_m ? best : kNoHit;
 }
 
+void BodyIndex::raycast_fan(const RayFan& fan, std::span<const Vec2> directions, int exclude,
+                            FanScratch& scratch, std::span<double> out) const {
+  const std::size_t beams = static_cast<std::size_t>(std::max(fan.beams, 0));
+  if (directions.size() != beams || out.size() != beams || !(fan.increment_rad > 0.0)) {
+    throw std::invalid_argument("BodyIndex::raycast_fan: directions and out must hold one value per beam");
+  }
+  if (centers_.empty() || !(fan.max_range_m >= 0.0)) return;
+  const Vec2& o = fan.origin;
+  const double range = fan.max_range_m;
+  const std::uint32_t epoch = scratch.next_epoch(centers_.size());
+  const std::int64_t x0 = coord(o.x() - range), x1 = coord(o.x() + range);
+  const std::int64_t y0 = coord(o.y() - range), y1 = coord(o.y() + range);
+  auto gather = [&](std::size_t b) {
+    for (std::uint32_t k = bucket_start_[b]; k < bucket_start_[b + 1]; ++k) {
+      const std::uint32_t i = entries_[k];
+      if (static_cast<int>(i) == exclude || scratch.stamp[i] == epoch) continue;
+      scratch.stamp[i] = epoch;
+      scratch.candidates.push_back(i);
+    }
+  };
+  // A range wider than the table: every bucket once instead of every cell of the square.
+  const double cells = static_cast<double>(x1 - x0 + 1) * static_cast<double>(y1 - y0 + 1);
+  if (cells > static_cast<double>(mask_ + 1)) {
+    for (std::size_t b = 0; b <= mask_; ++b) gather(b);
+  } else {
+    for (std::int64_t y = y0; y <= y1; ++y) {
+      for (std::int64_t x = x0; x <= x1; ++x) gather(bucket(x, y));
+    }
+  }
+  for (const std::uint32_t i : scratch.candidates) {
+    double start = 0.0, width = 0.0;
+    if (!disc_arc(o, centers_[i], radii_[i], range, start, width)) continue;
+    for_each_beam_in_arc(fan, start, width, [&](int k) {
+      const double t = ray_disc(o, directions[k], centers_[i], radii_[i]);
+      if (t <= range) out[k] = std::min(out[k], t);
+    });
+  }
+}
+
 }  // namespace fleetform::world

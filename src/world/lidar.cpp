@@ -27,22 +27,34 @@ double beam_angle_rad(const LidarConfig& config, int beam) {
 }
 
 void scan(const World& world, const BodyIndex& bodies, const Vec3& pose, int own_body,
-          const LidarConfig& config, Rng& rng, std::span<double> ranges_out) {
+          const LidarConfig& config, Rng& rng, std::span<double> ranges_out, FanScratch& scratch) {
   if (!validate(config).empty()) throw std::invalid_argument("scan: invalid LidarConfig");
   if (ranges_out.size() != static_cast<std::size_t>(config.beams)) {
     throw std::invalid_argument("scan: ranges_out holds " + std::to_string(ranges_out.size()) +
                                 " values for " + std::to_string(config.beams) + " beams");
   }
-  const Vec2 o = pose.head<2>();
   const double range = config.range_m;
-  for (int k = 0; k < config.beams; ++k) {
-    const double a = pose.z() + beam_angle_rad(config, k);
-    const Vec2 d(std::cos(a), std::sin(a));
-    double r = world.raycast(o, d, range);
-    r = std::min(r, bodies.raycast(o, d, std::min(r, range), own_body));
+  RayFan fan;
+  fan.origin = pose.head<2>();
+  fan.first_angle_rad = pose.z() + beam_angle_rad(config, 0);
+  fan.increment_rad = config.fov_deg * kPi / 180.0 / config.beams;
+  fan.beams = config.beams;
+  fan.max_range_m = range;
+  prepare_directions(fan, scratch);
+  // scratch.directions is read while the fans reuse the rest of the scratch.
+  const std::span<const Vec2> directions(scratch.directions);
+  world.raycast_fan(fan, directions, scratch, ranges_out);
+  bodies.raycast_fan(fan, directions, own_body, scratch, ranges_out);
+  for (double& r : ranges_out) {
     const double noise = config.range_noise_m > 0.0 ? rng.normal(0.0, config.range_noise_m) : 0.0;
-    ranges_out[static_cast<std::size_t>(k)] = r <= range ? std::clamp(r + noise, 0.0, range) : range;
+    r = r <= range ? std::clamp(r + noise, 0.0, range) : range;
   }
+}
+
+void scan(const World& world, const BodyIndex& bodies, const Vec3& pose, int own_body,
+          const LidarConfig& config, Rng& rng, std::span<double> ranges_out) {
+  thread_local FanScratch scratch;
+  scan(world, bodies, pose, own_body, config, rng, ranges_out, scratch);
 }
 
 }  // namespace fleetform::world

@@ -6,12 +6,6 @@
 
 namespace fleetform::world {
 
-template <class F>
-void World::for_each_in_cell(int cx, int cy, F&& f) const {
-  const std::size_t c = static_cast<std::size_t>(cy) * nx_ + cx;
-  for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) f(cell_entries_[k]);
-}
-
 double World::polygon_edge_distance(const Polygon& polygon, const Vec2& p, Vec2& point) const {
   double best = kNoHit;
   for (std::size_t k = 0; k < polygon.count; ++k) {

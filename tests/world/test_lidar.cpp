@@ -85,6 +85,69 @@ TEST(Lidar, BodyRaycastMatchesBruteForce) {
   }
 }
 
+TEST(RayFan, WorldAndBodyFansEqualOneRaycastPerBeam) {
+  Rng rng(21);
+  WorldConfig c = testing::random_world(rng, 150, 40.0);
+  c.bounds = Bounds{Vec2(-2, -2), Vec2(42, 42)};
+  OccupancyGrid g;
+  g.width = g.height = 40;
+  g.resolution_m = 0.25;
+  g.origin = Vec3(30.0, -1.0, 0.3);
+  g.cells.resize(1600);
+  for (auto& cell : g.cells) cell = rng.uniform() < 0.03 ? kCellOccupied : kCellFree;
+  const World world(c, GridMap(g));
+  std::vector<Vec2> centres;
+  std::vector<double> radii;
+  for (int i = 0; i < 200; ++i) {
+    centres.emplace_back(rng.uniform(-2, 42), rng.uniform(-2, 42));
+    radii.push_back(rng.uniform(0.2, 0.6));
+  }
+  BodyIndex bodies(1.3);
+  bodies.build(centres, radii);
+  FanScratch scratch;
+  for (int trial = 0; trial < 200; ++trial) {
+    RayFan fan;
+    fan.origin = trial % 2 == 0 ? centres[trial] : Vec2(rng.uniform(-2, 42), rng.uniform(-2, 42));
+    fan.beams = 1 + static_cast<int>(rng.uniform() * 400);
+    const double fov = trial % 3 == 0 ? 2.0 * kPi : rng.uniform(0.1, 2.0 * kPi);
+    fan.first_angle_rad = rng.uniform(-10.0, 10.0);
+    fan.increment_rad = fov / fan.beams;
+    fan.max_range_m = rng.uniform(0.5, 15.0);
+    prepare_directions(fan, scratch);
+    const std::vector<Vec2> directions = scratch.directions;
+    std::vector<double> out(fan.beams);
+    world.raycast_fan(fan, directions, scratch, out);
+    const int own = trial % 2 == 0 ? trial : -1;
+    std::vector<double> with_bodies = out;
+    bodies.raycast_fan(fan, directions, own, scratch, with_bodies);
+    for (int k = 0; k < fan.beams; ++k) {
+      const double single = world.raycast(fan.origin, directions[k], fan.max_range_m);
+      ASSERT_EQ(out[k], single) << "trial " << trial << " beam " << k;
+      const double body = bodies.raycast(fan.origin, directions[k], fan.max_range_m, own);
+      ASSERT_EQ(with_bodies[k], std::min(single, body)) << "trial " << trial << " beam " << k;
+    }
+  }
+}
+
+TEST(RayFan, ArcsSelectExactlyTheBeamsInside) {
+  RayFan fan;
+  fan.beams = 8;
+  fan.first_angle_rad = -kPi;
+  fan.increment_rad = kPi / 4;
+  std::vector<int> seen;
+  for_each_beam_in_arc(fan, 3.0, 0.5, [&](int k) { seen.push_back(k); });  // wraps past pi
+  EXPECT_EQ(seen, (std::vector<int>{0}));
+  seen.clear();
+  for_each_beam_in_arc(fan, -kPi / 2, kPi / 2, [&](int k) { seen.push_back(k); });  // edges included
+  EXPECT_EQ(seen, (std::vector<int>{2, 3, 4}));
+  seen.clear();
+  for_each_beam_in_arc(fan, 0.1, 0.5, [&](int k) { seen.push_back(k); });
+  EXPECT_TRUE(seen.empty());
+  seen.clear();
+  for_each_beam_in_arc(fan, 100.0, 7.0, [&](int k) { seen.push_back(k); });
+  EXPECT_EQ(seen.size(), 8u);
+}
+
 TEST(Lidar, NoiseIsSeededGaussianAndClamped) {
   WorldConfig c;
   c.obstacles.push_back(testing::make_disc(Vec2(0, 0), 10.0));  // the robot sits inside: reads 0

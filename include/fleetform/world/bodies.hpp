@@ -8,6 +8,7 @@
 
 #include "fleetform/common/types.hpp"
 #include "fleetform/world/primitives.hpp"
+#include "fleetform/world/ray_fan.hpp"
 
 namespace fleetform::world {
 
@@ -29,6 +30,14 @@ class BodyIndex {
   /// First t in [0, max_range_m] where o + t d meets a disc other than `exclude` (-1: none
   /// excluded), 0 when o is inside one, else kNoHit. @pre |d| = 1.
   double raycast(const Vec2& o, const Vec2& d, double max_range_m, int exclude) const;
+
+  /// Lowers out[k] to the first hit of beam k of `fan` on a body other than `exclude`, when that
+  /// is nearer (and within fan.max_range_m): the same values as raycast() per beam, with the
+  /// bodies within range gathered once. No allocation once `scratch` is reserved for size().
+  /// @pre directions.size() == out.size() == fan.beams, fan.increment_rad > 0
+  /// @throws std::invalid_argument otherwise.
+  void raycast_fan(const RayFan& fan, std::span<const Vec2> directions, int exclude,
+                   FanScratch& scratch, std::span<double> out) const;
 
  private:
   std::int64_t coord(double v) const { return static_cast<std::int64_t>(std::floor(v * inv_cell_)); }

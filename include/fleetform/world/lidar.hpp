@@ -34,8 +34,15 @@ double beam_angle_rad(const LidarConfig& config, int beam);
 /// [0, range]; a beam without a hit reads exactly `range`. One normal draw per beam whether or
 /// not it hits, so the noise stream does not depend on the geometry. A pose inside an obstacle
 /// reads 0 (plus clamped noise) on every beam. No allocation.
+/// The ray casts are one fan per scan (World::raycast_fan, BodyIndex::raycast_fan): the same
+/// ranges as World::raycast and BodyIndex::raycast per beam.
 /// @pre ranges_out.size() == config.beams and validate(config) is empty
 /// @throws std::invalid_argument otherwise.
+void scan(const World& world, const BodyIndex& bodies, const Vec3& pose, int own_body,
+          const LidarConfig& config, Rng& rng, std::span<double> ranges_out, FanScratch& scratch);
+
+/// The same with a scratch of the calling thread's own (allocated on a thread's first scan and
+/// when a larger world or fleet needs more room; never otherwise).
 void scan(const World& world, const BodyIndex& bodies, const Vec3& pose, int own_body,
           const LidarConfig& config, Rng& rng, std::span<double> ranges_out);
 

@@ -16,6 +16,7 @@
 
 #include "fleetform/world/grid_map.hpp"
 #include "fleetform/world/primitives.hpp"
+#include "fleetform/world/ray_fan.hpp"
 #include "fleetform/world/world_config.hpp"
 
 namespace fleetform::world {
@@ -40,6 +41,14 @@ class World {
   /// kNoHit when nothing is hit within the range. Touching a surface counts as a hit.
   /// @pre |d| = 1 (not checked: a query must be cheap).
   double raycast(const Vec2& o, const Vec2& d, double max_range_m) const;
+
+  /// raycast() along every beam of `fan` at once: out[k] = raycast(fan.origin, directions[k],
+  /// fan.max_range_m), bit for bit, gathering the primitives within range once (ray_fan.hpp).
+  /// No allocation once `scratch` is reserved for primitive_count().
+  /// @pre directions.size() == out.size() == fan.beams (directions from prepare_directions),
+  ///      fan.increment_rad > 0. @throws std::invalid_argument otherwise.
+  void raycast_fan(const RayFan& fan, std::span<const Vec2> directions, FanScratch& scratch,
+                   std::span<double> out) const;
 
   const WorldConfig& config() const { return config_; }
   const std::optional<GridMap>& map() const { return map_; }
@@ -66,7 +75,10 @@ class World {
   int cell_x(double x) const;
   int cell_y(double y) const;
   template <class F>
-  void for_each_in_cell(int cx, int cy, F&& f) const;
+  void for_each_in_cell(int cx, int cy, F&& f) const {
+    const std::size_t c = static_cast<std::size_t>(cy) * nx_ + cx;
+    for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) f(cell_entries_[k]);
+  }
   double polygon_edge_distance(const Polygon& polygon, const Vec2& p, Vec2& point) const;
   bool inside_entry(std::uint32_t entry, const Vec2& p) const;
 

@@ -1,0 +1,80 @@
+// World::raycast_fan: one gathering of the primitives within range, then each primitive cast
+// along the beams of the arc it covers (ray_fan.hpp).
+#include <algorithm>
+#include <stdexcept>
+
+#include "fleetform/world/world.hpp"
+
+namespace fleetform::world {
+
+void World::raycast_fan(const RayFan& fan, std::span<const Vec2> directions, FanScratch& scratch,
+                        std::span<double> out) const {
+  const std::size_t beams = static_cast<std::size_t>(std::max(fan.beams, 0));
+  if (directions.size() != beams || out.size() != beams || !(fan.increment_rad > 0.0)) {
+    throw std::invalid_argument("World::raycast_fan: directions and out must hold one value per beam");
+  }
+  const Vec2& o = fan.origin;
+  const double range = fan.max_range_m;
+  if (contains(o)) {
+    std::fill(out.begin(), out.end(), 0.0);
+    return;
+  }
+  for (std::size_t k = 0; k < beams; ++k) {
+    const Vec2& d = directions[k];
+    double best = kNoHit;
+    if (config_.bounds) {
+      const Bounds& b = *config_.bounds;
+      for (int a = 0; a < 2; ++a) {
+        if (d[a] > 0.0) best = std::min(best, (b.max[a] - o[a]) / d[a]);
+        if (d[a] < 0.0) best = std::min(best, (b.min[a] - o[a]) / d[a]);
+      }
+    }
+    if (map_) best = std::min(best, map_->raycast(o, d, std::min(range, best)));
+    out[k] = best;
+  }
+  if (nx_ > 0 && range >= 0.0) {
+    const std::uint32_t epoch = scratch.next_epoch(primitive_count());
+    const Vec2 hi = lo_ + Vec2(nx_ * cell_, ny_ * cell_);
+    if (o.x() + range >= lo_.x() && o.y() + range >= lo_.y() && o.x() - range <= hi.x() &&
+        o.y() - range <= hi.y()) {
+      const int x0 = cell_x(o.x() - range), x1 = cell_x(o.x() + range);
+      const int y0 = cell_y(o.y() - range), y1 = cell_y(o.y() + range);
+      for (int y = y0; y <= y1; ++y) {
+        for (int x = x0; x <= x1; ++x) {
+          for_each_in_cell(x, y, [&](std::uint32_t e) {
+            const std::uint32_t kind = e & kKindMask, i = e & ~kKindMask;
+            if (kind == kArea) return;
+            const std::size_t id = kind == kDisc ? i : discs_.size() + i;
+            if (scratch.stamp[id] == epoch) return;
+            scratch.stamp[id] = epoch;
+            scratch.candidates.push_back(e);
+          });
+        }
+      }
+    }
+    for (const std::uint32_t e : scratch.candidates) {
+      const std::uint32_t i = e & ~kKindMask;
+      double start = 0.0, width = 0.0;
+      if ((e & kKindMask) == kDisc) {
+        const Disc& c = discs_[i];
+        if (!disc_arc(o, c.center, c.radius, range, start, width)) continue;
+        for_each_beam_in_arc(fan, start, width, [&](int k) {
+          out[k] = std::min(out[k], ray_disc(o, directions[k], c.center, c.radius));
+        });
+      } else {
+        const Segment& g = segments_[i];
+        if (!capsule_arc(o, g.a, g.b, g.radius, range, start, width)) continue;
+        for_each_beam_in_arc(fan, start, width, [&](int k) {
+          const double t = g.radius > 0.0 ? ray_capsule(o, directions[k], g.a, g.b, g.radius)
+                                          : ray_segment(o, directions[k], g.a, g.b);
+          out[k] = std::min(out[k], t);
+        });
+      }
+    }
+  }
+  for (double& r : out) {
+    if (!(r <= range)) r = kNoHit;
+  }
+}
+
+}  // namespace fleetform::world
