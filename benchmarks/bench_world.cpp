@@ -56,7 +56,7 @@ struct Fleet {
   std::vector<ff::Vec3> poses;
   std::vector<ff::Vec2> centres;
   std::vector<double> radii;
-  fw::BodyIndex bodies{1.2};
+  fw::BodyIndex bodies{4.0};  // cells of half the lidar range: few buckets per fan
   std::vector<ff::Rng> rngs;
   std::vector<double> ranges;
 

@@ -66,7 +66,8 @@ void BodyIndex::build(std::span<const Vec2> centers, std::span<const double> rad
   for (std::uint32_t b : pair_bucket_) ++bucket_start_[b + 1];
   for (std::size_t b = 0; b < buckets; ++b) bucket_start_[b + 1] += bucket_start_[b];
   entries_.resize(pair_body_.size());
-  for (std::size_t k = 0; k < pair_body_.size(); ++k) entries_[bucket_start_[pair_bucket_[k]]++] = pair_body_[k];
+  for (std::size_t k = 0; k < pair_body_.size(); ++k)
+    entries_[bucket_start_[pair_bucket_[k]]++] = pair_body_[k];
   for (std::size_t b = buckets; b > 0; --b) bucket_start_[b] = bucket_start_[b - 1];
   bucket_start_[0] = 0;
 }
@@ -108,7 +109,8 @@ void BodyIndex::raycast_fan(const RayFan& fan, std::span<const Vec2> directions,
                             FanScratch& scratch, std::span<double> out) const {
   const std::size_t beams = static_cast<std::size_t>(std::max(fan.beams, 0));
   if (directions.size() != beams || out.size() != beams || !(fan.increment_rad > 0.0)) {
-    throw std::invalid_argument("BodyIndex::raycast_fan: directions and out must hold one value per beam");
+    throw std::invalid_argument(
+        "BodyIndex::raycast_fan: directions and out must hold one value per beam");
   }
   if (centers_.empty() || !(fan.max_range_m >= 0.0)) return;
   const Vec2& o = fan.origin;

@@ -64,7 +64,8 @@ void distance_transform(std::span<const std::uint8_t> site, int width, int heigh
   s.reserve(static_cast<std::size_t>(std::max(width, height)));
   std::vector<std::int32_t> nearest_row(n);  // pass 1: the nearest site's row in the same column
   for (int c = 0; c < width; ++c) {
-    for (int r = 0; r < height; ++r) s.f[r] = site[static_cast<std::size_t>(r) * width + c] ? 0.0 : kFar;
+    for (int r = 0; r < height; ++r)
+      s.f[r] = site[static_cast<std::size_t>(r) * width + c] ? 0.0 : kFar;
     transform_1d(height, s);
     for (int r = 0; r < height; ++r) {
       const std::size_t i = static_cast<std::size_t>(r) * width + c;

@@ -81,8 +81,10 @@ NearestPoint GridMap::nearest_cell_surface(const Vec2& q, const std::vector<std:
     if (border[k] * border[k] < best) {
       best = border[k] * border[k];
       best_point = q;
-      if (k < 2) best_point.x() = k == 0 ? 0.0 : grid_.width;
-      else best_point.y() = k == 2 ? 0.0 : grid_.height;
+      if (k < 2)
+        best_point.x() = k == 0 ? 0.0 : grid_.width;
+      else
+        best_point.y() = k == 2 ? 0.0 : grid_.height;
     }
   }
   NearestPoint out;
@@ -100,7 +102,8 @@ NearestPoint GridMap::nearest_cell_surface(const Vec2& q, const std::vector<std:
 NearestPoint GridMap::nearest(const Vec2& p) const {
   if (empty()) return NearestPoint{kNoHit, p};
   const bool inside = contains(p);
-  NearestPoint out = nearest_cell_surface(to_cells(p), inside ? nearest_free_ : nearest_solid_, inside);
+  NearestPoint out =
+      nearest_cell_surface(to_cells(p), inside ? nearest_free_ : nearest_solid_, inside);
   if (out.signed_distance_m == kNoHit) out.point = p;
   return out;
 }
@@ -112,8 +115,8 @@ double GridMap::raycast(const Vec2& o, const Vec2& d, double max_range_m) const 
   const double max_t = max_range_m * inv_res_;                                // in cells
   // Clip the ray to the grid rectangle (slab method) so the walk starts inside it.
   double t0 = 0.0, t1 = max_t;
-  const double lo[2] = {0.0, 0.0}, hi[2] = {static_cast<double>(grid_.width),
-                                             static_cast<double>(grid_.height)};
+  const double lo[2] = {0.0, 0.0},
+               hi[2] = {static_cast<double>(grid_.width), static_cast<double>(grid_.height)};
   for (int a = 0; a < 2; ++a) {
     if (dir[a] == 0.0) {
       if (q[a] < lo[a] || q[a] >= hi[a]) return kNoHit;

@@ -14,7 +14,8 @@ ConfigErrors validate(const LidarConfig& c) {
           "must be in (0, 360] degrees");
   require(errors, std::isfinite(c.range_m) && c.range_m > 0.0 && c.range_m <= 1e6, "range",
           "must be > 0 and <= 1e6 m");
-  require(errors, std::isfinite(c.range_noise_m) && c.range_noise_m >= 0.0 && c.range_noise_m <= 1e6,
+  require(errors,
+          std::isfinite(c.range_noise_m) && c.range_noise_m >= 0.0 && c.range_noise_m <= 1e6,
           "range_noise", "must be >= 0 and <= 1e6 m");
   require(errors, std::isfinite(c.rate_hz) && c.rate_hz > 0.0 && c.rate_hz <= 1e12, "rate",
           "must be > 0 (scans per second)");

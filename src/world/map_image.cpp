@@ -47,7 +47,8 @@ bool read_netpbm(std::FILE* file, MapImage& out, std::string& error) {
     return false;
   }
   pnm_readpaminit(file, &pam, PAM_STRUCT_SIZE(tuple_type));
-  if (static_cast<long long>(pam.width) * pam.height > kMaxPixels || pam.depth < 1 || pam.depth > 4) {
+  if (static_cast<long long>(pam.width) * pam.height > kMaxPixels || pam.depth < 1 ||
+      pam.depth > 4) {
     pm_setjmpbuf(saved);
     error = "unsupported image: " + std::to_string(pam.width) + " x " + std::to_string(pam.height) +
             " pixels, " + std::to_string(pam.depth) + " channels";
@@ -85,7 +86,8 @@ MapImage read_pnm(const std::filesystem::path& path) {
   static std::once_flag init;
   std::call_once(init, [] { pm_init("fleetform", 0); });
   std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (file == nullptr) fail(path, "cannot open the map image: " + std::string(std::strerror(errno)));
+  if (file == nullptr)
+    fail(path, "cannot open the map image: " + std::string(std::strerror(errno)));
   pm_setusererrormsgfn(keep_netpbm_message);
   MapImage image;
   std::string error;
@@ -137,7 +139,8 @@ MapImage read_map_image(const std::filesystem::path& image_path) {
   in.read(magic, sizeof magic);
   const std::streamsize got = in.gcount();
   if (got >= 8 && std::memcmp(magic, "\x89PNG\r\n\x1a\n", 8) == 0) return read_png(image_path);
-  if (got >= 2 && magic[0] == 'P' && magic[1] >= '1' && magic[1] <= '7') return read_pnm(image_path);
+  if (got >= 2 && magic[0] == 'P' && magic[1] >= '1' && magic[1] <= '7')
+    return read_pnm(image_path);
   fail(image_path, "the map image is neither PGM/PPM/PAM (netpbm) nor PNG");
 }
 

@@ -14,17 +14,19 @@ namespace fleetform::world {
 
 namespace {
 
-const std::vector<std::string> kKeys = {"image",        "resolution",  "origin", "negate",
+const std::vector<std::string> kKeys = {"image",           "resolution",  "origin", "negate",
                                         "occupied_thresh", "free_thresh", "mode"};
 
 [[noreturn]] void fail(const std::filesystem::path& file, const YAML::Mark& mark,
                        const std::string& key, const std::string& message) {
   std::string where = file.string();
-  if (mark.line >= 0) where += ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+  if (mark.line >= 0)
+    where += ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
   throw MapError(where + ": " + (key.empty() ? "" : key + ": ") + message);
 }
 
-double read_number(const std::filesystem::path& file, const YAML::Node& node, const std::string& key) {
+double read_number(const std::filesystem::path& file, const YAML::Node& node,
+                   const std::string& key) {
   double v = 0.0;
   if (!node.IsScalar() || !YAML::convert<double>::decode(node, v) || !std::isfinite(v)) {
     fail(file, node.Mark(), key, "expected a finite number");
@@ -46,7 +48,9 @@ MapMetadata read_map_metadata(const std::filesystem::path& yaml_path) {
   } catch (const YAML::Exception& e) {
     fail(yaml_path, e.mark, "", e.msg);
   }
-  if (!root.IsMap()) fail(yaml_path, root.Mark(), "", "expected a map of map_server keys (image, resolution, origin, ...)");
+  if (!root.IsMap())
+    fail(yaml_path, root.Mark(), "",
+         "expected a map of map_server keys (image, resolution, origin, ...)");
 
   for (const auto& item : root) {
     const std::string key = item.first.as<std::string>("");
@@ -60,19 +64,24 @@ MapMetadata read_map_metadata(const std::filesystem::path& yaml_path) {
   }
   MapMetadata m;
   for (const char* required : {"image", "resolution", "origin"}) {
-    if (!root[required]) fail(yaml_path, root.Mark(), required, "missing (a map needs image, resolution and origin)");
+    if (!root[required])
+      fail(yaml_path, root.Mark(), required, "missing (a map needs image, resolution and origin)");
   }
   const YAML::Node image = root["image"];
-  if (!image.IsScalar() || image.Scalar().empty()) fail(yaml_path, image.Mark(), "image", "expected a file name");
+  if (!image.IsScalar() || image.Scalar().empty())
+    fail(yaml_path, image.Mark(), "image", "expected a file name");
   m.image = yaml_path.parent_path() / image.Scalar();
 
   m.resolution_m = read_number(yaml_path, root["resolution"], "resolution");
-  if (!(m.resolution_m > 0.0)) fail(yaml_path, root["resolution"].Mark(), "resolution", "must be > 0 (m per cell)");
+  if (!(m.resolution_m > 0.0))
+    fail(yaml_path, root["resolution"].Mark(), "resolution", "must be > 0 (m per cell)");
 
   const YAML::Node origin = root["origin"];
-  if (!origin.IsSequence() || origin.size() != 3) fail(yaml_path, origin.Mark(), "origin", "expected [x, y, yaw]");
+  if (!origin.IsSequence() || origin.size() != 3)
+    fail(yaml_path, origin.Mark(), "origin", "expected [x, y, yaw]");
   for (std::size_t i = 0; i < 3; ++i) {
-    m.origin[static_cast<int>(i)] = read_number(yaml_path, origin[i], "origin[" + std::to_string(i) + "]");
+    m.origin[static_cast<int>(i)] =
+        read_number(yaml_path, origin[i], "origin[" + std::to_string(i) + "]");
   }
 
   if (const YAML::Node negate = root["negate"]) {
@@ -87,8 +96,9 @@ MapMetadata read_map_metadata(const std::filesystem::path& yaml_path) {
       fail(yaml_path, negate.Mark(), "negate", "expected 0 or 1");
     }
   }
-  for (const auto& [key, value] : {std::pair<const char*, double*>{"occupied_thresh", &m.occupied_thresh},
-                                   std::pair<const char*, double*>{"free_thresh", &m.free_thresh}}) {
+  for (const auto& [key, value] :
+       {std::pair<const char*, double*>{"occupied_thresh", &m.occupied_thresh},
+        std::pair<const char*, double*>{"free_thresh", &m.free_thresh}}) {
     if (const YAML::Node node = root[key]) {
       *value = read_number(yaml_path, node, key);
       if (*value < 0.0 || *value > 1.0) fail(yaml_path, node.Mark(), key, "must be in [0, 1]");
@@ -103,7 +113,8 @@ MapMetadata read_map_metadata(const std::filesystem::path& yaml_path) {
       fail(yaml_path, mode.Mark(), "mode", "expected " + enum_choices<MapMode>());
     }
     if (m.mode == MapMode::raw) {
-      fail(yaml_path, mode.Mark(), "mode", "`raw` (pixel values as cell values) is not supported; use trinary or scale");
+      fail(yaml_path, mode.Mark(), "mode",
+           "`raw` (pixel values as cell values) is not supported; use trinary or scale");
     }
   }
   return m;

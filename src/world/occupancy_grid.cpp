@@ -1,6 +1,6 @@
-#include <cmath>
-
 #include "fleetform/world/occupancy_grid.hpp"
+
+#include <cmath>
 
 namespace fleetform::world {
 

@@ -6,7 +6,9 @@
 namespace fleetform::world {
 
 namespace {
-double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+double cross(const Vec2& a, const Vec2& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
 }  // namespace
 
 Vec2 closest_on_segment(const Vec2& p, const Vec2& a, const Vec2& b) {

@@ -1,9 +1,9 @@
 // Building a World: primitives from the config, then the uniform-grid index over their boxes.
+#include "fleetform/world/world.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-
-#include "fleetform/world/world.hpp"
 
 namespace fleetform::world {
 

@@ -12,7 +12,9 @@ bool finite_point(const Vec2& p) {
          std::abs(p.y()) <= kMaxCoordinate_m;
 }
 
-double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+double cross(const Vec2& a, const Vec2& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
 
 // Orientation of c against the line a -> b: +1 left, -1 right, 0 collinear.
 int orientation(const Vec2& a, const Vec2& b, const Vec2& c) {
@@ -62,8 +64,9 @@ void validate_polygon(ConfigErrors& errors, const std::vector<Vec2>& points) {
       if (j == i + 1 || (i == 0 && j == n - 1)) continue;  // neighbours share a vertex
       if (segments_intersect(a, b, points[j], points[(j + 1) % n])) {
         errors.push_back({"polygon[" + std::to_string(j) + "]",
-                          "the edge from vertex " + std::to_string(j) + " crosses the edge from vertex " +
-                              std::to_string(i) + ": the polygon must be simple"});
+                          "the edge from vertex " + std::to_string(j) +
+                              " crosses the edge from vertex " + std::to_string(i) +
+                              ": the polygon must be simple"});
         return;
       }
     }
@@ -115,8 +118,8 @@ ConfigErrors validate(const ObstacleConfig& obstacle) {
       break;
     case ObstacleKind::wall:
       if (obstacle.points.size() < 2) {
-        errors.push_back({"wall", "needs at least 2 points, has " +
-                                      std::to_string(obstacle.points.size())});
+        errors.push_back(
+            {"wall", "needs at least 2 points, has " + std::to_string(obstacle.points.size())});
       } else {
         validate_points(errors, obstacle.points, "wall");
         for (std::size_t i = 1; i < obstacle.points.size(); ++i) {

@@ -11,7 +11,8 @@ void World::raycast_fan(const RayFan& fan, std::span<const Vec2> directions, Fan
                         std::span<double> out) const {
   const std::size_t beams = static_cast<std::size_t>(std::max(fan.beams, 0));
   if (directions.size() != beams || out.size() != beams || !(fan.increment_rad > 0.0)) {
-    throw std::invalid_argument("World::raycast_fan: directions and out must hold one value per beam");
+    throw std::invalid_argument(
+        "World::raycast_fan: directions and out must hold one value per beam");
   }
   const Vec2& o = fan.origin;
   const double range = fan.max_range_m;

@@ -28,7 +28,8 @@ bool World::inside_entry(std::uint32_t entry, const Vec2& p) const {
       return (p - discs_[i].center).squaredNorm() <= discs_[i].radius * discs_[i].radius;
     case kSegment: {
       const Segment& s = segments_[i];
-      return s.radius > 0.0 && (p - closest_on_segment(p, s.a, s.b)).squaredNorm() <= s.radius * s.radius;
+      return s.radius > 0.0 &&
+             (p - closest_on_segment(p, s.a, s.b)).squaredNorm() <= s.radius * s.radius;
     }
     default: {
       const Polygon& poly = polygons_[i];
@@ -40,17 +41,20 @@ bool World::inside_entry(std::uint32_t entry, const Vec2& p) const {
 bool World::contains(const Vec2& p) const {
   if (config_.bounds) {
     const Bounds& b = *config_.bounds;
-    if (p.x() < b.min.x() || p.y() < b.min.y() || p.x() > b.max.x() || p.y() > b.max.y()) return true;
+    if (p.x() < b.min.x() || p.y() < b.min.y() || p.x() > b.max.x() || p.y() > b.max.y())
+      return true;
   }
   if (map_ && map_->contains(p)) return true;
   if (nx_ == 0) return false;
   // An obstacle containing p has its box around p, so it is listed in p's cell (when p is in the
   // index rectangle at all).
-  if (p.x() < lo_.x() || p.y() < lo_.y() || p.x() > lo_.x() + nx_ * cell_ || p.y() > lo_.y() + ny_ * cell_) {
+  if (p.x() < lo_.x() || p.y() < lo_.y() || p.x() > lo_.x() + nx_ * cell_ ||
+      p.y() > lo_.y() + ny_ * cell_) {
     return false;
   }
   bool inside = false;
-  for_each_in_cell(cell_x(p.x()), cell_y(p.y()), [&](std::uint32_t e) { inside = inside || inside_entry(e, p); });
+  for_each_in_cell(cell_x(p.x()), cell_y(p.y()),
+                   [&](std::uint32_t e) { inside = inside || inside_entry(e, p); });
   return inside;
 }
 
@@ -66,7 +70,8 @@ NearestPoint World::nearest(const Vec2& p) const {
     if (clamped != p) {
       offer(-(p - clamped).norm(), clamped);
     } else {
-      const double side[4] = {p.x() - b.min.x(), b.max.x() - p.x(), p.y() - b.min.y(), b.max.y() - p.y()};
+      const double side[4] = {p.x() - b.min.x(), b.max.x() - p.x(), p.y() - b.min.y(),
+                              b.max.y() - p.y()};
       const int k = static_cast<int>(std::min_element(side, side + 4) - side);
       Vec2 q = p;
       if (k == 0) q.x() = b.min.x();
@@ -142,7 +147,8 @@ NearestPoint World::nearest(const Vec2& p) const {
       }
       const Vec2 r = p - c;
       const double n = r.norm();
-      if (n - radius < best.signed_distance_m) offer(n - radius, n > 0.0 ? Vec2(c + (radius / n) * r) : c);
+      if (n - radius < best.signed_distance_m)
+        offer(n - radius, n > 0.0 ? Vec2(c + (radius / n) * r) : c);
     });
   };
   const double d_box2 = (p - q).squaredNorm();

@@ -14,7 +14,8 @@ namespace {
 TEST(DistanceTransform, ExactAgainstBruteForceOnRandomGrids) {
   Rng rng(11);
   for (int trial = 0; trial < 20; ++trial) {
-    const int w = 1 + static_cast<int>(rng.uniform() * 40), h = 1 + static_cast<int>(rng.uniform() * 30);
+    const int w = 1 + static_cast<int>(rng.uniform() * 40),
+              h = 1 + static_cast<int>(rng.uniform() * 30);
     const double density = trial == 0 ? 0.0 : rng.uniform(0.002, 0.4);
     std::vector<std::uint8_t> site(static_cast<std::size_t>(w) * h);
     for (auto& s : site) s = rng.uniform() < density;

@@ -138,7 +138,8 @@ TEST(RayFan, ArcsSelectExactlyTheBeamsInside) {
   for_each_beam_in_arc(fan, 3.0, 0.5, [&](int k) { seen.push_back(k); });  // wraps past pi
   EXPECT_EQ(seen, (std::vector<int>{0}));
   seen.clear();
-  for_each_beam_in_arc(fan, -kPi / 2, kPi / 2, [&](int k) { seen.push_back(k); });  // edges included
+  for_each_beam_in_arc(fan, -kPi / 2, kPi / 2,
+                       [&](int k) { seen.push_back(k); });  // edges included
   EXPECT_EQ(seen, (std::vector<int>{2, 3, 4}));
   seen.clear();
   for_each_beam_in_arc(fan, 0.1, 0.5, [&](int k) { seen.push_back(k); });
@@ -209,7 +210,8 @@ TEST(Lidar, ValidationAndPreconditions) {
   BodyIndex bodies;
   Rng rng(1);
   std::vector<double> ranges(3);
-  EXPECT_THROW(scan(world, bodies, Vec3::Zero(), -1, LidarConfig{}, rng, ranges), std::invalid_argument);
+  EXPECT_THROW(scan(world, bodies, Vec3::Zero(), -1, LidarConfig{}, rng, ranges),
+               std::invalid_argument);
   const std::vector<Vec2> centres(2, Vec2::Zero());
   const std::vector<double> radii(1, 0.5);
   EXPECT_THROW(bodies.build(centres, radii), std::invalid_argument);

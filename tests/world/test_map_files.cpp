@@ -23,7 +23,8 @@ const std::vector<std::uint8_t> kPixels = {0, 254, 200, 100, 80, 210};
 void write_pgm(const fs::path& path, int w, int h, const std::vector<std::uint8_t>& pixels) {
   std::ofstream out(path, std::ios::binary);
   out << "P5\n# written by the test\n" << w << " " << h << "\n255\n";
-  out.write(reinterpret_cast<const char*>(pixels.data()), static_cast<std::streamsize>(pixels.size()));
+  out.write(reinterpret_cast<const char*>(pixels.data()),
+            static_cast<std::streamsize>(pixels.size()));
 }
 
 void write_png(const fs::path& path, int w, int h, const std::vector<std::uint8_t>& pixels,
@@ -34,7 +35,8 @@ void write_png(const fs::path& path, int w, int h, const std::vector<std::uint8_
   image.width = static_cast<png_uint_32>(w);
   image.height = static_cast<png_uint_32>(h);
   image.format = alpha ? PNG_FORMAT_GA : PNG_FORMAT_GRAY;
-  ASSERT_TRUE(png_image_write_to_file(&image, path.c_str(), 0, pixels.data(), 0, nullptr)) << image.message;
+  ASSERT_TRUE(png_image_write_to_file(&image, path.c_str(), 0, pixels.data(), 0, nullptr))
+      << image.message;
 }
 
 void write_text(const fs::path& path, const std::string& text) {
@@ -54,7 +56,8 @@ TEST(MapFiles, PgmTrinaryWithDefaultThresholdsAndRowOrder) {
   const fs::path dir = fleetform::testing::fresh_dir("world/map_pgm");
   fs::create_directories(dir / "maps" / "images");
   write_pgm(dir / "maps" / "images" / "m.pgm", 3, 2, kPixels);
-  write_text(dir / "maps" / "m.yaml", "image: images/m.pgm\nresolution: 0.5\norigin: [1.0, 2.0, 0.0]\n");
+  write_text(dir / "maps" / "m.yaml",
+             "image: images/m.pgm\nresolution: 0.5\norigin: [1.0, 2.0, 0.0]\n");
   const OccupancyGrid g = load_map(dir / "maps" / "m.yaml");
   ASSERT_EQ(g.width, 3);
   ASSERT_EQ(g.height, 2);
@@ -68,10 +71,10 @@ TEST(MapFiles, PgmTrinaryWithDefaultThresholdsAndRowOrder) {
   EXPECT_EQ(g.at(2, 0), kCellFree);
   // The origin is the lower-left corner of the lower-left pixel.
   const GridMap m(g);
-  EXPECT_TRUE(m.contains(Vec2(1.6, 2.1)));    // col 1, row 0
-  EXPECT_TRUE(m.contains(Vec2(1.1, 2.9)));    // col 0, row 1
-  EXPECT_FALSE(m.contains(Vec2(1.1, 2.4)));   // col 0, row 0: unknown, free by default
-  EXPECT_FALSE(m.contains(Vec2(0.9, 2.9)));   // left of the map
+  EXPECT_TRUE(m.contains(Vec2(1.6, 2.1)));   // col 1, row 0
+  EXPECT_TRUE(m.contains(Vec2(1.1, 2.9)));   // col 0, row 1
+  EXPECT_FALSE(m.contains(Vec2(1.1, 2.4)));  // col 0, row 0: unknown, free by default
+  EXPECT_FALSE(m.contains(Vec2(0.9, 2.9)));  // left of the map
 }
 
 TEST(MapFiles, PngNegateAndThresholdsGiveTheSameCellsAsMapServer) {
@@ -95,7 +98,9 @@ TEST(MapFiles, ThresholdsAreStrict) {
   // p = (255 - v)/255 exactly at the thresholds stays unknown: v = 51 -> p = 0.8, v = 204 -> 0.2.
   const fs::path dir = fleetform::testing::fresh_dir("world/map_strict");
   write_pgm(dir / "m.pgm", 2, 1, {51, 204});
-  write_text(dir / "m.yaml", "image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\noccupied_thresh: 0.8\nfree_thresh: 0.2\n");
+  write_text(
+      dir / "m.yaml",
+      "image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\noccupied_thresh: 0.8\nfree_thresh: 0.2\n");
   const OccupancyGrid g = load_map(dir / "m.yaml");
   EXPECT_EQ(g.at(0, 0), kCellUnknown);
   EXPECT_EQ(g.at(1, 0), kCellUnknown);
@@ -108,7 +113,8 @@ TEST(MapFiles, ScaleModeAndAlpha) {
   write_text(dir / "m.yaml", "image: m.png\nresolution: 1\norigin: [0, 0, 0]\nmode: scale\n");
   const OccupancyGrid g = load_map(dir / "m.yaml");
   const double p = (255.0 - 100.0) / 255.0;
-  EXPECT_EQ(g.at(0, 0), static_cast<std::int8_t>(1 + std::lround(98.0 * (p - 0.196) / (0.65 - 0.196))));
+  EXPECT_EQ(g.at(0, 0),
+            static_cast<std::int8_t>(1 + std::lround(98.0 * (p - 0.196) / (0.65 - 0.196))));
   EXPECT_EQ(g.at(1, 0), kCellUnknown);
   EXPECT_FALSE(GridMap(g).solid(0, 0));
   EXPECT_TRUE(GridMap(g, false, 1).solid(0, 0));
@@ -137,13 +143,19 @@ TEST(MapFiles, ErrorsNameTheFileAndLine) {
     EXPECT_NE(e.find("m.yaml"), std::string::npos) << e;
   };
   check("image: ok.pgm\nresolution: 1\n", "origin: missing");
-  check("image: ok.pgm\nresolution: 1\norigin: [0, 0]\n", "m.yaml:3:9: origin: expected [x, y, yaw]");
-  check("image: ok.pgm\nresolution: -1\norigin: [0, 0, 0]\n", "m.yaml:2:13: resolution: must be > 0");
+  check("image: ok.pgm\nresolution: 1\norigin: [0, 0]\n",
+        "m.yaml:3:9: origin: expected [x, y, yaw]");
+  check("image: ok.pgm\nresolution: -1\norigin: [0, 0, 0]\n",
+        "m.yaml:2:13: resolution: must be > 0");
   check("image: ok.pgm\nresolution: 1\norigin: [0, 0, 0]\nmode: raw\n", "m.yaml:4:7: mode: `raw`");
-  check("image: ok.pgm\nresolution: 1\norigin: [0, 0, 0]\nmode: fancy\n", "'trinary', 'scale' or 'raw'");
-  check("image: ok.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegat: 1\n", "m.yaml:4:1: negat: unknown key (did you mean `negate`?)");
-  check("image: ok.pgm\nresolution: 1\norigin: [0, 0, x]\n", "m.yaml:3:16: origin[2]: expected a finite number");
-  check("image: ok.pgm\nresolution: 1\norigin: [0, 0, 0]\nfree_thresh: 0.9\n", "free_thresh: must be <= occupied_thresh");
+  check("image: ok.pgm\nresolution: 1\norigin: [0, 0, 0]\nmode: fancy\n",
+        "'trinary', 'scale' or 'raw'");
+  check("image: ok.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegat: 1\n",
+        "m.yaml:4:1: negat: unknown key (did you mean `negate`?)");
+  check("image: ok.pgm\nresolution: 1\norigin: [0, 0, x]\n",
+        "m.yaml:3:16: origin[2]: expected a finite number");
+  check("image: ok.pgm\nresolution: 1\norigin: [0, 0, 0]\nfree_thresh: 0.9\n",
+        "free_thresh: must be <= occupied_thresh");
   check("image: ok.pgm\nresolution: [1\n", "m.yaml:");
   EXPECT_NE(error_of(dir / "absent.yaml").find("absent.yaml: cannot open"), std::string::npos);
 
@@ -152,7 +164,8 @@ TEST(MapFiles, ErrorsNameTheFileAndLine) {
   EXPECT_NE(error_of(dir / "m.yaml").find("nothing.pgm: cannot open"), std::string::npos);
   write_text(dir / "bad.pgm", "P5\n3 2\n255\n\x01");  // truncated pixel data
   write_text(dir / "m.yaml", "image: bad.pgm\nresolution: 1\norigin: [0, 0, 0]\n");
-  EXPECT_NE(error_of(dir / "m.yaml").find("bad.pgm: not a valid PGM/PPM/PAM image"), std::string::npos)
+  EXPECT_NE(error_of(dir / "m.yaml").find("bad.pgm: not a valid PGM/PPM/PAM image"),
+            std::string::npos)
       << error_of(dir / "m.yaml");
   write_text(dir / "bad.png", "\x89PNG\r\n\x1a\nnot really");
   write_text(dir / "m.yaml", "image: bad.png\nresolution: 1\norigin: [0, 0, 0]\n");
@@ -164,7 +177,8 @@ TEST(MapFiles, ErrorsNameTheFileAndLine) {
 }
 
 TEST(MapFiles, TheOfficeMapOfTheProjectLoads) {
-  const OccupancyGrid g = load_map(fs::path(FLEETFORM_SOURCE_DIR) / "scenarios" / "maps" / "office.yaml");
+  const OccupancyGrid g =
+      load_map(fs::path(FLEETFORM_SOURCE_DIR) / "scenarios" / "maps" / "office.yaml");
   EXPECT_EQ(g.resolution_m, 0.05);
   EXPECT_NEAR(g.width * g.resolution_m, 20.0, 1.0);
   EXPECT_NEAR(g.height * g.resolution_m, 12.0, 1.0);

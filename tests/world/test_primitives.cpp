@@ -46,8 +46,8 @@ TEST(RaySegment, CollinearRayHitsTheNearerEnd) {
 TEST(RayCapsule, SidesEndsAndInside) {
   const Vec2 a(0, 2), b(4, 2);
   const double r = 0.5;
-  EXPECT_DOUBLE_EQ(ray_capsule(Vec2(1, 0), Vec2(0, 1), a, b, r), 1.5);   // the flat side
-  EXPECT_DOUBLE_EQ(ray_capsule(Vec2(-3, 2), kX, a, b, r), 2.5);          // the round end
+  EXPECT_DOUBLE_EQ(ray_capsule(Vec2(1, 0), Vec2(0, 1), a, b, r), 1.5);     // the flat side
+  EXPECT_DOUBLE_EQ(ray_capsule(Vec2(-3, 2), kX, a, b, r), 2.5);            // the round end
   EXPECT_NEAR(ray_capsule(Vec2(-3, 2.3), kX, a, b, r), 3.0 - 0.4, 1e-12);  // end disc, off axis
   EXPECT_EQ(ray_capsule(Vec2(2, 2.4), kX, a, b, r), 0.0);
   EXPECT_EQ(ray_capsule(Vec2(-3, 2.6), kX, a, b, r), kNoHit);

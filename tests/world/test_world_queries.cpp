@@ -28,9 +28,10 @@ TEST(WorldRaycast, DiscPolygonWallAndBoundsAnalytic) {
   EXPECT_DOUBLE_EQ(w.raycast(Vec2(1, 0), kY, 100.0), 4.0);
   EXPECT_NEAR(w.raycast(Vec2(0, 0), -kX, 100.0), 3.9, 1e-12);
   EXPECT_DOUBLE_EQ(w.raycast(Vec2(0, 0), -kY, 100.0), 10.0);  // the outer wall
-  EXPECT_EQ(w.raycast(Vec2(0, 0), -kY, 9.0), kNoHit);          // beyond the range
-  EXPECT_DOUBLE_EQ(w.raycast(Vec2(0, 0), -kY, 10.0), 10.0);    // exactly at the range
-  // Diagonal to the outer wall's corner region: x = 20 reached at t = 20 sqrt 2 > y = 10 at 10 sqrt 2.
+  EXPECT_EQ(w.raycast(Vec2(0, 0), -kY, 9.0), kNoHit);         // beyond the range
+  EXPECT_DOUBLE_EQ(w.raycast(Vec2(0, 0), -kY, 10.0), 10.0);   // exactly at the range
+  // Diagonal to the outer wall's corner region: x = 20 reached at t = 20 sqrt 2 > y = 10 at 10
+  // sqrt 2.
   EXPECT_NEAR(w.raycast(Vec2(0, 0), Vec2(1, 1).normalized(), 100.0), 10.0 * std::sqrt(2.0), 1e-9);
 }
 
@@ -52,7 +53,8 @@ TEST(WorldRaycast, StartingInsideAnyKindIsZero) {
 TEST(WorldRaycast, ConcavePolygonThroughVerticesAndCoincidentEdges) {
   WorldConfig c;
   // A "U" opening upwards; a ray down the notch reaches its floor at y = 1.
-  c.obstacles.push_back(make_polygon({{0, 0}, {3, 0}, {3, 3}, {2, 3}, {2, 1}, {1, 1}, {1, 3}, {0, 3}}));
+  c.obstacles.push_back(
+      make_polygon({{0, 0}, {3, 0}, {3, 3}, {2, 3}, {2, 1}, {1, 1}, {1, 3}, {0, 3}}));
   // Two squares sharing the edge x = 10.
   c.obstacles.push_back(make_polygon({{8, 0}, {10, 0}, {10, 2}, {8, 2}}));
   c.obstacles.push_back(make_polygon({{12, 0}, {12, 2}, {10, 2}, {10, 0}}));
@@ -77,9 +79,9 @@ TEST(WorldRaycast, GrazingADiscAndAWallEnd) {
   c.obstacles.push_back(make_disc(Vec2(5, 1), 1.0));
   c.obstacles.push_back(make_wall({{10, -3}, {10, -1}}, 1.0));  // round end at (10, -1), r 0.5
   const World w(c);
-  EXPECT_NEAR(w.raycast(Vec2(0, 0), kX, 100.0), 5.0, 1e-7);     // tangent at (5, 0)
+  EXPECT_NEAR(w.raycast(Vec2(0, 0), kX, 100.0), 5.0, 1e-7);  // tangent at (5, 0)
   EXPECT_EQ(w.raycast(Vec2(0, -1e-6), kX, 100.0), kNoHit);
-  EXPECT_EQ(w.raycast(Vec2(0, 0.5), kX, 3.9), kNoHit);  // the disc lies beyond the range
+  EXPECT_EQ(w.raycast(Vec2(0, 0.5), kX, 3.9), kNoHit);           // the disc lies beyond the range
   EXPECT_NEAR(w.raycast(Vec2(0, -0.5), kX, 100.0), 10.0, 1e-7);  // tangent to the end disc
   EXPECT_EQ(w.raycast(Vec2(0, -0.4999), kX, 9.0), kNoHit);
 }
@@ -122,7 +124,8 @@ TEST(WorldNearest, SignedDistanceAndPointMatchBruteForceOnRandomWorlds) {
       const Vec2 p(rng.uniform(-6, 36), rng.uniform(-6, 36));
       const NearestPoint n = w.nearest(p);
       const double brute = brute_signed_distance(c, p);
-      ASSERT_NEAR(n.signed_distance_m, brute, 1e-9) << "seed " << seed << " point " << p.transpose();
+      ASSERT_NEAR(n.signed_distance_m, brute, 1e-9)
+          << "seed " << seed << " point " << p.transpose();
       EXPECT_NEAR((n.point - p).norm(), std::abs(brute), 1e-9);
       EXPECT_TRUE(testing::on_some_surface(c, n.point, 1e-9)) << p.transpose();
       EXPECT_EQ(w.contains(p), brute <= 0.0);

@@ -69,12 +69,14 @@ inline double brute_obstacle_distance(const ObstacleConfig& o, const Vec2& p) {
     d = (p - o.center).norm() - o.radius_m;
   } else if (o.kind == ObstacleKind::polygon) {
     for (std::size_t k = 0; k < o.points.size(); ++k) {
-      d = std::min(d, (p - closest_on_segment(p, o.points[k], o.points[(k + 1) % o.points.size()])).norm());
+      d = std::min(
+          d, (p - closest_on_segment(p, o.points[k], o.points[(k + 1) % o.points.size()])).norm());
     }
     if (point_in_polygon(p, o.points)) d = -d;
   } else {
     for (std::size_t k = 1; k < o.points.size(); ++k) {
-      d = std::min(d, (p - closest_on_segment(p, o.points[k - 1], o.points[k])).norm() - 0.5 * o.thickness_m);
+      d = std::min(d, (p - closest_on_segment(p, o.points[k - 1], o.points[k])).norm() -
+                          0.5 * o.thickness_m);
     }
   }
   return d;

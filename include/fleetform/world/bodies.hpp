@@ -40,7 +40,9 @@ class BodyIndex {
                    FanScratch& scratch, std::span<double> out) const;
 
  private:
-  std::int64_t coord(double v) const { return static_cast<std::int64_t>(std::floor(v * inv_cell_)); }
+  std::int64_t coord(double v) const {
+    return static_cast<std::int64_t>(std::floor(v * inv_cell_));
+  }
   std::size_t bucket(std::int64_t x, std::int64_t y) const;
 
   double cell_ = 1.5, inv_cell_ = 1.0 / 1.5;

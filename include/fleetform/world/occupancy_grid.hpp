@@ -45,7 +45,9 @@ struct OccupancyGrid {
   Vec3 origin = Vec3::Zero();
   std::vector<std::int8_t> cells;  // row-major from the bottom row, width * height
 
-  std::int8_t at(int col, int row) const { return cells[static_cast<std::size_t>(row) * width + col]; }
+  std::int8_t at(int col, int row) const {
+    return cells[static_cast<std::size_t>(row) * width + col];
+  }
 };
 
 /// A map file that cannot be used: the message starts with the file (and line:column for YAML).

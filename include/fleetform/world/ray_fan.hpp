@@ -14,7 +14,7 @@
 namespace fleetform::world {
 
 struct FanScratch {
-  std::vector<Vec2> directions;          // per beam, unit
+  std::vector<Vec2> directions;           // per beam, unit
   std::vector<std::uint32_t> candidates;  // gathered primitive codes
   std::vector<std::uint32_t> stamp;       // per primitive: the epoch it was last gathered in
   std::uint32_t epoch = 0;
