@@ -1,24 +1,39 @@
 #include "fleetform/world/lidar.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 namespace fleetform::world {
 
+namespace {
+
+struct Check {
+  bool ok;
+  const char* key;
+  const char* message;
+};
+
+// The checks of validate(), also run by every scan without building strings (no allocation).
+std::array<Check, 5> checks(const LidarConfig& c) {
+  return {{{c.beams >= 1 && c.beams <= 100000, "beams", "must be in [1, 100000]"},
+           {std::isfinite(c.fov_deg) && c.fov_deg > 0.0 && c.fov_deg <= 360.0, "fov_deg",
+            "must be in (0, 360] degrees"},
+           {std::isfinite(c.range_m) && c.range_m > 0.0 && c.range_m <= 1e6, "range",
+            "must be > 0 and <= 1e6 m"},
+           {std::isfinite(c.range_noise_m) && c.range_noise_m >= 0.0 && c.range_noise_m <= 1e6,
+            "range_noise", "must be >= 0 and <= 1e6 m"},
+           {std::isfinite(c.rate_hz) && c.rate_hz > 0.0 && c.rate_hz <= 1e12, "rate",
+            "must be > 0 (scans per second)"}}};
+}
+
+}  // namespace
+
 ConfigErrors validate(const LidarConfig& c) {
   ConfigErrors errors;
-  require(errors, c.beams >= 1 && c.beams <= 100000, "beams", "must be in [1, 100000]");
-  require(errors, std::isfinite(c.fov_deg) && c.fov_deg > 0.0 && c.fov_deg <= 360.0, "fov_deg",
-          "must be in (0, 360] degrees");
-  require(errors, std::isfinite(c.range_m) && c.range_m > 0.0 && c.range_m <= 1e6, "range",
-          "must be > 0 and <= 1e6 m");
-  require(errors,
-          std::isfinite(c.range_noise_m) && c.range_noise_m >= 0.0 && c.range_noise_m <= 1e6,
-          "range_noise", "must be >= 0 and <= 1e6 m");
-  require(errors, std::isfinite(c.rate_hz) && c.rate_hz > 0.0 && c.rate_hz <= 1e12, "rate",
-          "must be > 0 (scans per second)");
+  for (const Check& k : checks(c)) require(errors, k.ok, k.key, k.message);
   return errors;
 }
 
@@ -29,7 +44,9 @@ double beam_angle_rad(const LidarConfig& config, int beam) {
 
 void scan(const World& world, const BodyIndex& bodies, const Vec3& pose, int own_body,
           const LidarConfig& config, Rng& rng, std::span<double> ranges_out, FanScratch& scratch) {
-  if (!validate(config).empty()) throw std::invalid_argument("scan: invalid LidarConfig");
+  for (const Check& k : checks(config)) {
+    if (!k.ok) throw std::invalid_argument(std::string("scan: lidar ") + k.key + ": " + k.message);
+  }
   if (ranges_out.size() != static_cast<std::size_t>(config.beams)) {
     throw std::invalid_argument("scan: ranges_out holds " + std::to_string(ranges_out.size()) +
                                 " values for " + std::to_string(config.beams) + " beams");
