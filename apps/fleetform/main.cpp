@@ -26,6 +26,7 @@
 #include "fleetform/io/files.hpp"
 #include "fleetform/io/staged_folder.hpp"
 #include "fleetform/plot/plot.hpp"
+#include "fleetform/scenario/document.hpp"
 #include "fleetform/scenario/scenario.hpp"
 #include "fleetform/sim/run.hpp"
 #include "fleetform/sim/run_folder_writer.hpp"
@@ -221,12 +222,21 @@ std::variant<fs::Scenario, int> run_scenario_of(const RunArgs& args) {
   }
   fs::Scenario sc;
   try {
-    sc = fs::load_scenario(args.scenario);
+    if (args.duration) {
+      // Set in the document, so that what the new duration makes wrong (a fault after its end)
+      // is placed at its line in the scenario file.
+      fs::ScenarioDocument doc = fs::ScenarioDocument::load(args.scenario);
+      char text[32];
+      const auto end = std::to_chars(text, text + sizeof text, *args.duration).ptr;  // exact
+      doc.set("duration", std::string(text, end));
+      sc = doc.resolve();
+    } else {
+      sc = fs::load_scenario(args.scenario);
+    }
   } catch (const fs::ScenarioError& e) {
     return print_diagnostics(e);
   }
   if (seed) sc.seed = *seed;
-  if (args.duration) sc.duration = *args.duration;
   return sc;
 }
 

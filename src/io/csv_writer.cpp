@@ -48,6 +48,23 @@ CsvRows& CsvRows::field(std::string_view text) {
   return *this;
 }
 
+CsvRows& CsvRows::text_field(std::string_view text) {
+  separator();
+  // RFC 4180: a text with a comma, a quote or a line break is written in double quotes, its
+  // quotes doubled; any other text as it is (so files without such texts are unchanged).
+  if (text.find_first_of(",\"\r\n") == std::string_view::npos) {
+    text_.append(text);
+    return *this;
+  }
+  text_.push_back('"');
+  for (const char c : text) {
+    if (c == '"') text_.push_back('"');
+    text_.push_back(c);
+  }
+  text_.push_back('"');
+  return *this;
+}
+
 void CsvRows::end_row() {
   text_.push_back('\n');
   row_started_ = false;
@@ -94,6 +111,11 @@ CsvWriter& CsvWriter::field(long long value) {
 
 CsvWriter& CsvWriter::field(std::string_view text) {
   buffer_.field(text);
+  return *this;
+}
+
+CsvWriter& CsvWriter::text_field(std::string_view text) {
+  buffer_.text_field(text);
   return *this;
 }
 

@@ -108,6 +108,7 @@ void scan_csv(const std::filesystem::path& path, const Schema& schema,
   std::size_t ncols = 0;
   std::vector<double> numbers(numeric.size());
   std::vector<std::string_view> texts(text.size());
+  std::vector<std::string> unquoted;  // the quoted fields of the current row, unescaped
   std::size_t pos = 0, line = 0;
   while (pos < data.size()) {
     std::size_t eol = data.find('\n', pos);
@@ -128,6 +129,7 @@ void scan_csv(const std::filesystem::path& path, const Schema& schema,
       check_header(names, schema, file, line);
       ncols = names.size();
       role.assign(ncols, -1);
+      unquoted.assign(ncols + 1, std::string());  // one per column, and one for extra fields
       auto find = [&](const std::string& name) -> std::size_t {
         if (!schema.has(name))
           throw std::logic_error(
@@ -148,6 +150,41 @@ void scan_csv(const std::filesystem::path& path, const Schema& schema,
     std::size_t c = 0;
     while (true) {
       const char* const start = p;
+      if (p != end && *p == '"') {
+        // A quoted text (RFC 4180, as io::CsvRows writes a text with a comma or a quote).
+        std::string& text_field = unquoted[std::min(c, unquoted.size() - 1)];
+        text_field.clear();
+        for (++p;; ++p) {
+          if (p == end) {
+            throw std::runtime_error(
+                fmt::format("{}:{}: field {}: a quoted field is not closed", file, line, c + 1));
+          }
+          if (*p == '"') {
+            if (p + 1 == end || p[1] != '"') break;
+            ++p;  // a doubled quote is one quote
+          }
+          text_field.push_back(*p);
+        }
+        ++p;  // the closing quote
+        if (p != end && *p != ',') {
+          throw std::runtime_error(
+              fmt::format("{}:{}: field {}: text after the closing quote of a quoted field", file,
+                          line, c + 1));
+        }
+        if (c < ncols && role[c] >= 0) {
+          const auto k = static_cast<std::size_t>(role[c] / 2);
+          if (role[c] % 2 == 1) {
+            texts[k] = text_field;
+          } else {
+            throw std::runtime_error(fmt::format("{}:{}: column '{}': '{}' is not a number", file,
+                                                 line, numeric[k], text_field));
+          }
+        }
+        ++c;
+        if (p == end) break;
+        ++p;  // the comma
+        continue;
+      }
       while (p != end && *p != ',') ++p;
       if (c < ncols && role[c] >= 0) {
         const std::string_view f =

@@ -5,10 +5,11 @@
 
 #include <algorithm>
 #include <cctype>
-#include <fstream>
+#include <filesystem>
 #include <sstream>
 
 #include "fleetform/scenario/yaml_archive.hpp"
+#include "fleetform/scenario/yaml_file.hpp"
 
 namespace fleetform::scenario {
 namespace {
@@ -73,12 +74,15 @@ std::string flow_text(const YAML::Node& node) {
 }  // namespace
 
 KeyPathError::KeyPathError(std::string key_path, const std::string& reason)
-    : std::invalid_argument("key path '" + key_path + "': " + reason),
+    : std::invalid_argument("key path '" + message_excerpt(key_path) + "': " + reason),
       key_path_(std::move(key_path)) {}
 
 std::vector<KeyPathPart> split_key_path(std::string_view path) {
   const std::string text(path);
   if (text.empty()) throw KeyPathError(text, "is empty");
+  if (text.size() > kMaxKeyPathChars) {
+    throw KeyPathError(text, "is longer than " + std::to_string(kMaxKeyPathChars) + " characters");
+  }
   std::vector<KeyPathPart> parts;
   std::size_t i = 0;
   while (i < text.size()) {
@@ -104,6 +108,11 @@ std::vector<KeyPathPart> split_key_path(std::string_view path) {
       ++i;
       if (i == text.size()) throw KeyPathError(text, "ends with '.'");
     }
+  }
+  // The character limit above bounds the work done before this check.
+  if (parts.size() > kMaxKeyPathParts) {
+    throw KeyPathError(
+        text, "has more than " + std::to_string(kMaxKeyPathParts) + " parts (levels of nesting)");
   }
   return parts;
 }
@@ -158,15 +167,11 @@ ScenarioDocument ScenarioDocument::from_yaml(const std::string& yaml_text, std::
 }
 
 ScenarioDocument ScenarioDocument::load(const std::string& name_or_path) {
-  std::ifstream in(name_or_path, std::ios::binary);
-  if (in) {
-    std::ostringstream text;
-    text << in.rdbuf();
-    return from_yaml(text.str(), name_or_path);
+  const BuiltinScenario* builtin = find_builtin(name_or_path);
+  if (!builtin || !std::filesystem::is_directory(name_or_path)) {  // as load_scenario
+    if (const auto text = read_yaml_file(name_or_path)) return from_yaml(*text, name_or_path);
   }
-  if (const BuiltinScenario* builtin = find_builtin(name_or_path)) {
-    return from_yaml(builtin->yaml, "builtin:" + builtin->name);
-  }
+  if (builtin) return from_yaml(builtin->yaml, "builtin:" + builtin->name);
   // Same message as load_scenario.
   load_scenario(name_or_path);  // throws ScenarioError naming the problem
   return ScenarioDocument();    // not reached

@@ -10,9 +10,10 @@
 
 #include "fields.hpp"
 #include "fleetform/model/plant.hpp"
+#include "fleetform/scenario/yaml_archive.hpp"
+#include "fleetform/scenario/yaml_file.hpp"
 #include "follower_generator.hpp"
 #include "validate.hpp"
-#include "fleetform/scenario/yaml_archive.hpp"
 
 namespace fleetform::scenario {
 
@@ -343,20 +344,15 @@ std::vector<Diagnostic> check_scenario(const std::string& yaml_text, const std::
 }
 
 Scenario load_scenario(const std::string& name_or_path) {
-  std::ifstream in(name_or_path, std::ios::binary);
-  if (in) {
-    std::ostringstream text;
-    text << in.rdbuf();
-    return parse_scenario(text.str(), name_or_path);
+  const BuiltinScenario* builtin = find_builtin(name_or_path);
+  // A folder named like a built-in (say, a run folder -o paper-fig5a) does not hide it.
+  if (!builtin || !std::filesystem::is_directory(name_or_path)) {
+    if (const auto text = read_yaml_file(name_or_path)) return parse_scenario(*text, name_or_path);
   }
-  if (const BuiltinScenario* builtin = find_builtin(name_or_path)) {
-    return parse_scenario(builtin->yaml, "builtin:" + builtin->name);
-  }
+  if (builtin) return parse_scenario(builtin->yaml, "builtin:" + builtin->name);
   Diagnostic d;
   d.file = name_or_path;
-  d.message = std::filesystem::exists(name_or_path)
-                  ? "cannot read the file"
-                  : "no such file and no built-in scenario of that name (see `fleetform list`)";
+  d.message = "no such file and no built-in scenario of that name (see `fleetform list`)";
   throw ScenarioError({d});
 }
 

@@ -70,6 +70,19 @@ std::string number_problem(double limit, const char* unit) {
   return "must be finite and within +-" + format_number(limit) + unit;
 }
 
+/// The message of a number that is not finite (.inf, .nan): a bound such as "must be > 0 kg"
+/// would not say what is wrong with it.
+const std::string kNotFinite = "must be finite (not .inf or .nan)";
+std::string number_problem(bool finite) {
+  return finite ? number_problem(kMaxMagnitude, "") : kNotFinite;
+}
+bool finite(const Vec2& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y());
+}
+bool finite(const Vec3& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
+
 /// Checks a number read from the file (or set in code) that no validate() bounds: finite and
 /// within kMaxMagnitude. Drives the same field lists as the YAML reader and writer.
 class NumberCheck {
@@ -78,13 +91,17 @@ class NumberCheck {
       : errors_(errors), prefix_(std::move(prefix)) {}
 
   void operator()(const char* key, double& value) {
-    check(path(key), within(value, kMaxMagnitude));
+    check(path(key), within(value, kMaxMagnitude), std::isfinite(value));
   }
-  void operator()(const char* key, Vec2& value) { check(path(key), within(value, kMaxMagnitude)); }
-  void operator()(const char* key, Vec3& value) { check(path(key), within(value, kMaxMagnitude)); }
+  void operator()(const char* key, Vec2& value) {
+    check(path(key), within(value, kMaxMagnitude), finite(value));
+  }
+  void operator()(const char* key, Vec3& value) {
+    check(path(key), within(value, kMaxMagnitude), finite(value));
+  }
   void operator()(const char* key, std::vector<Vec2>& points) {
     for (std::size_t i = 0; i < points.size(); ++i) {
-      check(index_key(path(key), i), within(points[i], kMaxMagnitude));
+      check(index_key(path(key), i), within(points[i], kMaxMagnitude), finite(points[i]));
     }
   }
   template <class T>
@@ -103,8 +120,8 @@ class NumberCheck {
 
  private:
   std::string path(const char* key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
-  void check(const std::string& key, bool ok) {
-    if (!ok) add_unless_covered(errors_, key, number_problem(kMaxMagnitude, ""));
+  void check(const std::string& key, bool ok, bool is_finite) {
+    if (!ok) add_unless_covered(errors_, key, number_problem(is_finite));
   }
   ConfigErrors& errors_;
   std::string prefix_;
@@ -122,21 +139,31 @@ void check_param_numbers(const control::ControllerParams& value, const std::stri
       check_param_numbers(value[i], index_key(key, i), errors);
     }
   } else if (value.is_number() && !within(value.get<double>(), kMaxMagnitude)) {
-    add_unless_covered(errors, key, number_problem(kMaxMagnitude, ""));
+    add_unless_covered(errors, key, number_problem(std::isfinite(value.get<double>())));
   }
 }
 
 /// value.validate()'s errors and then those of its numbers, with keys relative to `value`.
+/// A number that is not finite is reported as such first; value.validate()'s error at the same
+/// key (its bound, which .nan fails too) is then left out.
 template <class T>
 ConfigErrors errors_of(const T& value) {
-  ConfigErrors errors;
-  value.validate(errors);
+  ConfigErrors own, numbers;
+  value.validate(own);
   if constexpr (std::is_same_v<T, control::DynamicControllerConfig>) {
-    check_param_numbers(value.params, "", errors);
+    check_param_numbers(value.params, "", numbers);
   } else {
-    NumberCheck check(errors, "");
+    NumberCheck check(numbers, "");
     fields(check, const_cast<T&>(value));  // field lists take T&; the check only reads
   }
+  ConfigErrors not_finite, errors;
+  for (const ConfigError& e : numbers) {
+    if (e.message == kNotFinite) not_finite.push_back(e);
+  }
+  for (ConfigError& e : own) {
+    if (!covered(not_finite, e.key)) errors.push_back(std::move(e));
+  }
+  for (ConfigError& e : numbers) add_unless_covered(errors, e.key, std::move(e.message));
   return errors;
 }
 
@@ -434,7 +461,8 @@ void validate_formation(const Scenario& sc, ConfigErrors& errors) {
 
 ConfigErrors validation_errors(const Scenario& sc) {
   ConfigErrors errors;
-  require(errors, std::isfinite(sc.duration) && sc.duration > 0.0, "duration", "must be > 0 s");
+  require(errors, std::isfinite(sc.duration) && sc.duration > 0.0, "duration",
+          std::isnan(sc.duration) || std::isinf(sc.duration) ? kNotFinite : "must be > 0 s");
   validate_under(sc.dt, "dt", errors);
   validate_ticks(sc, errors);
   const Inherited inherited = validate_defaults(sc, errors);
@@ -451,6 +479,7 @@ ConfigErrors validation_errors(const Scenario& sc) {
   validate_under(sc.formation, "formation", errors);
   validate_world(sc, errors);
   validate_under(sc.communication, "communication", errors);
+  validate_names(sc, errors);
   validate_faults(sc, errors);
   validate_sizes(sc, errors);
   validate_formation(sc, errors);

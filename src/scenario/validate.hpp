@@ -6,6 +6,7 @@
 
 #include "fleetform/common/config_error.hpp"
 #include "fleetform/scenario/scenario.hpp"
+#include "fleetform/scenario/yaml_archive.hpp"  // message_excerpt
 
 namespace fleetform::scenario {
 
@@ -33,6 +34,9 @@ std::string format_number(double value);
 
 /// The fault schedule's problems (validate_faults.cpp), keyed as validation_errors keys them.
 void validate_faults(const Scenario& scenario, ConfigErrors& errors);
+
+/// Duplicate robot names (at the second one) and names with control characters.
+void validate_names(const Scenario& scenario, ConfigErrors& errors);
 
 /// Every problem of the scenario, keyed by its full key path ("followers[1].mass").
 ConfigErrors validation_errors(const Scenario& scenario);

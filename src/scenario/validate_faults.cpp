@@ -82,7 +82,7 @@ bool check_fault(const Scenario& sc, const FaultNames& names, std::size_t i, Con
     return false;
   }
   require(errors, std::isfinite(f.at) && f.at >= 0.0 && f.at <= sc.duration, key + ".at",
-          "must be a time within the run, 0 to duration s");
+          "must be a time within the run, 0 to " + format_number(sc.duration) + " s");
   require(errors, to_string(f.kind).size() > 0, key + ".kind",
           "must be " + enum_choices<FaultKind>());
   const int leader_squad = names.squad_of_leader(f.robot);

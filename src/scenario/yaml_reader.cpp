@@ -7,6 +7,13 @@
 #include "fleetform/scenario/yaml_archive.hpp"
 
 namespace fleetform::scenario {
+
+std::string message_excerpt(std::string_view text, std::size_t max_chars) {
+  if (text.size() <= max_chars) return std::string(text);
+  return std::string(text.substr(0, max_chars)) + "... (" + std::to_string(text.size()) +
+         " characters)";
+}
+
 namespace {
 
 std::string type_name(const YAML::Node& node) {
@@ -16,7 +23,7 @@ std::string type_name(const YAML::Node& node) {
     case YAML::NodeType::Sequence:
       return "a list";
     case YAML::NodeType::Scalar:
-      return "'" + node.Scalar() + "'";
+      return "'" + message_excerpt(node.Scalar()) + "'";
     case YAML::NodeType::Null:
       return "nothing";
     default:
@@ -84,7 +91,8 @@ void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& 
   double value = 0.0;
   if (!node.IsScalar() || !parse_double(node.Scalar(), value)) {
     if (node.IsScalar() && out_of_double_range(node.Scalar())) {
-      sink.report(node.Mark(), key, "'" + node.Scalar() + "' is beyond the range of a number");
+      sink.report(node.Mark(), key,
+                  "'" + message_excerpt(node.Scalar()) + "' is beyond the range of a number");
       return;
     }
     type_error(node, key, sink, "a number");
@@ -103,7 +111,7 @@ void read_integer(const YAML::Node& node, const std::string& key, DiagnosticSink
   const bool whole = result.ptr == text.data() + text.size() && !text.empty();
   if (node.IsScalar() && whole && result.ec == std::errc::result_out_of_range) {
     sink.report(node.Mark(), key,
-                "'" + text + "' is out of range (" + expected + " from " +
+                "'" + message_excerpt(text) + "' is out of range (" + expected + " from " +
                     std::to_string(std::numeric_limits<Integer>::min()) + " to " +
                     std::to_string(std::numeric_limits<Integer>::max()) + ")");
     return;

@@ -137,8 +137,8 @@ void RunFolderWriter::on_start(const Simulation& sim) {
     io::CsvWriter csv(dir / schema::kFleet.name, schema::kFleet.header());
     for (std::size_t i = 0; i < robots.size(); ++i) {
       const RobotView& r = robots[i];
-      csv.field(static_cast<int>(i)).field(r.name).field(to_string(r.role)).field(r.group);
-      csv.field(r.body_radius_m).field(r.lookahead_m).field(r.controller);
+      csv.field(static_cast<int>(i)).text_field(r.name).field(to_string(r.role)).field(r.group);
+      csv.field(r.body_radius_m).field(r.lookahead_m).text_field(r.controller);
       csv.end_row();
     }
     csv.close();

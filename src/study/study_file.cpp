@@ -2,13 +2,14 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <fstream>
+#include <filesystem>
 #include <set>
 #include <sstream>
 
 #include "fleetform/scenario/document.hpp"
-#include "fleetform/study/study.hpp"
 #include "fleetform/scenario/yaml_archive.hpp"
+#include "fleetform/scenario/yaml_file.hpp"
+#include "fleetform/study/study.hpp"
 
 namespace fleetform::study {
 
@@ -37,6 +38,19 @@ bool refuse_seed_key(const std::string& key_path, const YAML::Mark& mark, const 
   return true;
 }
 
+/// A malformed key path (or one beyond the key path limits) reported at its key; `where` is the
+/// section ("overrides", "parameters", ...). The key is shortened in the message.
+bool refuse_bad_key_path(const std::string& key_path, const YAML::Mark& mark,
+                         const std::string& where, DiagnosticSink& sink) {
+  try {
+    scenario::split_key_path(key_path);
+  } catch (const scenario::KeyPathError& e) {
+    sink.report(mark, where + "." + scenario::message_excerpt(key_path), e.what());
+    return true;
+  }
+  return false;
+}
+
 /// Whole numbers are sampled in double precision: beyond 2^53 not every integer exists.
 constexpr double kMaxExactInteger = 9007199254740992.0;  // 2^53
 
@@ -54,13 +68,8 @@ std::vector<Parameter> read_parameters(const YAML::Node& map, const std::string&
     p.key_path = entry.first.Scalar();
     std::tie(p.line, p.column) = mark_of(entry.first);
     const std::string key = where + "." + p.key_path;
+    if (refuse_bad_key_path(p.key_path, entry.first.Mark(), where, sink)) continue;
     if (refuse_seed_key(p.key_path, entry.first.Mark(), key, sink)) continue;
-    try {
-      scenario::split_key_path(p.key_path);
-    } catch (const scenario::KeyPathError& e) {
-      sink.report(entry.first.Mark(), key, e.what());
-      continue;
-    }
     if (!entry.second.IsSequence() || entry.second.size() == 0) {
       scenario::report_type_error(entry.second, key, sink, "a non-empty list of values");
       continue;
@@ -97,6 +106,7 @@ RandomSampling read_random(const YAML::Node& node, DiagnosticSink& sink) {
     range.key_path = entry.first.Scalar();
     std::tie(range.line, range.column) = mark_of(entry.first);
     const std::string key = "random.ranges." + range.key_path;
+    if (refuse_bad_key_path(range.key_path, entry.first.Mark(), "random.ranges", sink)) continue;
     if (refuse_seed_key(range.key_path, entry.first.Mark(), key, sink)) continue;
     Vec2 bounds(NAN, NAN);
     scenario::read_value(entry.second, key, sink, bounds);
@@ -189,6 +199,9 @@ Study parse_checked(const std::string& text, const std::string& file, Diagnostic
       scenario::report_type_error(overrides, "overrides", sink, "a map of key path: value");
     } else {
       for (const auto& entry : overrides) {
+        if (refuse_bad_key_path(entry.first.Scalar(), entry.first.Mark(), "overrides", sink)) {
+          continue;
+        }
         if (refuse_seed_key(entry.first.Scalar(), entry.first.Mark(),
                             "overrides." + entry.first.Scalar(), sink)) {
           continue;
@@ -264,21 +277,17 @@ Study parse_study(const std::string& yaml_text, const std::string& file) {
 }
 
 Study load_study(const std::string& name_or_path) {
-  std::ifstream in(name_or_path, std::ios::binary);
-  if (in) {
-    std::ostringstream text;
-    text << in.rdbuf();
-    return parse_study(text.str(), name_or_path);
+  const BuiltinStudy* b = find_builtin_study(name_or_path);
+  // A folder named like a built-in (the study's own output folder) does not hide it.
+  if (!b || !std::filesystem::is_directory(name_or_path)) {
+    if (const auto text = scenario::read_yaml_file(name_or_path)) {
+      return parse_study(*text, name_or_path);
+    }
   }
-  if (const BuiltinStudy* b = find_builtin_study(name_or_path)) {
-    return parse_study(b->yaml, "builtin:" + b->name);
-  }
+  if (b) return parse_study(b->yaml, "builtin:" + b->name);
   scenario::Diagnostic d;
   d.file = name_or_path;
-  d.message = std::filesystem::exists(name_or_path)
-                  ? "cannot read the file"
-                  : "no such file and no built-in study of that name (see `fleetform list "
-                    "--studies`)";
+  d.message = "no such file and no built-in study of that name (see `fleetform list --studies`)";
   throw scenario::ScenarioError({d});
 }
 

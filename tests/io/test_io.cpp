@@ -61,6 +61,18 @@ TEST(CsvWriter, WritesHeaderRowsAndNumbers) {
   EXPECT_EQ(read_file(file), "t,x,name\n0.5,3,a\nnan,-7,b\n");
 }
 
+TEST(CsvWriter, TextsWithACommaOrAQuoteAreQuoted) {
+  const fsys::path file = fresh_dir("csv-quoted") / "a.csv";
+  {
+    io::CsvWriter csv(file, "name,n");
+    csv.text_field("../x,y").field(1).end_row();
+    csv.text_field("say \"hi\"").field(2).end_row();
+    csv.text_field("plain name").field(3).end_row();
+    csv.close();
+  }
+  EXPECT_EQ(read_file(file), "name,n\n\"../x,y\",1\n\"say \"\"hi\"\"\",2\nplain name,3\n");
+}
+
 TEST(CsvWriter, DestructorWritesTheBufferedRows) {
   const fsys::path file = fresh_dir("csv-dtor") / "a.csv";
   {

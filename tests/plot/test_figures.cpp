@@ -286,6 +286,23 @@ TEST(Figures, EventsAndMessagesAreRead) {
       << error_of(dir);
 }
 
+TEST(Figures, QuotedNamesInFleetCsvAreRead) {
+  const fs::path dir = temp_dir("quoted-names");
+  test::write_synthetic_run(dir, {});
+  std::ifstream in(dir / "fleet.csv");
+  std::string fleet((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  fleet.replace(fleet.find(",f1,"), 4, ",\"../x,\"\"y\"\"\",");
+  test::write_file(dir / "fleet.csv", fleet);
+  const RunData run = load_run(dir);
+  ASSERT_GT(run.fleet.size(), 1u);
+  EXPECT_EQ(run.fleet[1].name, "../x,\"y\"");
+  EXPECT_EQ(run.fleet[1].role, "follower");
+  test::write_file(dir / "fleet.csv", fleet.substr(0, fleet.find("\"\",") + 1) + "\n");
+  EXPECT_NE(error_of(dir).find("fleet.csv:3: field 2: a quoted field is not closed"),
+            std::string::npos)
+      << error_of(dir);
+}
+
 // The recovery shown in the fault labels comes from metrics.json's "faults", in event order.
 TEST(Figures, FaultRecoveryIsReadFromTheMetrics) {
   const fs::path dir = temp_dir("events-recovery");

@@ -76,3 +76,29 @@ TEST(DocumentErrors, AValueThatIsNotYamlNamesTheOverride) {
     EXPECT_NE(d.message.find("the override robot.mass=[1, 2"), std::string::npos) << d.to_string();
   }
 }
+
+TEST(DocumentErrors, AKeyPathDeeperThanTheNestingLimitIsRefusedAtSet) {
+  fs::ScenarioDocument doc = fs::ScenarioDocument::from_yaml(kFile, "edited.yaml");
+  // 50,000 parts (once a stack overflow when written out): refused by its length, at once.
+  std::string deep = "newkey";
+  for (int i = 0; i < 50000; ++i) deep += ".x";
+  try {
+    doc.set(deep, "1");
+    FAIL() << "accepted";
+  } catch (const fs::KeyPathError& e) {
+    const std::string what = e.what();
+    EXPECT_LT(what.size(), 200u) << what;  // the key is shortened in the message
+    EXPECT_NE(what.find("longer than 4096 characters"), std::string::npos) << what;
+  }
+  // 101 parts within the character limit: refused by its depth; 100 parts are accepted.
+  std::string path = "a";
+  for (int i = 1; i < 100; ++i) path += ".x";
+  EXPECT_NO_THROW(fs::split_key_path(path));
+  std::string indices = "a";
+  for (int i = 1; i < 100; ++i) indices += "[0]";
+  EXPECT_NO_THROW(fs::split_key_path(indices));
+  EXPECT_THROW(fs::split_key_path(indices + "[0]"), fs::KeyPathError);
+  EXPECT_THROW(doc.set(path + ".y", "1"), fs::KeyPathError);
+  EXPECT_THROW(fs::split_key_path(path + "[0]"), fs::KeyPathError);
+  EXPECT_NO_THROW(doc.to_yaml());
+}

@@ -142,3 +142,21 @@ TEST(StudyPlan, ABaseScenarioThatIsAFolderOrEmptyIsRefused) {
 }
 
 }  // namespace
+
+TEST(StudyFile, AKeyPathBeyondTheLimitsIsRefusedAtItsKey) {
+  std::string deep = "newkey";
+  for (int i = 0; i < 150; ++i) deep += ".x";
+  std::string long_key = "newkey";
+  for (int i = 0; i < 50000; ++i) long_key += ".x";
+  for (const std::string& section :
+       {"overrides:\n  " + deep + ": 1", "overrides:\n  ? " + long_key + "\n  : 1",
+        "parameters:\n  " + deep + ": [1, 2]",
+        "random:\n  ranges: {" + deep + ": [1, 2]}\n  count: 2"}) {
+    const std::string yaml = "name: s\nscenario: track-circle\n" + section + "\n";
+    const auto ds = plan_problems(yaml);
+    ASSERT_EQ(ds.size(), 1u) << joined(ds);
+    EXPECT_EQ(ds[0].line, 4) << joined(ds);
+    EXPECT_LT(ds[0].to_string().size(), 300u) << joined(ds);
+    EXPECT_NE(ds[0].message.find("key path"), std::string::npos) << ds[0].message;
+  }
+}

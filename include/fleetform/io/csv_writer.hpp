@@ -19,7 +19,10 @@ class CsvRows {
   CsvRows& field(double value);  // up to 9 significant digits ("%.9g"), "nan" for NaN
   CsvRows& field(long long value);
   CsvRows& field(int value) { return field(static_cast<long long>(value)); }
-  CsvRows& field(std::string_view text);
+  CsvRows& field(std::string_view text);  // as it is (already CSV: a number, a quoted text)
+  /// A free text (a robot's name): in double quotes, its quotes doubled (RFC 4180), when it holds
+  /// a comma, a quote or a line break; as it is otherwise.
+  CsvRows& text_field(std::string_view text);
   void end_row();
   /// Appends the complete rows of `rows`. @pre no row is started here (else std::logic_error).
   void append(const CsvRows& rows);
@@ -50,6 +53,7 @@ class CsvWriter {
   CsvWriter& field(long long value);
   CsvWriter& field(int value) { return field(static_cast<long long>(value)); }
   CsvWriter& field(std::string_view text);
+  CsvWriter& text_field(std::string_view text);  // quoted as CsvRows::text_field
   /// Ends the row (and writes the buffer to the file once it holds about 1 MiB).
   /// @throws WriteError when that write fails.
   void end_row();

@@ -77,8 +77,14 @@ class ScenarioDocument {
   std::vector<std::pair<std::string, std::string>> overrides_;  // (key path, value) per set()
 };
 
+/// Key paths longer than this many parts or characters are refused: the YAML limits allow 100
+/// levels of nesting, and a path that deep could never name a value of a scenario.
+constexpr std::size_t kMaxKeyPathParts = 100;
+constexpr std::size_t kMaxKeyPathChars = 4096;
+
 /// Splits "a.b[2].c" into its parts ("a", "b", 2, "c"). @throws KeyPathError when malformed
-/// (empty parts, unclosed brackets, negative or non-numeric indices).
+/// (empty parts, unclosed brackets, negative or non-numeric indices) or longer than
+/// kMaxKeyPathParts parts or kMaxKeyPathChars characters.
 struct KeyPathPart {
   std::string key;  // empty for a list index
   long long index = -1;

@@ -9,6 +9,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -50,6 +51,10 @@ void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& 
 void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& sink, Vec3& out);
 void read_value(const YAML::Node& node, const std::string& key, DiagnosticSink& sink,
                 std::vector<Vec2>& out);
+
+/// `text` as echoed in a message: at most `max_chars` characters, a longer text cut with "..."
+/// and its length (a 2 MB value must not flood the terminal).
+std::string message_excerpt(std::string_view text, std::size_t max_chars = 80);
 
 /// Reports "expected <expected>, got <what the node holds>" at the node.
 void report_type_error(const YAML::Node& node, const std::string& key, DiagnosticSink& sink,
