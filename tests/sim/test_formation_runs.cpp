@@ -35,7 +35,7 @@ fs::Scenario base_scenario(int followers, double duration) {
 
 fs::RobotSpec follower_at(const fs::Scenario& sc, double x, double y, double theta) {
   fs::RobotSpec f;
-  f.name = "f";
+  f.name = "f" + std::to_string(sc.followers.size() + 1);  // each robot a name of its own
   f.params = sc.robot;
   f.control = sc.control;
   f.control.nominal = sc.robot;
