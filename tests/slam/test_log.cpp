@@ -391,9 +391,8 @@ namespace {
 /// The fleetform program on a log: exit status (and its stderr in `err`).
 int run_cli(const std::string& args, std::string& err) {
   // One folder per test: ctest runs the tests of this file in parallel processes.
-  const fs::path dir =
-      fresh_dir(std::string("cli-err-") +
-                ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  const fs::path dir = fresh_dir(std::string("cli-err-") +
+                                 ::testing::UnitTest::GetInstance()->current_test_info()->name());
   const std::string cmd = std::string(FLEETFORM_BINARY_DIR) + "/fleetform slam " + args + " 2> " +
                           (dir / "err.txt").string() + " > /dev/null";
   const int status = std::system(cmd.c_str());
