@@ -7,42 +7,9 @@
 #include <new>
 #include <vector>
 
+#include "allocation_counter.hpp"
 #include "fleetform/world/lidar.hpp"
 #include "world_test_helpers.hpp"
-
-// AddressSanitizer has its own operator new/delete; replacing them there mixes allocators.
-#if defined(__SANITIZE_ADDRESS__)
-#define FLEETFORM_COUNT_ALLOCATIONS 0
-#else
-#define FLEETFORM_COUNT_ALLOCATIONS 1
-#endif
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-#if FLEETFORM_COUNT_ALLOCATIONS
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-#endif
 
 namespace fleetform::world {
 namespace {
