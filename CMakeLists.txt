@@ -90,13 +90,15 @@ fleetform_area(common)
 fleetform_area(model DEPS fleetform_common)
 fleetform_area(reference DEPS fleetform_common)
 fleetform_area(control DEPS fleetform_model fleetform_reference nlohmann_json::nlohmann_json)
-fleetform_area(formation DEPS fleetform_common)
+fleetform_area(formation DEPS fleetform_common fleetform_world)
 fleetform_area(slam DEPS fleetform_common)
 # World geometry, occupancy-grid maps and the 2-D lidar (docs/world.md).
 fleetform_area(world DEPS fleetform_common yaml-cpp PNG::PNG)
 target_link_libraries(fleetform_world PRIVATE netpbm)
 target_include_directories(fleetform_world PRIVATE ${NETPBM_INCLUDE_DIR})
-fleetform_area(scenario DEPS fleetform_reference fleetform_model fleetform_control fleetform_formation fleetform_slam yaml-cpp)
+fleetform_area(scenario DEPS fleetform_reference fleetform_model fleetform_control fleetform_formation fleetform_slam fleetform_world yaml-cpp)
+# A built-in scenario's relative `world.map` is read from the source tree's scenarios/.
+target_compile_definitions(fleetform_scenario PRIVATE FLEETFORM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 file(GLOB builtin_scenario_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.yaml)
 set(builtin_scenarios_cpp ${PROJECT_BINARY_DIR}/generated/builtin_scenarios.cpp)
 add_custom_command(

@@ -669,6 +669,25 @@ traceback; ``stop_reason`` holds the traceback text.
            "covariance, (3 + 2n, 3 + 2n)).")
       .def("true_landmarks", &PySimulation::true_landmarks,
            "The true landmarks of the world (generated ones included) as an (n, 2) array.")
+      // Lidar scans (docs/world.md "Lidar").
+      .def(
+          "scan",
+          [](const PySimulation& s, py::handle robot) {
+            const std::span<const double> r = s.sim().scan(s.robot_index(robot));
+            return py::array_t<double>(static_cast<py::ssize_t>(r.size()), r.data());
+          },
+          py::arg("robot"),
+          "The robot's latest lidar scan (index or name): range per beam in m as a (beams,) "
+          "array; empty without a lidar.")
+      .def(
+          "scan_angles",
+          [](const PySimulation& s, py::handle robot) {
+            const std::span<const double> a = s.sim().scan_angles(s.robot_index(robot));
+            return py::array_t<double>(static_cast<py::ssize_t>(a.size()), a.data());
+          },
+          py::arg("robot"),
+          "The beam angles of scan() in rad relative to the robot's heading; empty without a "
+          "lidar.")
       .def("formation", &PySimulation::formation,
            "Formation quality at the last log tick as a dict, or None without a formation.")
       .def_property_readonly("slam_nees",

@@ -100,6 +100,25 @@ Vec2 shell_field_lazy(const Vec2& p, const Vec2& c, double r0, double k, const T
   return k * (r0 - r) / r * d;
 }
 
+/// The shell law of a circle on the signed distance s to a surface (World::nearest):
+/// u = k (r0 - s) n for s < r0, n the unit normal pointing out of the obstacle at p (away from the
+/// nearest point outside, towards it inside), i.e. u = -grad 1/2 k (r0 - s)^2. Writes n.
+template <class Tie>
+Vec2 surface_shell(const Vec2& p, const world::NearestPoint& nearest, double r0, double k,
+                   const Tie& tie, Vec2& normal) {
+  const double s = nearest.signed_distance_m;
+  if (!(s < r0)) return Vec2::Zero();  // also an empty world (+inf)
+  const Vec2 d = p - nearest.point;
+  const double r = d.norm();
+  normal = r < kCoincident_m ? tie() : Vec2((s >= 0.0 ? 1.0 : -1.0) * d / r);
+  return k * (r0 - s) * normal;
+}
+
+double surface_potential(const world::World& geometry, const Vec2& p, double r0, double k) {
+  const double s = geometry.signed_distance(p);
+  return s < r0 ? 0.5 * k * (r0 - s) * (r0 - s) : 0.0;
+}
+
 /// ring_field with a lazy tie (see add_contact).
 template <class Tie>
 Vec2 ring_field_lazy(const Vec2& p, const Vec2& c, double rho, double k, const Tie& tie) {
@@ -295,6 +314,23 @@ FieldTerms follower_field(const FieldContext& ctx, int self_id, const Vec2& q, c
   for (std::size_t k = 0; k < ctx.halted_bodies.size(); ++k) {
     add_obstacle(ctx.halted_bodies[k], ctx.obstacles.size() + k + 1);
   }
+  if (ctx.geometry) {  // polygons, walls, bounds, map: the nearest surface point of all of them
+    const std::uint64_t salt = ctx.obstacles.size() + ctx.halted_bodies.size() + 1;
+    const auto tie = [&] { return self_tie(self_id, salt); };
+    Vec2 normal;
+    terms.obstacle += surface_shell(q, ctx.geometry->nearest(q), cfg.obstacle_safety_distance,
+                                    cfg.obstacle_repulsion_gain, tie, normal);
+    if (own_radius > 0.0) {
+      const world::NearestPoint body = ctx.geometry->nearest(axle);
+      const double reach = own_radius + cfg.body_margin;
+      if (body.signed_distance_m < reach) {
+        terms.body += surface_shell(axle, body, reach, cfg.body_repulsion_gain, tie, normal);
+        if (terms.contacts < kMaxBodyContacts) {
+          terms.contact_normals[static_cast<std::size_t>(terms.contacts++)] = normal;
+        }
+      }
+    }
+  }
 
   const double sensing2 = cfg.sensing_range * cfg.sensing_range;
   const double spacing = cfg.spacing;
@@ -392,6 +428,10 @@ double follower_potential(const FieldContext& ctx, int self_id, const Vec2& q, i
                            cfg.obstacle_repulsion_gain);
     }
   }
+  if (ctx.geometry) {
+    v += surface_potential(*ctx.geometry, q, cfg.obstacle_safety_distance,
+                           cfg.obstacle_repulsion_gain);
+  }
   const double sensing2 = cfg.sensing_range * cfg.sensing_range;
   ctx.grid->for_each_within(q, cfg.sensing_range, [&](int j, const Vec2& pj) {
     if (j == self_id || !pair_repulsive(ctx, j) || (pj - q).squaredNorm() > sensing2) return;
@@ -411,6 +451,10 @@ double body_potential(const FieldContext& ctx, int self_id, const Vec2& q, const
       v += shell_potential(axle, o.center, o.radius_m + own_radius + cfg.body_margin,
                            cfg.body_repulsion_gain);
     }
+  }
+  if (ctx.geometry) {
+    v += surface_potential(*ctx.geometry, axle, own_radius + cfg.body_margin,
+                           cfg.body_repulsion_gain);
   }
   ctx.grid->for_each_within(q, query_radius(ctx, q, axle, own_radius), [&](int j, const Vec2&) {
     const double rj = body_radius_of(ctx, j);

@@ -128,6 +128,17 @@ void fields(A& a, FormationConfig& f) {
 }
 }  // namespace fleetform::formation
 
+namespace fleetform::world {
+template <class A>
+void fields(A& a, LidarConfig& l) {
+  a("beams", l.beams);
+  a("fov_deg", l.fov_deg);
+  a("range", l.range_m);
+  a("range_noise", l.range_noise_m);
+  a("rate", l.rate_hz);
+}
+}  // namespace fleetform::world
+
 namespace fleetform::scenario {
 template <class A>
 void fields(A& a, TimeSteps& t) {
@@ -167,5 +178,6 @@ void fields(A& a, OutputOptions& o) {
   a("robots_csv", o.robots_csv);
   a("robots_every", o.robots_every);
   a("nn_every", o.nn_every);
+  a("scans_every", o.scans_every);  // optional: written only when given
 }
 }  // namespace fleetform::scenario

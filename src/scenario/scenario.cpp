@@ -71,6 +71,7 @@ namespace {
 
 struct Defaults {
   model::RobotParams robot;
+  std::optional<world::LidarConfig> lidar;  // robot.lidar
   ControlConfig control;
   YAML::Node nominal_node;  // control.nominal at the top level (overrides of the true params)
 };
@@ -114,10 +115,12 @@ RobotSpec read_robot_entry(YamlReader& reader, const Defaults& defaults, bool wi
   RobotSpec spec;
   spec.params = defaults.robot;
   spec.control = defaults.control;
+  spec.lidar = defaults.lidar;
   reader("name", spec.name);
   reader("start", spec.start);
   if (with_path) reader("path", spec.path);
   fields(reader, spec.params);
+  reader("lidar", spec.lidar);
   reader.skip("control");
   if (!reader.ok()) return spec;
   read_control(child_of(reader.node(), "control"), reader.join("control"), reader.sink(),
@@ -141,7 +144,16 @@ RobotSpec read_robot_entry(YamlReader& reader, const Defaults& defaults, bool wi
 /// `robot:` and `control:` at the top level: the defaults every robot entry starts from.
 Defaults read_defaults(YamlReader& top, const YAML::Node& root, DiagnosticSink& sink) {
   Defaults defaults;
-  top("robot", defaults.robot);
+  top.skip("robot");
+  const YAML::Node robot_node = child_of(root, "robot");
+  if (robot_node.IsDefined() && !robot_node.IsNull()) {
+    YamlReader reader(robot_node, "robot", sink);
+    if (reader.ok()) {
+      fields(reader, defaults.robot);
+      reader("lidar", defaults.lidar);
+      reader.finish();
+    }
+  }
   top.skip("control");
   const YAML::Node control_node = child_of(root, "control");
   defaults.nominal_node = child_of(control_node, "nominal");
@@ -188,7 +200,52 @@ std::vector<RobotSpec> read_entries(YamlReader& top, const YAML::Node& root, con
   return out;
 }
 
-World read_world(YamlReader& top, const YAML::Node& root, DiagnosticSink& sink) {
+/// Where a relative `world.map` is read from: beside the scenario file (a built-in scenario's
+/// maps are in the source tree's scenarios/).
+std::string resolve_map_path(const std::string& map, const std::string& scenario_file) {
+  namespace fs = std::filesystem;
+  if (map.empty()) return map;
+  fs::path path(map);
+  if (path.is_relative()) {
+    const bool builtin = scenario_file.rfind("builtin:", 0) == 0;
+    const fs::path base =
+        builtin ? fs::path(FLEETFORM_SCENARIO_DIR) : fs::path(scenario_file).parent_path();
+    path = base / path;
+  }
+  std::error_code error;
+  const fs::path absolute = fs::absolute(path, error);
+  return (error ? path : absolute).lexically_normal().string();
+}
+
+/// One entry of `world.obstacles`: `{center, radius}`, `{polygon: [...]}` or
+/// `{wall: [...], thickness}`. Returns false for a disc (read into `disc`), true for a shape.
+bool read_obstacle(YamlReader& world_reader, const YAML::Node& node, const std::string& key,
+                   Obstacle& disc, world::ObstacleConfig& shape) {
+  const bool polygon = child_of(node, "polygon").IsDefined();
+  const bool wall = child_of(node, "wall").IsDefined();
+  if (!polygon && !wall) {
+    world_reader.read_into(node, key, disc);
+    return false;
+  }
+  YamlReader reader(node, key, world_reader.sink());
+  shape.kind = polygon ? world::ObstacleKind::polygon : world::ObstacleKind::wall;
+  if (polygon && wall) {
+    world_reader.sink().report(node.Mark(), key, "an obstacle is a polygon or a wall, not both");
+  }
+  if (polygon) {
+    reader("polygon", shape.points);
+  } else {
+    reader("wall", shape.points);
+    reader("thickness", shape.thickness_m);
+  }
+  reader.finish();
+  return true;
+}
+
+/// `world:`. `file_index` gets, for the discs and then the shapes, each one's index in the file's
+/// `world.obstacles` list (validation numbers them in that order; see World).
+World read_world(YamlReader& top, const YAML::Node& root, DiagnosticSink& sink,
+                 std::vector<std::size_t>& file_index) {
   World world;
   top.skip("world");
   const YAML::Node world_node = child_of(root, "world");
@@ -196,21 +253,55 @@ World read_world(YamlReader& top, const YAML::Node& root, DiagnosticSink& sink) 
   YamlReader reader(world_node, "world", sink);
   reader("landmarks", world.landmarks);
   reader("generate_landmarks", world.generate_landmarks);
+  reader.skip("bounds");
+  const YAML::Node bounds = child_of(world_node, "bounds");
+  if (bounds.IsDefined()) {
+    std::vector<Vec2> corners;
+    read_value(bounds, "world.bounds", sink, corners);
+    if (corners.size() == 2) {
+      world.bounds = world::Bounds{corners[0], corners[1]};
+    } else {
+      sink.report(bounds.Mark(), "world.bounds", "expected [[xmin, ymin], [xmax, ymax]]");
+    }
+  }
+  reader("map", world.map);
+  world.map = resolve_map_path(world.map, sink.file());
   reader.skip("obstacles");
   const YAML::Node obstacles = child_of(world_node, "obstacles");
+  std::vector<std::size_t> shape_index;
   if (obstacles.IsDefined() && !obstacles.IsNull()) {
     if (!obstacles.IsSequence()) {
-      sink.report(obstacles.Mark(), "world.obstacles", "expected a list of {center, radius}");
+      sink.report(obstacles.Mark(), "world.obstacles",
+                  "expected a list of {center, radius}, {polygon} or {wall, thickness}");
     } else {
       for (std::size_t i = 0; i < obstacles.size(); ++i) {
-        Obstacle o;
-        reader.read_into(obstacles[i], "world.obstacles[" + std::to_string(i) + "]", o);
-        world.obstacles.push_back(o);
+        Obstacle disc;
+        world::ObstacleConfig shape;
+        if (read_obstacle(reader, obstacles[i], "world.obstacles[" + std::to_string(i) + "]", disc,
+                          shape)) {
+          world.shapes.push_back(std::move(shape));
+          shape_index.push_back(i);
+        } else {
+          world.obstacles.push_back(disc);
+          file_index.push_back(i);
+        }
       }
     }
   }
+  file_index.insert(file_index.end(), shape_index.begin(), shape_index.end());
   reader.finish();
   return world;
+}
+
+/// A validation key `world.obstacles[k]...` (discs, then shapes) as the file numbers it.
+std::string file_obstacle_key(const std::string& key, const std::vector<std::size_t>& file_index) {
+  static const std::string prefix = "world.obstacles[";
+  if (key.rfind(prefix, 0) != 0) return key;
+  const std::size_t close = key.find(']', prefix.size());
+  if (close == std::string::npos) return key;
+  const std::size_t k = std::stoull(key.substr(prefix.size(), close - prefix.size()));
+  if (k >= file_index.size()) return key;
+  return prefix + std::to_string(file_index[k]) + key.substr(close);
 }
 
 Scenario parse_checked(const std::string& yaml_text, DiagnosticSink& sink) {
@@ -262,6 +353,7 @@ Scenario parse_checked(const std::string& yaml_text, DiagnosticSink& sink) {
       RobotSpec entry;
       entry.params = defaults.robot;
       entry.control = defaults.control;
+      entry.lidar = defaults.lidar;
       try {
         sc.followers = generate_followers(*generator, sc, entry);
       } catch (const std::exception& e) {
@@ -270,7 +362,8 @@ Scenario parse_checked(const std::string& yaml_text, DiagnosticSink& sink) {
     }
   }
   top("squads", sc.squads);
-  sc.world = read_world(top, root, sink);
+  std::vector<std::size_t> obstacle_file_index;
+  sc.world = read_world(top, root, sink, obstacle_file_index);
   top("output", sc.output);
   top("communication", sc.communication);
   top.skip("faults");
@@ -295,7 +388,8 @@ Scenario parse_checked(const std::string& yaml_text, DiagnosticSink& sink) {
 
   // The values are read: the same checks as for a scenario built in code, placed in the file.
   for (const ConfigError& e : validation_errors(sc)) {
-    sink.report(locate(root, e.key), e.key, e.message);
+    const std::string key = file_obstacle_key(e.key, obstacle_file_index);
+    sink.report(locate(root, key), key, e.message);
   }
   return sc;
 }
@@ -341,6 +435,7 @@ void write_robot_entry(YamlWriter& w, const RobotSpec& spec, bool with_path) {
   if (with_path && spec.path) w("path", *spec.path);
   model::RobotParams params = spec.params;
   fields(w, params);
+  w("lidar", spec.lidar);  // only with a lidar
   out << YAML::Key << "control" << YAML::Value << YAML::BeginMap;
   w("kinematic", spec.control.kinematic);
   w("dynamic", spec.control.dynamic);
@@ -387,8 +482,19 @@ std::string to_yaml(const Scenario& sc) {
   out << YAML::Key << "world" << YAML::Value << YAML::BeginMap;
   w("landmarks", sc.world.landmarks);
   w("generate_landmarks", sc.world.generate_landmarks);
+  if (sc.world.bounds) {
+    w("bounds", std::vector<Vec2>{sc.world.bounds->min, sc.world.bounds->max});
+  }
+  if (!sc.world.map.empty()) w("map", sc.world.map);
   out << YAML::Key << "obstacles" << YAML::Value << YAML::BeginSeq;
   for (const Obstacle& o : sc.world.obstacles) w.write(o);
+  for (const world::ObstacleConfig& o : sc.world.shapes) {
+    const bool polygon = o.kind == world::ObstacleKind::polygon;
+    out << YAML::BeginMap;
+    w(polygon ? "polygon" : "wall", o.points);
+    if (!polygon) w("thickness", o.thickness_m);
+    out << YAML::EndMap;
+  }
   out << YAML::EndSeq << YAML::EndMap;
   w("output", sc.output);
   w("communication", sc.communication);

@@ -410,6 +410,7 @@ ConfigErrors validation_errors(const Scenario& sc) {
   }
   validate_under(sc.formation, "formation", errors);
   validate_world(sc, errors);
+  validate_geometry(sc, errors);
   validate_under(sc.communication, "communication", errors);
   validate_faults(sc, errors);
   validate_sizes(sc, errors);

@@ -34,6 +34,10 @@ std::string format_number(double value);
 /// The fault schedule's problems (validate_faults.cpp), keyed as validation_errors keys them.
 void validate_faults(const Scenario& scenario, ConfigErrors& errors);
 
+/// The world's polygons, walls, bounds and map, starts and landmarks outside every obstacle, the
+/// lidars and output.scans_every (validate_world.cpp).
+void validate_geometry(const Scenario& scenario, ConfigErrors& errors);
+
 /// Every problem of the scenario, keyed by its full key path ("followers[1].mass").
 ConfigErrors validation_errors(const Scenario& scenario);
 

@@ -192,6 +192,11 @@ class YamlWriter {
     out_ << YAML::Key << key << YAML::Value;
     write(value);
   }
+  /// An optional key is written only when it holds a value (absent reads back as absent).
+  template <class T>
+  void operator()(const char* key, const std::optional<T>& value) {
+    if (value) (*this)(key, *value);
+  }
   void skip(const char*) {}
 
   void write(double value);

@@ -2,6 +2,7 @@
 // random streams, SLAM after its first scan, the radio channels and the metrics' sums.
 #include "sim/data.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "sim/metrics_recorder.hpp"
@@ -47,6 +48,25 @@ void setup_slam(const Model& m, Data& d) {
   scan_landmarks(m, d);
 }
 
+/// The lidars' buffers and noise streams (stream 2^26 + i: apart from every other stream), and
+/// the body index with cells of half the longest range (at least twice the largest body radius).
+void setup_lidars(const Model& m, Data& d) {
+  if (m.lidar_robots.empty()) return;
+  const std::size_t n = m.robots.size();
+  d.scans.assign(m.scan_angles.size(), 0.0);
+  d.lidar_rngs.reserve(n);
+  double range = 0.0, body = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    d.lidar_rngs.emplace_back(Rng::derive_seed(m.scenario.seed, (std::uint64_t{1} << 26) + i));
+    if (m.robots[i].lidar) range = std::max(range, m.robots[i].lidar->range_m);
+    body = std::max(body, m.robots[i].params.body_radius);
+  }
+  d.bodies = world::BodyIndex(std::max(0.5 * range, 2.0 * body));
+  d.bodies.reserve(n);
+  d.body_centres.resize(n);
+  d.body_radii_m.resize(n);
+}
+
 void setup_communication(const Model& m, Data& d) {
   const scenario::Scenario& sc = m.scenario;
   if (sc.communication.ideal()) return;
@@ -84,6 +104,7 @@ Data::Data(const Model& m) {
   group_fields.resize(groups.size());
   trig.resize(m.disturbance_frequencies_hz.size() * static_cast<std::size_t>(m.substeps));
   setup_slam(m, *this);
+  setup_lidars(m, *this);
   for (std::size_t g = 0; g < groups.size(); ++g) assign_group_slots(m, *this, g);
   recorder = std::make_unique<MetricsRecorder>(m, *this);
   setup_communication(m, *this);

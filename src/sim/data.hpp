@@ -21,6 +21,7 @@
 #include "fleetform/sim/simulation.hpp"
 #include "fleetform/slam/ekf_slam.hpp"
 #include "fleetform/slam/sensors.hpp"
+#include "fleetform/world/bodies.hpp"
 
 namespace fleetform::sim {
 
@@ -103,6 +104,14 @@ struct Data {
   // order in which robots are computed. Empty without noise.
   std::vector<Rng> noise_rngs;
   SlamRuntime slam;
+  // Lidar scans (stages/lidar.cpp): the latest ranges, laid out by Model::scan_offset; one noise
+  // stream per robot with a lidar (empty without any); the bodies the beams see, rebuilt at each
+  // scan tick from body_centres / body_radii_m (reserved: no allocation).
+  std::vector<double> scans;
+  std::vector<Rng> lidar_rngs;
+  world::BodyIndex bodies;
+  std::vector<Vec2> body_centres;
+  std::vector<double> body_radii_m;
   // The disturbance's sines: trig[slot * substeps + s] for sub-step s of the current tick.
   std::vector<model::DisturbanceTrig> trig;
   std::size_t next_fault = 0;  // into Model::faults

@@ -54,7 +54,8 @@ MetricsRecorder::MetricsRecorder(const Model& model, const Data& data)
 
 void MetricsRecorder::check_obstacles(const Model& model, const Data& data) {
   const std::vector<scenario::Obstacle>& obstacles = scenario_->world.obstacles;
-  if (obstacles.empty()) return;
+  const world::World* geometry = model.geometry ? &*model.geometry : nullptr;
+  if (obstacles.empty() && !geometry) return;
   std::swap(prev_obstacle_contacts_, obstacle_contacts_);
   obstacle_contacts_.clear();
   for (std::size_t i = 0; i < data.robots.size(); ++i) {
@@ -67,6 +68,15 @@ void MetricsRecorder::check_obstacles(const Model& model, const Data& data) {
           (axle - obstacles[k].center).norm() - obstacles[k].radius_m - body_radius_m;
       min_obstacle_clearance_ = std::min(min_obstacle_clearance_, gap);
       if (gap < 0.0) obstacle_contacts_.emplace_back(static_cast<int>(i), static_cast<int>(k));
+    }
+    // Polygons, walls, bounds and map: one contact per robot with all of them (obstacle number
+    // obstacles.size()), the gap from the signed distance to their nearest surface.
+    if (geometry) {
+      const double gap = geometry->signed_distance(axle) - body_radius_m;
+      min_obstacle_clearance_ = std::min(min_obstacle_clearance_, gap);
+      if (gap < 0.0) {
+        obstacle_contacts_.emplace_back(static_cast<int>(i), static_cast<int>(obstacles.size()));
+      }
     }
   }
   // New contacts: pairs overlapping now that did not at the last check (both lists sorted).

@@ -34,6 +34,7 @@ RobotModel make_robot(const scenario::RobotSpec& spec, Role role, int group, con
   r.controller = spec.control.dynamic;
   r.nominal = spec.control.nominal;
   if (spec.path) r.path = shifted(*spec.path, offset);
+  r.lidar = spec.lidar;
   if (role != Role::virtual_leader) {
     r.controller_seed = Rng::derive_seed(seed, 2 * static_cast<std::uint64_t>(index));
     Rng phase_rng(Rng::derive_seed(seed, 2 * static_cast<std::uint64_t>(index) + 1));
@@ -120,6 +121,30 @@ void add_landmarks(const scenario::Scenario& sc, Model& m) {
   m.landmarks.insert(m.landmarks.end(), generated.begin(), generated.end());
 }
 
+/// The static geometry, and the lidars' scan layout and periods (as the SLAM sensor's).
+void add_world(const scenario::Scenario& sc, Model& m) {
+  m.world = scenario::build_world(sc.world, /*with_discs=*/true);
+  const scenario::World& w = sc.world;
+  if (!w.shapes.empty() || w.bounds || !w.map.empty()) {
+    m.geometry = scenario::build_world(w, /*with_discs=*/false);
+  }
+  m.scan_offset.assign(1, 0);
+  for (std::size_t i = 0; i < m.robots.size(); ++i) {
+    RobotModel& r = m.robots[i];
+    if (r.lidar && r.has_body()) {
+      r.lidar_ticks =
+          std::max<long long>(1, std::llround(1.0 / (r.lidar->rate_hz * sc.dt.control)));
+      m.lidar_robots.push_back(static_cast<int>(i));
+      for (int k = 0; k < r.lidar->beams; ++k) {
+        m.scan_angles.push_back(world::beam_angle_rad(*r.lidar, k));
+      }
+    } else {
+      r.lidar.reset();
+    }
+    m.scan_offset.push_back(m.scan_angles.size());
+  }
+}
+
 /// The faults in time order (a stable sort: equal ticks keep the scenario's order).
 void add_faults(const scenario::Scenario& sc, Model& m) {
   for (const scenario::Fault& f : sc.faults) {
@@ -154,6 +179,7 @@ std::shared_ptr<const Model> Model::compile(const scenario::Scenario& sc) {
   add_robots(sc, *m);
   add_disturbance_slots(*m);
   m->obstacles = sc.world.obstacles;
+  add_world(sc, *m);
   add_landmarks(sc, *m);
   add_faults(sc, *m);
   m->substeps = std::lround(sc.dt.control / sc.dt.physics);

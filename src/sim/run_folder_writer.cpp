@@ -23,9 +23,9 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// The files RunFolderWriter writes (metrics.json, written last, is also committed last).
-constexpr const char* kDataFiles[] = {"scenario.yaml", "robots.csv",  "fleet.csv",     "nn.csv",
-                                      "formation.csv", "slam.csv",    "landmarks.csv", "events.csv",
-                                      "messages.csv",  "metrics.json"};
+constexpr const char* kDataFiles[] = {"scenario.yaml", "robots.csv", "fleet.csv",     "nn.csv",
+                                      "formation.csv", "slam.csv",   "landmarks.csv", "events.csv",
+                                      "messages.csv",  "scans.csv",  "metrics.json"};
 /// The figures of fleetform::plot (render_figures), each as .png and .svg.
 constexpr const char* kFigures[] = {"map",        "formation_errors", "tracking_error", "torques",
                                     "nn_weights", "slam_error",       "slam_nees"};
@@ -89,6 +89,7 @@ struct RunFolderWriter::Files {
   std::unique_ptr<io::StagedFolder> staged;
   std::filesystem::path dir;  // the staging folder
   std::unique_ptr<io::CsvWriter> robots, nn, formation, slam, messages;
+  std::unique_ptr<io::CsvWriter> scans;  // with output.scans_every only
   // Per chunk of kRowChunk robots: its rows of the current log tick (kept: no allocation).
   std::vector<io::CsvRows> robot_rows, nn_rows;
   std::unique_ptr<tbb::task_arena> arena;  // null when the simulation is serial
@@ -166,6 +167,10 @@ void RunFolderWriter::on_start(const Simulation& sim) {
   if (any_group && !sc.communication.ideal()) {
     files_->messages = std::make_unique<io::CsvWriter>(dir / "messages.csv",
                                                        "t_sent_s,t_arrival_s,group,leader,status");
+  }
+  if (sc.output.scans_every) {
+    files_->scans =
+        std::make_unique<io::CsvWriter>(dir / "scans.csv", "t,robot,beam,angle_rad,range_m");
   }
   read_events(sim);  // the events of t = 0
 }
@@ -255,6 +260,15 @@ void RunFolderWriter::on_log(const Simulation& sim) {
   for (const RobotView& r : robots) {
     if (r.has_estimate) slam_leader = &r;
   }
+  if (files_->scans && due(*output.scans_every)) {  // each lidar's latest scan
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      const std::span<const double> ranges = sim.scan(i), angles = sim.scan_angles(i);
+      for (std::size_t k = 0; k < ranges.size(); ++k) {
+        files_->scans->field(t).field(static_cast<int>(i)).field(static_cast<long long>(k));
+        files_->scans->field(angles[k]).field(ranges[k]).end_row();
+      }
+    }
+  }
   if (files_->formation) {
     if (const std::optional<FormationTick> f = sim.formation_tick()) {
       files_->formation->field(t).field(f->radius_error_rms_m).field(f->radius_error_max_m);
@@ -279,7 +293,7 @@ void RunFolderWriter::on_log(const Simulation& sim) {
 void RunFolderWriter::on_finish(const Simulation& sim, Status) {
   read_events(sim);  // a tick that ended the run without on_tick (a divergence)
   for (io::CsvWriter* w : {files_->robots.get(), files_->nn.get(), files_->formation.get(),
-                           files_->slam.get(), files_->messages.get()}) {
+                           files_->slam.get(), files_->messages.get(), files_->scans.get()}) {
     if (w) w->close();
   }
   write_events(sim);

@@ -33,6 +33,7 @@ constexpr Stage kCommands[] = {
     {"events", stages::begin_events},              // the event arrays of this tick start empty
     {"faults", stages::faults},                    // faults due now change the formations
     {"sensing", stages::sensing},                  // halted poses held, own-pose estimates
+    {"lidar", stages::lidar},                      // the lidar scans due now
     {"reference", stages::reference},              // paths, virtual leaders, the field's points
     {"communication", stages::communication},      // neighbour grid, broadcasts over the radio
     {"formation field", stages::formation_field},  // the followers' references
@@ -323,6 +324,44 @@ const slam::EkfSlam* Simulation::slam() const {
 std::span<const Vec2> Simulation::true_landmarks() const {
   return impl_->model->landmarks;
 }
+namespace {
+std::size_t scan_robot(const Model& m, std::size_t robot, const char* what) {
+  if (robot >= m.robots.size()) {
+    throw std::invalid_argument(std::string("Simulation::") + what + ": robot " +
+                                std::to_string(robot) + " does not exist (the fleet has " +
+                                std::to_string(m.robots.size()) + " robots)");
+  }
+  return robot;
+}
+std::size_t scan_robot(const Model& m, RobotId id, const char* what) {
+  if (!id.valid()) {
+    throw std::invalid_argument(std::string("Simulation::") + what +
+                                ": the id is invalid (default-constructed)");
+  }
+  return scan_robot(m, id.index(), what);
+}
+}  // namespace
+
+std::span<const double> Simulation::scan(std::size_t robot) const {
+  const Model& m = *impl_->model;
+  const std::size_t i = scan_robot(m, robot, "scan");
+  if (impl_->data.scans.empty()) return {};
+  return std::span<const double>(impl_->data.scans)
+      .subspan(m.scan_offset[i], m.scan_offset[i + 1] - m.scan_offset[i]);
+}
+std::span<const double> Simulation::scan(RobotId id) const {
+  return scan(scan_robot(*impl_->model, id, "scan"));
+}
+std::span<const double> Simulation::scan_angles(std::size_t robot) const {
+  const Model& m = *impl_->model;
+  const std::size_t i = scan_robot(m, robot, "scan_angles");
+  return std::span<const double>(m.scan_angles)
+      .subspan(m.scan_offset[i], m.scan_offset[i + 1] - m.scan_offset[i]);
+}
+std::span<const double> Simulation::scan_angles(RobotId id) const {
+  return scan_angles(scan_robot(*impl_->model, id, "scan_angles"));
+}
+
 std::optional<FormationTick> Simulation::formation_tick() const {
   return impl_->data.recorder->last_formation();
 }

@@ -6,7 +6,10 @@
 //   attraction  V = 1/2 K_c (R_ci - rho)^2              u = -K_c (R_ci - rho) (p_i - p_c)/R_ci
 //   pair        V = 1/2 K_a (L - R_ij)^2, R_ij <= L     u =  K_a (L - R_ij) (p_i - p_j)/R_ij
 //   leader      V = 1/2 K_l (f rho - R_ci)^2, R_ci < f rho
-//   obstacle    V = 1/2 K_o (r_o + delta - R)^2 inside the safety shell of a circle
+//   obstacle    V = 1/2 K_o (r_o + delta - R)^2 inside the safety shell of a circle; for the
+//               other geometry of the world (polygons, walls, bounds, map) the same law on the
+//               signed distance s to the nearest surface point: V = 1/2 K_o (delta - s)^2, s <
+//               delta
 //   body        V = 1/2 K_b (D_ij - A_ij)^2, A_ij < D_ij = r_i + r_j + body_margin, on AXLE
 //               centres a_i (not control points); its velocity is applied to the control point.
 //               Why this is sound: under the look-ahead law the axle moves along its heading h with
@@ -28,6 +31,7 @@
 #include "fleetform/common/types.hpp"
 #include "fleetform/formation/formation_config.hpp"
 #include "fleetform/formation/neighbor_grid.hpp"
+#include "fleetform/world/world.hpp"
 
 namespace fleetform::formation {
 
@@ -91,6 +95,10 @@ struct FieldContext {
   /// (see desired_point_velocity). Empty unless a robot has stopped, so fault-free runs are
   /// unchanged.
   std::span<const CircleObstacle> halted_bodies;
+  /// The world's geometry besides the circles of `obstacles` (polygons, walls, bounds, map), or
+  /// null: repelled by the same shell law on the distance to its nearest surface point
+  /// (World::nearest), the control point kept delta off it and the body disc body_margin off it.
+  const world::World* geometry = nullptr;
   /// Largest look-ahead d of any robot: bodies closer than D_ij are found by querying control
   /// points within |q - a_self| + d_max + D_max of the evaluation point q, whatever S_r is
   /// (contact is always sensed; S_r limits only the formation's pair repulsion).

@@ -17,6 +17,9 @@
 #include "fleetform/model/robot_params.hpp"
 #include "fleetform/reference/path.hpp"
 #include "fleetform/slam/slam_config.hpp"
+#include "fleetform/world/lidar.hpp"
+#include "fleetform/world/world.hpp"
+#include "fleetform/world/world_config.hpp"
 
 namespace fleetform::scenario {
 
@@ -43,6 +46,8 @@ struct RobotSpec {
   model::RobotParams params;
   ControlConfig control;
   std::optional<reference::PathConfig> path;  // standalone robots and the leader; followers: none
+  /// A 2-D lidar on the robot (scenario key `lidar`; docs/world.md); none by default.
+  std::optional<world::LidarConfig> lidar;
 };
 
 /// What leads a formation (scenario key `leader.type`).
@@ -76,10 +81,20 @@ struct LandmarkField {  // seeded generation of landmarks in a rectangle (added 
   double min_separation = 1.0;
 };
 
+/// The world of a scenario (docs/scenario.md "World"). The file's `world.obstacles` list holds
+/// discs, polygons and walls in any order: the discs are `obstacles` (the followers' field treats
+/// them as circles, as it always has), the polygons and walls are `shapes`, each in file order.
+/// Keys of validation errors number them discs first, then shapes (`world.obstacles[k]`); the
+/// file reader places them at their entries in the file.
 struct World {
   std::vector<Vec2> landmarks;
   LandmarkField generate_landmarks;
   std::vector<Obstacle> obstacles;
+  std::vector<world::ObstacleConfig> shapes;  // kind polygon or wall
+  std::optional<world::Bounds> bounds;        // an outer wall: outside it is solid
+  /// A ROS map_server YAML file (absolute once read from a scenario file: a relative `world.map`
+  /// is taken relative to the scenario file); empty: no map.
+  std::string map;
 };
 
 /// Copies of the whole formation (leader, its path and followers) laid out on a grid: a fleet of
@@ -96,6 +111,8 @@ struct OutputOptions {
   bool robots_csv = true;
   int robots_every = 1;  // robots.csv at every k-th log tick only, t = 0 first (>= 1)
   int nn_every = 1;      // nn.csv likewise (>= 1)
+  /// scans.csv (the lidar scans) at every k-th log tick (>= 1); no scans.csv when not given.
+  std::optional<int> scans_every;
 };
 
 /// What happens to a robot at a fault (scenario key `faults[i].kind`).
@@ -179,6 +196,15 @@ std::vector<Diagnostic> check_scenario(const std::string& yaml_text, const std::
 /// The fully resolved scenario as YAML (every default filled in); parse_scenario of it gives back
 /// the same scenario.
 std::string to_yaml(const Scenario& scenario);
+
+/// The geometry of `world` as the world library takes it: the discs (when `with_discs`), then the
+/// shapes, and the bounds.
+world::WorldConfig world_config(const World& world, bool with_discs);
+/// The static geometry of `world` (its map loaded), for distance queries and ray casts. Without
+/// discs it is what the followers' field adds to its circles (polygons, walls, bounds, map).
+/// @throws world::MapError when the map cannot be read, std::invalid_argument for a geometry that
+///         world::validate refuses (validate(scenario) reports both).
+world::World build_world(const World& world, bool with_discs);
 
 struct BuiltinScenario {
   std::string name;

@@ -22,6 +22,8 @@
 #include "fleetform/model/plant.hpp"
 #include "fleetform/reference/path.hpp"
 #include "fleetform/scenario/scenario.hpp"
+#include "fleetform/world/lidar.hpp"
+#include "fleetform/world/world.hpp"
 
 namespace fleetform::sim {
 
@@ -77,6 +79,9 @@ struct RobotModel {
       path;  // leaders and standalone robots (squad offset applied)
   /// Index into Model::disturbance_frequencies_hz of its disturbance; -1 for none.
   int disturbance_slot = -1;
+  /// Its 2-D lidar (docs/world.md), scanning every lidar_ticks control ticks from t = 0.
+  std::optional<world::LidarConfig> lidar;
+  long long lidar_ticks = 1;
 
   bool has_body() const { return role != Role::virtual_leader; }
 };
@@ -116,6 +121,16 @@ class Model {
   std::vector<RobotModel> robots;  // fleet order: standalone, then per squad leader+followers
   std::vector<GroupModel> groups;  // formations at the start
   std::vector<scenario::Obstacle> obstacles;
+  /// The whole static geometry (discs, polygons, walls, bounds, map): lidar, clearance.
+  world::World world;
+  /// The geometry besides the discs of `obstacles`, for the followers' field and the safety
+  /// metrics (discs keep their own arithmetic); nullopt when the world has only discs.
+  std::optional<world::World> geometry;
+  /// Lidar scans: the ranges of robot i are scan_offset[i] .. scan_offset[i + 1] of the scan
+  /// buffer (empty without a lidar), and scan_angles (rad, relative to the heading) likewise.
+  std::vector<std::size_t> scan_offset;
+  std::vector<double> scan_angles;
+  std::vector<int> lidar_robots;  // robots with a lidar, in fleet order
   /// The true landmarks: the listed ones, then (with SLAM) the generated ones.
   std::vector<Vec2> landmarks;
   std::vector<ScheduledFault> faults;  // in time order (stable for equal ticks)

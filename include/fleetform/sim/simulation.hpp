@@ -224,6 +224,16 @@ class Simulation {
   const slam::EkfSlam* slam() const;
   /// The true landmarks of the world (generated ones included).
   std::span<const Vec2> true_landmarks() const;
+  /// The latest lidar scan of a robot (docs/world.md "Lidar"): range per beam (m), taken at the
+  /// last tick that was a multiple of its scan period (t = 0 first); empty without a lidar.
+  /// Valid until the simulation advances again.
+  /// @pre robot < robots().size() (a valid id). @throws std::invalid_argument otherwise.
+  std::span<const double> scan(std::size_t robot) const;
+  std::span<const double> scan(RobotId id) const;
+  /// The beam angles of scan(), rad relative to the robot's heading; empty without a lidar.
+  /// @pre and @throws as scan().
+  std::span<const double> scan_angles(std::size_t robot) const;
+  std::span<const double> scan_angles(RobotId id) const;
   /// Formation quality at the last log tick; nullopt without a formation or before the first step.
   std::optional<FormationTick> formation_tick() const;
   /// Pose NEES of the SLAM leader at the last log tick (+inf while P is singular); NaN without

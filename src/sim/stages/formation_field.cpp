@@ -26,6 +26,7 @@ formation::FieldContext field_context(const Model& m, const Data& d, const Group
   ctx.grid = &d.grid;
   ctx.obstacles = m.obstacles;
   ctx.halted_bodies = d.halted_bodies;
+  ctx.geometry = m.geometry ? &*m.geometry : nullptr;
   ctx.max_lookahead_m = m.max_lookahead_m;
   return ctx;
 }

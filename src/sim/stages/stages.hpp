@@ -76,6 +76,9 @@ bool faults(const Model&, Data&, const StageContext&);
 /// sensing (sensing.cpp): a halted robot holds its pose; every robot but the SLAM leader knows its
 /// own pose (the SLAM leader's estimate came from its filter).
 bool sensing(const Model&, Data&, const StageContext&);
+/// lidar (lidar.cpp): the scans due at this tick of every robot with a lidar, against the world
+/// and the other bodies.
+bool lidar(const Model&, Data&, const StageContext&);
 /// reference (sensing.cpp): the leaders' and standalone robots' path references, the virtual
 /// leaders' points, then the control points and axles the field reads.
 bool reference(const Model&, Data&, const StageContext&);
