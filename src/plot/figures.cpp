@@ -17,6 +17,7 @@
 #include "fleetform/slam/chi2.hpp"
 #include "plot/event_marks.hpp"
 #include "plot/figure_kit.hpp"
+#include "plot/world_drawing.hpp"
 
 namespace fleetform::plot {
 
@@ -346,6 +347,7 @@ void draw_obstacles(Page& page, const RunData& run, std::vector<LegendEntry>& le
   }
   if (!run.world.obstacles.empty())
     legend.push_back({LegendEntry::kBox, kObstacleFill, 1, 1.0, "obstacle"});
+  draw_world_shapes(page, run, legend);  // polygons, walls, bounds
 }
 
 /// The formation polygons at the snapshot ticks; the legend entry lists their times.

@@ -208,6 +208,25 @@ std::pair<double, double> yaml_point(const YAML::Node& n, const char* key) {
   return {yaml_number(n[0], key), yaml_number(n[1], key)};
 }
 
+/// A `{polygon: [...]}` or `{wall: [...], thickness}` entry of world.obstacles.
+void read_shape(const YAML::Node& o, WorldGeometry& w) {
+  const bool polygon = static_cast<bool>(o["polygon"]);
+  const YAML::Node list = polygon ? o["polygon"] : o["wall"];
+  std::vector<fleetform::Vec2> points;
+  if (list.IsSequence()) {
+    for (const auto& p : list) {
+      const auto xy = yaml_point(p, "world.obstacles.points");
+      points.emplace_back(xy.first, xy.second);
+    }
+  }
+  if (polygon) {
+    w.polygons.push_back(std::move(points));
+  } else {
+    w.walls.push_back(
+        {std::move(points), yaml_number(o["thickness"], "world.obstacles.thickness")});
+  }
+}
+
 WorldGeometry load_world(const fs::path& file) {
   WorldGeometry w;
   YAML::Node root;
@@ -220,10 +239,19 @@ WorldGeometry load_world(const fs::path& file) {
   if (const YAML::Node world = root["world"]; world && world.IsMap()) {
     if (const YAML::Node obs = world["obstacles"]; obs && obs.IsSequence())
       for (const auto& o : obs) {
+        if (o.IsMap() && (o["polygon"] || o["wall"])) {
+          read_shape(o, w);
+          continue;
+        }
         auto c = yaml_point(o["center"], "world.obstacles.center");
         w.obstacles.push_back({fleetform::Vec2(c.first, c.second),
                                yaml_number(o["radius"], "world.obstacles.radius")});
       }
+    if (const YAML::Node b = world["bounds"]; b && b.IsSequence() && b.size() == 2) {
+      const auto lo = yaml_point(b[0], "world.bounds"), hi = yaml_point(b[1], "world.bounds");
+      w.bounds =
+          std::pair(fleetform::Vec2(lo.first, lo.second), fleetform::Vec2(hi.first, hi.second));
+    }
     if (const YAML::Node lm = world["landmarks"]; lm && lm.IsSequence())
       for (const auto& l : lm) w.landmarks.push_back(yaml_point(l, "world.landmarks"));
   }

@@ -200,17 +200,17 @@ std::vector<RobotSpec> read_entries(YamlReader& top, const YAML::Node& root, con
   return out;
 }
 
-/// Where a relative `world.map` is read from: beside the scenario file (a built-in scenario's
-/// maps are in the source tree's scenarios/).
+/// Where a relative `world.map` is read from: beside the scenario file, else (a built-in
+/// scenario, whose text has no folder) in the source tree's scenarios/.
 std::string resolve_map_path(const std::string& map, const std::string& scenario_file) {
   namespace fs = std::filesystem;
   if (map.empty()) return map;
   fs::path path(map);
   if (path.is_relative()) {
-    const bool builtin = scenario_file.rfind("builtin:", 0) == 0;
-    const fs::path base =
-        builtin ? fs::path(FLEETFORM_SCENARIO_DIR) : fs::path(scenario_file).parent_path();
-    path = base / path;
+    const fs::path beside = fs::path(scenario_file).parent_path() / path;
+    const fs::path builtin = fs::path(FLEETFORM_SCENARIO_DIR) / path;
+    std::error_code error;
+    path = !fs::exists(beside, error) && fs::exists(builtin, error) ? builtin : beside;
   }
   std::error_code error;
   const fs::path absolute = fs::absolute(path, error);

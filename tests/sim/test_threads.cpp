@@ -255,6 +255,15 @@ TEST(Threads, TheParallelStagesDoNotAllocate) {
     SCOPED_TRACE(batched ? "batched plant" : "scalar plant");
     fs::Scenario sc = squads(50, 5.0);
     sc.formation.sensing_noise = 0.01;  // the per-robot noise streams too
+    // A lidar on every leader scanning at every tick, and a wall (the field's nearest points).
+    fleetform::world::LidarConfig lidar;
+    lidar.beams = 64;
+    lidar.rate_hz = 1.0 / sc.dt.control;
+    sc.leader->robot.lidar = lidar;
+    fleetform::world::ObstacleConfig wall;
+    wall.kind = fleetform::world::ObstacleKind::wall;
+    wall.points = {Vec2(-20.0, -8.0), Vec2(200.0, -8.0)};
+    sc.world.shapes.push_back(wall);
     fsim::Simulation sim(sc, with(2, 0, batched));
     for (int k = 0; k < 25; ++k) sim.step();  // warm-up: first ticks, first log ticks
     g_mallocs = 0;

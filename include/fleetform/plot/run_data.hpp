@@ -104,7 +104,15 @@ using Obstacle = CircleObstacle;  // the library's one obstacle type
 
 /// World geometry from scenario.yaml (docs/outputs.md, last paragraph).
 struct WorldGeometry {
-  std::vector<Obstacle> obstacles;
+  std::vector<Obstacle> obstacles;  // the discs of world.obstacles
+  // Its polygons and walls, and world.bounds (the map is not drawn).
+  std::vector<std::vector<Vec2>> polygons;
+  struct Wall {
+    std::vector<Vec2> points;
+    double thickness_m = 0.0;
+  };
+  std::vector<Wall> walls;
+  std::optional<std::pair<Vec2, Vec2>> bounds;
   std::vector<std::pair<double, double>> landmarks;
   double sensing_range_m = kNaN;
   double spacing_m = kNaN;

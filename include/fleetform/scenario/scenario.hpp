@@ -112,7 +112,7 @@ struct OutputOptions {
   int robots_every = 1;  // robots.csv at every k-th log tick only, t = 0 first (>= 1)
   int nn_every = 1;      // nn.csv likewise (>= 1)
   /// scans.csv (the lidar scans) at every k-th log tick (>= 1); no scans.csv when not given.
-  std::optional<int> scans_every;
+  std::optional<int> scans_every = std::nullopt;
 };
 
 /// What happens to a robot at a fault (scenario key `faults[i].kind`).

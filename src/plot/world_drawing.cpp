@@ -1,0 +1,78 @@
+// The world's polygons, walls and bounds on the map figure.
+#include "plot/world_drawing.hpp"
+
+#include <cmath>
+
+#include "fleetform/common/types.hpp"
+
+namespace fleetform::plot::detail {
+namespace {
+
+void fill_outline(Page& page, std::vector<double>& x, std::vector<double>& y) {
+  plstream& s = page.s();
+  s.col0(kObstacleFill);
+  s.fill(static_cast<PLINT>(x.size()), x.data(), y.data());
+  x.push_back(x.front());
+  y.push_back(y.front());
+  s.col0(kObstacleEdge);
+  s.width(page.lw(1.0));
+  s.line(static_cast<PLINT>(x.size()), x.data(), y.data());
+}
+
+void fill_only(Page& page, std::vector<double>& x, std::vector<double>& y) {
+  page.s().col0(kObstacleFill);
+  page.s().fill(static_cast<PLINT>(x.size()), x.data(), y.data());
+}
+
+}  // namespace
+
+void draw_world_shapes(Page& page, const RunData& run, std::vector<LegendEntry>& legend) {
+  const WorldGeometry& w = run.world;
+  std::vector<double> x, y;
+  for (const std::vector<Vec2>& polygon : w.polygons) {
+    if (polygon.size() < 3) continue;
+    x.clear();
+    y.clear();
+    for (const Vec2& p : polygon) {
+      x.push_back(p.x());
+      y.push_back(p.y());
+    }
+    fill_outline(page, x, y);
+  }
+  for (const WorldGeometry::Wall& wall : w.walls) {
+    const double r = 0.5 * wall.thickness_m;
+    if (!(r > 0.0)) continue;
+    for (std::size_t k = 0; k + 1 < wall.points.size(); ++k) {
+      const Vec2 a = wall.points[k], b = wall.points[k + 1];
+      const Vec2 d = b - a;
+      if (!(d.norm() > 0.0)) continue;
+      const Vec2 n = Vec2(-d.y(), d.x()) / d.norm() * r;
+      x = {a.x() + n.x(), b.x() + n.x(), b.x() - n.x(), a.x() - n.x()};
+      y = {a.y() + n.y(), b.y() + n.y(), b.y() - n.y(), a.y() - n.y()};
+      fill_only(page, x, y);
+    }
+    for (const Vec2& p : wall.points) {  // rounded ends and joints
+      x.clear();
+      y.clear();
+      for (int i = 0; i < 24; ++i) {
+        const double t = 2.0 * kPi * i / 24;
+        x.push_back(p.x() + r * std::cos(t));
+        y.push_back(p.y() + r * std::sin(t));
+      }
+      fill_only(page, x, y);
+    }
+  }
+  if (w.bounds) {
+    const Vec2 lo = w.bounds->first, hi = w.bounds->second;
+    x = {lo.x(), hi.x(), hi.x(), lo.x(), lo.x()};
+    y = {lo.y(), lo.y(), hi.y(), hi.y(), lo.y()};
+    page.s().col0(kObstacleEdge);
+    page.s().width(page.lw(2.0));
+    page.s().line(5, x.data(), y.data());
+  }
+  if (w.obstacles.empty() && (!w.polygons.empty() || !w.walls.empty())) {
+    legend.push_back({LegendEntry::kBox, kObstacleFill, 1, 1.0, "obstacle"});
+  }
+}
+
+}  // namespace fleetform::plot::detail
