@@ -197,6 +197,21 @@ json obstacles_json(const RunData& run) {
   return out;
 }
 
+/// The polygons and walls: {"p": [[x, y], ...], "w": wall thickness (0: a polygon)}.
+json shapes_json(const RunData& run) {
+  json out = json::array();
+  auto points = [](const std::vector<Vec2>& list) {
+    json p = json::array();
+    for (const Vec2& v : list) p.push_back({round_to(v.x(), 1e-3), round_to(v.y(), 1e-3)});
+    return p;
+  };
+  for (const auto& polygon : run.world.polygons) out.push_back({{"p", points(polygon)}, {"w", 0}});
+  for (const auto& wall : run.world.walls) {
+    out.push_back({{"p", points(wall.points)}, {"w", round_to(wall.thickness_m, 1e-3)}});
+  }
+  return out;
+}
+
 /// "faults" ([t, kind, robot, successor]) and "outages" ([t0, t1]) from events.csv.
 void add_events(json& d, const RunData& run) {
   json faults = json::array(), outages = json::array();
@@ -246,6 +261,7 @@ json replay_data(const RunData& run) {
     d["slam"] = slam_json(*run.slam, rows_for_frames(rs, frames, run.slam->t));
   add_landmarks(d, run);
   d["obstacles"] = obstacles_json(run);
+  if (!run.world.polygons.empty() || !run.world.walls.empty()) d["shapes"] = shapes_json(run);
   d["sensing_range"] = finite_or_null(run.world.sensing_range_m, 1e-3);
   const MapWindow w = compute_map_window(run);
   d["window"] = {w.x_min, w.x_max, w.y_min, w.y_max};

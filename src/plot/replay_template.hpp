@@ -133,6 +133,9 @@ function draw(){
   drawGrid();
   for (const o of D.obstacles) { ctx.beginPath(); ctx.arc(sx(o[0]), sy(o[1]), o[2]*scale, 0, 2*Math.PI);
     ctx.fillStyle = '#bebebe'; ctx.fill(); ctx.strokeStyle = '#6e6e6e'; ctx.lineWidth = dpr; ctx.stroke(); }
+  for (const o of (D.shapes || [])) { ctx.beginPath(); o.p.forEach((q, k) => k ? ctx.lineTo(sx(q[0]), sy(q[1])) : ctx.moveTo(sx(q[0]), sy(q[1])));
+    if (o.w > 0) { ctx.lineCap = 'round'; ctx.lineJoin = 'round'; ctx.strokeStyle = '#bebebe'; ctx.lineWidth = o.w*scale; ctx.stroke(); ctx.lineCap = 'butt'; ctx.lineJoin = 'miter'; }
+    else { ctx.closePath(); ctx.fillStyle = '#bebebe'; ctx.fill(); ctx.strokeStyle = '#6e6e6e'; ctx.lineWidth = dpr; ctx.stroke(); } }
   ctx.strokeStyle = '#282828'; ctx.lineWidth = 1.5*dpr;
   for (const l of D.landmarks_true) cross(l[0], l[1], 5*dpr, false);
   if (opt.slam) { ctx.strokeStyle = '#c80078'; ctx.lineWidth = dpr;
