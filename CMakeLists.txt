@@ -109,7 +109,7 @@ add_custom_command(
   COMMENT "Embedding built-in scenarios")
 target_sources(fleetform_scenario PRIVATE ${builtin_scenarios_cpp})
 fleetform_area(io DEPS fleetform_common nlohmann_json::nlohmann_json fmt::fmt)
-fleetform_area(plot DEPS fleetform_common fleetform_slam nlohmann_json::nlohmann_json yaml-cpp fmt::fmt PkgConfig::PLPLOT)
+fleetform_area(plot DEPS fleetform_common fleetform_slam fleetform_world nlohmann_json::nlohmann_json yaml-cpp fmt::fmt PkgConfig::PLPLOT)
 fleetform_area(sim DEPS fleetform_scenario fleetform_io nlohmann_json::nlohmann_json TBB::tbb)
 # Studies (`fleetform sweep`): plans, a thread pool over Simulation, statistics, result files; the
 # built-in studies of studies/ are embedded like the scenarios.

@@ -247,6 +247,7 @@ WorldGeometry load_world(const fs::path& file) {
         w.obstacles.push_back({fleetform::Vec2(c.first, c.second),
                                yaml_number(o["radius"], "world.obstacles.radius")});
       }
+    if (const YAML::Node m = world["map"]; m && m.IsScalar()) w.map = m.Scalar();
     if (const YAML::Node b = world["bounds"]; b && b.IsSequence() && b.size() == 2) {
       const auto lo = yaml_point(b[0], "world.bounds"), hi = yaml_point(b[1], "world.bounds");
       w.bounds =

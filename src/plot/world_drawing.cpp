@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "fleetform/common/types.hpp"
+#include "fleetform/world/occupancy_grid.hpp"
 
 namespace fleetform::plot::detail {
 namespace {
@@ -22,6 +23,43 @@ void fill_outline(Page& page, std::vector<double>& x, std::vector<double>& y) {
 void fill_only(Page& page, std::vector<double>& x, std::vector<double>& y) {
   page.s().col0(kObstacleFill);
   page.s().fill(static_cast<PLINT>(x.size()), x.data(), y.data());
+}
+
+/// The occupied cells of the map as filled rectangles, one per run of occupied cells in a row
+/// (placed by the map's origin: translation, then yaw). A map that cannot be read is not drawn
+/// (the run itself read it).
+void draw_map(Page& page, const std::string& path) {
+  world::OccupancyGrid grid;
+  try {
+    grid = world::load_map(path);
+  } catch (const std::exception&) {
+    return;
+  }
+  const double c = std::cos(grid.origin.z()), s = std::sin(grid.origin.z());
+  const double res = grid.resolution_m;
+  auto to_world = [&](double u, double v) {  // map-frame metres -> world
+    return Vec2(grid.origin.x() + c * u - s * v, grid.origin.y() + s * u + c * v);
+  };
+  std::vector<double> x(4), y(4);
+  page.s().col0(kObstacleEdge);
+  for (int row = 0; row < grid.height; ++row) {
+    for (int col = 0; col < grid.width;) {
+      if (grid.at(col, row) < 100) {
+        ++col;
+        continue;
+      }
+      const int first = col;
+      while (col < grid.width && grid.at(col, row) >= 100) ++col;
+      const Vec2 corners[4] = {to_world(first * res, row * res), to_world(col * res, row * res),
+                               to_world(col * res, (row + 1) * res),
+                               to_world(first * res, (row + 1) * res)};
+      for (int k = 0; k < 4; ++k) {
+        x[k] = corners[k].x();
+        y[k] = corners[k].y();
+      }
+      page.s().fill(4, x.data(), y.data());
+    }
+  }
 }
 
 }  // namespace
@@ -62,6 +100,7 @@ void draw_world_shapes(Page& page, const RunData& run, std::vector<LegendEntry>&
       fill_only(page, x, y);
     }
   }
+  if (!w.map.empty()) draw_map(page, w.map);
   if (w.bounds) {
     const Vec2 lo = w.bounds->first, hi = w.bounds->second;
     x = {lo.x(), hi.x(), hi.x(), lo.x(), lo.x()};
@@ -70,7 +109,7 @@ void draw_world_shapes(Page& page, const RunData& run, std::vector<LegendEntry>&
     page.s().width(page.lw(2.0));
     page.s().line(5, x.data(), y.data());
   }
-  if (w.obstacles.empty() && (!w.polygons.empty() || !w.walls.empty())) {
+  if (w.obstacles.empty() && (!w.polygons.empty() || !w.walls.empty() || !w.map.empty())) {
     legend.push_back({LegendEntry::kBox, kObstacleFill, 1, 1.0, "obstacle"});
   }
 }

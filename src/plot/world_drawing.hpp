@@ -8,7 +8,8 @@
 namespace fleetform::plot::detail {
 
 /// Polygons filled like the discs, walls as their thick polylines (a quad per segment, a disc at
-/// every point: the rounded ends and joints of docs/world.md), the bounds as a frame. Adds the
+/// every point: the rounded ends and joints of docs/world.md), the occupied cells of the map, the
+/// bounds as a frame. Adds the
 /// obstacle legend entry when there are shapes but no discs (draw_obstacles adds it for discs).
 void draw_world_shapes(Page& page, const RunData& run, std::vector<LegendEntry>& legend);
 

@@ -105,7 +105,7 @@ using Obstacle = CircleObstacle;  // the library's one obstacle type
 /// World geometry from scenario.yaml (docs/outputs.md, last paragraph).
 struct WorldGeometry {
   std::vector<Obstacle> obstacles;  // the discs of world.obstacles
-  // Its polygons and walls, and world.bounds (the map is not drawn).
+  // Its polygons and walls, world.bounds and world.map.
   std::vector<std::vector<Vec2>> polygons;
   struct Wall {
     std::vector<Vec2> points;
@@ -113,6 +113,7 @@ struct WorldGeometry {
   };
   std::vector<Wall> walls;
   std::optional<std::pair<Vec2, Vec2>> bounds;
+  std::string map;  // world.map: the occupancy map's YAML file, "" for none
   std::vector<std::pair<double, double>> landmarks;
   double sensing_range_m = kNaN;
   double spacing_m = kNaN;
