@@ -5,6 +5,7 @@
 
 #include "plot/event_marks.hpp"
 #include "plot/map_layers.hpp"
+#include "plot/world_drawing.hpp"
 
 namespace fleetform::plot::detail {
 
@@ -126,7 +127,7 @@ void draw_end_poses(Page& page, const Style& st, double extent) {
 
 }  // namespace
 
-/// Obstacles as filled circles.
+/// Obstacles as filled circles, then every other geometry of the world.
 void draw_obstacles(Page& page, const RunData& run, std::vector<LegendEntry>& legend) {
   plstream& s = page.s();
   std::vector<double> cx, cy;
@@ -141,6 +142,7 @@ void draw_obstacles(Page& page, const RunData& run, std::vector<LegendEntry>& le
   }
   if (!run.world.obstacles.empty())
     legend.push_back({LegendEntry::kBox, kObstacleFill, 1, 1.0, "obstacle"});
+  draw_world_shapes(page, run, legend);  // polygons, walls, bounds, the map's occupied cells
 }
 
 /// SLAM: the leader's estimated path.

@@ -100,6 +100,7 @@ struct RunFolderWriter::Files {
   std::unique_ptr<io::StagedFolder> staged;
   std::filesystem::path dir;  // the staging folder
   std::unique_ptr<io::CsvWriter> robots, nn, formation, slam, messages;
+  std::unique_ptr<io::CsvWriter> scans;  // with output.scans_every only
   // Per chunk of kRowChunk robots: its rows of the current log tick (kept: no allocation).
   std::vector<io::CsvRows> robot_rows, nn_rows;
   std::unique_ptr<tbb::task_arena> arena;  // null when the simulation is serial
@@ -168,6 +169,9 @@ void RunFolderWriter::on_start(const Simulation& sim) {
   // Only over a non-ideal radio: fault-free runs over an ideal one keep exactly today's files.
   if (any_group && !sc.communication.ideal()) {
     files_->messages = open_csv(dir, schema::kMessages);
+  }
+  if (sc.output.scans_every) {
+    files_->scans = open_csv(dir, schema::kScans);
   }
   read_events(sim);  // the events of t = 0
 }
@@ -257,6 +261,15 @@ void RunFolderWriter::on_log(const Simulation& sim) {
   for (const RobotView& r : robots) {
     if (r.has_estimate) slam_leader = &r;
   }
+  if (files_->scans && due(*output.scans_every)) {  // each lidar's latest scan
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      const std::span<const double> ranges = sim.scan(i), angles = sim.scan_angles(i);
+      for (std::size_t k = 0; k < ranges.size(); ++k) {
+        files_->scans->field(t).field(static_cast<int>(i)).field(static_cast<long long>(k));
+        files_->scans->field(angles[k]).field(ranges[k]).end_row();
+      }
+    }
+  }
   if (files_->formation) {
     if (const std::optional<FormationTick> f = sim.formation_tick()) {
       files_->formation->field(t).field(f->radius_error_rms_m).field(f->radius_error_max_m);
@@ -281,7 +294,7 @@ void RunFolderWriter::on_log(const Simulation& sim) {
 void RunFolderWriter::on_finish(const Simulation& sim, Status) {
   read_events(sim);  // a tick that ended the run without on_tick (a divergence)
   for (io::CsvWriter* w : {files_->robots.get(), files_->nn.get(), files_->formation.get(),
-                           files_->slam.get(), files_->messages.get()}) {
+                           files_->slam.get(), files_->messages.get(), files_->scans.get()}) {
     if (w) w->close();
   }
   write_events(sim);

@@ -440,3 +440,81 @@ TEST(Replay, ScreenshotShowsTheRobots) {
            {31, 119, 180}, {255, 127, 14}, {44, 160, 44}, {214, 39, 40}})
     EXPECT_GT(img.count(c[0], c[1], c[2], 3), 300) << c[0] << "," << c[1] << "," << c[2];
 }
+
+namespace {
+
+/// The synthetic run with a 4 x 2 cell occupancy map (cells (1, 0), (2, 0) and (3, 1) occupied,
+/// origin (1, 2) with a quarter-turn yaw) and two scans of robot 0 with 3 beams in scans.csv.
+fs::path run_with_map_and_scans(const std::string& name) {
+  const fs::path dir = temp_dir(name);
+  test::write_synthetic_run(dir, {});
+  // P5 rows from the top: the top row is map row 1.
+  const unsigned char top[4] = {254, 254, 254, 0}, bottom[4] = {254, 0, 0, 254};
+  std::ofstream pgm(dir / "tiny.pgm", std::ios::binary);
+  pgm << "P5\n4 2\n255\n";
+  pgm.write(reinterpret_cast<const char*>(top), 4);
+  pgm.write(reinterpret_cast<const char*>(bottom), 4);
+  pgm.close();
+  std::ofstream(dir / "tiny.yaml") << "image: tiny.pgm\nresolution: 0.5\norigin: [1.0, 2.0, "
+                                      "1.5707963267948966]\nnegate: 0\noccupied_thresh: 0.65\n"
+                                      "free_thresh: 0.196\nmode: trinary\n";
+  std::ofstream(dir / "scenario.yaml", std::ios::app)
+      << "  map: " << (dir / "tiny.yaml").string() << "\n";
+  std::ofstream scans(dir / "scans.csv");
+  scans << "t_s,robot,beam,angle_rad,range_m\n";
+  for (const double t : {0.5, 1.5}) {
+    for (int b = 0; b < 3; ++b)
+      scans << t << ",0," << b << "," << (b - 1) * 0.5 << "," << t + b << "\n";
+  }
+  return dir;
+}
+
+}  // namespace
+
+TEST(Replay, CarriesTheMapsOccupiedCellsAndTheScansOfEachRobot) {
+  const fs::path dir = run_with_map_and_scans("world-layers");
+  write_replay(dir);
+  const nlohmann::json d = embedded_data(slurp(dir / "replay.html"));
+  ASSERT_TRUE(d.contains("map"));
+  EXPECT_NEAR(d["map"]["origin"][2].get<double>(), fleetform::kPi / 2, 1e-12);
+  EXPECT_EQ(d["map"]["res"].get<double>(), 0.5);
+  // Runs [row, first col, end col): the bottom row's two cells as one run, then the top row's.
+  EXPECT_EQ(d["map"]["runs"], nlohmann::json::parse("[[0, 1, 3], [1, 3, 4]]"));
+  ASSERT_TRUE(d.contains("scans"));
+  const nlohmann::json& s = d["scans"]["0"];
+  EXPECT_EQ(s["a"], nlohmann::json::parse("[-0.5, 0.0, 0.5]"));
+  EXPECT_EQ(s["t"], nlohmann::json::parse("[0.5, 1.5]"));
+  EXPECT_EQ(s["r"], nlohmann::json::parse("[[0.5, 1.5, 2.5], [1.5, 2.5, 3.5]]"));
+  // The page draws them (map cells, the selected robot's beams) without a script error.
+  ASSERT_TRUE(fs::exists(kChromium));
+  const std::string dom =
+      chromium(dir, "--virtual-time-budget=15000 --window-size=1280,800 --dump-dom",
+               "file://" + (dir / "replay.html").string() + "#selftest");
+  const std::string open = "<pre id=\"ff-selftest\">";
+  const std::size_t b = dom.find(open);
+  ASSERT_NE(b, std::string::npos) << dom.substr(0, 2000);
+  const nlohmann::json r =
+      nlohmann::json::parse(dom.substr(b + open.size(), dom.find("</pre>", b) - b - open.size()));
+  EXPECT_TRUE(r["errors"].empty()) << r.dump();
+  EXPECT_TRUE(r["ready"].get<bool>());
+  EXPECT_NE(dom.find("<option value=\"0\">"), std::string::npos) << "no beams menu entry";
+  // A run without them carries neither.
+  const fs::path plain = temp_dir("world-layers-none");
+  test::write_synthetic_run(plain, {});
+  write_replay(plain);
+  const nlohmann::json p = embedded_data(slurp(plain / "replay.html"));
+  EXPECT_FALSE(p.contains("map"));
+  EXPECT_FALSE(p.contains("scans"));
+}
+
+TEST(Replay, AScanOfARobotThatIsNotInTheFleetIsRefusedWithItsLine) {
+  const fs::path dir = run_with_map_and_scans("bad-scan");
+  std::ofstream(dir / "scans.csv", std::ios::app) << "2.5,99,0,0.0,1.0\n";
+  try {
+    (void)load_run(dir);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("scans.csv:8"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("robot 99"), std::string::npos) << e.what();
+  }
+}

@@ -96,11 +96,28 @@ struct MessageSeries {
   std::size_t size() const { return t_sent.size(); }
 };
 
+/// scans.csv: one entry per beam of every written scan, in the file's order (time, then robot,
+/// then beam).
+struct ScanSeries {
+  std::vector<double> t, angle, range;
+  std::vector<int> robot, beam;
+  std::size_t size() const { return t.size(); }
+};
+
 using Obstacle = CircleObstacle;  // the library's one obstacle type
 
 /// World geometry from scenario.yaml (docs/outputs.md, last paragraph).
 struct WorldGeometry {
-  std::vector<Obstacle> obstacles;
+  std::vector<Obstacle> obstacles;  // the discs of world.obstacles
+  // Its polygons and walls, world.bounds and world.map.
+  std::vector<std::vector<Vec2>> polygons;
+  struct Wall {
+    std::vector<Vec2> points;
+    double thickness_m = 0.0;
+  };
+  std::vector<Wall> walls;
+  std::optional<std::pair<Vec2, Vec2>> bounds;
+  std::string map;  // world.map: the occupancy map's YAML file, "" for none
   std::vector<std::pair<double, double>> landmarks;
   double sensing_range_m = kNaN;
   double spacing_m = kNaN;
@@ -118,6 +135,7 @@ struct RunData {
   std::optional<std::vector<LandmarkRow>> landmarks;
   std::vector<EventRow> events;  // events.csv in time order; empty without the file
   std::optional<MessageSeries> messages;
+  std::optional<ScanSeries> scans;
   WorldGeometry world;
   nlohmann::json metrics = nlohmann::json::object();  // empty when metrics.json is missing
 };
