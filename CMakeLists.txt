@@ -131,6 +131,29 @@ if(FLEETFORM_WITH_MPI)
   fleetform_area(cluster DEPS fleetform_study MPI::MPI_CXX)
 endif()
 
+# ROS 2 over DDS (docs/ros2.md): the bridge fleetform::ros2 and `fleetform run --ros2`, with
+# Cyclone DDS (Debian's cyclonedds-dev) and its IDL compiler idlc (cyclonedds-tools).
+set(FLEETFORM_ROS2 AUTO CACHE STRING "ROS 2 bridge over Cyclone DDS: AUTO (when found), ON, OFF")
+set_property(CACHE FLEETFORM_ROS2 PROPERTY STRINGS AUTO ON OFF)
+set(fleetform_with_ros2 OFF)
+if(NOT FLEETFORM_ROS2 STREQUAL "OFF")
+  find_package(CycloneDDS CONFIG QUIET)
+  find_program(FLEETFORM_IDLC idlc)
+  if(CycloneDDS_FOUND AND FLEETFORM_IDLC)
+    set(fleetform_with_ros2 ON)
+  elseif(FLEETFORM_ROS2 STREQUAL "ON")
+    message(FATAL_ERROR "FLEETFORM_ROS2=ON needs Cyclone DDS and idlc: apt-get install "
+                        "cyclonedds-dev cyclonedds-tools (scripts/setup.sh)")
+  else()
+    message(STATUS "fleetform: the ROS 2 bridge is off (Cyclone DDS or idlc not found; "
+                   "apt-get install cyclonedds-dev cyclonedds-tools)")
+  endif()
+endif()
+if(fleetform_with_ros2)
+  enable_language(C)
+  add_subdirectory(ros2)
+  fleetform_area(ros2 DEPS fleetform_sim fleetform_ros2_wire)
+endif()
 
 # The library users link: everything but the figures and videos (fleetform::plot, which needs
 # PLplot and cairo).
@@ -141,11 +164,15 @@ add_library(fleetform::plot ALIAS fleetform_plot)
 
 add_executable(fleetform_cli apps/fleetform/main.cpp apps/fleetform/sweep_command.cpp
                              apps/fleetform/figure_files.cpp apps/fleetform/video_command.cpp
-                             apps/fleetform/slam_command.cpp)
+                             apps/fleetform/slam_command.cpp apps/fleetform/ros2_option.cpp)
 set_target_properties(fleetform_cli PROPERTIES OUTPUT_NAME fleetform RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(fleetform_cli PRIVATE fleetform::fleetform fleetform::plot CLI11::CLI11 fmt::fmt fleetform_warnings)
 # `fleetform --version` (and fleetform.__version__, python/CMakeLists.txt) is project()'s VERSION.
 target_compile_definitions(fleetform_cli PRIVATE FLEETFORM_VERSION="${PROJECT_VERSION}")
+if(fleetform_with_ros2)
+  target_link_libraries(fleetform_cli PRIVATE fleetform_ros2)
+  target_compile_definitions(fleetform_cli PRIVATE FLEETFORM_WITH_ROS2=1)
+endif()
 if(FLEETFORM_WITH_MPI)
   target_link_libraries(fleetform_cli PRIVATE fleetform_cluster)
   target_compile_definitions(fleetform_cli PRIVATE FLEETFORM_WITH_MPI=1)

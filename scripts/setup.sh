@@ -16,6 +16,7 @@ packages=(
   python3-venv python3-setuptools python3-pip python3-wheel
   libopenmpi-dev openmpi-bin
   clang libclang-rt-14-dev
+  cyclonedds-dev cyclonedds-tools
 )
 missing=()
 for p in "${packages[@]}"; do

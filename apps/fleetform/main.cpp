@@ -2,6 +2,7 @@
 // Exit status: 0 ok, 1 other error, 2 bad scenario or command line, 3 diverged, 4 an output file
 // could not be written, 130 / 143 stopped by SIGINT / SIGTERM (the results up to then are kept).
 //   fleetform run [SCENARIO] [-o DIR] [--seed N] [--duration S] [--quiet] [--no-figures]
+//                 [--ros2 [--ros-domain N] [--realtime FACTOR] [--ros-network]]
 //   fleetform sweep STUDY [-o DIR] [--jobs N] [--resume] [--quiet] [--no-figures]
 //   fleetform slam LOG [-o DIR] [--association known|nearest|jcbb] [--estimate-noise] ...
 //   fleetform list [--studies] | show NAME | validate FILE
@@ -34,6 +35,7 @@
 #include "fleetform/sim/run_folder_writer.hpp"
 #include "fleetform/study/study.hpp"
 #include "progress.hpp"
+#include "ros2_option.hpp"
 #include "slam_command.hpp"
 #include "sweep_command.hpp"
 #include "video_command.hpp"
@@ -179,6 +181,7 @@ struct RunArgs {
   bool no_figures = false;
   int threads = 0;                // sim::SimulationOptions::threads: 0 = every core, 1 = serial
   std::string plant = "batched";  // sim::SimulationOptions::batched_plant: batched | scalar
+  fleetform::cli::Ros2Args ros2;  // --ros2 and its options (docs/ros2.md)
 };
 
 int command_list(bool studies) {
@@ -370,6 +373,8 @@ int command_run(const RunArgs& args) {
   if (!args.no_figures && (sc.output.plots || sc.output.replay) && sc.output.robots_csv) {
     options.before_commit = figures.hook(sc);
   }
+  fleetform::cli::Ros2Run ros2;
+  if (!ros2.prepare(args.ros2, sc, options)) return kExitBadInput;
   install_stop_handlers();
   sim::RunResult result;
   try {
@@ -412,6 +417,7 @@ int main(int argc, char** argv) {
   run->add_option("--plant", run_args.plant,
                   "Plant kernel: batched (default, 8 robots at once) or scalar (the reference)")
       ->check(CLI::IsMember({"batched", "scalar"}));
+  fleetform::cli::add_ros2_options(*run, run_args.ros2);
 
   fleetform::cli::SweepArgs sweep_args;
   CLI::App* sweep = app.add_subcommand(

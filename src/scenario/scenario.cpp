@@ -101,6 +101,8 @@ void read_control(const YAML::Node& node, const std::string& path, DiagnosticSin
   if (!reader.ok()) return;
   reader("kinematic", config.kinematic);
   reader("dynamic", config.dynamic);
+  reader("source", config.source);
+  reader("command_timeout", config.command_timeout);
   reader.skip("nominal");
   const YAML::Node nominal_node = child_of(node, "nominal");
   if (nominal_node.IsDefined() && !nominal_node.IsNull()) {
@@ -368,6 +370,11 @@ void write_robot_entry(YamlWriter& w, const RobotSpec& spec, bool with_path) {
   w("kinematic", spec.control.kinematic);
   w("dynamic", spec.control.dynamic);
   w("nominal", spec.control.nominal);
+  // Written only when set, so that the scenario.yaml of every other run stays as it was.
+  if (spec.control.source != ReferenceSource::path) {
+    w("source", spec.control.source);
+    w("command_timeout", spec.control.command_timeout);
+  }
   out << YAML::EndMap;
 }
 }  // namespace

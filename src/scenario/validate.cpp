@@ -232,6 +232,17 @@ void validate_entry(const RobotSpec& spec, const std::string& prefix, const Inhe
   known.insert(known.end(), inherited.nominal.begin(), inherited.nominal.end());
   validate_under(spec.control.nominal, prefix + ".control.nominal", errors, &known);
   if (spec.path) check_path(*spec.path, prefix + ".path", errors);
+  require(errors, std::isfinite(spec.control.command_timeout) && spec.control.command_timeout > 0.0,
+          prefix + ".control.command_timeout",
+          std::isfinite(spec.control.command_timeout) ? "must be > 0 s" : kNotFinite);
+}
+
+/// `control.source: ros2` drives a body by velocity commands: not a follower (its formation gives
+/// its reference) and not a virtual leader (it has no body to drive).
+void validate_source(const RobotSpec& spec, const std::string& prefix, bool allowed,
+                     const char* why, ConfigErrors& errors) {
+  require(errors, allowed || spec.control.source == ReferenceSource::path,
+          prefix + ".control.source", why);
 }
 
 void validate_world(const Scenario& sc, ConfigErrors& errors) {
@@ -420,6 +431,9 @@ void validate_leader(const Scenario& sc, const Inherited& inherited, ConfigError
   require(errors, !to_string(leader.type).empty(), "leader.type",
           "must be " + enum_choices<LeaderType>());
   validate_entry(leader.robot, "leader", inherited, errors);
+  validate_source(leader.robot, "leader", leader.type == LeaderType::robot,
+                  "a virtual leader has no body to drive: `source: ros2` needs `type: robot`",
+                  errors);
   validate_under(leader.slam, "leader.slam", errors);
   require(errors, !(leader.type == LeaderType::virtual_point && leader.slam.enabled),
           "leader.slam.enabled", "a virtual leader has no body and cannot run SLAM");
@@ -469,11 +483,18 @@ ConfigErrors validation_errors(const Scenario& sc) {
   if (sc.leader) validate_leader(sc, inherited, errors);
   for (std::size_t i = 0; i < sc.followers.size(); ++i) {
     validate_entry(sc.followers[i], index_key("followers", i), inherited, errors);
+    validate_source(sc.followers[i], index_key("followers", i), false,
+                    "a follower's reference comes from its formation: `source: ros2` is for the "
+                    "leader and standalone robots",
+                    errors);
   }
   for (std::size_t i = 0; i < sc.robots.size(); ++i) {
     const std::string prefix = index_key("robots", i);
     validate_entry(sc.robots[i], prefix, inherited, errors);
-    require(errors, sc.robots[i].path.has_value(), prefix + ".path",
+    require(errors,
+            sc.robots[i].path.has_value() ||
+                sc.robots[i].control.source == ReferenceSource::ros2,
+            prefix + ".path",
             "a standalone robot needs a path (`path: {type: hold}` keeps it where it starts)");
   }
   validate_under(sc.formation, "formation", errors);

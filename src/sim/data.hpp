@@ -4,6 +4,7 @@
 // the world, who stopped, who leads) is data here, and the quantities derived from it (a body's
 // radius in the field, pair repulsion) are set in one place: refresh_membership().
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -38,6 +39,10 @@ struct RobotData {
   reference::Reference reference;       // desired motion of P at the current tick
   Vec2 torques = Vec2::Zero();          // applied (saturated) wheel torques
   Vec2 velocity_command = Vec2::Zero();
+  // `control.source: ros2`: the last velocity command from outside (v, omega) and the simulated
+  // time it was given at (-inf: never).
+  Vec2 velocity_input = Vec2::Zero();
+  double velocity_input_stamp_s = -std::numeric_limits<double>::infinity();
   // Followers: the reference filter (docs/design.md §4) and the slot of fixed_orientation mode.
   Vec2 virtual_point = Vec2::Zero();
   Vec2 previous_desired_velocity = Vec2::Zero();

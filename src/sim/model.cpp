@@ -33,6 +33,8 @@ RobotModel make_robot(const scenario::RobotSpec& spec, Role role, int group, con
   r.kinematic = spec.control.kinematic;
   r.controller = spec.control.dynamic;
   r.nominal = spec.control.nominal;
+  r.source = spec.control.source;
+  r.command_timeout_s = spec.control.command_timeout;
   if (spec.path) r.path = shifted(*spec.path, offset);
   if (role != Role::virtual_leader) {
     r.controller_seed = Rng::derive_seed(seed, 2 * static_cast<std::uint64_t>(index));

@@ -376,6 +376,26 @@ void Simulation::set_controller(RobotId id, std::unique_ptr<control::DynamicCont
   set_controller(id.index(), std::move(controller), std::move(name));
 }
 
+void Simulation::set_velocity_command(RobotId id, Vec2 velocity, double stamp_s) {
+  const Model& m = *impl_->model;
+  if (!id.valid() || id.index() >= m.robots.size()) {
+    throw std::invalid_argument("Simulation::set_velocity_command: no such robot");
+  }
+  const RobotModel& robot = m.robots[id.index()];
+  if (robot.source != scenario::ReferenceSource::ros2) {
+    throw std::invalid_argument("Simulation::set_velocity_command: robot '" + robot.name +
+                                "' does not take velocity commands (its control.source is " +
+                                std::string(to_string(robot.source)) + ")");
+  }
+  if (!std::isfinite(velocity.x()) || !std::isfinite(velocity.y()) || !std::isfinite(stamp_s)) {
+    throw std::invalid_argument("Simulation::set_velocity_command: robot '" + robot.name +
+                                "': the command and its stamp must be finite");
+  }
+  RobotData& r = impl_->data.robots[id.index()];
+  r.velocity_input = velocity;
+  r.velocity_input_stamp_s = stamp_s;
+}
+
 void Simulation::add_observer(Observer& observer) {
   if (impl_->started) {
     throw std::logic_error("Simulation::add_observer: observers must be added before stepping");

@@ -27,6 +27,23 @@ struct TimeSteps {
   void validate(ConfigErrors& errors) const;
 };
 
+/// Where a robot's reference comes from (scenario key `control.source`).
+enum class ReferenceSource {
+  path,  // its path (leaders, standalone robots) or its formation (followers): the default
+  ros2,  // a velocity command (v, omega) from outside, e.g. ROS 2's /<robot>/cmd_vel through the
+         // bridge (docs/ros2.md), tracked by its dynamic controller; it needs no path
+};
+}  // namespace fleetform::scenario
+
+template <>
+struct fleetform::EnumNames<fleetform::scenario::ReferenceSource> {
+  static constexpr std::array values = {
+      std::pair{scenario::ReferenceSource::path, std::string_view("path")},
+      std::pair{scenario::ReferenceSource::ros2, std::string_view("ros2")}};
+};
+
+namespace fleetform::scenario {
+
 /// Cascade settings of one robot: kinematic law + dynamic controller (docs/design.md §3).
 struct ControlConfig {
   control::KinematicLawConfig kinematic;
@@ -34,6 +51,11 @@ struct ControlConfig {
   /// What `computed_torque` believes about the dynamics: starts as the robot's true parameters;
   /// keys given here override them (e.g. `nominal: {mass: 15}` is a 50 % mass error).
   model::RobotParams nominal;
+  /// `source: ros2`: the commanded body velocity replaces the kinematic law's output.
+  ReferenceSource source = ReferenceSource::path;
+  /// s of simulated time: a velocity command older than this is replaced by (0, 0), as a robot
+  /// base stops when its teleop falls silent. @pre > 0 (checked with source ros2 only).
+  double command_timeout = 0.5;
 };
 
 /// One physical robot as the scenario describes it, with defaults and overrides resolved.

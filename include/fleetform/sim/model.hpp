@@ -75,6 +75,10 @@ struct RobotModel {
   std::uint64_t controller_seed = 0;
   std::optional<reference::PathConfig>
       path;  // leaders and standalone robots (squad offset applied)
+  /// Where its reference comes from: its path or formation, or velocity commands
+  /// (Simulation::set_velocity_command) that fall back to (0, 0) after command_timeout_s.
+  scenario::ReferenceSource source = scenario::ReferenceSource::path;
+  double command_timeout_s = 0.5;
   /// Index into Model::disturbance_frequencies_hz of its disturbance; -1 for none.
   int disturbance_slot = -1;
 

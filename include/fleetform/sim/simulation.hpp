@@ -261,6 +261,14 @@ class Simulation {
   /// @throws std::invalid_argument otherwise.
   void set_controller(RobotId id, std::unique_ptr<control::DynamicController> controller,
                       std::string name = "custom");
+  /// Gives a robot with `control.source: ros2` its velocity command: (v in m/s, omega in rad/s),
+  /// as received at simulated time stamp_s (normally time_s()). Its dynamic controller tracks it
+  /// from the next control tick on, until a newer command comes; once the newest is older than
+  /// the robot's `control.command_timeout` the command is (0, 0). Not thread-safe: call it from
+  /// the stepping thread (an observer's on_tick, or between steps).
+  /// @pre id names a robot of robots() whose control.source is ros2; velocity and stamp_s are
+  ///      finite. @throws std::invalid_argument otherwise.
+  void set_velocity_command(RobotId id, Vec2 velocity, double stamp_s);
   /// Attaches an observer (not owned; it must outlive the simulation's stepping).
   /// @pre the simulation has not been stepped yet. @throws std::logic_error otherwise.
   void add_observer(Observer& observer);

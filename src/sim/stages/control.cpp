@@ -16,8 +16,14 @@ bool finite(const Vec2& v) {
 /// Kinematic law + dynamic controller + saturation of robot i. False if not finite.
 bool track_and_actuate(const Model& m, RobotData& r, std::size_t i, double t_s) {
   const model::RobotParams& params = m.robots[i].params;
-  const control::KinematicCommand command =
-      control::kinematic_command(m.robots[i].kinematic, params.lookahead, r.estimate, r.reference);
+  control::KinematicCommand command;
+  if (m.robots[i].source == scenario::ReferenceSource::ros2) {
+    // The commanded body velocity is v_c itself (held over the tick: no v_c').
+    command.velocity = velocity_input(m.robots[i], r, t_s);
+  } else {
+    command =
+        control::kinematic_command(m.robots[i].kinematic, params.lookahead, r.estimate, r.reference);
+  }
   control::ControlInput input;
   input.t_s = t_s;
   input.dt_s = m.scenario.dt.control;

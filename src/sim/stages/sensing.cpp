@@ -26,6 +26,9 @@ bool reference(const Model& m, Data& d, const StageContext& ctx) {
                      RobotData& r = d.robots[i];
                      if (r.role == Role::virtual_leader) {
                        update_virtual_leader(r, t_s);
+                     } else if (m.robots[i].source == scenario::ReferenceSource::ros2) {
+                       r.reference = velocity_input_reference(
+                           m.robots[i], r, velocity_input(m.robots[i], r, t_s));
                      } else if (r.path) {
                        r.reference = r.path->sample(t_s);  // leaders, standalone robots
                      }

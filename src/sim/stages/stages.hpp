@@ -93,6 +93,13 @@ bool control(const Model&, Data&, const StageContext&);
 void scan_landmarks(const Model& m, Data& d);
 /// The robots that join later are out of the world until then (faults.cpp).
 void schedule_joins(const Model& m, Data& d);
+/// The velocity command (v, omega) in force at t_s for a robot with `control.source: ros2`: the
+/// last one given, or (0, 0) once it is older than the robot's command timeout
+/// (velocity_input.cpp).
+Vec2 velocity_input(const RobotModel& m, const RobotData& r, double t_s);
+/// The reference of such a robot's control point: where it is, moving as the command says.
+reference::Reference velocity_input_reference(const RobotModel& m, const RobotData& r,
+                                              const Vec2& velocity);
 /// The lowest robot index flagged in Data::failed, or -1.
 int first_failed(const Data& d);
 
