@@ -15,6 +15,7 @@
 namespace fleetform::cli {
 namespace {
 
+#ifdef FLEETFORM_WITH_ROS2
 /// $ROS_DOMAIN_ID as ROS 2 reads it, or 0.
 int environment_domain() {
   const char* text = std::getenv("ROS_DOMAIN_ID");
@@ -24,6 +25,7 @@ int environment_domain() {
   if (ec != std::errc() || *end != '\0') return -1;  // reported as out of range
   return value;
 }
+#endif
 
 /// Robots of the scenario that take cmd_vel (`control.source: ros2`).
 std::vector<std::string> commanded_robots(const scenario::Scenario& sc) {

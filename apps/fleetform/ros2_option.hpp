@@ -12,9 +12,9 @@ namespace fleetform::cli {
 
 struct Ros2Args {
   bool enabled = false;
-  std::optional<int> domain;     // default: $ROS_DOMAIN_ID, else 0
-  double realtime = 1.0;         // simulated s per wall-clock s; 0: as fast as possible
-  bool network = false;          // Cyclone's own configuration instead of the loopback one
+  std::optional<int> domain;  // default: $ROS_DOMAIN_ID, else 0
+  double realtime = 1.0;      // simulated s per wall-clock s; 0: as fast as possible
+  bool network = false;       // Cyclone's own configuration instead of the loopback one
 };
 
 /// Adds --ros2, --ros-domain, --realtime and --ros-network to `run`.

@@ -113,8 +113,9 @@ void Bridge::Impl::make_links(const sim::Simulation& sim) {
         make_writer(p, make_topic(p, &nav_msgs_msg_dds__Odometry__desc, odom), default_qos(), odom);
     if (robot.source == scenario::ReferenceSource::ros2) {
       const std::string cmd = "/" + link.ros_name + "/cmd_vel";
-      link.cmd_reader = dds_create_reader(p, make_topic(p, &geometry_msgs_msg_dds__Twist__desc, cmd),
-                                          any_writer_qos().get(), nullptr);
+      link.cmd_reader =
+          dds_create_reader(p, make_topic(p, &geometry_msgs_msg_dds__Twist__desc, cmd),
+                            any_writer_qos().get(), nullptr);
       check_dds(link.cmd_reader, "cannot create the DDS reader of " + cmd);
     }
     links.push_back(std::move(link));
@@ -162,9 +163,9 @@ Bridge::~Bridge() = default;
 
 void Bridge::attach(sim::Simulation& simulation) {
   if (impl_->simulation) throw std::logic_error("Bridge::attach: already attached");
-  simulation.add_observer(*this);  // throws std::logic_error once stepping began
   impl_->participant = make_participant(impl_->options.network);
   impl_->make_links(simulation);
+  simulation.add_observer(*this);  // throws std::logic_error once stepping began
   impl_->simulation = &simulation;
 }
 

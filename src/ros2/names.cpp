@@ -12,8 +12,8 @@ std::string ros_namespace(std::string_view robot_name) {
   // ROS 2 name tokens: letters, digits and underscores, not starting with a digit.
   if (robot_name.front() >= '0' && robot_name.front() <= '9') out.push_back('_');
   for (const char c : robot_name) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                    c == '_';
+    const bool ok =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
     out.push_back(ok ? c : '_');
   }
   return out;

@@ -492,8 +492,7 @@ ConfigErrors validation_errors(const Scenario& sc) {
     const std::string prefix = index_key("robots", i);
     validate_entry(sc.robots[i], prefix, inherited, errors);
     require(errors,
-            sc.robots[i].path.has_value() ||
-                sc.robots[i].control.source == ReferenceSource::ros2,
+            sc.robots[i].path.has_value() || sc.robots[i].control.source == ReferenceSource::ros2,
             prefix + ".path",
             "a standalone robot needs a path (`path: {type: hold}` keeps it where it starts)");
   }

@@ -385,7 +385,7 @@ void Simulation::set_velocity_command(RobotId id, Vec2 velocity, double stamp_s)
   if (robot.source != scenario::ReferenceSource::ros2) {
     throw std::invalid_argument("Simulation::set_velocity_command: robot '" + robot.name +
                                 "' does not take velocity commands (its control.source is " +
-                                std::string(to_string(robot.source)) + ")");
+                                std::string(fleetform::to_string(robot.source)) + ")");
   }
   if (!std::isfinite(velocity.x()) || !std::isfinite(velocity.y()) || !std::isfinite(stamp_s)) {
     throw std::invalid_argument("Simulation::set_velocity_command: robot '" + robot.name +

@@ -5,9 +5,24 @@
 #include <sys/wait.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <thread>
 
 namespace fleetform::testing {
+namespace {
+
+// CTest sets CYCLONEDDS_URI for these tests; run by hand, the binary sets it itself before any
+// participant exists, so that no test ever runs with Cyclone's defaults (every interface,
+// multicast). The played nodes inherit it.
+const bool kLoopbackOnly = [] {
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  if (!uri || !*uri) {
+    setenv("CYCLONEDDS_URI", "file://" FLEETFORM_SOURCE_DIR "/ros2/cyclonedds-loopback.xml", 1);
+  }
+  return true;
+}();
+
+}  // namespace
 
 std::vector<unsigned char> cyclone_cdr(const dds_topic_descriptor_t* desc, const void* sample,
                                        const std::string& topic_name) {

@@ -69,3 +69,10 @@ TEST(ControlSource, NotForFollowersNorVirtualLeaders) {
                  "followers:\n  - {start: [-1, 1, 0]}\n  - {start: [-1, -1, 0]}\n"),
             Keys{"leader.control.source"});
 }
+
+TEST(ControlSource, TheRos2ExampleIsValid) {
+  const fs::Scenario sc = fs::load_scenario(FLEETFORM_SOURCE_DIR "/examples/ros2/teleop.yaml");
+  ASSERT_TRUE(sc.leader.has_value());
+  EXPECT_EQ(sc.leader->robot.control.source, fs::ReferenceSource::ros2);
+  EXPECT_EQ(sc.followers.size(), 3u);
+}

@@ -18,7 +18,8 @@ fs::Scenario rover(double timeout_s) {
       "duration: 20\n"
       "robots:\n"
       "  - {name: rover, start: [1, 2, 0.5], control: {source: ros2, command_timeout: " +
-          std::to_string(timeout_s) + "}}\n"
+          std::to_string(timeout_s) +
+          "}}\n"
           "  - {name: walker, start: [5, 5, 0], path: {type: hold}}\n",
       "rover.yaml");
 }

@@ -21,8 +21,8 @@ bool track_and_actuate(const Model& m, RobotData& r, std::size_t i, double t_s) 
     // The commanded body velocity is v_c itself (held over the tick: no v_c').
     command.velocity = velocity_input(m.robots[i], r, t_s);
   } else {
-    command =
-        control::kinematic_command(m.robots[i].kinematic, params.lookahead, r.estimate, r.reference);
+    command = control::kinematic_command(m.robots[i].kinematic, params.lookahead, r.estimate,
+                                         r.reference);
   }
   control::ControlInput input;
   input.t_s = t_s;

@@ -20,22 +20,22 @@ bool sensing(const Model& m, Data& d, const StageContext& ctx) {
 
 bool reference(const Model& m, Data& d, const StageContext& ctx) {
   const double t_s = static_cast<double>(d.tick) * m.scenario.dt.control;
-  ctx.for_ranges(d.robots.size(), ctx.grain_or(kPrepareGrain),
-                 [&](std::size_t begin, std::size_t end) {
-                   for (std::size_t i = begin; i < end; ++i) {
-                     RobotData& r = d.robots[i];
-                     if (r.role == Role::virtual_leader) {
-                       update_virtual_leader(r, t_s);
-                     } else if (m.robots[i].source == scenario::ReferenceSource::ros2) {
-                       r.reference = velocity_input_reference(
-                           m.robots[i], r, velocity_input(m.robots[i], r, t_s));
-                     } else if (r.path) {
-                       r.reference = r.path->sample(t_s);  // leaders, standalone robots
-                     }
-                     d.control_points[i] = control_point(m, d, i);
-                     d.axles[i] = Vec2(r.state.x, r.state.y);
-                   }
-                 });
+  ctx.for_ranges(
+      d.robots.size(), ctx.grain_or(kPrepareGrain), [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+          RobotData& r = d.robots[i];
+          if (r.role == Role::virtual_leader) {
+            update_virtual_leader(r, t_s);
+          } else if (m.robots[i].source == scenario::ReferenceSource::ros2) {
+            r.reference =
+                velocity_input_reference(m.robots[i], r, velocity_input(m.robots[i], r, t_s));
+          } else if (r.path) {
+            r.reference = r.path->sample(t_s);  // leaders, standalone robots
+          }
+          d.control_points[i] = control_point(m, d, i);
+          d.axles[i] = Vec2(r.state.x, r.state.y);
+        }
+      });
   return true;
 }
 

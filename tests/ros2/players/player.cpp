@@ -75,8 +75,8 @@ struct CdrReader {
 
 int listen(dds_entity_t participant, const std::string& ns, int count, double timeout_s) {
   const std::string name = "rt/" + ns + "/odom";
-  const dds_entity_t topic =
-      dds_create_topic(participant, &nav_msgs_msg_dds__Odometry__desc, name.c_str(), nullptr, nullptr);
+  const dds_entity_t topic = dds_create_topic(participant, &nav_msgs_msg_dds__Odometry__desc,
+                                              name.c_str(), nullptr, nullptr);
   if (topic < 0) return fail("topic", topic);
   dds_qos_t* qos = reliable_qos(100);
   const dds_entity_t reader = dds_create_reader(participant, topic, qos, nullptr);
@@ -126,8 +126,8 @@ int listen(dds_entity_t participant, const std::string& ns, int count, double ti
 int teleop(dds_entity_t participant, const std::string& ns, double v, double omega,
            double seconds) {
   const std::string name = "rt/" + ns + "/cmd_vel";
-  const dds_entity_t topic =
-      dds_create_topic(participant, &geometry_msgs_msg_dds__Twist__desc, name.c_str(), nullptr, nullptr);
+  const dds_entity_t topic = dds_create_topic(participant, &geometry_msgs_msg_dds__Twist__desc,
+                                              name.c_str(), nullptr, nullptr);
   if (topic < 0) return fail("topic", topic);
   dds_qos_t* qos = reliable_qos(10);  // as `ros2 topic pub` (reliable, keep last 10)
   const dds_entity_t writer = dds_create_writer(participant, topic, qos, nullptr);
@@ -149,11 +149,12 @@ int teleop(dds_entity_t participant, const std::string& ns, double v, double ome
 int robot(dds_entity_t participant, const std::string& ns, double seconds) {
   const std::string odom_name = "rt/" + ns + "/odom";
   const std::string cmd_name = "rt/" + ns + "/cmd_vel";
-  const dds_entity_t odom_topic = dds_create_topic(
-      participant, &nav_msgs_msg_dds__Odometry__desc, odom_name.c_str(), nullptr, nullptr);
-  const dds_entity_t cmd_topic = dds_create_topic(
-      participant, &geometry_msgs_msg_dds__Twist__desc, cmd_name.c_str(), nullptr, nullptr);
-  if (odom_topic < 0 || cmd_topic < 0) return fail("topic", odom_topic < 0 ? odom_topic : cmd_topic);
+  const dds_entity_t odom_topic = dds_create_topic(participant, &nav_msgs_msg_dds__Odometry__desc,
+                                                   odom_name.c_str(), nullptr, nullptr);
+  const dds_entity_t cmd_topic = dds_create_topic(participant, &geometry_msgs_msg_dds__Twist__desc,
+                                                  cmd_name.c_str(), nullptr, nullptr);
+  if (odom_topic < 0 || cmd_topic < 0)
+    return fail("topic", odom_topic < 0 ? odom_topic : cmd_topic);
   dds_qos_t* qos = reliable_qos(10);
   const dds_entity_t writer = dds_create_writer(participant, odom_topic, qos, nullptr);
   const dds_entity_t reader = dds_create_reader(participant, cmd_topic, qos, nullptr);
