@@ -41,7 +41,7 @@ if(TARGET fleetform_ros2)
   add_executable(fleetform_tests_ros2 ${ros2_test_sources})
   target_link_libraries(fleetform_tests_ros2 PRIVATE fleetform_ros2 fleetform GTest::gtest_main
                                                      fleetform_warnings)
-  add_dependencies(fleetform_tests_ros2 fleetform_ros2_player)
+  add_dependencies(fleetform_tests_ros2 fleetform_ros2_player fleetform_cli)
   target_include_directories(fleetform_tests_ros2 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(fleetform_tests_ros2 PRIVATE
     FLEETFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLEETFORM_BINARY_DIR="${PROJECT_BINARY_DIR}"

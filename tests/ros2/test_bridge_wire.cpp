@@ -131,15 +131,13 @@ TEST(Ros2Bridge, PlayedTeleopDrivesASimulatedRobot) {
     status = player.finish(lines);
     done = true;
   });
-  double top_speed = 0.0;
-  while (!done && sim.time_s() < 20.0) {
-    sim.step();
-    top_speed = std::max(top_speed, sim.robots()[0].state.v);
-  }
+  while (!done && sim.time_s() < 20.0) sim.step();
   teleop.join();
   ASSERT_EQ(status, 0);
   EXPECT_GT(bridge.commands_received(), 10u);
-  EXPECT_NEAR(top_speed, 0.4, 0.03);  // it tracked the command
+  // After about 2 s of commands the controller has settled on the commanded speed.
+  EXPECT_NEAR(sim.robots()[0].state.v, 0.4, 0.03);
+  EXPECT_NEAR(sim.robots()[0].state.omega, 0.0, 0.01);
   const double x_when_silent = sim.robots()[0].state.x;
   EXPECT_GT(x_when_silent, 0.3);
   EXPECT_NEAR(sim.robots()[0].state.y, 0.0, 0.01);  // straight ahead (omega = 0)

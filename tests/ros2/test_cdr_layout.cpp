@@ -73,7 +73,8 @@ TEST(CdrLayout, LaserScanOfTheBridge) {
   float ranges[3] = {1.0F, 2.5F, 8.0F};
   fr::ScanView scan{-0.5, 0.5, 8.0, 0.1, ranges};
   sensor_msgs_msg_dds__LaserScan_ msg{};
-  fr::fill_laser_scan(2.0, "scout/base_link", scan, msg);
+  const std::string frame = "scout/base_link";  // the message points into it
+  fr::fill_laser_scan(2.0, frame, scan, msg);
   ft::CdrWriter expected;
   expected.put<std::int32_t>(2);
   expected.put<std::uint32_t>(0);

@@ -40,11 +40,20 @@ struct RobotFrames {
 /// The message's strings point into `frames`.
 void fill_odometry(double t_s, const RobotFrames& frames, const Vec3& start,
                    const model::RobotState& state, nav_msgs_msg_dds__Odometry_& out);
+void fill_odometry(double, RobotFrames&&, const Vec3&, const model::RobotState&,
+                   nav_msgs_msg_dds__Odometry_&) = delete;  // would dangle
 
 /// One transform of /tf: `child` in `parent` at pose (x, y, theta). Strings point into the
 /// arguments.
 void fill_transform(double t_s, const std::string& parent, const std::string& child,
                     const Vec3& pose, geometry_msgs_msg_dds__TransformStamped_& out);
+// The message would point into a temporary: refused at compile time.
+void fill_transform(double, std::string&&, const std::string&, const Vec3&,
+                    geometry_msgs_msg_dds__TransformStamped_&) = delete;
+void fill_transform(double, const std::string&, std::string&&, const Vec3&,
+                    geometry_msgs_msg_dds__TransformStamped_&) = delete;
+void fill_transform(double, std::string&&, std::string&&, const Vec3&,
+                    geometry_msgs_msg_dds__TransformStamped_&) = delete;
 
 /// rosgraph_msgs/Clock at simulated time t_s.
 rosgraph_msgs_msg_dds__Clock_ to_clock(double t_s);
@@ -62,5 +71,7 @@ struct ScanView {
 /// axle centre). range_min is 0; no intensities. The ranges sequence points into scan.ranges_m.
 void fill_laser_scan(double t_s, const std::string& frame, const ScanView& scan,
                      sensor_msgs_msg_dds__LaserScan_& out);
+void fill_laser_scan(double, std::string&&, const ScanView&,
+                     sensor_msgs_msg_dds__LaserScan_&) = delete;  // would dangle
 
 }  // namespace fleetform::ros2
