@@ -21,6 +21,10 @@ set_target_properties(fleetform_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY_MINSIZEREL ${fleetform_python_dir})
 target_compile_definitions(fleetform_python PRIVATE FLEETFORM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(fleetform_python PRIVATE fleetform::fleetform yaml-cpp fleetform_warnings)
+if(TARGET fleetform_ros2)  # Simulation.attach_ros2 (docs/ros2.md)
+  target_link_libraries(fleetform_python PRIVATE fleetform_ros2)
+  target_compile_definitions(fleetform_python PRIVATE FLEETFORM_WITH_ROS2=1)
+endif()
 
 # The pure-Python part (and the stubs), copied next to the module at build time.
 file(GLOB fleetform_python_files CONFIGURE_DEPENDS

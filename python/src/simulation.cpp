@@ -13,6 +13,9 @@
 #include "fleetform/sim/run.hpp"
 #include "fleetform/sim/run_folder_writer.hpp"
 #include "fleetform/sim/simulation.hpp"
+#ifdef FLEETFORM_WITH_ROS2
+#include "fleetform/ros2/bridge.hpp"
+#endif
 #include "session.hpp"
 #include "status.hpp"
 
@@ -443,6 +446,25 @@ class PySimulation {
                       string_argument(name, "set_controller: name"), "set_controller");
   }
 
+  void attach_ros2(py::handle domain, py::handle realtime, py::handle network) {
+    if (busy_) throw std::runtime_error("attach_ros2: the simulation is being stepped");
+#ifdef FLEETFORM_WITH_ROS2
+    if (bridge_) throw std::runtime_error("attach_ros2: a ROS 2 bridge is attached already");
+    fleetform::ros2::BridgeOptions options;
+    options.network.domain_id =
+        static_cast<int>(integer_argument(domain, "attach_ros2: domain", 0, 232));
+    options.realtime_factor = real_argument(realtime, "attach_ros2: realtime");
+    options.network.network = bool_argument(network, "attach_ros2: network");
+    auto bridge = std::make_unique<fleetform::ros2::Bridge>(options);  // ValueError if bad
+    bridge->attach(*sim_);  // RuntimeError once stepping began
+    bridge_ = std::move(bridge);
+#else
+    (void)domain, (void)realtime, (void)network;
+    throw std::runtime_error(
+        "attach_ros2: this fleetform was built without ROS 2 support (Cyclone DDS; docs/ros2.md)");
+#endif
+  }
+
   py::dict history() const {
     if (!recorder_) {
       throw std::runtime_error("history() needs Simulation(..., record=True)");
@@ -490,6 +512,9 @@ class PySimulation {
   std::unique_ptr<sim::RunFolderWriter> writer_;
   std::unique_ptr<Recorder> recorder_;
   std::unique_ptr<SignalWatch> watch_;
+#ifdef FLEETFORM_WITH_ROS2
+  std::unique_ptr<fleetform::ros2::Bridge> bridge_;  // attach_ros2
+#endif
   std::unique_ptr<sim::Simulation> sim_;  // last: destroyed first (it refers to the observers)
   std::string output_dir_;
   bool busy_ = false;  // read and written with the GIL held
@@ -587,6 +612,15 @@ void bind_simulation_stepping(SimulationClass& cls) {
       .def("request_stop", &PySimulation::request_stop, py::arg("reason") = "stopped",
            "Asks the simulation to stop before its next tick with status ``stopped`` and "
            "``reason``. May be called from another thread while one steps.")
+      .def("attach_ros2", &PySimulation::attach_ros2, py::kw_only(), py::arg("domain") = 0,
+           py::arg("realtime") = 1.0, py::arg("network") = false,
+           "Attaches the ROS 2 bridge (docs/ros2.md), before the first step: every robot "
+           "publishes /<robot>/odom, /tf and /clock over DDS, and robots with ``control.source: "
+           "ros2`` take /<robot>/cmd_vel. ``domain`` is the DDS domain (0 ... 232), ``realtime`` "
+           "the simulated seconds per wall-clock second (0: as fast as possible), ``network`` "
+           "uses CYCLONEDDS_URI or Cyclone's defaults instead of the loopback-only "
+           "configuration. Raises RuntimeError once stepped, when attached twice or without ROS "
+           "2 support; ValueError for a bad domain or realtime.")
       .def(
           "set_controller", &PySimulation::set_controller, py::arg("robot"), py::arg("fn"),
           py::kw_only(), py::arg("kind") = "torque", py::arg("name") = "python",

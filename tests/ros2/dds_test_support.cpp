@@ -11,14 +11,11 @@
 namespace fleetform::testing {
 namespace {
 
-// CTest sets CYCLONEDDS_URI for these tests; run by hand, the binary sets it itself before any
-// participant exists, so that no test ever runs with Cyclone's defaults (every interface,
-// multicast). The played nodes inherit it.
+// CTest sets CYCLONEDDS_URI for these tests; the binary sets it again itself, whatever it was,
+// before any participant exists, so that no test ever runs with Cyclone's defaults (every
+// interface, multicast) or another configuration. The played nodes inherit it.
 const bool kLoopbackOnly = [] {
-  const char* uri = std::getenv("CYCLONEDDS_URI");
-  if (!uri || !*uri) {
-    setenv("CYCLONEDDS_URI", "file://" FLEETFORM_SOURCE_DIR "/ros2/cyclonedds-loopback.xml", 1);
-  }
+  setenv("CYCLONEDDS_URI", "file://" FLEETFORM_SOURCE_DIR "/ros2/cyclonedds-loopback.xml", 1);
   return true;
 }();
 

@@ -63,7 +63,9 @@ TEST(ControlSource, NotForFollowersNorVirtualLeaders) {
       "  - {start: [-1, 0, 0], control: {source: ros2}}\n"
       "  - {start: [-1, 1, 0]}\n"
       "  - {start: [-1, -1, 0]}\n";
-  EXPECT_EQ(keys("leader: {start: [0, 0, 0], control: {source: ros2}}\nfollowers:\n" + followers),
+  EXPECT_EQ(keys("leader: {start: [0, 0, 0], control: {source: ros2}}\n"
+                 "formation: {spacing: 2.5}\nfollowers:\n" +
+                 followers),
             Keys{"followers[0].control.source"});
   EXPECT_EQ(keys("leader: {type: virtual, start: [0, 0, 0], control: {source: ros2}}\n"
                  "followers:\n  - {start: [-1, 1, 0]}\n  - {start: [-1, -1, 0]}\n"),
