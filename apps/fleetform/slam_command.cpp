@@ -115,6 +115,7 @@ slam::LogRunOptions options_from(const SlamArgs& args) {
   if (args.new_landmark_chi2) o.slam.new_landmark_chi2 = *args.new_landmark_chi2;
   if (args.confirmations) o.slam.jcbb.confirmations = *args.confirmations;
   if (args.window_scans) o.slam.jcbb.window_scans = *args.window_scans;
+  if (args.match_gate_m) o.match_gate_m = *args.match_gate_m;
   ConfigErrors errors;
   o.validate(errors);
   if (!errors.empty()) {
@@ -148,6 +149,8 @@ CLI::App* add_slam_command(CLI::App& app, SlamArgs& a) {
                 "d^2 to every entry above which a detection is new (default 25)");
   c->add_option("--confirmations", a.confirmations, "jcbb: sightings that confirm a landmark (3)");
   c->add_option("--window-scans", a.window_scans, "jcbb: scans a tentative landmark waits (20)");
+  c->add_option("--match-gate", a.match_gate_m,
+                "Geometric evaluation: match distance (m, default 0.3)");
   c->add_option("--noise", a.noise_file, "YAML file of the noise keys (e.g. DIR/noise.yaml)");
   c->add_option("--truth", a.truth, "CSV logs: landmark truth id,x,y");
   c->add_option("--trajectory-truth", a.trajectory_truth, "CSV logs: trajectory truth t,x,y,theta");
@@ -202,10 +205,13 @@ int command_slam(const SlamArgs& args) {
   if (!args.quiet) {
     const slam::LogMetrics& m = result.metrics;
     std::cout << fmt::format(
-        "fleetform slam: {} ({}): {} scans, {} map entries for {} landmarks{}{}{}; wrote {}\n",
+        "fleetform slam: {} ({}): {} scans, {} map entries for {} landmarks{}{}{}{}; wrote {}\n",
         log.source, to_string(result.config.association), m.scans, m.map_entries, m.true_landmarks,
         m.extra_entries >= 0 ? fmt::format(", {} extra", m.extra_entries) : "",
         m.map_rmse_m >= 0 ? fmt::format(", map RMSE {:.3f} m", m.map_rmse_m) : "",
+        m.geometric.evaluated ? fmt::format(" (geometric: {} extra, RMSE {:.3f} m)",
+                                            m.geometric.extra_entries, m.geometric.map_rmse_m)
+                              : "",
         noise_passes > 0 ? fmt::format(", noise fitted in {} passes", noise_passes) : "",
         dir.string());
   }

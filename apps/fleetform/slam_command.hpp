@@ -25,6 +25,7 @@ struct SlamArgs {
   std::optional<double> new_landmark_chi2;
   std::optional<int> confirmations;
   std::optional<int> window_scans;
+  std::optional<double> match_gate_m;
   std::string noise_file;
   std::string truth;             // CSV logs: landmark truth id,x,y
   std::string trajectory_truth;  // CSV logs: t,x,y,theta

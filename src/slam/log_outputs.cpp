@@ -97,6 +97,26 @@ void write_log_outputs(const fs::path& dir, const SlamLog& log, const LogRunResu
   slam["alignment"] = {{"angle_rad", m.alignment.angle_rad},
                        {"x_m", m.alignment.translation.x()},
                        {"y_m", m.alignment.translation.y()}};
+  const GeometricMetrics& g = m.geometric;
+  if (g.evaluated) {
+    slam["geometric"] = {
+        {"gate_m", g.gate_m},
+        {"matched_landmarks", g.matched_landmarks},
+        {"extra_entries", g.extra_entries},
+        {"extra_entries_fraction",
+         m.true_landmarks == 0
+             ? nlohmann::json()
+             : nlohmann::json(static_cast<double>(g.extra_entries) / m.true_landmarks)},
+        {"map_rmse_m", optional(g.map_rmse_m)},
+        {"alignment",
+         {{"angle_rad", g.alignment.angle_rad},
+          {"x_m", g.alignment.translation.x()},
+          {"y_m", g.alignment.translation.y()}}},
+        {"label_disagreements",
+         g.label_disagreements < 0 ? nlohmann::json() : nlohmann::json(g.label_disagreements)}};
+  } else {
+    slam["geometric"] = nlohmann::json();
+  }
   slam["trajectory_rmse_m"] = optional(m.trajectory_rmse_m);
   slam["heading_rmse_rad"] = optional(m.heading_rmse_rad);
   slam["mean_pose_nees"] = optional(m.mean_pose_nees);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "fleetform/slam/map_assign.hpp"
 #include "fleetform/slam/map_match.hpp"
 #include "fleetform/slam/models.hpp"
 
@@ -36,8 +37,31 @@ void add_stats(UpdateStats& total, const UpdateStats& s) {
   total.tentative += s.tentative;
 }
 
-void evaluate(const SlamLog& log, const EkfSlam& filter, LogRunResult& result) {
+/// The label-free evaluation: the geometry alone aligns and assigns the entries.
+void evaluate_geometric(const SlamLog& log, const EkfSlam& filter, double gate_m,
+                        GeometricMetrics& g) {
+  if (log.landmark_truth.empty()) return;
+  std::vector<Vec2> entries;
+  for (int k = 0; k < filter.landmark_count(); ++k) entries.push_back(filter.landmark(k));
+  const GeometricMatch match = match_map_geometric(entries, log.landmark_truth, gate_m);
+  g.evaluated = true;
+  g.gate_m = gate_m;
+  g.matched_landmarks = match.matched;
+  g.extra_entries = match.extra_entries;
+  g.map_rmse_m = match.rmse_m;
+  g.alignment = match.alignment;
+  if (!log.has_ids) return;
+  g.label_disagreements = 0;
+  for (int k = 0; k < filter.landmark_count(); ++k) {
+    const int truth = match.truth_of_entry[static_cast<std::size_t>(k)];
+    const int id = filter.landmark_true_id(k);
+    g.label_disagreements += truth >= 0 && id >= 0 && id != truth;
+  }
+}
+
+void evaluate(const SlamLog& log, const EkfSlam& filter, double gate_m, LogRunResult& result) {
   LogMetrics& m = result.metrics;
+  evaluate_geometric(log, filter, gate_m, m.geometric);
   m.map_entries = filter.landmark_count();
   m.true_landmarks = static_cast<int>(log.landmark_ids.size());
   if (log.has_ids) {
@@ -92,6 +116,8 @@ void LogRunOptions::validate(ConfigErrors& errors) const {
           "must be > 0 m");
   require(errors, std::isfinite(trajectory_period_s) && trajectory_period_s >= 0.0,
           "trajectory_period_s", "must be >= 0 s");
+  require(errors, std::isfinite(match_gate_m) && match_gate_m > 0.0, "match_gate_m",
+          "must be > 0 m");
   const std::size_t first = errors.size();
   slam.validate(errors);
   prefix_errors(errors, first, "slam");
@@ -200,7 +226,7 @@ LogRunResult run_slam_log(const SlamLog& log, const LogRunOptions& options) {
   }
   result.final_mean = filter.mean();
   result.final_covariance = filter.covariance();
-  evaluate(log, filter, result);
+  evaluate(log, filter, options.match_gate_m, result);
   return result;
 }
 

@@ -15,7 +15,12 @@ struct LogRunOptions {
   /// Trajectory records: after every scan, and after an odometry record at least this long
   /// (s) after the last record.
   double trajectory_period_s = 0.1;
-  /// Appends one error per invalid field (`half_track_m`, `trajectory_period_s`, `slam.<key>`).
+  /// Geometric evaluation (LogMetrics::geometric): an entry matches a true landmark only within
+  /// this distance (m) after the alignment; keep it below half the smallest landmark spacing so
+  /// that the one-to-one assignment is unambiguous.
+  double match_gate_m = 0.3;
+  /// Appends one error per invalid field (`half_track_m`, `trajectory_period_s`, `match_gate_m`,
+  /// `slam.<key>`).
   void validate(ConfigErrors& errors) const;
 };
 
@@ -48,6 +53,19 @@ struct RigidTransform2 {
 /// std::invalid_argument otherwise); fewer than 2 points give the pure translation.
 RigidTransform2 align_rigid_2d(const std::vector<Vec2>& from, const std::vector<Vec2>& to);
 
+/// The label-free evaluation of the map (match_map_geometric): filled when the log has landmark
+/// truth, whether or not its detections carry ids.
+struct GeometricMetrics {
+  bool evaluated = false;
+  double gate_m = 0.0;
+  int matched_landmarks = 0;     // true landmarks with an entry within the gate
+  int extra_entries = 0;         // entries matching no true landmark
+  double map_rmse_m = -1.0;      // over the matched entries; -1 if none
+  RigidTransform2 alignment;     // map frame -> truth frame, found from the geometry alone
+  int label_disagreements = -1;  // matched entries whose creating id is another landmark's; -1
+                                 // without ids
+};
+
 struct LogMetrics {
   int scans = 0;
   int detections = 0;
@@ -62,6 +80,7 @@ struct LogMetrics {
   double heading_rmse_rad = -1.0;
   double mean_pose_nees = -1.0;  // over the trajectory records with truth
   double mean_nis = -1.0;        // nu^T S^-1 nu over the fused innovations (2 if consistent)
+  GeometricMetrics geometric;
 };
 
 struct LogRunResult {
