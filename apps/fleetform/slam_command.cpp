@@ -76,16 +76,18 @@ void read_noise_file(const std::string& file, slam::SlamConfig& config) {
       config.odometry_noise = value;
     } else if (key == "odometry_noise_floor") {
       config.odometry_noise_floor = value;
+    } else if (key == "odometry_correlation_s") {
+      config.odometry_correlation_s = value;
     } else if (key == "range_noise") {
       config.sensor.range_noise = value;
     } else if (key == "bearing_noise_deg") {
       config.sensor.bearing_noise_deg = value;
     } else {
       const YAML::Mark km = kv.first.Mark();
-      throw BadInput(fmt::format(
-          "{}:{}:{}: {}: unknown key (odometry_noise, odometry_noise_floor, range_noise, "
-          "bearing_noise_deg)",
-          file, km.line + 1, km.column + 1, key));
+      throw BadInput(
+          fmt::format("{}:{}:{}: {}: unknown key (odometry_noise, odometry_noise_floor, "
+                      "odometry_correlation_s, range_noise, bearing_noise_deg)",
+                      file, km.line + 1, km.column + 1, key));
     }
   }
 }
@@ -94,9 +96,10 @@ void write_noise_file(const fs::path& file, const slam::SlamConfig& c) {
   std::ofstream out(file);
   out << fmt::format(
       "# noise used by fleetform slam (reuse with --noise {})\nodometry_noise: {}\n"
-      "odometry_noise_floor: {}\nrange_noise: {}\nbearing_noise_deg: {}\n",
-      file.filename().string(), c.odometry_noise, c.odometry_noise_floor, c.sensor.range_noise,
-      c.sensor.bearing_noise_deg);
+      "odometry_noise_floor: {}\nodometry_correlation_s: {}\nrange_noise: {}\n"
+      "bearing_noise_deg: {}\n",
+      file.filename().string(), c.odometry_noise, c.odometry_noise_floor, c.odometry_correlation_s,
+      c.sensor.range_noise, c.sensor.bearing_noise_deg);
   if (!out) throw std::runtime_error("cannot write " + file.string());
 }
 
@@ -109,6 +112,7 @@ slam::LogRunOptions options_from(const SlamArgs& args) {
   if (args.half_track_m) o.half_track_m = *args.half_track_m;
   if (args.odometry_noise) o.slam.odometry_noise = *args.odometry_noise;
   if (args.odometry_noise_floor) o.slam.odometry_noise_floor = *args.odometry_noise_floor;
+  if (args.odometry_correlation_s) o.slam.odometry_correlation_s = *args.odometry_correlation_s;
   if (args.range_noise) o.slam.sensor.range_noise = *args.range_noise;
   if (args.bearing_noise_deg) o.slam.sensor.bearing_noise_deg = *args.bearing_noise_deg;
   if (args.gate_chi2) o.slam.gate_chi2 = *args.gate_chi2;
@@ -116,6 +120,7 @@ slam::LogRunOptions options_from(const SlamArgs& args) {
   if (args.confirmations) o.slam.jcbb.confirmations = *args.confirmations;
   if (args.window_scans) o.slam.jcbb.window_scans = *args.window_scans;
   if (args.match_gate_m) o.match_gate_m = *args.match_gate_m;
+  if (args.merge_chi2) o.slam.jcbb.merge_chi2 = *args.merge_chi2;
   ConfigErrors errors;
   o.validate(errors);
   if (!errors.empty()) {
@@ -142,6 +147,8 @@ CLI::App* add_slam_command(CLI::App& app, SlamArgs& a) {
   c->add_option("--half-track", a.half_track_m, "Half the wheel track R (m, default 0.13)");
   c->add_option("--odometry-noise", a.odometry_noise, "Relative std of each wheel's speed");
   c->add_option("--odometry-noise-floor", a.odometry_noise_floor, "Wheel speed std floor (m/s)");
+  c->add_option("--odometry-correlation", a.odometry_correlation_s,
+                "Time-correlated odometry error (s; 0 = white, the default)");
   c->add_option("--range-noise", a.range_noise, "Range std (m)");
   c->add_option("--bearing-noise-deg", a.bearing_noise_deg, "Bearing std (deg)");
   c->add_option("--gate-chi2", a.gate_chi2, "Association gate on d^2 (default 9.21)");
@@ -149,6 +156,8 @@ CLI::App* add_slam_command(CLI::App& app, SlamArgs& a) {
                 "d^2 to every entry above which a detection is new (default 25)");
   c->add_option("--confirmations", a.confirmations, "jcbb: sightings that confirm a landmark (3)");
   c->add_option("--window-scans", a.window_scans, "jcbb: scans a tentative landmark waits (20)");
+  c->add_option("--merge-chi2", a.merge_chi2,
+                "jcbb: merge jointly compatible entries below this d^2 (9.21; 0 = off)");
   c->add_option("--match-gate", a.match_gate_m,
                 "Geometric evaluation: match distance (m, default 0.3)");
   c->add_option("--noise", a.noise_file, "YAML file of the noise keys (e.g. DIR/noise.yaml)");

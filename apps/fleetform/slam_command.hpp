@@ -19,12 +19,14 @@ struct SlamArgs {
   std::optional<double> half_track_m;
   std::optional<double> odometry_noise;
   std::optional<double> odometry_noise_floor;
+  std::optional<double> odometry_correlation_s;
   std::optional<double> range_noise;
   std::optional<double> bearing_noise_deg;
   std::optional<double> gate_chi2;
   std::optional<double> new_landmark_chi2;
   std::optional<int> confirmations;
   std::optional<int> window_scans;
+  std::optional<double> merge_chi2;
   std::optional<double> match_gate_m;
   std::string noise_file;
   std::string truth;             // CSV logs: landmark truth id,x,y

@@ -91,6 +91,7 @@ void fields(A& a, JcbbConfig& j) {
   a("window_scans", j.window_scans);
   a("max_tentative", j.max_tentative);
   a("max_nodes", j.max_nodes);
+  a("merge_chi2", j.merge_chi2);
 }
 template <class A>
 void fields(A& a, SlamConfig& s) {
@@ -100,6 +101,7 @@ void fields(A& a, SlamConfig& s) {
   a("jcbb", s.jcbb);
   a("odometry_noise", s.odometry_noise);
   a("odometry_noise_floor", s.odometry_noise_floor);
+  a("odometry_correlation_s", s.odometry_correlation_s);
   a("gate_chi2", s.gate_chi2);
   a("new_landmark_chi2", s.new_landmark_chi2);
   a("initial_position_std", s.initial_position_std);

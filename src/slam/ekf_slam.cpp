@@ -88,7 +88,13 @@ void EkfSlam::predict(const OdometryReading& odometry, double dt_s) {
   const Vec2 wheel_var(rel * rel * u_right * u_right + floor_sq,
                        rel * rel * u_left * u_left + floor_sq);
   const Mat32 G = Gvw * body_from_wheel_jacobian(half_track_m_);
-  const Mat3 Q = G * wheel_var.asDiagonal() * G.transpose();
+  Mat3 Q = G * wheel_var.asDiagonal() * G.transpose();
+  if (config_.odometry_correlation_s > 0.0) {
+    // A time-correlated error: the variance increment of a constant unknown bias grows linearly
+    // with the time it has gone unobserved (slam_config.hpp, odometry_correlation_s).
+    Q *= 1.0 + t_unobserved_s_ / config_.odometry_correlation_s;
+    t_unobserved_s_ += dt_s;
+  }
 
   // P_rr <- F P_rr F^T + Q, P_rm <- F P_rm; P_mm untouched: O(n), never a full-matrix product.
   const Mat3 P_rr = pose_covariance();
@@ -235,6 +241,7 @@ UpdateStats EkfSlam::update(std::span<const LandmarkObservation> observations) {
       ++stats.discarded;
     }
   }
+  if (stats.updated > 0) t_unobserved_s_ = 0.0;
   return stats;
 }
 

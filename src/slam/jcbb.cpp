@@ -259,6 +259,8 @@ UpdateStats EkfSlam::update_jcbb(std::span<const LandmarkObservation> observatio
       handle_unpaired(observations[ui], stats);
     }
   }
+  stats.merged = merge_compatible_entries();
+  if (stats.updated > 0) t_unobserved_s_ = 0.0;
   return stats;
 }
 

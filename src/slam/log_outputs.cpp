@@ -121,14 +121,13 @@ void write_log_outputs(const fs::path& dir, const SlamLog& log, const LogRunResu
   slam["heading_rmse_rad"] = optional(m.heading_rmse_rad);
   slam["mean_pose_nees"] = optional(m.mean_pose_nees);
   slam["mean_nis"] = optional(m.mean_nis);
-  slam["updates"] = {{"updated", m.totals.updated},
-                     {"created", m.totals.created},
-                     {"discarded", m.totals.discarded},
-                     {"dropped", m.totals.dropped},
-                     {"tentative", m.totals.tentative}};
+  slam["updates"] = {{"updated", m.totals.updated},     {"created", m.totals.created},
+                     {"discarded", m.totals.discarded}, {"dropped", m.totals.dropped},
+                     {"tentative", m.totals.tentative}, {"merged", m.totals.merged}};
   const SlamConfig& c = result.config;
   slam["noise"] = {{"odometry_noise", c.odometry_noise},
                    {"odometry_noise_floor", c.odometry_noise_floor},
+                   {"odometry_correlation_s", c.odometry_correlation_s},
                    {"range_noise", c.sensor.range_noise},
                    {"bearing_noise_deg", c.sensor.bearing_noise_deg}};
   nlohmann::ordered_json root;

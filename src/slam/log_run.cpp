@@ -35,6 +35,7 @@ void add_stats(UpdateStats& total, const UpdateStats& s) {
   total.discarded += s.discarded;
   total.dropped += s.dropped;
   total.tentative += s.tentative;
+  total.merged += s.merged;
 }
 
 /// The label-free evaluation: the geometry alone aligns and assigns the entries.

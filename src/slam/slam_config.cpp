@@ -36,6 +36,8 @@ void JcbbConfig::validate(ConfigErrors& errors) const {
   require(errors, max_tentative >= 0 && max_tentative <= 10000, "max_tentative",
           "must be in [0, 10000]");
   require(errors, max_nodes >= 1, "max_nodes", "must be >= 1");
+  require(errors, std::isfinite(merge_chi2) && merge_chi2 >= 0.0, "merge_chi2",
+          "must be >= 0 (0: no merging)");
 }
 
 void SlamConfig::validate(ConfigErrors& errors) const {
@@ -51,6 +53,8 @@ void SlamConfig::validate(ConfigErrors& errors) const {
           "odometry_noise", "must be in [0, 1) (relative std of each wheel's speed)");
   require(errors, std::isfinite(odometry_noise_floor) && odometry_noise_floor >= 0.0,
           "odometry_noise_floor", "must be >= 0 m/s");
+  require(errors, std::isfinite(odometry_correlation_s) && odometry_correlation_s >= 0.0,
+          "odometry_correlation_s", "must be >= 0 s (0: white odometry noise)");
   require(errors, std::isfinite(gate_chi2) && gate_chi2 > 0.0, "gate_chi2", "must be > 0");
   require(errors, std::isfinite(new_landmark_chi2) && new_landmark_chi2 >= gate_chi2,
           "new_landmark_chi2", "must be >= gate_chi2");

@@ -265,5 +265,32 @@ TEST(EkfSlam, InvalidConfigurationOrHalfTrackThrowsInEveryBuildType) {
   EXPECT_THROW(EkfSlam(config, 0.5, Vec3::Zero()), std::invalid_argument);
 }
 
+TEST(EkfSlam, CorrelatedOdometryInflatesTheNoiseUntilALandmarkIsFused) {
+  // Standing still (F = I), the pose covariance after N readings is sum_k Q (1 + k dt / tau) =
+  // Q (N + dt N (N - 1) / (2 tau)): the white run's times (1 + dt (N - 1) / (2 tau)).
+  SlamConfig config = test_config();
+  config.odometry_noise_floor = 0.01;
+  config.initial_position_std = 0.0;  // P starts at 0: P is the summed process noise
+  config.initial_heading_std_deg = 0.0;
+  SlamConfig correlated = config;
+  correlated.odometry_correlation_s = 2.0;
+  EkfSlam white(config, 0.5, Vec3::Zero()), inflated(correlated, 0.5, Vec3::Zero());
+  const int N = 40;
+  const double dt = 0.1;
+  for (int k = 0; k < N; ++k) {
+    white.predict({0.0, 0.0}, dt);
+    inflated.predict({0.0, 0.0}, dt);
+  }
+  const double factor = 1.0 + dt * (N - 1) / (2.0 * correlated.odometry_correlation_s);
+  EXPECT_TRUE(inflated.pose_covariance().isApprox(factor * white.pose_covariance(), 1e-12));
+  // A fused detection resets the clock: the next reading adds Q once more, uninflated.
+  ASSERT_EQ(inflated.update(std::vector<LandmarkObservation>{{3.0, 0.2, 0}}).created, 1);
+  ASSERT_EQ(inflated.update(std::vector<LandmarkObservation>{{3.0, 0.2, 0}}).updated, 1);
+  const Mat3 before = inflated.pose_covariance();
+  inflated.predict({0.0, 0.0}, dt);
+  const Mat3 q_white = white.pose_covariance() / N;  // one uninflated Q
+  EXPECT_TRUE((inflated.pose_covariance() - before).isApprox(q_white, 1e-9));
+}
+
 }  // namespace
 }  // namespace fleetform::slam

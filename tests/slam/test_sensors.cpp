@@ -33,6 +33,8 @@ TEST(SlamConfig, EveryProblemIsReportedWithItsYamlKey) {
   config.sensor.rate = 0.0;
   config.odometry_noise = -0.1;
   config.odometry_noise_floor = -1.0;
+  config.odometry_correlation_s = -1.0;
+  config.jcbb.merge_chi2 = NAN;
   config.gate_chi2 = 30.0;
   config.new_landmark_chi2 = 20.0;  // below the gate
   config.initial_position_std = -1.0;
@@ -43,10 +45,11 @@ TEST(SlamConfig, EveryProblemIsReportedWithItsYamlKey) {
   for (const char* key :
        {"association", "sensor.range", "sensor.fov_deg", "sensor.range_noise",
         "sensor.bearing_noise_deg", "sensor.rate", "odometry_noise", "odometry_noise_floor",
-        "new_landmark_chi2", "initial_position_std", "initial_heading_std_deg", "max_landmarks"}) {
+        "odometry_correlation_s", "jcbb.merge_chi2", "new_landmark_chi2", "initial_position_std",
+        "initial_heading_std_deg", "max_landmarks"}) {
     EXPECT_TRUE(has_key(errors, key)) << key;
   }
-  EXPECT_EQ(errors.size(), 12u);
+  EXPECT_EQ(errors.size(), 14u);
 }
 
 TEST(Odometry, WheelNoiseHasTheConfiguredStatistics) {

@@ -23,6 +23,7 @@ struct UpdateStats {
   int discarded = 0;  // ambiguous (gate_chi2 < d^2 <= new_landmark_chi2), or degenerate range
   int dropped = 0;    // would have been new, but the map is full (max_landmarks)
   int tentative = 0;  // jcbb: started or re-observed a tentative landmark (not in the map yet)
+  int merged = 0;     // jcbb: map entries merged into a jointly compatible older one
 };
 
 /// One fused innovation, recorded when EkfSlam::record_innovations was given a log: the map entry,
@@ -46,7 +47,9 @@ class EkfSlam {
   /// process noise is the wheel noise of the reading, diag((odometry_noise u_i)^2 +
   /// odometry_noise_floor^2) for the measured rim speeds u_R,L, mapped through
   /// d pose/d(v, omega) * d(v, omega)/d(u_R, u_L) -- the same model measure_odometry() draws from,
-  /// so call predict() once per odometry reading. odometry in m/s and rad/s, dt_s in s.
+  /// so call predict() once per odometry reading. odometry in m/s and rad/s, dt_s in s. With
+  /// odometry_correlation_s = tau > 0 that noise is inflated by (1 + t_unobserved / tau)
+  /// (t_unobserved: time since the last scan that fused a detection, at the reading's start).
   /// O(n), no allocation, never throws.
   void predict(const OdometryReading& odometry, double dt_s);
 
@@ -71,6 +74,16 @@ class EkfSlam {
   void associate_jcbb(std::span<const LandmarkObservation> observations, std::span<int> out);
   /// Joint d^2 of the last associate_jcbb hypothesis (0 when nothing was paired).
   double last_joint_d2() const { return best_d2_; }
+
+  /// d^2 of the difference of map entries a and b: delta^T (P_aa + P_bb - P_ab - P_ba)^-1 delta
+  /// with delta = m_a - m_b (the cross-covariance included); +inf if that covariance is not
+  /// positive definite. @pre 0 <= a, b < landmark_count(), a != b (not checked).
+  double entry_difference_d2(int a, int b) const;
+  /// Merges map entry `drop` into `keep` (one landmark mapped twice): the EKF update with the
+  /// noise-free constraint m_keep - m_drop = 0, then `drop` is marginalised out (its rows and
+  /// columns removed; the entries after it move down by one). O(n^2), no allocation.
+  /// @throws std::invalid_argument unless keep and drop are distinct entries.
+  void merge_entries(int keep, int drop);
 
   /// Tentative landmarks waiting for confirmation (jcbb) and their positions (m).
   int tentative_count() const { return tentative_count_; }
@@ -113,6 +126,12 @@ class EkfSlam {
   /// Appends a landmark initialised from z with the inverse-measurement Jacobians.
   void add_landmark(const Vec2& z, int true_id);
 
+  // jcbb map management (map_merge.cpp).
+  void remove_entry(int index);
+  /// Merges entries touched by this scan into a jointly compatible untouched one
+  /// (JcbbConfig::merge_chi2); returns the number of merges.
+  int merge_compatible_entries();
+
   // jcbb (jcbb.cpp).
   struct Tentative {
     Vec2 xy = Vec2::Zero();
@@ -145,6 +164,7 @@ class EkfSlam {
   Eigen::Matrix<double, Eigen::Dynamic, 2> work_k_;  // gain
   Eigen::Matrix<double, Eigen::Dynamic, 2> work_c_;  // P H^T - K S / 2
   std::vector<Innovation>* innovations_ = nullptr;
+  double t_unobserved_s_ = 0.0;  // since the last scan that fused a detection
 
   // jcbb workspace: per map entry the predicted measurement and its Jacobians; per observation
   // its candidates (entry, individual d^2, sorted by d^2); the search path and its Cholesky

@@ -64,6 +64,12 @@ struct JcbbConfig {
   /// Bound on the search: after this many nodes the best hypothesis so far is used (the search is
   /// exponential in the worst case; individually gated candidates keep it small in practice).
   int max_nodes = 200000;
+  /// Map management: after each scan, an entry the scan touched (updated or created) whose
+  /// difference to an entry it did not touch has d^2 <= merge_chi2 (2 dof, the cross-covariance
+  /// included) is the same landmark mapped twice and is merged into the older one (an EKF update
+  /// with the constraint "equal", then marginalised). 0 switches merging off; the default is
+  /// chi2_2(0.99).
+  double merge_chi2 = 9.21;
 
   /// Appends one error per invalid field (key = YAML key); never throws.
   void validate(ConfigErrors& errors) const;
@@ -82,6 +88,13 @@ struct SlamConfig {
   /// Absolute std floor of each wheel's rim speed (m/s), added in quadrature, so that a standing
   /// robot (u = 0) is not modelled as perfectly certain of standing still.
   double odometry_noise_floor = 1e-3;
+  /// Time-correlated odometry error (s; 0 = white, the default). Real odometry (e.g. velocity
+  /// commands) errs systematically over a stretch, so the pose error grows like T^2 instead of
+  /// T while no landmark is fused. With tau > 0, the wheel noise of a reading is inflated by
+  /// (1 + t_unobserved / tau), t_unobserved the time since the last scan that fused a detection:
+  /// over T unobserved seconds the pose variance then grows like T (1 + T / (2 tau)) -- white for
+  /// T << tau, that of a constant unknown bias for T >> tau (docs/slam.md).
+  double odometry_correlation_s = 0.0;
   /// Mahalanobis gate (2 dof): an observation whose nearest landmark has d^2 <= gate_chi2 updates
   /// it. Default chi2_2(0.99) = 9.21.
   double gate_chi2 = 9.21;
