@@ -78,6 +78,32 @@ Recorded record_run(const SlamConfig& config, double half_track) {
   return r;
 }
 
+TEST(LogEvaluation, SwappedLabelsShowInTheIdNumbersButNotInTheGeometricOnes) {
+  SlamConfig config;
+  config.association = DataAssociation::known;
+  config.odometry_noise = 0.03;
+  Recorded rec = record_run(config, 0.3);
+  LogRunOptions options;
+  options.slam = config;
+  options.half_track_m = 0.3;
+  const LogRunResult clean = run_slam_log(rec.log, options);
+  ASSERT_GE(clean.map.size(), 2u);
+  EXPECT_EQ(clean.metrics.geometric.label_disagreements, 0);
+  // Two landmarks' truth swapped = their labels swapped in the log.
+  const auto a = static_cast<std::size_t>(clean.map[0].true_index);
+  const auto b = static_cast<std::size_t>(clean.map[1].true_index);
+  std::swap(rec.log.landmark_truth[a], rec.log.landmark_truth[b]);
+  const LogRunResult swapped = run_slam_log(rec.log, options);
+  const GeometricMetrics& g = swapped.metrics.geometric;
+  ASSERT_TRUE(g.evaluated);
+  EXPECT_GT(swapped.metrics.map_rmse_m, 0.3);  // the labels mislead the id-based evaluation
+  EXPECT_EQ(g.label_disagreements, 2);
+  EXPECT_EQ(g.extra_entries, 0);
+  EXPECT_EQ(g.matched_landmarks, swapped.metrics.map_entries);
+  EXPECT_LT(g.map_rmse_m, 0.1);
+  EXPECT_NEAR(g.map_rmse_m, clean.metrics.geometric.map_rmse_m, 1e-9);
+}
+
 class SimulatedLog : public ::testing::TestWithParam<DataAssociation> {};
 
 TEST_P(SimulatedLog, ReplaysToTheSimulatorsEstimateBitForBit) {
