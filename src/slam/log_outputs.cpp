@@ -97,18 +97,37 @@ void write_log_outputs(const fs::path& dir, const SlamLog& log, const LogRunResu
   slam["alignment"] = {{"angle_rad", m.alignment.angle_rad},
                        {"x_m", m.alignment.translation.x()},
                        {"y_m", m.alignment.translation.y()}};
+  const GeometricMetrics& g = m.geometric;
+  if (g.evaluated) {
+    slam["geometric"] = {
+        {"gate_m", g.gate_m},
+        {"matched_landmarks", g.matched_landmarks},
+        {"extra_entries", g.extra_entries},
+        {"extra_entries_fraction",
+         m.true_landmarks == 0
+             ? nlohmann::json()
+             : nlohmann::json(static_cast<double>(g.extra_entries) / m.true_landmarks)},
+        {"map_rmse_m", optional(g.map_rmse_m)},
+        {"alignment",
+         {{"angle_rad", g.alignment.angle_rad},
+          {"x_m", g.alignment.translation.x()},
+          {"y_m", g.alignment.translation.y()}}},
+        {"label_disagreements",
+         g.label_disagreements < 0 ? nlohmann::json() : nlohmann::json(g.label_disagreements)}};
+  } else {
+    slam["geometric"] = nlohmann::json();
+  }
   slam["trajectory_rmse_m"] = optional(m.trajectory_rmse_m);
   slam["heading_rmse_rad"] = optional(m.heading_rmse_rad);
   slam["mean_pose_nees"] = optional(m.mean_pose_nees);
   slam["mean_nis"] = optional(m.mean_nis);
-  slam["updates"] = {{"updated", m.totals.updated},
-                     {"created", m.totals.created},
-                     {"discarded", m.totals.discarded},
-                     {"dropped", m.totals.dropped},
-                     {"tentative", m.totals.tentative}};
+  slam["updates"] = {{"updated", m.totals.updated},     {"created", m.totals.created},
+                     {"discarded", m.totals.discarded}, {"dropped", m.totals.dropped},
+                     {"tentative", m.totals.tentative}, {"merged", m.totals.merged}};
   const SlamConfig& c = result.config;
   slam["noise"] = {{"odometry_noise", c.odometry_noise},
                    {"odometry_noise_floor", c.odometry_noise_floor},
+                   {"odometry_correlation_s", c.odometry_correlation_s},
                    {"range_noise", c.sensor.range_noise},
                    {"bearing_noise_deg", c.sensor.bearing_noise_deg}};
   nlohmann::ordered_json root;
