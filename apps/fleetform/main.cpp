@@ -24,6 +24,7 @@
 #include <variant>
 
 #include "figure_files.hpp"
+#include "fleetform/common/simd.hpp"
 #include "fleetform/common/types.hpp"
 #include "fleetform/io/files.hpp"
 #include "fleetform/io/staged_folder.hpp"
@@ -452,6 +453,15 @@ int main(int argc, char** argv) {
     return status == 0 ? 0 : kExitBadInput;
   }
 
+  if (*run || *sweep) {
+    // FLEETFORM_SIMD (the kernels' instruction set) is checked before anything is simulated.
+    try {
+      fleetform::simd_level();
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "fleetform: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
   try {
     if (*list) return command_list(list_studies);
     if (*sweep) return fleetform::cli::command_sweep(sweep_args);

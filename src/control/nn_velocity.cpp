@@ -39,6 +39,10 @@ class NnVelocityController final : public DynamicController {
     return WeightNorms{net_.w().norm(), net_.v().norm()};
   }
 
+  std::optional<NnVelocityLaw> nn_velocity_law() const override {
+    return NnVelocityLaw{k4_, b_inv_, &net_};
+  }
+
  private:
   Vec2 k4_;
   Mat2 b_inv_;

@@ -1,5 +1,6 @@
 // Batched plant (plant_batch.hpp): GCC vector extensions over kPlantLanes doubles, one kernel body
-// compiled for SSE2 (the baseline), AVX2 and AVX-512F, the widest the CPU has chosen once. No
+// compiled for SSE2 (the baseline), AVX2 and AVX-512F, the level in force (common/simd.hpp: the
+// widest the CPU has, or FLEETFORM_SIMD) chosen once. No
 // a * b + c is contracted into an FMA (SSE2 and AVX2 have none, AVX-512F has it switched off), so
 // all three give the same bits on every lane.
 #include "fleetform/model/plant_batch.hpp"
@@ -11,44 +12,24 @@
 #include <string>
 #include <string_view>
 
-// 64-byte vectors are passed in registers only inside the (always inlined) kernel.
-#pragma GCC diagnostic ignored "-Wpsabi"
+#include "common/simd_vector.hpp"
+#include "fleetform/common/simd.hpp"
 
 namespace fleetform::model {
 namespace {
 
-static_assert(kPlantLanes == 8, "the kernel's vector types hold 8 doubles");
-using vd = double __attribute__((vector_size(64)));
-using vu = std::uint64_t __attribute__((vector_size(64)));
-
-#define FLEETFORM_INLINE inline __attribute__((always_inline))
-
-FLEETFORM_INLINE vd load(const double* p) {
-  vd v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-FLEETFORM_INLINE void store(double* p, const vd& v) {
-  std::memcpy(p, &v, sizeof v);
-}
-FLEETFORM_INLINE vd splat(double a) {
-  return vd{a, a, a, a, a, a, a, a};
-}
-FLEETFORM_INLINE vd as_double(const vu& u) {
-  return reinterpret_cast<const vd&>(u);
-}
-FLEETFORM_INLINE vu as_bits(const vd& d) {
-  return reinterpret_cast<const vu&>(d);
-}
-
-constexpr std::uint64_t kSignBit = 0x8000000000000000ULL;
-// Adding 1.5 * 2^52 rounds |v| < 2^51 to the nearest integer (ties to even) and leaves that
-// integer in the low bits of the sum's mantissa.
-constexpr double kRoundMagic = 0x1.8p52;
-
-FLEETFORM_INLINE vd abs_v(const vd& x) {
-  return as_double(as_bits(x) & ~kSignBit);
-}
+static_assert(kPlantLanes == simd::kLanes, "the kernel's vector types hold 8 doubles");
+using simd::abs_v;
+using simd::as_bits;
+using simd::as_double;
+using simd::inverse_factorial;
+using simd::kRoundMagic;
+using simd::kSignBit;
+using simd::load;
+using simd::splat;
+using simd::store;
+using simd::vd;
+using simd::vu;
 
 // ---- sin and cos ---------------------------------------------------------------------------
 // x = k pi/2 + r with |r| <= pi/4 (Cody-Waite: pi/2 split into two 32-bit parts and a rest, so
@@ -60,12 +41,6 @@ constexpr double kPiOver2Part1 = 0x1.921fb544p+0;
 constexpr double kPiOver2Part2 = 0x1.0b4611a6p-34;
 constexpr double kPiOver2Part3 = 0x1.3198a2e037073p-69;
 constexpr double kReduceLimit = 1e5;
-
-constexpr double inverse_factorial(int n) {
-  double f = 1.0;
-  for (int k = 2; k <= n; ++k) f *= k;
-  return 1.0 / f;
-}
 
 FLEETFORM_INLINE void sin_cos_v(const vd& x, vd& sin_out, vd& cos_out) {
   const vd shifted = x * splat(kTwoOverPi) + splat(kRoundMagic);
@@ -118,10 +93,6 @@ FLEETFORM_INLINE void sin_cos_v(const vd& x, vd& sin_out, vd& cos_out) {
 // tanh |x| = e / (e + 2) with e = expm1(2 |x|) = 2^k expm1(r) + (2^k - 1), 2 |x| = k ln 2 + r,
 // |r| <= ln2 / 2, expm1 r by its Taylor polynomial to r^14 (truncation < 1e-18 relative); 1 for
 // |x| >= 22 (as the C library: tanh rounds to 1 there); the sign of x restored. NaN stays NaN.
-constexpr double kInvLn2 = 0x1.71547652b82fep+0;
-constexpr double kLn2Part1 = 0x1.62e42feep-1;
-constexpr double kLn2Part2 = 0x1.a39ef35793c76p-33;
-
 FLEETFORM_INLINE vd tanh_v(const vd& x) {
   const vd a = abs_v(x);
   const vd sign = as_double(as_bits(x) & kSignBit);
@@ -131,28 +102,10 @@ FLEETFORM_INLINE vd tanh_v(const vd& x) {
   bool all_saturated = true;
   for (int i = 0; i < kPlantLanes; ++i) all_saturated = all_saturated && saturated[i] != 0;
   if (all_saturated) return as_double(as_bits(splat(1.0)) | as_bits(sign));
-  const vd y = a + a;
-  const vd shifted = y * splat(kInvLn2) + splat(kRoundMagic);
-  const vd k = shifted - splat(kRoundMagic);
-  const vd r = (y - k * splat(kLn2Part1)) - k * splat(kLn2Part2);
-  vd p = splat(inverse_factorial(14));
-  p = p * r + splat(inverse_factorial(13));
-  p = p * r + splat(inverse_factorial(12));
-  p = p * r + splat(inverse_factorial(11));
-  p = p * r + splat(inverse_factorial(10));
-  p = p * r + splat(inverse_factorial(9));
-  p = p * r + splat(inverse_factorial(8));
-  p = p * r + splat(inverse_factorial(7));
-  p = p * r + splat(inverse_factorial(6));
-  p = p * r + splat(inverse_factorial(5));
-  p = p * r + splat(inverse_factorial(4));
-  p = p * r + splat(inverse_factorial(3));
-  p = p * r + splat(inverse_factorial(2));
-  const vd expm1_r = r + (r * r) * p;
-  // 2^k from its exponent bits (k = bits(shifted) - bits(magic) for |k| < 2^51); garbage in the
-  // lanes with |x| >= 22, which are replaced below.
-  const vu k_bits = as_bits(shifted) - as_bits(splat(kRoundMagic));
-  const vd two_k = as_double((k_bits + 1023u) << 52);
+  const simd::Ln2Reduced reduced = simd::reduce_ln2(a + a);
+  const vd expm1_r = simd::expm1_reduced(reduced.r);
+  // 2^k: garbage in the lanes with |x| >= 22, which are replaced below.
+  const vd two_k = simd::pow2_of(reduced);
   const vd e = two_k * expm1_r + (two_k - splat(1.0));
   const vd t = e / (e + splat(2.0));
   const vd magnitude = saturated ? splat(1.0) : t;
@@ -355,23 +308,28 @@ constexpr Kernels kAllKernels[] = {
     {substeps_avx512f, sin_cos_avx512f, tanh_avx512f, "avx512f"},
 };
 
-bool supported(const Kernels& k) {
-  __builtin_cpu_init();
+SimdLevel level_of(const Kernels& k) {
   const std::string_view isa = k.isa;
-  if (isa == "avx512f") return __builtin_cpu_supports("avx512f");
-  if (isa == "avx2") return __builtin_cpu_supports("avx2");
-  return true;  // SSE2 is part of x86-64
+  if (isa == "avx512f") return SimdLevel::avx512;
+  if (isa == "avx2") return SimdLevel::avx2;
+  return SimdLevel::sse2;
 }
 
+bool supported(const Kernels& k) {
+  return simd_supported(level_of(k));
+}
+
+/// The kernels of the level in force (common/simd.hpp); SSE2 for `scalar`, where the engine does
+/// not use the batch at all. Chosen once.
 const Kernels& kernels() {
-  static const Kernels* best = [] {
-    const Kernels* k = &kAllKernels[0];
+  static const Kernels* chosen = [] {
+    const SimdLevel level = simd_level();
     for (const Kernels& candidate : kAllKernels) {
-      if (supported(candidate)) k = &candidate;
+      if (level_of(candidate) == level) return &candidate;
     }
-    return k;
+    return &kAllKernels[0];
   }();
-  return *best;
+  return *chosen;
 }
 
 /// Applies an 8-lane function to spans of any length (the tail padded with zeros).

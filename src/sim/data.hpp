@@ -11,6 +11,7 @@
 
 #include "fleetform/common/rng.hpp"
 #include "fleetform/control/dynamic_controller.hpp"
+#include "fleetform/control/nn_velocity_batch.hpp"
 #include "fleetform/formation/communication.hpp"
 #include "fleetform/formation/fields.hpp"
 #include "fleetform/formation/neighbor_grid.hpp"
@@ -34,6 +35,9 @@ struct RobotData {
   std::string controller_name;  // the dynamic controller's type, or what set_controller named it
   std::unique_ptr<control::DynamicController> controller;  // null for a virtual leader
   bool ideal_kinematic = false;         // kinematic-level controller: v = v_c instantly
+  // Its nn_velocity controller runs as lane i % kNetLanes of Data::nn_batches[i / kNetLanes],
+  // which holds the weights that learn (the controller's own network is left behind).
+  bool in_nn_batch = false;
   std::optional<reference::Path> path;  // a successor gets its fallen leader's, shifted
   reference::Reference reference;       // desired motion of P at the current tick
   Vec2 torques = Vec2::Zero();          // applied (saturated) wheel torques
@@ -103,6 +107,9 @@ struct Data {
   // order in which robots are computed. Empty without noise.
   std::vector<Rng> noise_rngs;
   SlamRuntime slam;
+  // The batched nn_velocity controllers, one per block of control::kNetLanes consecutive robots
+  // (null for a block without one); empty unless the batched kernels are in use.
+  std::vector<std::unique_ptr<control::NnVelocityBatch>> nn_batches;
   // The disturbance's sines: trig[slot * substeps + s] for sub-step s of the current tick.
   std::vector<model::DisturbanceTrig> trig;
   std::size_t next_fault = 0;  // into Model::faults
@@ -133,6 +140,9 @@ inline Vec2 control_point(const Model& m, const Data& d, std::size_t i) {
 inline double world_body_radius_m(const Model& m, const Data& d, std::size_t i) {
   return m.robots[i].has_body() && d.robots[i].in_world ? m.robots[i].params.body_radius : 0.0;
 }
+
+/// Robot i's controller's weight norms: its batch lane's when it runs in one, else its own.
+std::optional<control::WeightNorms> weight_norms(const Data& d, std::size_t i);
 
 /// The one rule for body_radii[i] and pair_repulsive[i] from robot i's role and fault flags.
 void refresh_membership(const Model& m, Data& d, std::size_t i);

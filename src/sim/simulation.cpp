@@ -11,6 +11,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "fleetform/common/simd.hpp"
 #include "sim/data.hpp"
 #include "sim/metrics_recorder.hpp"
 #include "sim/stages/stages.hpp"
@@ -60,6 +61,8 @@ SimulationOptions checked(SimulationOptions options) {
   // stderr): the count is capped there.
   const int cores = std::max(1, tbb::info::default_concurrency());
   options.threads = options.threads == 0 ? cores : std::min(options.threads, cores);
+  // FLEETFORM_SIMD=scalar: the per-robot reference code for the plant and the network too.
+  if (simd_level() == SimdLevel::scalar) options.batched_plant = false;
   return options;
 }
 
@@ -98,6 +101,7 @@ struct Simulation::Impl {
     ctx.options = &options;
     ctx.arena = arena.get();
     schedule_joins(*model, data);
+    if (options.batched_plant) setup_nn_batches(*model, data);
     init_views();
     if (!run_stages(kCommands, *model, data, ctx)) diverge();  // the commands at t = 0
   }
@@ -129,7 +133,7 @@ struct Simulation::Impl {
     v.desired_point = r.reference.point;
     v.desired_velocity = r.reference.point_velocity;
     v.torques = r.torques;
-    v.weight_norms = r.controller ? r.controller->weight_norms() : std::nullopt;
+    v.weight_norms = weight_norms(data, i);
     v.has_estimate = filter && model->slam_leader == RobotId(i);
     if (v.has_estimate) {
       v.estimate = filter->pose();
@@ -362,6 +366,7 @@ void Simulation::set_controller(std::size_t robot,
   if (!controller) {
     throw std::invalid_argument("Simulation::set_controller: the controller is null");
   }
+  leave_nn_batch(impl_->data, robot);
   r.controller = std::move(controller);
   r.controller_name = std::move(name);
   r.ideal_kinematic = r.controller->sets_velocity();

@@ -65,6 +65,13 @@ struct ControllerModel {
   model::RobotParams nominal;  // the controller's belief of the dynamics
 };
 
+/// What an `nn_velocity` controller is made of (DynamicController::nn_velocity_law()).
+struct NnVelocityLaw {
+  Vec2 k4 = Vec2::Zero();             // N s/m, N m s/rad: gain on e_c
+  Mat2 b_inv = Mat2::Identity();      // B_bar^-1: body force and torque to wheel torques
+  const TwoLayerNet* net = nullptr;   // 6 inputs [v, omega, v_c, omega_c, v_c', omega_c'], 2 outputs
+};
+
 /// Frobenius norms of a learning controller's weight matrices (W: output layer, V: hidden layer).
 struct WeightNorms {
   double w = 0.0;
@@ -83,6 +90,11 @@ class DynamicController {
   /// Capability: the weight norms of a learning controller (recorded in nn.csv); nullopt for a
   /// controller without weights.
   virtual std::optional<WeightNorms> weight_norms() const { return std::nullopt; }
+  /// Capability: a controller of the `nn_velocity` law (tau = B_bar^-1 (f_hat + K4 e_c - gamma))
+  /// hands over its gains and network, so that NnVelocityBatch (nn_velocity_batch.hpp) can run
+  /// it together with others; nullopt for every other controller. The network pointed to stays
+  /// owned by the controller.
+  virtual std::optional<NnVelocityLaw> nn_velocity_law() const { return std::nullopt; }
 };
 
 /// Builds one controller for one robot. `params` has passed the definition's checks; `seed` is

@@ -45,6 +45,8 @@ class TwoLayerNet {
   /// K_Z (||Z||_F + Z_B), so that gamma = -robust_gain() * s without allocating (hot path).
   double robust_gain() const;
 
+  /// The shape and gains it was built with.
+  const NeuralNetConfig& config() const { return config_; }
   int inputs() const { return static_cast<int>(v_.rows()) - 1; }
   int hidden() const { return static_cast<int>(v_.cols()); }
   int outputs() const { return static_cast<int>(w_.cols()); }

@@ -3,8 +3,8 @@
 // Euler-Lagrange dynamics and classical RK4 as model::rk4_step (plant.hpp), laid out as a
 // structure of arrays so that every operation acts on all lanes at once, with vectorised sin, cos
 // and tanh (own polynomial kernels, accurate to a few ulp) and the divisions in vector registers.
-// The kernel is compiled for SSE2, AVX2 and AVX-512 and the widest the CPU has is chosen at run
-// time; none of them contracts a * b + c into an FMA, so every CPU gives the same bits.
+// The kernel is compiled for SSE2, AVX2 and AVX-512 and the level in force (common/simd.hpp: the
+// widest the CPU has, or the one FLEETFORM_SIMD names) is chosen at run time; none of them contracts a * b + c into an FMA, so every CPU gives the same bits.
 //
 // NOT bit-identical to rk4_step: the vectorised sin/cos/tanh differ from the C library's in the
 // last bits, so a step agrees with rk4_step to round-off (about 1e-15 relative, tested at 1e-12)
@@ -57,8 +57,10 @@ struct alignas(64) PlantBatch {
 /// `substeps` classical RK4 steps of every lane with the torques held: step s goes from
 /// t_s + s dt_s to t_s + (s + 1) dt_s (times formed as the simulation forms them for rk4_step),
 /// and v_sum / omega_sum receive the sums of v and omega after each step. `isa` (for tests):
-/// null runs the widest kernel the CPU has, else the named one of plant_batch_isas().
-/// @throws std::invalid_argument for an isa that is not in plant_batch_isas().
+/// null runs the kernel of the level in force (fleetform::simd_level(); SSE2 for `scalar`), else
+/// the named one of plant_batch_isas().
+/// @throws std::invalid_argument for an isa that is not in plant_batch_isas(), and when
+/// FLEETFORM_SIMD is invalid (isa null).
 void rk4_substeps(PlantBatch& batch, double t_s, double dt_s, int substeps,
                   const char* isa = nullptr);
 
@@ -67,7 +69,8 @@ void rk4_substeps(PlantBatch& batch, double t_s, double dt_s, int substeps,
 void batch_sin_cos(std::span<const double> x, std::span<double> sin_out, std::span<double> cos_out);
 void batch_tanh(std::span<const double> x, std::span<double> out);
 
-/// Name of the instruction set the kernel runs with on this CPU ("avx512f", "avx2" or "sse2").
+/// Name of the instruction set the kernel runs with ("avx512f", "avx2" or "sse2"): the level in
+/// force. @throws std::invalid_argument when FLEETFORM_SIMD is invalid.
 const char* plant_batch_isa();
 /// Every instruction set this CPU can run the kernel with, baseline first.
 std::vector<std::string> plant_batch_isas();

@@ -1,6 +1,9 @@
 // The control stage: the kinematic law turns each robot's reference into a commanded body
 // velocity, its dynamic controller into wheel torques, saturated at the motors' limit
-// (docs/design.md §3). Every robot on its own, in parallel; a non-finite command stops the run.
+// (docs/design.md §3). In blocks of control::kNetLanes consecutive robots, in parallel; the
+// nn_velocity controllers of a block run together in its NnVelocityBatch when the batched
+// kernels are in use (docs/benchmarks.md). A non-finite command stops the run.
+#include <algorithm>
 #include <cmath>
 
 #include "fleetform/control/kinematic_law.hpp"
@@ -9,29 +12,67 @@
 namespace fleetform::sim {
 namespace {
 
+constexpr std::size_t kLanes = control::kNetLanes;
+
 bool finite(const Vec2& v) {
   return std::isfinite(v.x()) && std::isfinite(v.y());
 }
 
-/// Kinematic law + dynamic controller + saturation of robot i. False if not finite.
-bool track_and_actuate(const Model& m, RobotData& r, std::size_t i, double t_s) {
-  const model::RobotParams& params = m.robots[i].params;
-  const control::KinematicCommand command =
-      control::kinematic_command(m.robots[i].kinematic, params.lookahead, r.estimate, r.reference);
+/// The kinematic law of robot i and what its dynamic controller is given.
+control::ControlInput control_input(const Model& m, const RobotData& r, std::size_t i, double t_s) {
   control::ControlInput input;
   input.t_s = t_s;
   input.dt_s = m.scenario.dt.control;
   input.state = r.estimate;
-  input.command = command;
+  input.command = control::kinematic_command(m.robots[i].kinematic, m.robots[i].params.lookahead,
+                                             r.estimate, r.reference);
   input.reference = r.reference;
-  const control::ControlOutput out = r.controller->compute(input);
+  return input;
+}
+
+/// Saturation of robot i's wheel torques. False if its command is not finite.
+bool actuate(const Model& m, RobotData& r, std::size_t i, const control::ControlInput& input,
+             const control::ControlOutput& out) {
   if (r.ideal_kinematic) {
     r.velocity_command = out.velocity;
     r.torques = Vec2::Zero();
   } else {
-    r.torques = model::saturate_torques(out.wheel_torques, params.max_wheel_torque);
+    r.torques = model::saturate_torques(out.wheel_torques, m.robots[i].params.max_wheel_torque);
   }
-  return finite(r.torques) && finite(r.velocity_command) && finite(command.velocity);
+  return finite(r.torques) && finite(r.velocity_command) && finite(input.command.velocity);
+}
+
+/// Robots [first, last) (one block): each with its own controller, or together in the block's
+/// batch.
+void control_block(const Model& m, Data& d, std::size_t block, double t_s) {
+  const std::size_t first = block * kLanes, last = std::min(d.robots.size(), first + kLanes);
+  control::NnVelocityBatch* batch =
+      block < d.nn_batches.size() ? d.nn_batches[block].get() : nullptr;
+  std::array<control::ControlInput, kLanes> inputs;
+  std::array<const control::ControlInput*, kLanes> batched{};
+  bool any_batched = false;
+  for (std::size_t i = first; i < last; ++i) {
+    RobotData& r = d.robots[i];
+    d.failed[i] = 0;
+    if (r.halted || !m.robots[i].has_body()) continue;  // no torque
+    control::ControlInput& input = inputs[i - first];
+    input = control_input(m, r, i, t_s);
+    if (batch && r.in_nn_batch) {
+      batched[i - first] = &input;
+      any_batched = true;
+      continue;
+    }
+    d.failed[i] = actuate(m, r, i, input, r.controller->compute(input)) ? 0 : 1;
+  }
+  if (!any_batched) return;
+  std::array<Vec2, kLanes> torques;
+  batch->compute(batched, torques);
+  for (std::size_t i = first; i < last; ++i) {
+    if (!batched[i - first]) continue;
+    control::ControlOutput out;
+    out.wheel_torques = torques[i - first];
+    d.failed[i] = actuate(m, d.robots[i], i, inputs[i - first], out) ? 0 : 1;
+  }
 }
 
 }  // namespace
@@ -40,15 +81,11 @@ namespace stages {
 
 bool control(const Model& m, Data& d, const StageContext& ctx) {
   const double t_s = static_cast<double>(d.tick) * m.scenario.dt.control;
-  ctx.for_ranges(d.robots.size(), ctx.grain_or(kControlGrain),
-                 [&](std::size_t begin, std::size_t end) {
-                   for (std::size_t i = begin; i < end; ++i) {
-                     RobotData& r = d.robots[i];
-                     d.failed[i] = 0;
-                     if (r.halted || !m.robots[i].has_body()) continue;  // no torque
-                     d.failed[i] = track_and_actuate(m, r, i, t_s) ? 0 : 1;
-                   }
-                 });
+  const std::size_t blocks = (d.robots.size() + kLanes - 1) / kLanes;
+  const std::size_t grain = (ctx.grain_or(kControlGrain) + kLanes - 1) / kLanes;
+  ctx.for_ranges(blocks, grain, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t b = begin; b < end; ++b) control_block(m, d, b, t_s);
+  });
   const int bad = first_failed(d);
   if (bad < 0) return true;
   d.divergence = {bad, t_s, "produced a non-finite command"};
@@ -56,4 +93,34 @@ bool control(const Model& m, Data& d, const StageContext& ctx) {
 }
 
 }  // namespace stages
+
+void setup_nn_batches(const Model& m, Data& d) {
+  const std::size_t n = d.robots.size();
+  d.nn_batches.assign((n + kLanes - 1) / kLanes, nullptr);
+  for (std::size_t i = 0; i < n; ++i) {
+    RobotData& r = d.robots[i];
+    if (!m.robots[i].has_body() || !r.controller) continue;
+    const std::optional<control::NnVelocityLaw> law = r.controller->nn_velocity_law();
+    if (!law || !law->net) continue;
+    std::unique_ptr<control::NnVelocityBatch>& batch = d.nn_batches[i / kLanes];
+    if (!batch) batch = std::make_unique<control::NnVelocityBatch>(law->net->hidden());
+    if (!batch->fits(*law)) continue;  // another shape: its own controller
+    batch->set_lane(static_cast<int>(i % kLanes), *law);
+    r.in_nn_batch = true;
+  }
+}
+
+void leave_nn_batch(Data& d, std::size_t i) {
+  RobotData& r = d.robots[i];
+  if (!r.in_nn_batch) return;
+  d.nn_batches[i / kLanes]->clear_lane(static_cast<int>(i % kLanes));
+  r.in_nn_batch = false;
+}
+
+std::optional<control::WeightNorms> weight_norms(const Data& d, std::size_t i) {
+  const RobotData& r = d.robots[i];
+  if (r.in_nn_batch) return d.nn_batches[i / kLanes]->weight_norms(static_cast<int>(i % kLanes));
+  return r.controller ? r.controller->weight_norms() : std::nullopt;
+}
+
 }  // namespace fleetform::sim

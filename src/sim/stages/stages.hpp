@@ -93,6 +93,11 @@ bool control(const Model&, Data&, const StageContext&);
 void scan_landmarks(const Model& m, Data& d);
 /// The robots that join later are out of the world until then (faults.cpp).
 void schedule_joins(const Model& m, Data& d);
+/// Puts the nn_velocity controllers into Data::nn_batches (control.cpp): in each block of
+/// control::kNetLanes consecutive robots, those whose network has the shape of the block's first.
+void setup_nn_batches(const Model& m, Data& d);
+/// Takes robot i out of its batch (its controller is replaced).
+void leave_nn_batch(Data& d, std::size_t i);
 /// The lowest robot index flagged in Data::failed, or -1.
 int first_failed(const Data& d);
 
