@@ -4,12 +4,16 @@
 // items_per_second = control steps (resp. RK4 steps) per wall-second.
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "fleetform/common/simd.hpp"
 #include "fleetform/control/dynamic_controller.hpp"
 #include "fleetform/control/kinematic_law.hpp"
+#include "fleetform/control/nn_velocity_batch.hpp"
 #include "fleetform/model/plant.hpp"
 #include "fleetform/model/plant_batch.hpp"
 
@@ -185,5 +189,38 @@ void BM_PlantBatchRk4Step(benchmark::State& bench) {
   bench.SetLabel(isa ? isa : model::plant_batch_isa());
 }
 BENCHMARK(BM_PlantBatchRk4Step)->DenseRange(0, 3);
+
+/// control::kNetLanes nn_velocity controllers run together (nn_velocity_batch.hpp): forward pass,
+/// robust gain, tuning-law step and the law's torques; items = controller steps (robots).
+/// Argument: the SimdLevel (1 = SSE2, 2 = AVX2, 3 = AVX-512F), compare BM_ControllerOnly.
+void BM_NnVelocityBatch(benchmark::State& bench) {
+  const auto level = static_cast<SimdLevel>(bench.range(0));
+  if (!simd_supported(level)) {
+    bench.SkipWithError("this CPU lacks the level");
+    return;
+  }
+  control::NnVelocityBatch batch(10);
+  std::vector<std::unique_ptr<control::DynamicController>> controllers;
+  std::array<control::ControlInput, control::kNetLanes> in{};
+  std::array<const control::ControlInput*, control::kNetLanes> inputs{};
+  for (int lane = 0; lane < control::kNetLanes; ++lane) {
+    controllers.push_back(control::make_controller(
+        control::dynamic_controller_config("nn_velocity"), {}, static_cast<std::uint64_t>(lane)));
+    batch.set_lane(lane, *controllers.back()->nn_velocity_law());
+    control::ControlInput& c = in[static_cast<std::size_t>(lane)];
+    c.state = model::RobotState{3.0, -0.8, 1.5, 0.4 + 0.01 * lane, 0.1};
+    c.reference = circle(0.3);
+    c.command = control::kinematic_command({}, 0.8, c.state, c.reference);
+    inputs[static_cast<std::size_t>(lane)] = &c;
+  }
+  std::array<Vec2, control::kNetLanes> torques{};
+  for (auto _ : bench) {
+    batch.compute(inputs, torques, level);
+    benchmark::DoNotOptimize(torques);
+  }
+  bench.SetItemsProcessed(bench.iterations() * control::kNetLanes);
+  bench.SetLabel(std::string(to_string(level)));
+}
+BENCHMARK(BM_NnVelocityBatch)->DenseRange(1, 3);
 
 }  // namespace

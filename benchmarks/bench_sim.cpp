@@ -132,6 +132,54 @@ void fleet_arguments(benchmark::internal::Benchmark* b) {
   }
 }
 
+/// 1,000 followers in one formation: a ring around a virtual leader driving a straight line, full
+/// dynamics, nn_velocity, grid neighbour search; in memory. Arguments: control and physics
+/// periods (us), threads, batched kernels (0/1). The SIMD level is the process's: run the
+/// binary under FLEETFORM_SIMD=sse2|avx2|avx512|scalar.
+constexpr const char* kOneFormation = R"(name: one-formation
+duration: 1.0
+seed: 1
+dt: {physics: 0.001, control: 0.01, log: 0.1}
+robot:
+  friction: {viscous: 2.0, coulomb: 1.0}
+  disturbance: {amplitude: 1.0, frequency: 0.5}
+control:
+  kinematic: {type: lookahead, kp: 1.0}
+  dynamic: {type: nn_velocity}
+leader:
+  type: virtual
+  start: [0.0, 0.0, 0.0]
+  path: {type: waypoints, waypoints: [[0.0, 0.0], [1000.0, 0.0]], speed: 0.3}
+followers: {count: 1000, layout: ring}
+formation: {spacing: 2.0, sensing_range: 4.0, attraction_gain: 4.0, repulsion_gain: 4.0}
+output: {plots: false, replay: false, robots_csv: false}
+)";
+
+void BM_OneFormation(benchmark::State& state) {
+  fs::Scenario sc = fs::parse_scenario(kOneFormation, "one-formation");
+  sc.dt.control = 1e-6 * static_cast<double>(state.range(0));
+  sc.dt.physics = 1e-6 * static_cast<double>(state.range(1));
+  sc.duration = sc.dt.control < 5e-3 ? 0.5 : 2.0;
+  fsim::SimulationOptions options;
+  options.threads = static_cast<int>(state.range(2));
+  options.batched_plant = state.range(3) != 0;
+  Clock clock;
+  for (auto _ : state) simulate(state, clock, sc, options, false);
+  const double sim_seconds = sc.duration * static_cast<double>(state.iterations());
+  state.counters["robot_steps_per_wall_s"] =
+      benchmark::Counter(1000.0 * sim_seconds / sc.dt.control, benchmark::Counter::kIsRate);
+  state.counters["realtime_factor"] = benchmark::Counter(sim_seconds, benchmark::Counter::kIsRate);
+  state.counters["cpu_util"] = clock.cpu_s / clock.wall_s;
+}
+BENCHMARK(BM_OneFormation)
+    ->ArgNames({"control_us", "physics_us", "threads", "batched"})
+    ->Args({10000, 1000, 1, 1})
+    ->Args({10000, 1000, 2, 1})
+    ->Args({1000, 1000, 1, 1})
+    ->Args({1000, 1000, 2, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 void BM_PaperFig6(benchmark::State& state) {
   fs::Scenario sc = fs::parse_scenario(fs::find_builtin("paper-fig6")->yaml, "paper-fig6");
   sc.output = {false, false, false};

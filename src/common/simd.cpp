@@ -41,9 +41,8 @@ SimdLevel parse_simd_level(const char* text) {
   }
   SimdLevel level{};
   if (!parse_enum(std::string_view(text), level)) {
-    throw std::invalid_argument("FLEETFORM_SIMD: '" + std::string(text) +
-                                "' is not one of " + enum_choices<SimdLevel>() +
-                                " (this CPU has " + available + ")");
+    throw std::invalid_argument("FLEETFORM_SIMD: '" + std::string(text) + "' is not one of " +
+                                enum_choices<SimdLevel>() + " (this CPU has " + available + ")");
   }
   if (!simd_supported(level)) {
     throw std::invalid_argument("FLEETFORM_SIMD: this CPU lacks " + std::string(text) +

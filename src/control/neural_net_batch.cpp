@@ -46,7 +46,8 @@ FLEETFORM_INLINE void step_body(const Kernel& k) {
   // Forward pass (TwoLayerNet::evaluate): V^T [1; x] (the bias row first), sigma and sigma'.
   for (int c = 0; c < hidden; ++c) {
     vd acc = load(at(k.v, c));
-    for (int r = 1; r < n_rows; ++r) acc = acc + load(at(k.v, r * hidden + c)) * load(at(k.x, r - 1));
+    for (int r = 1; r < n_rows; ++r)
+      acc = acc + load(at(k.v, r * hidden + c)) * load(at(k.x, r - 1));
     const vd sig = simd::logistic_v(acc);
     store(at(pre, c), acc);
     store(at(sigma, c), sig);
@@ -58,7 +59,8 @@ FLEETFORM_INLINE void step_body(const Kernel& k) {
     const vd s_j = load(at(k.s, j));
     s_sq = s_sq + s_j * s_j;
     vd acc = load(at(k.w, j));
-    for (int i = 1; i <= hidden; ++i) acc = acc + load(at(k.w, i * outputs + j)) * load(at(sigma, i - 1));
+    for (int i = 1; i <= hidden; ++i)
+      acc = acc + load(at(k.w, i * outputs + j)) * load(at(sigma, i - 1));
     store(at(k.f_hat, j), acc);
   }
   const vd s_norm = simd::sqrt_v(s_sq);
@@ -209,8 +211,8 @@ double TwoLayerNetBatch::v_norm(int lane) const {
 }
 
 void TwoLayerNetBatch::step(std::optional<SimdLevel> level) {
-  static const StepFn in_force = step_of(simd_level() == SimdLevel::scalar ? SimdLevel::sse2
-                                                                           : simd_level());
+  static const StepFn in_force =
+      step_of(simd_level() == SimdLevel::scalar ? SimdLevel::sse2 : simd_level());
   const StepFn fn = level ? step_of(*level) : in_force;
   Kernel k;
   k.inputs = inputs_;

@@ -32,9 +32,10 @@ bool NnVelocityBatch::fits(const NnVelocityLaw& law) const {
 void NnVelocityBatch::set_lane(int lane, const NnVelocityLaw& law) {
   check_lane(lane, "set_lane");
   if (!fits(law)) {
-    throw std::invalid_argument("NnVelocityBatch::set_lane: the law's network is missing or not "
-                                "of 6 inputs, 2 outputs and " +
-                                std::to_string(net_.hidden()) + " hidden units");
+    throw std::invalid_argument(
+        "NnVelocityBatch::set_lane: the law's network is missing or not "
+        "of 6 inputs, 2 outputs and " +
+        std::to_string(net_.hidden()) + " hidden units");
   }
   net_.set_lane(lane, *law.net);
   const auto l = static_cast<std::size_t>(lane);

@@ -34,7 +34,7 @@ struct RobotData {
   model::RobotState estimate;   // what its controller believes (the SLAM leader: its EKF pose)
   std::string controller_name;  // the dynamic controller's type, or what set_controller named it
   std::unique_ptr<control::DynamicController> controller;  // null for a virtual leader
-  bool ideal_kinematic = false;         // kinematic-level controller: v = v_c instantly
+  bool ideal_kinematic = false;  // kinematic-level controller: v = v_c instantly
   // Its nn_velocity controller runs as lane i % kNetLanes of Data::nn_batches[i / kNetLanes],
   // which holds the weights that learn (the controller's own network is left behind).
   bool in_nn_batch = false;

@@ -90,8 +90,8 @@ TEST(TwoLayerNetBatch, AgreesWithTheReferenceToRoundOffOverManyRandomStatesAndSt
           expect_close(batch.f_hat(j)[l], f_ref[static_cast<std::size_t>(l)](j), f_scale, "f_hat",
                        l, step);
         }
-        expect_close(batch.robust_gain()[l], robust[static_cast<std::size_t>(l)], 1.0, "robust",
-                     l, step);
+        expect_close(batch.robust_gain()[l], robust[static_cast<std::size_t>(l)], 1.0, "robust", l,
+                     step);
         TwoLayerNet got = net;
         batch.get_lane(l, got);
         const double w_scale = net.w().cwiseAbs().maxCoeff() + 1e-3;
@@ -228,7 +228,8 @@ TEST(NnVelocityBatch, GivesTheTorquesOfEachRobotsOwnControllerToRoundOff) {
     batch.compute(inputs, torques);
     for (int l = 0; l < kNetLanes; ++l) {
       if (!inputs[static_cast<std::size_t>(l)]) continue;
-      const Vec2 want = reference[static_cast<std::size_t>(l)]->compute(in[static_cast<std::size_t>(l)])
+      const Vec2 want = reference[static_cast<std::size_t>(l)]
+                            ->compute(in[static_cast<std::size_t>(l)])
                             .wheel_torques;
       const double scale = 1.0 + want.norm();
       expect_close(torques[static_cast<std::size_t>(l)].x(), want.x(), scale, "tau_R", l, step);

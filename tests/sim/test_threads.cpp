@@ -211,6 +211,33 @@ TEST(Threads, BatchedPlantStaysCloseToTheScalarReference) {
   EXPECT_NEAR(ma.control.torque_rms_nm, mb.control.torque_rms_nm, 1e-6);
 }
 
+// With the batched kernels the nn_velocity controllers run in batches of 8 robots, whose weights
+// are the ones that learn: the views report them, close to the per-robot networks' of the scalar
+// run (round-off of the plant and the network, carried through the closed loop) but not the same
+// bits. A robot given another controller leaves its batch.
+TEST(Threads, BatchedNetworksLearnAsThePerRobotOnesAndReportTheirWeights) {
+  const fs::Scenario sc = squads(20, 2.0);
+  fsim::Simulation scalar(sc, with(1)), batched(sc, with(2, 1, true));
+  batched.set_controller(3, fc::make_controller(fc::dynamic_controller_config("pd"), {}, 1), "pd");
+  scalar.set_controller(3, fc::make_controller(fc::dynamic_controller_config("pd"), {}, 1), "pd");
+  scalar.run();
+  batched.run();
+  const auto& a = scalar.robots();
+  const auto& b = batched.robots();
+  bool any_difference = false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    SCOPED_TRACE(a[i].name);
+    ASSERT_EQ(a[i].weight_norms.has_value(), b[i].weight_norms.has_value());
+    if (!a[i].weight_norms) continue;
+    EXPECT_GT(b[i].weight_norms->w, 0.1);  // it learned (W starts at 0)
+    EXPECT_NEAR(b[i].weight_norms->w, a[i].weight_norms->w, 1e-8 * a[i].weight_norms->w);
+    EXPECT_NEAR(b[i].weight_norms->v, a[i].weight_norms->v, 1e-8 * a[i].weight_norms->v);
+    any_difference = any_difference || b[i].weight_norms->w != a[i].weight_norms->w;
+  }
+  EXPECT_TRUE(any_difference);
+  EXPECT_FALSE(b[3].weight_norms.has_value());  // the pd controller, not its batch lane
+}
+
 namespace {
 /// Wheel torques that become NaN from t_nan on.
 class FailingController final : public fc::DynamicController {

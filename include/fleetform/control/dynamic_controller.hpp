@@ -67,9 +67,9 @@ struct ControllerModel {
 
 /// What an `nn_velocity` controller is made of (DynamicController::nn_velocity_law()).
 struct NnVelocityLaw {
-  Vec2 k4 = Vec2::Zero();             // N s/m, N m s/rad: gain on e_c
-  Mat2 b_inv = Mat2::Identity();      // B_bar^-1: body force and torque to wheel torques
-  const TwoLayerNet* net = nullptr;   // 6 inputs [v, omega, v_c, omega_c, v_c', omega_c'], 2 outputs
+  Vec2 k4 = Vec2::Zero();            // N s/m, N m s/rad: gain on e_c
+  Mat2 b_inv = Mat2::Identity();     // B_bar^-1: body force and torque to wheel torques
+  const TwoLayerNet* net = nullptr;  // 6 inputs [v, omega, v_c, omega_c, v_c', omega_c'], 2 outputs
 };
 
 /// Frobenius norms of a learning controller's weight matrices (W: output layer, V: hidden layer).

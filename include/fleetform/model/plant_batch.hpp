@@ -4,7 +4,8 @@
 // structure of arrays so that every operation acts on all lanes at once, with vectorised sin, cos
 // and tanh (own polynomial kernels, accurate to a few ulp) and the divisions in vector registers.
 // The kernel is compiled for SSE2, AVX2 and AVX-512 and the level in force (common/simd.hpp: the
-// widest the CPU has, or the one FLEETFORM_SIMD names) is chosen at run time; none of them contracts a * b + c into an FMA, so every CPU gives the same bits.
+// widest the CPU has, or the one FLEETFORM_SIMD names) is chosen at run time; none of them
+// contracts a * b + c into an FMA, so every CPU gives the same bits.
 //
 // NOT bit-identical to rk4_step: the vectorised sin/cos/tanh differ from the C library's in the
 // last bits, so a step agrees with rk4_step to round-off (about 1e-15 relative, tested at 1e-12)

@@ -96,7 +96,8 @@ bool control(const Model& m, Data& d, const StageContext& ctx) {
 
 void setup_nn_batches(const Model& m, Data& d) {
   const std::size_t n = d.robots.size();
-  d.nn_batches.assign((n + kLanes - 1) / kLanes, nullptr);
+  d.nn_batches.clear();
+  d.nn_batches.resize((n + kLanes - 1) / kLanes);
   for (std::size_t i = 0; i < n; ++i) {
     RobotData& r = d.robots[i];
     if (!m.robots[i].has_body() || !r.controller) continue;
