@@ -411,7 +411,9 @@ int main(int argc, char** argv) {
   run->add_option("--threads", run_args.threads, "Threads per tick (0, the default: every core)")
       ->check(CLI::Range(0, 65536));
   run->add_option("--plant", run_args.plant,
-                  "Plant kernel: batched (default, 8 robots at once) or scalar (the reference)")
+                  "Kernels: batched (default: plants and nn_velocity networks 8 robots at once) "
+                  "or scalar (the per-robot reference); FLEETFORM_SIMD=scalar|sse2|avx2|avx512 "
+                  "forces an instruction set")
       ->check(CLI::IsMember({"batched", "scalar"}));
 
   fleetform::cli::SweepArgs sweep_args;

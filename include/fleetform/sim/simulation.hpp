@@ -141,13 +141,16 @@ struct SimulationOptions {
   /// streams, and the reductions (divergence, metrics) run in robot order. Observers are called
   /// on the stepping thread only; controllers may run on any thread of the arena.
   int threads = 0;
-  /// Steps the plants model::kPlantLanes robots at a time with vectorised sin/cos/tanh
-  /// (fleetform/model/plant_batch.hpp): 2-3x faster per robot (docs/benchmarks.md), and the
-  /// default. false steps each robot with model::rk4_step, the scalar reference, which uses the C
-  /// library's sin, cos and expm1: the batched plant agrees with it to round-off (about 1e-15
-  /// relative per step, tested on random states), so the two give outputs that differ in the last
-  /// digits (more where the closed loop amplifies them). Either way the outputs are the same for
-  /// every thread count: a batch is always the same 8 consecutive robots.
+  /// The batched kernels, the default: steps the plants model::kPlantLanes robots at a time with
+  /// vectorised sin/cos/tanh (fleetform/model/plant_batch.hpp), 2-3x faster per robot, and runs
+  /// the nn_velocity controllers of each block of control::kNetLanes consecutive robots together
+  /// (fleetform/control/nn_velocity_batch.hpp; agrees with the per-robot network to round-off).
+  /// FLEETFORM_SIMD=scalar (fleetform/common/simd.hpp) resolves it to false (docs/benchmarks.md).
+  /// false steps each robot with model::rk4_step and its own controller, the scalar reference,
+  /// which uses the C library's sin, cos and expm1: the batched plant agrees with it to round-off
+  /// (about 1e-15 relative per step, tested on random states), so the two give outputs that differ
+  /// in the last digits (more where the closed loop amplifies them). Either way the outputs are the
+  /// same for every thread count: a batch is always the same 8 consecutive robots.
   bool batched_plant = true;
   /// Robots per parallel task, at least: 0 = chosen per stage so that a task costs tens of
   /// microseconds (a fleet of a few robots then runs serially); a small value shares even a few
@@ -161,7 +164,8 @@ class Simulation {
   /// Builds the fleet, the controllers, SLAM and the formation of `scenario` and computes the
   /// commands at t = 0.
   /// @pre options.threads >= 0 and options.grain >= 0.
-  /// @throws std::invalid_argument when options.threads or options.grain is negative;
+  /// @throws std::invalid_argument when options.threads or options.grain is negative, or when
+  ///         the environment variable FLEETFORM_SIMD is invalid (fleetform::simd_level());
   ///         scenario::ScenarioError with every problem when scenario::validate() finds any (a
   ///         scenario built in code gets the same checks as one read from a file);
   ///         std::runtime_error when the world cannot be built (e.g. generated landmarks that do
