@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <vector>
 
 #include "sim_fixture.hpp"
@@ -158,4 +160,51 @@ TEST(Cli, ANameWithNothingUsableExits2NamingTheKey) {
     EXPECT_NE(o.err.find("`name`"), std::string::npos) << line << ": " << o.err;
     EXPECT_TRUE(entries(cwd).empty()) << line;
   }
+}
+
+namespace {
+/// `fleetform args` with FLEETFORM_SIMD=level in its environment: the exit status and stderr.
+Outcome run_with_simd(const std::string& level, const std::string& args, const std::string& tag) {
+  const auto dir = ft::fresh_dir("cli-" + tag + "-log");
+  const std::string cmd = "FLEETFORM_SIMD=" + level + " " + std::string(FLEETFORM_BINARY_DIR) +
+                          "/fleetform " + args + " >" + (dir / "out.txt").string() + " 2>" +
+                          (dir / "err.txt").string();
+  const int raw = std::system(cmd.c_str());
+  return {WEXITSTATUS(raw), ft::read_file(dir / "out.txt"), ft::read_file(dir / "err.txt")};
+}
+
+std::string without_wall_time(const std::string& metrics) {
+  std::istringstream in(metrics);
+  std::string kept, line;
+  while (std::getline(in, line)) {
+    if (line.find("wall_time_s") == std::string::npos) kept += line + "\n";
+  }
+  return kept;
+}
+}  // namespace
+
+// FLEETFORM_SIMD: an unknown level is a usage error before anything runs; the vector levels give
+// the same bytes, the scalar reference other last digits.
+TEST(Cli, SimdLevelIsValidatedAndTheVectorLevelsGiveTheSameFiles) {
+  const auto base = ft::fresh_dir("cli-simd");
+  const Outcome bad =
+      run_with_simd("avx3", "run square -q -o " + (base / "bad").string(), "simd-bad");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("FLEETFORM_SIMD: 'avx3' is not one of"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(base / "bad"));
+  std::map<std::string, std::string> nn, metrics;
+  for (const std::string level : {"sse2", "avx512", "scalar"}) {
+    const auto dir = base / level;
+    const Outcome o = run_with_simd(
+        level, "run square --duration 5 --no-figures -q -o " + dir.string(), "simd-" + level);
+    if (level == "avx512" && o.status == 2) continue;  // a CPU without AVX-512F refuses it
+    ASSERT_EQ(o.status, 0) << level << ": " << o.err;
+    nn[level] = ft::read_file(dir / "nn.csv");
+    metrics[level] = without_wall_time(ft::read_file(dir / "metrics.json"));
+  }
+  if (nn.count("avx512")) {
+    EXPECT_EQ(nn["avx512"], nn["sse2"]);
+    EXPECT_EQ(metrics["avx512"], metrics["sse2"]);
+  }
+  EXPECT_NE(metrics["scalar"], metrics["sse2"]);  // the per-robot reference: other last digits
 }
