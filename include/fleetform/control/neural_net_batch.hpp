@@ -6,7 +6,8 @@
 // as TwoLayerNet::evaluate / robust_gain / update, with the weights of every lane laid out as a
 // structure of arrays (one entry of each matrix for all lanes side by side), vectorised over the
 // lanes (SSE2, AVX2 or AVX-512F: the level in force, common/simd.hpp; all three give the same
-// bits). docs/benchmarks.md ("The neural network") says what was chosen and measured.
+// bits). docs/benchmarks.md ("Batched neural network and instruction sets") says what was chosen
+// and measured.
 //
 // NOT bit-identical to TwoLayerNet: the matrix-vector products and the norm sum in another order
 // and the logistic's exponential is a polynomial kernel (within about an ulp of the C library's),

@@ -1,6 +1,6 @@
 #pragma once
-// `nn_velocity` controllers of up to kNetLanes robots run together (docs/benchmarks.md, "The
-// neural network"): the law of nn_velocity.cpp,
+// `nn_velocity` controllers of up to kNetLanes robots run together (docs/benchmarks.md, "Batched
+// neural network and instruction sets"): the law of nn_velocity.cpp,
 //   tau = B_bar^-1 (f_hat + K4 e_c + K_Z (||Z||_F + Z_B) e_c),  x = [v, omega, v_c, omega_c,
 //   v_c', omega_c'],  s = e_c,
 // with the networks in one TwoLayerNetBatch. A lane takes over a controller's gains and weights
