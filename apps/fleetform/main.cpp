@@ -25,6 +25,7 @@
 #include <variant>
 
 #include "figure_files.hpp"
+#include "fleetform/common/simd.hpp"
 #include "fleetform/common/types.hpp"
 #include "fleetform/io/files.hpp"
 #include "fleetform/io/staged_folder.hpp"
@@ -415,7 +416,9 @@ int main(int argc, char** argv) {
   run->add_option("--threads", run_args.threads, "Threads per tick (0, the default: every core)")
       ->check(CLI::Range(0, 65536));
   run->add_option("--plant", run_args.plant,
-                  "Plant kernel: batched (default, 8 robots at once) or scalar (the reference)")
+                  "Kernels: batched (default: plants and nn_velocity networks 8 robots at once) "
+                  "or scalar (the per-robot reference); FLEETFORM_SIMD=scalar|sse2|avx2|avx512 "
+                  "forces an instruction set")
       ->check(CLI::IsMember({"batched", "scalar"}));
   fleetform::cli::add_ros2_options(*run, run_args.ros2);
 
@@ -458,6 +461,15 @@ int main(int argc, char** argv) {
     return status == 0 ? 0 : kExitBadInput;
   }
 
+  if (*run || *sweep) {
+    // FLEETFORM_SIMD (the kernels' instruction set) is checked before anything is simulated.
+    try {
+      fleetform::simd_level();
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "fleetform: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
   try {
     if (*list) return command_list(list_studies);
     if (*sweep) return fleetform::cli::command_sweep(sweep_args);

@@ -103,6 +103,11 @@ Vec2 velocity_input(const RobotModel& m, const RobotData& r, double t_s);
 /// The reference of such a robot's control point: where it is, moving as the command says.
 reference::Reference velocity_input_reference(const RobotModel& m, const RobotData& r,
                                               const Vec2& velocity);
+/// Puts the nn_velocity controllers into Data::nn_batches (control.cpp): in each block of
+/// control::kNetLanes consecutive robots, those whose network has the shape of the block's first.
+void setup_nn_batches(const Model& m, Data& d);
+/// Takes robot i out of its batch (its controller is replaced).
+void leave_nn_batch(Data& d, std::size_t i);
 /// The lowest robot index flagged in Data::failed, or -1.
 int first_failed(const Data& d);
 
