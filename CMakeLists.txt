@@ -108,6 +108,8 @@ add_custom_command(
   COMMENT "Embedding built-in scenarios")
 target_sources(fleetform_scenario PRIVATE ${builtin_scenarios_cpp})
 fleetform_area(io DEPS fleetform_common nlohmann_json::nlohmann_json fmt::fmt)
+# Navigation on the worlds' grids: log-odds mapping, A*, the dynamic window (docs/navigation.md).
+fleetform_area(nav DEPS fleetform_world fleetform_io fmt::fmt)
 fleetform_area(plot DEPS fleetform_common fleetform_io fleetform_slam nlohmann_json::nlohmann_json yaml-cpp fmt::fmt PkgConfig::PLPLOT PkgConfig::CAIRO)
 fleetform_area(sim DEPS fleetform_scenario fleetform_io nlohmann_json::nlohmann_json TBB::tbb)
 # Studies (`fleetform sweep`): plans, a thread pool over Simulation, statistics, result files; the
@@ -135,7 +137,7 @@ endif()
 # The library users link: everything but the figures and videos (fleetform::plot, which needs
 # PLplot and cairo).
 add_library(fleetform INTERFACE)
-target_link_libraries(fleetform INTERFACE fleetform_sim fleetform_study fleetform_world)
+target_link_libraries(fleetform INTERFACE fleetform_sim fleetform_study fleetform_world fleetform_nav)
 add_library(fleetform::fleetform ALIAS fleetform)
 add_library(fleetform::plot ALIAS fleetform_plot)
 

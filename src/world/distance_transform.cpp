@@ -52,17 +52,30 @@ void DistanceTransformScratch::reserve(std::size_t n) {
   z.resize(n + 1);
 }
 
+void DistanceTransformScratch::reserve(int width, int height) {
+  const std::size_t n = static_cast<std::size_t>(std::max(width, 0)) * std::max(height, 0);
+  if (f.size() < static_cast<std::size_t>(std::max(width, height)))
+    reserve(static_cast<std::size_t>(std::max(width, height)));
+  if (nearest_row.size() < n) nearest_row.resize(n);
+}
+
 void distance_transform(std::span<const std::uint8_t> site, int width, int height,
                         std::span<double> squared_distance, std::span<std::int32_t> nearest) {
+  DistanceTransformScratch s;
+  distance_transform(site, width, height, squared_distance, nearest, s);
+}
+
+void distance_transform(std::span<const std::uint8_t> site, int width, int height,
+                        std::span<double> squared_distance, std::span<std::int32_t> nearest,
+                        DistanceTransformScratch& s) {
   const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   if (width < 0 || height < 0 || site.size() != n || squared_distance.size() != n ||
       nearest.size() != n) {
     throw std::invalid_argument("distance_transform: the spans must all hold width * height cells");
   }
   if (n == 0) return;
-  DistanceTransformScratch s;
-  s.reserve(static_cast<std::size_t>(std::max(width, height)));
-  std::vector<std::int32_t> nearest_row(n);  // pass 1: the nearest site's row in the same column
+  s.reserve(width, height);
+  std::vector<std::int32_t>& nearest_row = s.nearest_row;  // pass 1: the nearest site's row
   for (int c = 0; c < width; ++c) {
     for (int r = 0; r < height; ++r)
       s.f[r] = site[static_cast<std::size_t>(r) * width + c] ? 0.0 : kFar;

@@ -14,7 +14,11 @@ struct DistanceTransformScratch {
   std::vector<double> f, d;
   std::vector<int> v, arg;
   std::vector<double> z;
+  std::vector<std::int32_t> nearest_row;  // width * height (the overload with a scratch only)
+  /// Sizes the 1-D buffers for `n` samples (max(width, height)).
   void reserve(std::size_t n);
+  /// Sizes every buffer for a width x height grid, so that the overload below does not allocate.
+  void reserve(int width, int height);
 };
 
 /// For every cell of a width x height grid (row-major), the squared distance in cells to the
@@ -24,5 +28,11 @@ struct DistanceTransformScratch {
 /// @throws std::invalid_argument otherwise.
 void distance_transform(std::span<const std::uint8_t> site, int width, int height,
                         std::span<double> squared_distance, std::span<std::int32_t> nearest);
+
+/// The same with the caller's scratch: no allocation when `scratch` was reserved for this grid
+/// size (it grows otherwise), so a grid can be transformed again every tick.
+void distance_transform(std::span<const std::uint8_t> site, int width, int height,
+                        std::span<double> squared_distance, std::span<std::int32_t> nearest,
+                        DistanceTransformScratch& scratch);
 
 }  // namespace fleetform::world
