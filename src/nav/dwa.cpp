@@ -27,6 +27,12 @@ double sample(double lo, double hi, int i, int n, double single) {
   return lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(n - 1);
 }
 
+// a in [0, 2 pi).
+double wrap_positive(double a) {
+  a = std::fmod(a, 2.0 * kPi);
+  return a < 0.0 ? a + 2.0 * kPi : a;
+}
+
 }  // namespace
 
 ConfigErrors validate(const DwaConfig& c) {
@@ -59,51 +65,60 @@ Vec3 arc_pose(double v, double omega, double t) {
   return Vec3(rho * std::sin(a), 2.0 * rho * s * s, a);
 }
 
-double arc_distance(double v, double omega, double duration, const Vec2& p) {
-  const double length = v * duration;
-  if (length <= 0.0) return p.norm();
-  if (std::abs(omega) < kStraight_radps) {  // the segment [0, length] of the x axis
-    const double x = std::clamp(p.x(), 0.0, length);
-    return std::hypot(p.x() - x, p.y());
+double first_contact_s(double v, double omega, const Vec2& p, double radius) {
+  if (p.squaredNorm() < radius * radius) return 0.0;
+  if (std::abs(omega) < kStraight_radps) {
+    // (v t - px)^2 + py^2 < r^2: the chord of the disc on the x axis.
+    if (std::abs(p.y()) >= radius) return kInf;
+    const double half = std::sqrt(radius * radius - p.y() * p.y());
+    if (p.x() + half <= 0.0) return kInf;  // behind
+    return std::max(p.x() - half, 0.0) / v;
   }
-  // The centre of the turn is (0, rho), rho = v / omega; the footprint's angle about it is
-  // phi0 + omega t with phi0 = -pi/2 (left turns) or +pi/2 (right turns).
-  const double rho = v / omega, radius = std::abs(rho);
-  const Vec2 c(0.0, rho);
-  const Vec2 q = p - c;
-  const double sweep = omega * duration;
-  const double from_centre = q.norm();
-  if (std::abs(sweep) >= 2.0 * kPi) return std::abs(from_centre - radius);
+  // The footprint runs on the circle of radius R = |v / omega| about c = (0, v / omega), at the
+  // angle phi0 + omega t (phi0 = -pi/2 turning left, +pi/2 turning right). It is within the disc
+  // at the angles psi +- beta (law of cosines in the triangle c, p, footprint).
+  const double rho = v / omega, R = std::abs(rho);
+  const Vec2 q = p - Vec2(0.0, rho);
+  const double d = q.norm();
+  if (d + R <= radius) return 0.0;                   // the whole circle is within the disc
+  if (std::abs(d - R) >= radius) return kInf;        // the circle misses the disc
+  const double cos_beta = (R * R + d * d - radius * radius) / (2.0 * R * d);
+  const double beta = std::acos(std::clamp(cos_beta, -1.0, 1.0));
+  const double psi = std::atan2(q.y(), q.x());
   const double phi0 = rho > 0.0 ? -0.5 * kPi : 0.5 * kPi;
-  double psi = std::atan2(q.y(), q.x()) - phi0;
-  bool on_arc = false;
-  if (from_centre == 0.0) {
-    on_arc = true;  // the centre: every point of the arc is at the radius
-  } else if (sweep > 0.0) {
-    psi = std::fmod(psi + 4.0 * kPi, 2.0 * kPi);  // [0, 2 pi)
-    on_arc = psi <= sweep;
-  } else {
-    psi = -std::fmod(-psi + 4.0 * kPi, 2.0 * kPi);  // (-2 pi, 0]
-    on_arc = psi >= sweep;
-  }
-  if (on_arc) return std::abs(from_centre - radius);
-  const Vec3 end = arc_pose(v, omega, duration);
-  return std::min(p.norm(), (p - end.head<2>()).norm());
+  // The angle turned (|omega| t) until the near edge of the interval is reached.
+  const double entry = omega > 0.0 ? wrap_positive(psi - beta - phi0)
+                                   : wrap_positive(phi0 - psi - beta);
+  // The start lies outside the disc (checked above), so it is not within the interval and the
+  // entry comes first.
+  return entry / std::abs(omega);
 }
 
-DwaCommand dwa_choose(const DwaConfig& c, double v, double omega, const Vec2& goal,
-                      std::span<const double> angles, std::span<const double> ranges,
-                      double max_range_m) {
-  const ConfigErrors errors = validate(c);
-  if (!errors.empty())
-    throw std::invalid_argument("dwa_choose: " + errors.front().key + ": " +
-                                errors.front().message);
+double stopping_time_s(const DwaConfig& c, double v, double omega) {
+  const double brake = std::max(v / c.accel_max_mps2, std::abs(omega) / c.alpha_max_radps2);
+  return c.dt_s + 0.5 * brake;
+}
+
+DwaPlanner::DwaPlanner(const DwaConfig& config) : config_(config) {
+  const ConfigErrors errors = validate(config);
+  if (!errors.empty()) {
+    std::string message = "DwaConfig:";
+    for (const ConfigError& e : errors) message += " " + e.key + ": " + e.message + ";";
+    message.pop_back();
+    throw std::invalid_argument(message);
+  }
+}
+
+DwaCommand DwaPlanner::choose(double v, double omega, const Vec2& goal,
+                              std::span<const double> angles, std::span<const double> ranges,
+                              double max_range_m) const {
+  const DwaConfig& c = config_;
   if (angles.size() != ranges.size())
-    throw std::invalid_argument("dwa_choose: angles and ranges differ in size");
+    throw std::invalid_argument("DwaPlanner::choose: angles and ranges differ in size");
   if (!std::isfinite(v) || !std::isfinite(omega) || !goal.allFinite())
-    throw std::invalid_argument("dwa_choose: v, omega and the goal must be finite");
+    throw std::invalid_argument("DwaPlanner::choose: v, omega and the goal must be finite");
   if (!positive(max_range_m))
-    throw std::invalid_argument("dwa_choose: max_range_m must be > 0 and finite");
+    throw std::invalid_argument("DwaPlanner::choose: max_range_m must be > 0 and finite");
 
   // The dynamic window: what one period's acceleration reaches, within the limits.
   const double v_lo = std::clamp(v - c.accel_max_mps2 * c.dt_s, 0.0, c.v_max_mps);
@@ -119,54 +134,58 @@ DwaCommand dwa_choose(const DwaConfig& c, double v, double omega, const Vec2& go
   const double goal_distance = goal.norm();
   const double T = c.horizon_s;
   DwaCommand best;
+  best.blocked = true;
   double best_score = -kInf;
   bool found = false;
   for (int i = 0; i < c.v_samples; ++i) {
     const double vs = sample(v_lo, v_hi, i, c.v_samples, v_now);
-    const double reach = vs * T;  // no point of the path is farther than this from the robot
     for (int j = 0; j < c.omega_samples; ++j) {
       const double ws = sample(w_lo, w_hi, j, c.omega_samples, w_now);
-      double nearest = kInf;
-      for (std::size_t k = 0; k < ranges.size(); ++k) {
-        const double r = ranges[k];
-        if (!std::isfinite(r) || r < 0.0 || r >= max_range_m) continue;
-        // A point at least `safety + cap` beyond the reach can neither collide nor lower the
-        // (capped) clearance score.
-        if (r - reach >= safety + c.clearance_cap_m) {
-          nearest = std::min(nearest, r - reach);
-          continue;
+      double contact = kInf;  // first contact time over every point
+      if (vs > 0.0) {
+        // A point farther than this is touched (if ever) after the horizon, the stop and an arc
+        // length of clearance_cap: it changes neither admissibility nor score.
+        const double reach =
+            std::max(vs * std::max(T, stopping_time_s(c, vs, ws)), c.clearance_cap_m) + safety;
+        for (std::size_t k = 0; k < ranges.size(); ++k) {
+          const double r = ranges[k];
+          if (!std::isfinite(r) || r < 0.0 || r >= max_range_m || r > reach) continue;
+          const Vec2 p = r * Vec2(std::cos(angles[k]), std::sin(angles[k]));
+          if (r < safety) {
+            if (p.x() > 0.0) contact = 0.0;  // already too close: only moving away is allowed
+            continue;
+          }
+          contact = std::min(contact, first_contact_s(vs, ws, p, safety));
         }
-        const Vec2 p = r * Vec2(std::cos(angles[k]), std::sin(angles[k]));
-        nearest = std::min(nearest, arc_distance(vs, ws, T, p));
-        if (nearest < safety) break;  // collides: no need to look further
+        if (stopping_time_s(c, vs, ws) > contact) continue;  // cannot stop before the contact
       }
-      if (nearest < safety) continue;
-      const Vec3 end = arc_pose(vs, ws, T);
+      const Vec3 end = arc_pose(vs, ws, std::min(T, contact));
       const Vec2 to_goal = goal - end.head<2>();
       const double bearing = wrap_angle(std::atan2(to_goal.y(), to_goal.x()) - end.z());
-      const double clearance = std::min(nearest - safety, c.clearance_cap_m);
+      const double free_path = vs * contact;  // inf for turns in place and clear arcs
       const double score =
           c.heading_weight * (1.0 - std::abs(bearing) / kPi) +
           c.progress_weight * (1.0 - to_goal.norm() / (goal_distance + c.v_max_mps * T)) +
-          c.clearance_weight * clearance / c.clearance_cap_m +
+          c.clearance_weight * std::min(vs > 0.0 ? free_path : kInf, c.clearance_cap_m) /
+              c.clearance_cap_m +
           c.velocity_weight * vs / c.v_max_mps;
       if (score > best_score) {
         best_score = score;
         best.v_mps = vs;
         best.omega_radps = ws;
-        best.clearance_m = nearest - safety;
+        best.free_path_m = vs > 0.0 ? free_path : kInf;
         found = true;
       }
+      if (vs > 0.0) best.blocked = false;
     }
   }
   if (found) return best;
-  // Every arc collides: stop and turn in place towards the goal (bearing / dt would face it
-  // after one period), as far as the window allows.
-  best.blocked = true;
+  // Nothing admissible, and v = 0 is outside the window: stop, turning towards the goal (bearing
+  // / dt would face it after one period) as far as the window allows.
   best.v_mps = 0.0;
   const double bearing = goal_distance > 0.0 ? std::atan2(goal.y(), goal.x()) : 0.0;
   best.omega_radps = std::clamp(bearing / c.dt_s, w_lo, w_hi);
-  best.clearance_m = -kInf;
+  best.free_path_m = kInf;
   return best;
 }
 
