@@ -128,7 +128,8 @@ void BM_DwaChoose(benchmark::State& state) {
   const Scan s = scan_at(world, ff::Vec3(20.0, 20.0, 0.3), 360);
   const fn::DwaPlanner planner{fn::DwaConfig{}};
   for (auto _ : state) {
-    const fn::DwaCommand cmd = planner.choose(0.3, 0.1, ff::Vec2(3.0, 1.0), s.angles, s.ranges, 8.0);
+    const fn::DwaCommand cmd =
+        planner.choose(0.3, 0.1, ff::Vec2(3.0, 1.0), s.angles, s.ranges, 8.0);
     benchmark::DoNotOptimize(cmd.v_mps);
   }
 }

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "nav/config_check.hpp"
+
 namespace fleetform::nav {
 
 namespace {
@@ -42,8 +44,8 @@ ConfigErrors validate(const DwaConfig& c) {
   require(e, positive(c.accel_max_mps2), "accel_max", "must be > 0 (m/s^2)");
   require(e, positive(c.alpha_max_radps2), "alpha_max", "must be > 0 (rad/s^2)");
   require(e, positive(c.dt_s), "dt", "must be > 0 (s)");
-  require(e, std::isfinite(c.horizon_s) && c.horizon_s >= c.dt_s && c.horizon_s <= 100.0,
-          "horizon", "must be in [dt, 100] (s)");
+  require(e, std::isfinite(c.horizon_s) && c.horizon_s >= c.dt_s && c.horizon_s <= 100.0, "horizon",
+          "must be in [dt, 100] (s)");
   require(e, c.v_samples >= 1 && c.v_samples <= 1000, "v_samples", "must be in [1, 1000]");
   require(e, c.omega_samples >= 1 && c.omega_samples <= 1000, "omega_samples",
           "must be in [1, 1000]");
@@ -80,15 +82,15 @@ double first_contact_s(double v, double omega, const Vec2& p, double radius) {
   const double rho = v / omega, R = std::abs(rho);
   const Vec2 q = p - Vec2(0.0, rho);
   const double d = q.norm();
-  if (d + R <= radius) return 0.0;                   // the whole circle is within the disc
-  if (std::abs(d - R) >= radius) return kInf;        // the circle misses the disc
+  if (d + R <= radius) return 0.0;             // the whole circle is within the disc
+  if (std::abs(d - R) >= radius) return kInf;  // the circle misses the disc
   const double cos_beta = (R * R + d * d - radius * radius) / (2.0 * R * d);
   const double beta = std::acos(std::clamp(cos_beta, -1.0, 1.0));
   const double psi = std::atan2(q.y(), q.x());
   const double phi0 = rho > 0.0 ? -0.5 * kPi : 0.5 * kPi;
   // The angle turned (|omega| t) until the near edge of the interval is reached.
-  const double entry = omega > 0.0 ? wrap_positive(psi - beta - phi0)
-                                   : wrap_positive(phi0 - psi - beta);
+  const double entry =
+      omega > 0.0 ? wrap_positive(psi - beta - phi0) : wrap_positive(phi0 - psi - beta);
   // The start lies outside the disc (checked above), so it is not within the interval and the
   // entry comes first.
   return entry / std::abs(omega);
@@ -100,13 +102,7 @@ double stopping_time_s(const DwaConfig& c, double v, double omega) {
 }
 
 DwaPlanner::DwaPlanner(const DwaConfig& config) : config_(config) {
-  const ConfigErrors errors = validate(config);
-  if (!errors.empty()) {
-    std::string message = "DwaConfig:";
-    for (const ConfigError& e : errors) message += " " + e.key + ": " + e.message + ";";
-    message.pop_back();
-    throw std::invalid_argument(message);
-  }
+  detail::throw_if_invalid(validate(config), "DwaConfig");
 }
 
 DwaCommand DwaPlanner::choose(double v, double omega, const Vec2& goal,

@@ -33,8 +33,7 @@ void check_grid(const world::OccupancyGrid& grid, double clearance_m, const char
       grid.cells.size() != static_cast<std::size_t>(grid.width) * grid.height) {
     throw std::invalid_argument(std::string(who) + ": the grid needs width * height >= 1 cells");
   }
-  if (!std::isfinite(grid.resolution_m) || !(grid.resolution_m > 0.0) ||
-      !grid.origin.allFinite()) {
+  if (!std::isfinite(grid.resolution_m) || !(grid.resolution_m > 0.0) || !grid.origin.allFinite()) {
     throw std::invalid_argument(std::string(who) + ": resolution must be > 0, the origin finite");
   }
   if (!std::isfinite(clearance_m) || clearance_m < 0.0)
@@ -231,8 +230,8 @@ void inflate(const world::OccupancyGrid& grid, double clearance_m, PlannerWorksp
   for (std::size_t i = 0; i < n; ++i) ws.blocked[i] = ws.squared_distance[i] < below ? 1 : 0;
 }
 
-void plan(const world::OccupancyGrid& grid, const Vec2& start, const Vec2& goal,
-          double clearance_m, PlannerWorkspace& ws, Path& path) {
+void plan(const world::OccupancyGrid& grid, const Vec2& start, const Vec2& goal, double clearance_m,
+          PlannerWorkspace& ws, Path& path) {
   check_grid(grid, clearance_m, "plan");
   if (grid.origin.z() != 0.0)
     throw std::invalid_argument("plan: only grids without yaw (origin yaw 0)");
@@ -270,7 +269,8 @@ bool path_is_free(const world::OccupancyGrid& grid, double clearance_m, const Pa
       for (int dx = -reach; dx <= reach; ++dx) {
         const int x = c.col + dx;
         if (x < 0 || x >= grid.width) continue;
-        if (static_cast<double>(dx * dx + dy * dy) < below && grid.at(x, y) >= kRosMapOccupiedFrom) return false;
+        if (static_cast<double>(dx * dx + dy * dy) < below && grid.at(x, y) >= kRosMapOccupiedFrom)
+          return false;
       }
     }
   }

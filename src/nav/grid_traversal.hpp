@@ -34,9 +34,7 @@ void traverse_cells(const Vec2& a, const Vec2& b, int width, int height, Visit&&
   }
   if (t0 > t1) return;
   const Vec2 p0 = a + t0 * d, p1 = a + t1 * d;
-  auto cell = [](double v, int n) {
-    return std::clamp(static_cast<int>(std::floor(v)), 0, n - 1);
-  };
+  auto cell = [](double v, int n) { return std::clamp(static_cast<int>(std::floor(v)), 0, n - 1); };
   int x = cell(p0.x(), width), y = cell(p0.y(), height);
   const int x_end = cell(p1.x(), width), y_end = cell(p1.y(), height);
   const int sx = d.x() > 0.0 ? 1 : (d.x() < 0.0 ? -1 : 0);

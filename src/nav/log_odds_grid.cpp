@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "nav/config_check.hpp"
 #include "nav/grid_traversal.hpp"
 
 namespace fleetform::nav {
@@ -24,8 +25,7 @@ ConfigErrors validate(const LogOddsConfig& c) {
   require(e, c.width >= 1, "width", "must be >= 1 (cells)");
   require(e, c.height >= 1, "height", "must be >= 1 (cells)");
   require(e,
-          c.width < 1 || c.height < 1 ||
-              static_cast<long long>(c.width) * c.height <= (1LL << 26),
+          c.width < 1 || c.height < 1 || static_cast<long long>(c.width) * c.height <= (1LL << 26),
           "width", "width * height must be <= 2^26 cells");
   require(e, c.origin.allFinite(), "origin", "must be finite");
   require(e, std::isfinite(c.l_occ) && c.l_occ > 0.0, "l_occ", "must be > 0");
@@ -40,13 +40,7 @@ ConfigErrors validate(const LogOddsConfig& c) {
 }
 
 LogOddsGrid::LogOddsGrid(const LogOddsConfig& config) : config_(config) {
-  const ConfigErrors errors = validate(config);
-  if (!errors.empty()) {
-    std::string message = "LogOddsGrid:";
-    for (const ConfigError& e : errors) message += " " + e.key + ": " + e.message + ";";
-    message.pop_back();
-    throw std::invalid_argument(message);
-  }
+  detail::throw_if_invalid(validate(config), "LogOddsGrid");
   l_occupied_above_ = logit(config.occupied_thresh);
   l_free_below_ = logit(config.free_thresh);
   const std::size_t n = static_cast<std::size_t>(config.width) * config.height;
@@ -126,9 +120,9 @@ void LogOddsGrid::to_occupancy_grid(world::OccupancyGrid& out) const {
   out.cells.resize(log_odds_.size());
   for (std::size_t i = 0; i < log_odds_.size(); ++i) {
     const double l = log_odds_[i];
-    out.cells[i] = l > l_occupied_above_ ? world::kCellOccupied
-                                          : (l < l_free_below_ ? world::kCellFree
-                                                               : world::kCellUnknown);
+    out.cells[i] = l > l_occupied_above_
+                       ? world::kCellOccupied
+                       : (l < l_free_below_ ? world::kCellFree : world::kCellUnknown);
   }
 }
 

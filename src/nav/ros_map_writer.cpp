@@ -36,8 +36,7 @@ void write_ros_map(const std::filesystem::path& yaml_path, const world::Occupanc
       grid.cells.size() != static_cast<std::size_t>(grid.width) * grid.height) {
     throw std::invalid_argument("write_ros_map: the grid must have width * height >= 1 cells");
   }
-  if (!std::isfinite(grid.resolution_m) || !(grid.resolution_m > 0.0) ||
-      !grid.origin.allFinite()) {
+  if (!std::isfinite(grid.resolution_m) || !(grid.resolution_m > 0.0) || !grid.origin.allFinite()) {
     throw std::invalid_argument("write_ros_map: resolution must be > 0 and the origin finite");
   }
   std::filesystem::path image_path = yaml_path;

@@ -168,8 +168,8 @@ TEST(Dwa, ReachesGoalsInFreeSpace) {
   for (int k = 0; k < 64; ++k) angles[k] = -kPi + 2.0 * kPi * k / 64;
   auto nothing = [](const Vec3&, std::vector<double>& r) { std::fill(r.begin(), r.end(), 8.0); };
   for (const Vec2& goal : {Vec2(3.0, 2.0), Vec2(-2.0, 0.0), Vec2(0.5, -1.5), Vec2(6.0, 0.0)}) {
-    EXPECT_TRUE(drive(c, Vec3(0.0, 0.0, 0.0), goal, 40.0, nothing, [](const Vec3&) {}, angles,
-                      8.0))
+    EXPECT_TRUE(drive(
+        c, Vec3(0.0, 0.0, 0.0), goal, 40.0, nothing, [](const Vec3&) {}, angles, 8.0))
         << goal.transpose();
   }
 }
@@ -202,8 +202,8 @@ TEST(Dwa, TurnsAwayFromAWallAheadWithoutTouchingIt) {
   const bool reached =
       drive(c, Vec3(0.0, 0.1, 0.0), Vec2(3.5, 2.5), 60.0, scan, clearance, angles, 4.0, &turned);
   EXPECT_GE(least, c.body_radius_m + c.margin_m - 1e-9);  // never within the safety radius
-  EXPECT_GT(turned, 0.5);             // it turned away (> 30 degrees)
-  EXPECT_TRUE(reached);               // and found its way round the wall's end
+  EXPECT_GT(turned, 0.5);                                 // it turned away (> 30 degrees)
+  EXPECT_TRUE(reached);                                   // and found its way round the wall's end
 }
 
 TEST(Dwa, ValidatesItsConfigAndInputs) {

@@ -75,7 +75,8 @@ TEST(GridPlanner, AStarCostEqualsDijkstraOnRandomGrids) {
   Path path;
   int found = 0, none = 0;
   for (int trial = 0; trial < 400; ++trial) {
-    const int w = 2 + static_cast<int>(rng.uniform() * 14), h = 2 + static_cast<int>(rng.uniform() * 14);
+    const int w = 2 + static_cast<int>(rng.uniform() * 14),
+              h = 2 + static_cast<int>(rng.uniform() * 14);
     const double density = rng.uniform(0.0, 0.45);
     std::vector<std::uint8_t> blocked(static_cast<std::size_t>(w) * h);
     for (auto& b : blocked) b = rng.uniform() < density;
@@ -201,8 +202,7 @@ TEST(GridPlanner, PlansInWorldCoordinatesThroughUnknownCellsAndAroundInflatedObs
   plan(g, Vec2(0.25, 0.25), Vec2(2.75, 0.25), 0.6, ws, path);
   EXPECT_EQ(path.status, PlanStatus::no_path);
   EXPECT_THROW(plan(g, Vec2(-0.1, 0.25), Vec2(2.75, 0.25), 0.1, ws, path), std::invalid_argument);
-  EXPECT_THROW(plan(g, Vec2(0.25, 0.25), Vec2(2.75, 0.25), -0.1, ws, path),
-               std::invalid_argument);
+  EXPECT_THROW(plan(g, Vec2(0.25, 0.25), Vec2(2.75, 0.25), -0.1, ws, path), std::invalid_argument);
 }
 
 TEST(GridPlanner, ReplansWhenACellOnThePathBecomesOccupied) {

@@ -36,8 +36,10 @@ bool crosses_square(const Vec2& a, const Vec2& b, double x0, double y0, double s
       continue;
     }
     const double t = q[k] / p[k];
-    if (p[k] < 0.0) t0 = std::max(t0, t);
-    else t1 = std::min(t1, t);
+    if (p[k] < 0.0)
+      t0 = std::max(t0, t);
+    else
+      t1 = std::min(t1, t);
   }
   return t1 - t0 > 1e-9;
 }
@@ -175,8 +177,7 @@ TEST(LogOddsGrid, ValidatesItsConfigAndInputs) {
   const double one[1] = {0.0}, two[2] = {1.0, 1.0};
   EXPECT_THROW(grid.integrate_scan(Vec3::Zero(), one, two, 8.0), std::invalid_argument);
   EXPECT_THROW(grid.integrate_scan(Vec3::Zero(), one, one, 0.0), std::invalid_argument);
-  EXPECT_THROW(grid.integrate_scan(Vec3(std::nan(""), 0, 0), one, one, 8.0),
-               std::invalid_argument);
+  EXPECT_THROW(grid.integrate_scan(Vec3(std::nan(""), 0, 0), one, one, 8.0), std::invalid_argument);
 }
 
 }  // namespace

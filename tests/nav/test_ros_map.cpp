@@ -17,9 +17,9 @@ world::OccupancyGrid sample_grid() {
   g.resolution_m = 0.05;
   g.origin = Vec3(-12.35, 0.1, 0.25);
   // Row 0 (bottom) first: every class of value map_saver distinguishes.
-  g.cells = {0, 100, -1, 25, 26,  //
-             64, 65, 99, 0, 0,    //
-             -1, -1, 100, 100, 0};
+  g.cells = {0,  100, -1,  25,  26,  //
+             64, 65,  99,  0,   0,   //
+             -1, -1,  100, 100, 0};
   return g;
 }
 

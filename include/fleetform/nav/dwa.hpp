@@ -36,9 +36,9 @@ struct DwaConfig {
   double progress_weight = 2.0;
   double clearance_weight = 0.5;
   double velocity_weight = 0.5;
-  double clearance_cap_m = 1.0;   // > 0: a free path longer than this scores no more
-  double body_radius_m = 0.2;     // > 0
-  double margin_m = 0.05;         // >= 0: the safety radius is body_radius + margin
+  double clearance_cap_m = 1.0;  // > 0: a free path longer than this scores no more
+  double body_radius_m = 0.2;    // > 0
+  double margin_m = 0.05;        // >= 0: the safety radius is body_radius + margin
 };
 
 /// Every problem, keys as the fields without units (`v_max`, `omega_samples`, `body_radius`, ...).

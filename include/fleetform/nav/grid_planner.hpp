@@ -48,7 +48,7 @@ struct PlannerWorkspace {
   std::vector<double> squared_distance;
   std::vector<std::int32_t> nearest;
   world::DistanceTransformScratch transform;
-  std::vector<double> g;               // cost from the start, m
+  std::vector<double> g;  // cost from the start, m
   std::vector<std::int32_t> parent;
   std::vector<std::uint32_t> visited;  // == search: g and parent are set in this search
   std::vector<std::uint32_t> closed;   // == search: expanded
@@ -83,8 +83,8 @@ void inflate(const world::OccupancyGrid& grid, double clearance_m, PlannerWorksp
 /// cells' centres into path.points. Only an axis-aligned grid (origin yaw 0).
 /// @pre as inflate(); start and goal inside the grid, origin yaw 0.
 /// @throws std::invalid_argument otherwise.
-void plan(const world::OccupancyGrid& grid, const Vec2& start, const Vec2& goal,
-          double clearance_m, PlannerWorkspace& ws, Path& path);
+void plan(const world::OccupancyGrid& grid, const Vec2& start, const Vec2& goal, double clearance_m,
+          PlannerWorkspace& ws, Path& path);
 
 /// Whether the cells path.cells[from..] are still free for clearance_m in `grid` (the map may have
 /// changed since the plan): the same rule as inflate(), checked around the path's cells only,
@@ -118,8 +118,8 @@ struct fleetform::EnumNames<fleetform::nav::PlanStatus> {
 
 template <>
 struct fleetform::EnumNames<fleetform::nav::ClearanceUsed> {
-  static constexpr std::array<std::pair<fleetform::nav::ClearanceUsed, std::string_view>, 3>
-      values{{{fleetform::nav::ClearanceUsed::preferred, "preferred"},
-              {fleetform::nav::ClearanceUsed::fallback, "fallback"},
-              {fleetform::nav::ClearanceUsed::none, "none"}}};
+  static constexpr std::array<std::pair<fleetform::nav::ClearanceUsed, std::string_view>, 3> values{
+      {{fleetform::nav::ClearanceUsed::preferred, "preferred"},
+       {fleetform::nav::ClearanceUsed::fallback, "fallback"},
+       {fleetform::nav::ClearanceUsed::none, "none"}}};
 };

@@ -30,14 +30,14 @@ struct Cell {
 };
 
 struct LogOddsConfig {
-  double resolution_m = 0.1;   // m per cell, > 0
-  int width = 200;             // columns, >= 1
-  int height = 200;            // rows, >= 1 (width * height <= 2^26)
-  Vec2 origin = Vec2::Zero();  // m: world position of the lower-left corner of cell (0, 0)
-  double l_occ = 0.85;         // added where a beam ends, > 0 (ln(0.7 / 0.3): p_hit = 0.7)
-  double l_free = -0.4;        // added where a beam passes, < 0 (ln(0.4 / 0.6): p_pass = 0.4)
-  double l_min = -2.0;         // clamp, < 0 (p = 0.12)
-  double l_max = 3.5;          // clamp, > 0 (p = 0.97)
+  double resolution_m = 0.1;      // m per cell, > 0
+  int width = 200;                // columns, >= 1
+  int height = 200;               // rows, >= 1 (width * height <= 2^26)
+  Vec2 origin = Vec2::Zero();     // m: world position of the lower-left corner of cell (0, 0)
+  double l_occ = 0.85;            // added where a beam ends, > 0 (ln(0.7 / 0.3): p_hit = 0.7)
+  double l_free = -0.4;           // added where a beam passes, < 0 (ln(0.4 / 0.6): p_pass = 0.4)
+  double l_min = -2.0;            // clamp, < 0 (p = 0.12)
+  double l_max = 3.5;             // clamp, > 0 (p = 0.97)
   double occupied_thresh = 0.65;  // p > this: occupied
   double free_thresh = 0.45;      // p < this: free (one free pass, p = 0.4, makes a cell free)
 };
