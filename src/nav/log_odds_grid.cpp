@@ -18,6 +18,23 @@ double logit(double p) {
 
 }  // namespace
 
+LogOddsConfig covering(const Vec2& min, const Vec2& max, double resolution_m,
+                       const LogOddsConfig& defaults) {
+  if (!min.allFinite() || !max.allFinite() || !(max.x() > min.x()) || !(max.y() > min.y()))
+    throw std::invalid_argument("covering: max must be > min on both axes (finite)");
+  if (!std::isfinite(resolution_m) || !(resolution_m > 0.0))
+    throw std::invalid_argument("covering: resolution_m must be > 0 and finite");
+  const Vec2 cells = ((max - min) / resolution_m).array().ceil();
+  if (!(cells.x() * cells.y() <= static_cast<double>(1LL << 26)))
+    throw std::invalid_argument("covering: more than 2^26 cells at this resolution");
+  LogOddsConfig c = defaults;
+  c.resolution_m = resolution_m;
+  c.origin = min;
+  c.width = static_cast<int>(cells.x());
+  c.height = static_cast<int>(cells.y());
+  return c;
+}
+
 ConfigErrors validate(const LogOddsConfig& c) {
   ConfigErrors e;
   require(e, std::isfinite(c.resolution_m) && c.resolution_m > 0.0, "resolution",

@@ -41,6 +41,9 @@ void write_ros_map(const std::filesystem::path& yaml_path, const world::Occupanc
   }
   std::filesystem::path image_path = yaml_path;
   image_path.replace_extension(".pgm");
+  if (image_path == yaml_path)
+    throw std::invalid_argument("write_ros_map: " + yaml_path.string() +
+                                ": the map's YAML file cannot end in .pgm (the image's name)");
 
   std::string image = fmt::format("P5\n# CREATOR: fleetform {:.3f} m/pix\n{} {}\n255\n",
                                   grid.resolution_m, grid.width, grid.height);

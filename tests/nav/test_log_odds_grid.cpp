@@ -180,5 +180,17 @@ TEST(LogOddsGrid, ValidatesItsConfigAndInputs) {
   EXPECT_THROW(grid.integrate_scan(Vec3(std::nan(""), 0, 0), one, one, 8.0), std::invalid_argument);
 }
 
+TEST(LogOddsGrid, CoversARectangleInWholeCells) {
+  const LogOddsConfig c = covering(Vec2(-5.0, -5.0), Vec2(30.0, 20.05), 0.1);
+  EXPECT_EQ(c.origin, Vec2(-5.0, -5.0));
+  EXPECT_EQ(c.width, 350);
+  EXPECT_EQ(c.height, 251);  // 25.05 m: rounded up
+  EXPECT_EQ(c.l_occ, LogOddsConfig{}.l_occ);
+  EXPECT_TRUE(validate(c).empty());
+  EXPECT_THROW(covering(Vec2(0, 0), Vec2(0, 1), 0.1), std::invalid_argument);
+  EXPECT_THROW(covering(Vec2(0, 0), Vec2(1, 1), 0.0), std::invalid_argument);
+  EXPECT_THROW(covering(Vec2(0, 0), Vec2(1e6, 1e6), 0.01), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace fleetform::nav

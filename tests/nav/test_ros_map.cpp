@@ -85,7 +85,9 @@ TEST(RosMapWriter, RefusesABadGrid) {
   g = sample_grid();
   g.resolution_m = 0.0;
   EXPECT_THROW(write_ros_map(dir / "map.yaml", g), std::invalid_argument);
+  EXPECT_THROW(write_ros_map(dir / "map.pgm", sample_grid()), std::invalid_argument);
   EXPECT_FALSE(std::filesystem::exists(dir / "map.yaml"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "map.pgm"));
 }
 
 }  // namespace

@@ -42,6 +42,13 @@ struct LogOddsConfig {
   double free_thresh = 0.45;      // p < this: free (one free pass, p = 0.4, makes a cell free)
 };
 
+/// The config of a grid covering the rectangle [min, max] (e.g. a world's bounds) at
+/// `resolution_m`: origin = min, width and height rounded up to whole cells; the other fields as
+/// `defaults`. @pre max > min on both axes, resolution_m > 0 (all finite), at most 2^26 cells.
+/// @throws std::invalid_argument otherwise.
+LogOddsConfig covering(const Vec2& min, const Vec2& max, double resolution_m,
+                       const LogOddsConfig& defaults = {});
+
 /// Every problem, keys `resolution`, `width`, `height`, `origin`, `l_occ`, `l_free`, `l_min`,
 /// `l_max`, `occupied_thresh`, `free_thresh`.
 ConfigErrors validate(const LogOddsConfig& config);

@@ -19,8 +19,8 @@ inline constexpr int kRosMapOccupiedFrom = 65;
 /// (map.yaml -> map.pgm); the image is written first, so a YAML file always has its image.
 /// The origin's yaw is written as it is (map_saver writes the grid's yaw).
 /// @pre grid.width, grid.height >= 1, grid.cells.size() == width * height, resolution > 0 and
-///      finite origin. @throws std::invalid_argument otherwise, io::WriteError (naming the file)
-///      when a file cannot be written.
+///      finite origin; yaml_path does not end in .pgm. @throws std::invalid_argument otherwise,
+///      io::WriteError (naming the file) when a file cannot be written.
 void write_ros_map(const std::filesystem::path& yaml_path, const world::OccupancyGrid& grid);
 
 }  // namespace fleetform::nav
