@@ -91,13 +91,15 @@ fleetform_area(common)
 fleetform_area(model DEPS fleetform_common)
 fleetform_area(reference DEPS fleetform_common)
 fleetform_area(control DEPS fleetform_model fleetform_reference nlohmann_json::nlohmann_json)
-fleetform_area(formation DEPS fleetform_common)
+fleetform_area(formation DEPS fleetform_common fleetform_world)
 fleetform_area(slam DEPS fleetform_common nlohmann_json::nlohmann_json fmt::fmt)
 # World geometry, occupancy-grid maps and the 2-D lidar (docs/world.md).
 fleetform_area(world DEPS fleetform_common yaml-cpp PNG::PNG)
 target_link_libraries(fleetform_world PRIVATE netpbm)
 target_include_directories(fleetform_world PRIVATE ${NETPBM_INCLUDE_DIR})
-fleetform_area(scenario DEPS fleetform_reference fleetform_model fleetform_control fleetform_formation fleetform_slam yaml-cpp)
+fleetform_area(scenario DEPS fleetform_reference fleetform_model fleetform_control fleetform_formation fleetform_slam fleetform_world yaml-cpp)
+# A built-in scenario's relative `world.map` is read from the source tree's scenarios/.
+target_compile_definitions(fleetform_scenario PRIVATE FLEETFORM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 file(GLOB builtin_scenario_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.yaml)
 set(builtin_scenarios_cpp ${PROJECT_BINARY_DIR}/generated/builtin_scenarios.cpp)
 add_custom_command(
@@ -110,8 +112,8 @@ target_sources(fleetform_scenario PRIVATE ${builtin_scenarios_cpp})
 fleetform_area(io DEPS fleetform_common nlohmann_json::nlohmann_json fmt::fmt)
 # Navigation on the worlds' grids: log-odds mapping, A*, the dynamic window (docs/navigation.md).
 fleetform_area(nav DEPS fleetform_world fleetform_io fmt::fmt)
-fleetform_area(plot DEPS fleetform_common fleetform_io fleetform_slam nlohmann_json::nlohmann_json yaml-cpp fmt::fmt PkgConfig::PLPLOT PkgConfig::CAIRO)
-fleetform_area(sim DEPS fleetform_scenario fleetform_io nlohmann_json::nlohmann_json TBB::tbb)
+fleetform_area(plot DEPS fleetform_common fleetform_io fleetform_slam fleetform_world nlohmann_json::nlohmann_json yaml-cpp fmt::fmt PkgConfig::PLPLOT PkgConfig::CAIRO)
+fleetform_area(sim DEPS fleetform_scenario fleetform_io fleetform_nav nlohmann_json::nlohmann_json TBB::tbb)
 # Studies (`fleetform sweep`): plans, a thread pool over Simulation, statistics, result files; the
 # built-in studies of studies/ are embedded like the scenarios.
 fleetform_area(study DEPS fleetform_sim yaml-cpp nlohmann_json::nlohmann_json)

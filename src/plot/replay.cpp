@@ -16,6 +16,7 @@
 #include "plot/replay_columns.hpp"
 #include "plot/replay_panel.hpp"
 #include "plot/replay_template.hpp"
+#include "plot/replay_world.hpp"
 
 namespace fleetform::plot {
 
@@ -250,6 +251,7 @@ json replay_data(const RunData& run) {
     d["slam"] = slam_json(*run.slam, rows_for_frames(rs, frames, run.slam->t));
   add_landmarks(d, run);
   d["obstacles"] = obstacles_json(run);
+  detail::add_world_layers(d, run);
   d["sensing_range"] = finite_or_null(run.world.sensing_range_m, 1e-3);
   const MapWindow w = compute_map_window(run);
   d["window"] = {w.x_min, w.x_max, w.y_min, w.y_max};

@@ -53,7 +53,8 @@ h2{font-size:13px;margin:10px 0 2px;color:#444}
 <select id="traillen"><option value="40">short</option><option value="150" selected>medium</option><option value="1e9">full</option></select>
 <label><input type="checkbox" id="poly" checked> formation</label>
 <label><input type="checkbox" id="sense"> sensing ranges</label>
-<label><input type="checkbox" id="slamck" checked> SLAM</label></div>
+<label><input type="checkbox" id="slamck" checked> SLAM</label>
+<label id="beamsl" style="display:none">beams <select id="beams"><option value="">none</option></select></label></div>
 <div class="row" style="color:#666">wheel: zoom, drag: pan, double-click: reset</div>
 <h1>Now</h1><table id="now"></table>
 <h1>Run metrics</h1><div id="metrics">
@@ -114,7 +115,7 @@ function layout(){
 const sx = x => ox + scale*x, sy = y => oy - scale*y;
 
 let frame = 0, simT = NF ? D.t[0] : 0, speed = 1, lastNow = null;
-const opt = {trails:true, trailLen:150, poly:true, sense:false, slam:true};
+const opt = {trails:true, trailLen:150, poly:true, sense:false, slam:true, beams:''};
 
 function niceStep(span){ const raw = span/8, p = Math.pow(10, Math.floor(Math.log10(raw))), m = raw/p; return (m < 2 ? 2 : m < 5 ? 5 : 10)*p; }
 function drawGrid(){
@@ -143,6 +144,12 @@ function draw(){
   drawGrid();
   for (const o of D.obstacles) { ctx.beginPath(); ctx.arc(sx(o[0]), sy(o[1]), o[2]*scale, 0, 2*Math.PI);
     ctx.fillStyle = '#bebebe'; ctx.fill(); ctx.strokeStyle = '#6e6e6e'; ctx.lineWidth = dpr; ctx.stroke(); }
+  for (const o of (D.shapes || [])) { ctx.beginPath(); o.p.forEach((q, k) => k ? ctx.lineTo(sx(q[0]), sy(q[1])) : ctx.moveTo(sx(q[0]), sy(q[1])));
+    if (o.w > 0) { ctx.lineCap = 'round'; ctx.lineJoin = 'round'; ctx.strokeStyle = '#bebebe'; ctx.lineWidth = o.w*scale; ctx.stroke(); ctx.lineCap = 'butt'; ctx.lineJoin = 'miter'; }
+    else { ctx.closePath(); ctx.fillStyle = '#bebebe'; ctx.fill(); ctx.strokeStyle = '#6e6e6e'; ctx.lineWidth = dpr; ctx.stroke(); } }
+  if (D.map) { const M = D.map, c = Math.cos(M.origin[2]), s = Math.sin(M.origin[2]), q = M.res;
+    ctx.save(); ctx.setTransform(scale*c, -scale*s, -scale*s, -scale*c, sx(M.origin[0]), sy(M.origin[1]));
+    ctx.fillStyle = '#6e6e6e'; for (const r of M.runs) ctx.fillRect(r[1]*q, r[0]*q, (r[2]-r[1])*q, q); ctx.restore(); }
   ctx.strokeStyle = '#282828'; ctx.lineWidth = 1.5*dpr;
   for (const l of D.landmarks_true) cross(l[0], l[1], 5*dpr, false);
   if (opt.slam) { ctx.strokeStyle = '#c80078'; ctx.lineWidth = dpr;
@@ -165,6 +172,11 @@ function draw(){
       ctx.beginPath(); pts.forEach((p, j) => j ? ctx.lineTo(sx(p[0]), sy(p[1])) : ctx.moveTo(sx(p[0]), sy(p[1])));
       if (pts.length > 2) ctx.closePath(); ctx.stroke(); }
     ctx.setLineDash([]); }
+  if (opt.beams !== '' && D.scans && D.scans[opt.beams]) { const scn = D.scans[opt.beams], i = +opt.beams, t = D.t[f];
+    let j = -1; for (let lo = 0, hi = scn.t.length-1; lo <= hi;) { const m = (lo+hi) >> 1; if (scn.t[m] <= t + 1e-9) { j = m; lo = m+1; } else hi = m-1; }
+    if (j >= 0) { const k = f*NR+i, x0 = sx(X[k]), y0 = sy(Y[k]), rr = scn.r[j]; ctx.strokeStyle = 'rgba(220,60,0,0.35)'; ctx.lineWidth = dpr; ctx.beginPath();
+      for (let b = 0; b < scn.a.length; b++) { const a = TH[k] + scn.a[b]; ctx.moveTo(x0, y0); ctx.lineTo(x0 + rr[b]*scale*Math.cos(a), y0 - rr[b]*scale*Math.sin(a)); }
+      ctx.stroke(); } }
   // Bodies: opaque discs in the robot's colour (the self-test counts these pixels) + heading.
   for (let i = 0; i < NR; i++) {
     const k = f*NR+i, r = D.robots[i], X0 = sx(X[k]), Y0 = sy(Y[k]), c = Math.cos(TH[k]), s = Math.sin(TH[k]);
@@ -236,6 +248,8 @@ $('traillen').onchange = e => { opt.trailLen = parseFloat(e.target.value); draw(
 $('poly').onchange = e => { opt.poly = e.target.checked; draw(); };
 $('sense').onchange = e => { opt.sense = e.target.checked; draw(); };
 $('slamck').onchange = e => { opt.slam = e.target.checked; draw(); };
+if (D.scans) { const sel = $('beams'); for (const i of Object.keys(D.scans)) { const o = document.createElement('option'); o.value = i; o.textContent = D.robots[+i] ? D.robots[+i].name : i; sel.appendChild(o); }
+  $('beamsl').style.display = ''; opt.beams = sel.value = Object.keys(D.scans)[0]; sel.onchange = e => { opt.beams = e.target.value; draw(); }; }
 cv.addEventListener('wheel', e => { e.preventDefault(); const k = e.deltaY < 0 ? 1.2 : 1/1.2;
   const r = cv.getBoundingClientRect(), mx = e.clientX - r.left - r.width/2, my = e.clientY - r.top - r.height/2;
   panX = mx - (mx - panX)*k; panY = my - (my - panY)*k; zoom *= k; draw(); }, {passive:false});

@@ -193,6 +193,20 @@ MessageSeries load_messages(const fs::path& file) {
   return m;
 }
 
+ScanSeries load_scans(const fs::path& file, std::size_t robots) {
+  CsvTable csv(file, schema::kScans);
+  ScanSeries s{csv.numbers("t_s"), csv.numbers("angle_rad"), csv.numbers("range_m"),
+               csv.integers("robot"), csv.integers("beam")};
+  for (std::size_t r = 0; r < csv.rows(); ++r) {
+    if (s.robot[r] < 0 || static_cast<std::size_t>(s.robot[r]) >= robots)
+      throw std::runtime_error(
+          fmt::format("{}: robot {} is not in fleet.csv", csv.where(r), s.robot[r]));
+    if (s.beam[r] < 0)
+      throw std::runtime_error(fmt::format("{}: beam {} is negative", csv.where(r), s.beam[r]));
+  }
+  return s;
+}
+
 // Reads a YAML node as a double, or NaN; malformed values name scenario.yaml and the line.
 double yaml_number(const YAML::Node& n, const char* key) {
   if (!n || n.IsNull()) return kNaN;
@@ -211,6 +225,25 @@ std::pair<double, double> yaml_point(const YAML::Node& n, const char* key) {
   return {yaml_number(n[0], key), yaml_number(n[1], key)};
 }
 
+/// A `{polygon: [...]}` or `{wall: [...], thickness}` entry of world.obstacles.
+void read_shape(const YAML::Node& o, WorldGeometry& w) {
+  const bool polygon = static_cast<bool>(o["polygon"]);
+  const YAML::Node list = polygon ? o["polygon"] : o["wall"];
+  std::vector<fleetform::Vec2> points;
+  if (list.IsSequence()) {
+    for (const auto& p : list) {
+      const auto xy = yaml_point(p, "world.obstacles.points");
+      points.emplace_back(xy.first, xy.second);
+    }
+  }
+  if (polygon) {
+    w.polygons.push_back(std::move(points));
+  } else {
+    w.walls.push_back(
+        {std::move(points), yaml_number(o["thickness"], "world.obstacles.thickness")});
+  }
+}
+
 WorldGeometry load_world(const fs::path& file) {
   WorldGeometry w;
   YAML::Node root;
@@ -223,10 +256,20 @@ WorldGeometry load_world(const fs::path& file) {
   if (const YAML::Node world = root["world"]; world && world.IsMap()) {
     if (const YAML::Node obs = world["obstacles"]; obs && obs.IsSequence())
       for (const auto& o : obs) {
+        if (o.IsMap() && (o["polygon"] || o["wall"])) {
+          read_shape(o, w);
+          continue;
+        }
         auto c = yaml_point(o["center"], "world.obstacles.center");
         w.obstacles.push_back({fleetform::Vec2(c.first, c.second),
                                yaml_number(o["radius"], "world.obstacles.radius")});
       }
+    if (const YAML::Node m = world["map"]; m && m.IsScalar()) w.map = m.Scalar();
+    if (const YAML::Node b = world["bounds"]; b && b.IsSequence() && b.size() == 2) {
+      const auto lo = yaml_point(b[0], "world.bounds"), hi = yaml_point(b[1], "world.bounds");
+      w.bounds =
+          std::pair(fleetform::Vec2(lo.first, lo.second), fleetform::Vec2(hi.first, hi.second));
+    }
     if (const YAML::Node lm = world["landmarks"]; lm && lm.IsSequence())
       for (const auto& l : lm) w.landmarks.push_back(yaml_point(l, "world.landmarks"));
   }
@@ -260,6 +303,7 @@ RunData load_run(const fs::path& run_dir) {
     run.landmarks = load_landmarks(path(schema::kLandmarks.name));
   if (present(schema::kEvents.name)) run.events = load_events(path(schema::kEvents.name), n);
   if (present(schema::kMessages.name)) run.messages = load_messages(path(schema::kMessages.name));
+  if (present(schema::kScans.name)) run.scans = load_scans(path(schema::kScans.name), n);
   if (present(schema::kScenarioFile)) run.world = load_world(path(schema::kScenarioFile));
   if (present(schema::kMetricsFile)) {
     std::ifstream in(path(schema::kMetricsFile));

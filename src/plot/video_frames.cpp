@@ -84,7 +84,8 @@ FrameRenderer::FrameRenderer(const RunData& run, const VideoOptions& options)
       view_(video_view(run, options.width_px, options.height_px)),
       trail_s_(options.trail_s),
       label_s_(kFaultLabelVideo_s * options.speed),
-      speed_(options.speed) {
+      speed_(options.speed),
+      world_(run) {
   const RobotSeries& rs = run.robots;
   if (rs.ticks() == 0) throw std::invalid_argument("video: the run has no log tick");
   const std::size_t n = run.fleet.size();
@@ -228,6 +229,7 @@ void FrameRenderer::draw(double t_s) {
   draw_world();
   draw_trails(t_s);
   draw_polygons(t_s);
+  draw_beams(t_s);
   draw_bodies(t_s);
   draw_slam(t_s);
   draw_overlay(t_s);
@@ -262,7 +264,19 @@ void FrameRenderer::draw_grid() {
     text(2 * ui_, view_.v(y) - 2 * ui_, label(y), 11 * ui_, false);
 }
 
+void FrameRenderer::draw_beams(double t_s) {
+  if (!world_.has_scans()) return;
+  beam_poses_.resize(poses_.size());
+  for (std::size_t i = 0; i < poses_.size(); ++i) {
+    const bool shown = present(i, t_s) && poses_[i].valid;
+    beam_poses_[i] =
+        shown ? Vec3(poses_[i].x, poses_[i].y, poses_[i].theta) : Vec3(kNaN, kNaN, kNaN);
+  }
+  world_.draw_beams(cr_, view_, ui_, t_s, beam_poses_);
+}
+
 void FrameRenderer::draw_world() {
+  world_.draw_geometry(cr_, view_, ui_);
   const double s = view_.scale_px_per_m;
   for (const Obstacle& o : run_.world.obstacles) {
     cairo_new_sub_path(cr_);

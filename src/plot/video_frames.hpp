@@ -15,6 +15,7 @@
 
 #include "fleetform/plot/run_data.hpp"
 #include "fleetform/plot/video.hpp"
+#include "plot/video_world.hpp"
 
 namespace fleetform::plot::detail {
 
@@ -62,6 +63,7 @@ class FrameRenderer {
   void draw_world();
   void draw_trails(double t_s);
   void draw_polygons(double t_s);
+  void draw_beams(double t_s);
   void draw_bodies(double t_s);
   void draw_slam(double t_s);
   void draw_overlay(double t_s);  // video_overlay.cpp
@@ -90,6 +92,8 @@ class FrameRenderer {
   double alpha_ = 0.0;
   std::vector<Pose> poses_;                         // per robot, reused every frame
   std::vector<std::pair<double, double>> polygon_;  // reused
+  VideoWorld world_;                                // polygons, walls, map cells, beams
+  std::vector<Vec3> beam_poses_;                    // per robot, reused (NaN x: not drawn)
 };
 
 }  // namespace fleetform::plot::detail

@@ -478,6 +478,7 @@ ConfigErrors validation_errors(const Scenario& sc) {
   }
   validate_under(sc.formation, "formation", errors);
   validate_world(sc, errors);
+  validate_geometry(sc, errors);
   validate_under(sc.communication, "communication", errors);
   validate_names(sc, errors);
   validate_faults(sc, errors);

@@ -38,6 +38,10 @@ void validate_faults(const Scenario& scenario, ConfigErrors& errors);
 /// Duplicate robot names (at the second one) and names with control characters.
 void validate_names(const Scenario& scenario, ConfigErrors& errors);
 
+/// The world's polygons, walls, bounds and map, starts and landmarks outside every obstacle, the
+/// lidars and output.scans_every (validate_world.cpp).
+void validate_geometry(const Scenario& scenario, ConfigErrors& errors);
+
 /// Every problem of the scenario, keyed by its full key path ("followers[1].mass").
 ConfigErrors validation_errors(const Scenario& scenario);
 

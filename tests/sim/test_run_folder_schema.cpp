@@ -1,6 +1,6 @@
 // The run-folder schema (fleetform/io/run_folder_schema.hpp) against what RunFolderWriter writes:
-// a run that writes every CSV file (SLAM with an outage, a fault, a lossy radio) must give each
-// file the schema's header, rows of the schema's width, and only the schema's words.
+// a run that writes every CSV file (SLAM with an outage, a fault, a lossy radio, a lidar) must give
+// each file the schema's header, rows of the schema's width, and only the schema's words.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -31,7 +31,7 @@ std::vector<std::string> split(const std::string& line) {
 }
 
 /// A short run of the SLAM scenario with a sensor outage, a follower that stops and a lossy
-/// radio: it writes every CSV file of the schema.
+/// radio and a lidar on the leader: it writes every CSV file of the schema.
 std::filesystem::path run_everything() {
   fs::ScenarioDocument doc = fs::ScenarioDocument::load("slam-outage");
   doc.set("duration", "2.0");
@@ -40,6 +40,8 @@ std::filesystem::path run_everything() {
   // Three followers leave two after the fault: their polygon needs room for the leader's body.
   doc.set("formation.spacing", "2.6");
   doc.set("communication", "{latency: 0.2, rate: 10.0, loss: 0.3, timeout: 1.0}");
+  doc.set("leader.lidar", "{beams: 8, range: 5.0, rate: 10.0}");
+  doc.set("output.scans_every", "2");
   const auto dir = ft::fresh_dir("schema-every-file");
   fsim::Simulation sim(doc.resolve());
   fsim::RunFolderWriter writer(dir);

@@ -167,9 +167,20 @@ inline constexpr Column kMessagesColumns[] = {
 };
 inline constexpr CsvFile kMessages{"messages.csv", kMessagesColumns};
 
+// scans.csv: the lidar scans, one row per beam, at every output.scans_every-th log tick (only
+// when output.scans_every is given).
+inline constexpr Column kScansColumns[] = {
+    {"t_s", real, "s", "time of the scan"},
+    {"robot", integer, "", "the robot carrying the lidar"},
+    {"beam", integer, "", "the beam, 0 = the first (most clockwise) beam"},
+    {"angle_rad", real, "rad", "the beam's angle from the robot's heading, counter-clockwise"},
+    {"range_m", real, "m", "the measured range; the lidar's range for no return"},
+};
+inline constexpr CsvFile kScans{"scans.csv", kScansColumns};
+
 /// Every CSV file, in the order docs/outputs.md lists them.
-inline constexpr CsvFile kCsvFiles[] = {kRobots, kFleet,     kNn,     kFormation,
-                                        kSlam,   kLandmarks, kEvents, kMessages};
+inline constexpr CsvFile kCsvFiles[] = {kRobots,    kFleet,  kNn,       kFormation, kSlam,
+                                        kLandmarks, kEvents, kMessages, kScans};
 
 /// The files other than CSV.
 inline constexpr std::string_view kScenarioFile = "scenario.yaml";
@@ -179,8 +190,8 @@ inline constexpr std::string_view kPlotsFolder = "plots";
 
 /// The data files a run writes, in writing order (metrics.json, written last, is committed last).
 inline constexpr std::string_view kDataFiles[] = {
-    kScenarioFile, kRobots.name,    kFleet.name,  kNn.name,       kFormation.name,
-    kSlam.name,    kLandmarks.name, kEvents.name, kMessages.name, kMetricsFile};
+    kScenarioFile,   kRobots.name, kFleet.name,    kNn.name,    kFormation.name, kSlam.name,
+    kLandmarks.name, kEvents.name, kMessages.name, kScans.name, kMetricsFile};
 
 /// The figures of plot::render_figures, each written as plots/<name>.png and .svg.
 inline constexpr std::string_view kFigures[] = {"map",      "formation_errors", "tracking_error",

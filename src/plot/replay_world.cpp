@@ -1,0 +1,120 @@
+// The replay's world layers: polygons and walls as point lists, an occupancy map as runs of
+// occupied cells in the map frame (the page places them by the map's origin), and the lidar scans
+// grouped per robot so that the page draws the beams of the robot the user selects.
+#include "plot/replay_world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <vector>
+
+#include "fleetform/world/occupancy_grid.hpp"
+#include "plot/figure_kit.hpp"
+
+namespace fleetform::plot::detail {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr std::size_t kMaxMapRuns = 200000;     // occupied runs kept; a larger map is not drawn
+constexpr std::size_t kMaxScanValues = 400000;  // ranges kept over all robots (scans thinned)
+
+double round_to(double v, double step) {
+  return std::isfinite(v) ? std::round(v / step) * step : v;
+}
+
+/// The polygons and walls: {"p": [[x, y], ...], "w": wall thickness (0: a polygon)}.
+json shapes_json(const RunData& run) {
+  json out = json::array();
+  auto points = [](const std::vector<Vec2>& list) {
+    json p = json::array();
+    for (const Vec2& v : list) p.push_back({round_to(v.x(), 1e-3), round_to(v.y(), 1e-3)});
+    return p;
+  };
+  for (const auto& polygon : run.world.polygons) out.push_back({{"p", points(polygon)}, {"w", 0}});
+  for (const auto& wall : run.world.walls) {
+    out.push_back({{"p", points(wall.points)}, {"w", round_to(wall.thickness_m, 1e-3)}});
+  }
+  return out;
+}
+
+/// {"origin": [x, y, yaw], "res": m, "runs": [[row, first col, end col), ...]} of the occupied
+/// cells (value 100), or null when the map cannot be read (the run itself read it; a map moved
+/// away since is simply not drawn) or has too many runs.
+json map_json(const std::string& path) {
+  world::OccupancyGrid grid;
+  try {
+    grid = world::load_map(path);
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+  json runs = json::array();
+  for (int row = 0; row < grid.height; ++row) {
+    for (int col = 0; col < grid.width;) {
+      if (grid.at(col, row) < world::kCellOccupied) {
+        ++col;
+        continue;
+      }
+      const int first = col;
+      while (col < grid.width && grid.at(col, row) >= world::kCellOccupied) ++col;
+      runs.push_back({row, first, col});
+      if (runs.size() > kMaxMapRuns) return nullptr;
+    }
+  }
+  return {{"origin", {grid.origin.x(), grid.origin.y(), grid.origin.z()}},
+          {"res", grid.resolution_m},
+          {"runs", std::move(runs)}};
+}
+
+/// {"<robot>": {"a": [beam angles], "t": [scan times], "r": [[ranges of a scan], ...]}, ...}.
+/// Scans are the rows of one robot with one time; every scan of a robot has the same beams (the
+/// lidar's), so the angles are stored once. Thinned evenly in time to kMaxScanValues ranges.
+json scans_json(const ScanSeries& s) {
+  struct Scans {
+    std::vector<double> angles;
+    std::vector<double> times;
+    std::vector<std::vector<double>> ranges;
+  };
+  std::map<int, Scans> by_robot;
+  for (std::size_t r = 0; r < s.size(); ++r) {
+    Scans& scans = by_robot[s.robot[r]];
+    if (scans.times.empty() || scans.times.back() != s.t[r] || s.beam[r] == 0) {
+      scans.times.push_back(s.t[r]);
+      scans.ranges.emplace_back();
+    }
+    std::vector<double>& ranges = scans.ranges.back();
+    if (scans.ranges.size() == 1) scans.angles.push_back(s.angle[r]);
+    ranges.push_back(s.range[r]);
+  }
+  std::size_t values = 0;
+  for (const auto& [robot, scans] : by_robot) values += scans.times.size() * scans.angles.size();
+  const std::size_t stride =
+      std::max<std::size_t>(1, (values + kMaxScanValues - 1) / kMaxScanValues);
+  json out = json::object();
+  for (const auto& [robot, scans] : by_robot) {
+    json a = json::array(), t = json::array(), r = json::array();
+    for (double v : scans.angles) a.push_back(round_to(v, 1e-4));
+    for (std::size_t k = 0; k < scans.times.size(); k += stride) {
+      if (scans.ranges[k].size() != scans.angles.size()) continue;  // a cut-off last scan
+      t.push_back(round_to(scans.times[k], 1e-3));
+      json one = json::array();
+      for (double v : scans.ranges[k]) one.push_back(round_to(v, 1e-3));
+      r.push_back(std::move(one));
+    }
+    out[std::to_string(robot)] = {{"a", std::move(a)}, {"t", std::move(t)}, {"r", std::move(r)}};
+  }
+  return out;
+}
+
+}  // namespace
+
+void add_world_layers(json& data, const RunData& run) {
+  if (!run.world.polygons.empty() || !run.world.walls.empty()) data["shapes"] = shapes_json(run);
+  if (!run.world.map.empty()) {
+    if (json map = map_json(run.world.map); !map.is_null()) data["map"] = std::move(map);
+  }
+  if (run.scans && run.scans->size() > 0) data["scans"] = scans_json(*run.scans);
+}
+
+}  // namespace fleetform::plot::detail
