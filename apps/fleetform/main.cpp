@@ -1,6 +1,6 @@
 // fleetform: the command-line program, one user of the library (docs/scenario.md, docs/outputs.md).
 // Exit status: 0 ok, 1 other error, 2 bad scenario or command line, 3 diverged, 4 an output file
-// could not be written, 130 / 143 stopped by SIGINT / SIGTERM (the results up to then are kept).
+// could not be written, 5 a navigating leader is stuck (no path), 130 / 143 stopped by SIGINT / SIGTERM.
 //   fleetform run [SCENARIO] [-o DIR] [--seed N] [--duration S] [--quiet] [--no-figures]
 //   fleetform sweep STUDY [-o DIR] [--jobs N] [--resume] [--quiet] [--no-figures]
 //   fleetform slam LOG [-o DIR] [--association known|nearest|jcbb] [--estimate-noise] ...
@@ -49,6 +49,7 @@ constexpr int kExitError = 1;
 constexpr int kExitBadInput = 2;  // a bad scenario or command line
 constexpr int kExitDiverged = 3;
 constexpr int kExitWriteFailed = 4;  // an output file could not be written
+constexpr int kExitStuck = 5;        // a navigating leader found no path to its goal
 
 // SIGINT / SIGTERM during `run`: the handler only records the signal; the run loop sees `g_stop`
 // after the next log tick and stops there (sim::RunOptions::stop).
@@ -318,6 +319,11 @@ int run_exit_status(const sim::RunResult& result, const std::filesystem::path& d
     std::cerr << "fleetform: " << result.message << " (results up to then are in " << dir.string()
               << ")\n";
     return kExitDiverged;
+  }
+  if (result.stuck()) {
+    std::cerr << "fleetform: " << result.message << " (results up to then are in " << dir.string()
+              << ")\n";
+    return kExitStuck;
   }
   if (signal != 0) {
     std::cerr << fmt::format(

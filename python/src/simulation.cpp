@@ -1,7 +1,9 @@
 // fleetform.Simulation (a sim::Simulation stepped from Python), fleetform.run() and RunResult.
 // Stepping calls release the GIL and check for Ctrl-C every 50 ms of wall time (SignalWatch);
 // the per-log-tick rows of a run are collected in memory by the Recorder observer.
+#include <algorithm>
 #include <array>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <thread>
@@ -732,6 +734,32 @@ void bind_simulation_outputs(SimulationClass& cls) {
           py::arg("robot"),
           "The beam angles of scan() in rad relative to the robot's heading; empty without a "
           "lidar.")
+      .def(
+          "navigation_grid",
+          [](const PySimulation& s) -> py::object {
+            const fleetform::world::OccupancyGrid* g = s.sim().navigation_grid();
+            if (!g) return py::none();
+            py::array_t<std::int8_t> out({static_cast<py::ssize_t>(g->height),
+                                          static_cast<py::ssize_t>(g->width)});
+            std::copy(g->cells.begin(), g->cells.end(), out.mutable_data());
+            return std::move(out);
+          },
+          "The navigating leader's grid as a (rows, columns) int8 array, row 0 at the bottom: 100 "
+          "occupied, 0 free, -1 unknown; None without navigation.")
+      .def(
+          "planned_path",
+          [](const PySimulation& s) {
+            const std::span<const fleetform::Vec2> p = s.sim().planned_path();
+            py::array_t<double> out({static_cast<py::ssize_t>(p.size()), py::ssize_t{2}});
+            double* o = out.mutable_data();
+            for (std::size_t k = 0; k < p.size(); ++k) {
+              o[2 * k] = p[k].x();
+              o[2 * k + 1] = p[k].y();
+            }
+            return out;
+          },
+          "The navigating leader's current global path as an (n, 2) array of points in m; empty "
+          "without navigation or a plan.")
       .def("formation", &PySimulation::formation,
            "Formation quality at the last log tick as a dict, or None without a formation.")
       .def_property_readonly(

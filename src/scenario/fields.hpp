@@ -108,6 +108,21 @@ void fields(A& a, SlamConfig& s) {
 }
 }  // namespace fleetform::slam
 
+namespace fleetform::scenario {
+template <class A>
+void fields(A& a, NavigationConfig& n) {
+  a("goals", n.goals);
+  a("goal_tolerance", n.goal_tolerance);
+  a("map", n.map);
+  a("grid_resolution", n.grid_resolution);
+  a("planner", n.planner);
+  a("clearance", n.clearance);
+  a("local", n.local);
+  a("replan_period", n.replan_period);
+  a("max_speed", n.max_speed);
+}
+}  // namespace fleetform::scenario
+
 namespace fleetform::formation {
 template <class A>
 void fields(A& a, CommunicationConfig& c) {

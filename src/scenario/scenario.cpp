@@ -172,6 +172,7 @@ std::optional<LeaderSpec> read_leader(YamlReader& top, const YAML::Node& root,
   LeaderSpec leader;
   reader("type", leader.type);
   reader("slam", leader.slam);
+  reader("navigation", leader.navigation);
   leader.robot = read_robot_entry(reader, defaults, /*with_path=*/true);
   reader.finish();
   if (leader.robot.name.empty()) leader.robot.name = "leader";
@@ -488,6 +489,7 @@ std::string to_yaml(const Scenario& sc) {
     w("type", sc.leader->type);
     write_robot_entry(w, sc.leader->robot, true);
     w("slam", sc.leader->slam);
+    w("navigation", sc.leader->navigation);  // only with navigation
     out << YAML::EndMap;
   }
   auto entries = [&](const char* key, const std::vector<RobotSpec>& list, bool with_path) {

@@ -415,6 +415,30 @@ Inherited validate_defaults(const Scenario& sc, ConfigErrors& errors) {
   return inherited;
 }
 
+/// The leader's navigation against the rest of the scenario: it replaces the path, plans with
+/// the leader's lidar when the map is unknown, and its goals lie in the world.
+void validate_navigation(const Scenario& sc, ConfigErrors& errors) {
+  const LeaderSpec& leader = *sc.leader;
+  const NavigationConfig& nav = *leader.navigation;
+  validate_under(nav, "leader.navigation", errors);
+  require(errors, !leader.robot.path, "leader.path",
+          "a navigating leader has no path: give leader.navigation or leader.path, not both");
+  require(errors, leader.type == LeaderType::robot, "leader.navigation",
+          "a virtual leader has no body and cannot navigate");
+  require(errors, nav.map != NavigationMap::unknown || leader.robot.lidar.has_value(),
+          "leader.navigation.map", "`unknown` maps the world from the leader's lidar: give leader.lidar");
+  require(errors, sc.squads.count == 1, "leader.navigation",
+          "navigation runs one formation: squads.count must be 1");
+  if (!sc.world.bounds) return;
+  const world::Bounds& b = *sc.world.bounds;
+  for (std::size_t i = 0; i < nav.goals.size(); ++i) {
+    const Vec2& g = nav.goals[i];
+    const bool inside =
+        g.x() >= b.min.x() && g.x() <= b.max.x() && g.y() >= b.min.y() && g.y() <= b.max.y();
+    require(errors, inside, index_key("leader.navigation.goals", i), "must lie inside world.bounds");
+  }
+}
+
 void validate_leader(const Scenario& sc, const Inherited& inherited, ConfigErrors& errors) {
   const LeaderSpec& leader = *sc.leader;
   require(errors, !to_string(leader.type).empty(), "leader.type",
@@ -427,6 +451,7 @@ void validate_leader(const Scenario& sc, const Inherited& inherited, ConfigError
   require(errors, leader.slam.enabled || leader.slam.sensor.outages.empty(),
           "leader.slam.sensor.outages",
           "sensor outages need leader.slam.enabled (the landmark sensor only runs for SLAM)");
+  if (leader.navigation) validate_navigation(sc, errors);
 }
 
 /// SLAM maps the world's landmarks into a preallocated state.

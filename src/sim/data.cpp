@@ -105,6 +105,7 @@ Data::Data(const Model& m) {
   trig.resize(m.disturbance_frequencies_hz.size() * static_cast<std::size_t>(m.substeps));
   setup_slam(m, *this);
   setup_lidars(m, *this);
+  setup_navigation(m, *this);
   for (std::size_t g = 0; g < groups.size(); ++g) assign_group_slots(m, *this, g);
   recorder = std::make_unique<MetricsRecorder>(m, *this);
   setup_communication(m, *this);

@@ -22,6 +22,7 @@
 #include "fleetform/slam/ekf_slam.hpp"
 #include "fleetform/slam/sensors.hpp"
 #include "fleetform/world/bodies.hpp"
+#include "sim/navigation_runtime.hpp"
 
 namespace fleetform::sim {
 
@@ -104,6 +105,7 @@ struct Data {
   // order in which robots are computed. Empty without noise.
   std::vector<Rng> noise_rngs;
   SlamRuntime slam;
+  NavigationRuntime nav;  // the navigating leader's map, path and command (stages/navigation.cpp)
   // Lidar scans (stages/lidar.cpp): the latest ranges, laid out by Model::scan_offset; one noise
   // stream per robot with a lidar (empty without any); the bodies the beams see, rebuilt at each
   // scan tick from body_centres / body_radii_m (reserved: no allocation).

@@ -45,6 +45,18 @@ Json slam_json(const SlamMetrics& s) {
   return j;
 }
 
+Json navigation_json(const NavigationMetrics& n) {
+  Json j;
+  j["goals"] = n.goals;
+  j["goals_reached"] = n.goals_reached;
+  j["time_to_goal_s"] = number_or_null(n.time_to_goal_s);
+  j["path_length_m"] = number_or_null(n.path_length_m);
+  j["replans"] = n.replans;
+  j["min_clearance_m"] = number_or_null(n.min_clearance_m);
+  j["map_iou"] = number_or_null(n.map_iou);
+  return j;
+}
+
 }  // namespace
 
 std::string to_json(const Metrics& m) {
@@ -60,6 +72,7 @@ std::string to_json(const Metrics& m) {
   tracking["rms_second_half_m"] = number_or_null(m.tracking.rms_second_half_m);
   j["tracking"] = tracking;
   j["slam"] = m.slam ? slam_json(*m.slam) : Json(nullptr);
+  if (m.navigation) j["navigation"] = navigation_json(*m.navigation);
   Json control;
   control["torque_rms_nm"] = number_or_null(m.control.torque_rms_nm);
   control["saturation_fraction"] = number_or_null(m.control.saturation_fraction);
@@ -86,6 +99,7 @@ std::string to_json(const Metrics& m) {
     j["divergence"] = m.divergence;
   }
   if (!m.stopped.empty()) j["stopped"] = m.stopped;
+  if (!m.stuck.empty()) j["stuck"] = m.stuck;
   return j.dump(2) + "\n";
 }
 

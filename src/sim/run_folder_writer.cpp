@@ -16,6 +16,7 @@
 #include "fleetform/io/files.hpp"
 #include "fleetform/io/run_folder_schema.hpp"
 #include "fleetform/io/staged_folder.hpp"
+#include "fleetform/nav/ros_map_writer.hpp"
 #include "fleetform/slam/map_match.hpp"
 
 namespace fleetform::sim {
@@ -323,6 +324,10 @@ void RunFolderWriter::on_finish(const Simulation& sim, Status) {
       csv.end_row();
     }
     csv.close();
+  }
+  // The learned map, also when the run ended early (stuck, diverged, interrupted).
+  if (const world::OccupancyGrid* grid = sim.navigation_grid()) {
+    nav::write_ros_map(files_->dir / schema::kMapYamlFile, *grid);
   }
   io::write_file(files_->dir / schema::kMetricsFile, sim.metrics_json());
   files_->finished = true;

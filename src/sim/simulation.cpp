@@ -35,6 +35,7 @@ constexpr Stage kCommands[] = {
     {"sensing", stages::sensing},                  // halted poses held, own-pose estimates
     {"lidar", stages::lidar},                      // the lidar scans due now
     {"reference", stages::reference},              // paths, virtual leaders, the field's points
+    {"navigation", stages::navigation},            // the navigating leader's reference
     {"communication", stages::communication},      // neighbour grid, broadcasts over the radio
     {"formation field", stages::formation_field},  // the followers' references
     {"control", stages::control},                  // kinematic law, controller, saturation
@@ -141,6 +142,15 @@ struct Simulation::Impl {
   void diverge() {
     const Divergence& d = data.divergence;
     const RobotModel& r = model->robots[static_cast<std::size_t>(d.robot)];
+    if (data.nav.stuck) {
+      const Vec2& goal = model->scenario.leader->navigation->goals[data.nav.goal];
+      status = Status::stuck;
+      stop_reason = "navigation stuck at t = " + std::to_string(d.t_s) + " s: robot '" + r.name +
+                    "' " + d.what + " (goal " + std::to_string(data.nav.goal) + " at (" +
+                    std::to_string(goal.x()) + ", " + std::to_string(goal.y()) +
+                    "), planner: " + std::string(to_string(data.nav.stuck_reason)) + ")";
+      return;
+    }
     status = Status::diverged;
     stop_reason = "simulation diverged at t = " + std::to_string(d.t_s) + " s: robot '" + r.name +
                   "' " + d.what + " (controller " +
@@ -362,6 +372,15 @@ std::span<const double> Simulation::scan_angles(RobotId id) const {
   return scan_angles(scan_robot(*impl_->model, id, "scan_angles"));
 }
 
+const world::OccupancyGrid* Simulation::navigation_grid() const {
+  return impl_->data.nav.leader < 0 ? nullptr : &impl_->data.nav.grid;
+}
+std::span<const Vec2> Simulation::planned_path() const {
+  const NavigationRuntime& nav = impl_->data.nav;
+  if (nav.leader < 0 || nav.path.status != nav::PlanStatus::found) return {};
+  return nav.path.points;
+}
+
 std::optional<FormationTick> Simulation::formation_tick() const {
   return impl_->data.recorder->last_formation();
 }
@@ -382,10 +401,12 @@ Metrics Simulation::metrics() const {
   // the time of the last good state).
   Metrics m = s.data.recorder->metrics(s.t(), *s.model, s.data);
   m.wall_time_s = s.wall_time_s;
+  m.navigation = navigation_metrics(*s.model, s.data);
   if (s.status == Status::diverged) {
     m.diverged = true;
     m.divergence = s.stop_reason;
   }
+  if (s.status == Status::stuck) m.stuck = s.stop_reason;
   if (s.status == Status::stopped) m.stopped = s.stop_reason.empty() ? "stopped" : s.stop_reason;
   return m;
 }

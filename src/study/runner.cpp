@@ -85,6 +85,7 @@ RunRecord execute_run(const Plan& plan, const PlannedRun& run,
     const sim::RunResult result = sim::run_scenario(plan.scenario(run), options);
     record.status = result.status == sim::Status::finished   ? RunStatus::ok
                     : result.status == sim::Status::diverged ? RunStatus::diverged
+                    : result.status == sim::Status::stuck    ? RunStatus::failed
                                                              : RunStatus::stopped;
     record.message = result.message;
     const Json metrics = Json::parse(sim::to_json(result.metrics));

@@ -132,7 +132,9 @@ TEST(WorldRuns, BuiltinWorldScenariosFormWithoutAnyCollision) {
     ASSERT_TRUE(m.safety.min_obstacle_clearance_m) << name;
     EXPECT_GT(*m.safety.min_obstacle_clearance_m, 0.0) << name;
     // The polygon fits the free space: the formation is reached and there are no collisions.
-    EXPECT_TRUE(m.formation.time_to_formation_s) << name << ": the formation never formed";
-    EXPECT_EQ(m.formation.collisions, 0) << name;
+    ASSERT_TRUE(m.formation) << name;
+    EXPECT_TRUE(m.formation->time_to_formation_s)
+        << name << ": the formation never formed";
+    EXPECT_EQ(m.formation->collisions, 0) << name;
   }
 }

@@ -187,11 +187,16 @@ inline constexpr std::string_view kScenarioFile = "scenario.yaml";
 inline constexpr std::string_view kMetricsFile = "metrics.json";
 inline constexpr std::string_view kReplayFile = "replay.html";
 inline constexpr std::string_view kPlotsFolder = "plots";
+/// The navigating leader's grid at the end (only with leader.navigation), as ROS map_saver
+/// writes it: the YAML and the binary PGM image it names (docs/navigation.md).
+inline constexpr std::string_view kMapYamlFile = "map.yaml";
+inline constexpr std::string_view kMapImageFile = "map.pgm";
 
 /// The data files a run writes, in writing order (metrics.json, written last, is committed last).
 inline constexpr std::string_view kDataFiles[] = {
     kScenarioFile,   kRobots.name, kFleet.name,    kNn.name,    kFormation.name, kSlam.name,
-    kLandmarks.name, kEvents.name, kMessages.name, kScans.name, kMetricsFile};
+    kLandmarks.name, kEvents.name, kMessages.name, kScans.name, kMapImageFile, kMapYamlFile,
+    kMetricsFile};
 
 /// The figures of plot::render_figures, each written as plots/<name>.png and .svg.
 inline constexpr std::string_view kFigures[] = {"map",      "formation_errors", "tracking_error",

@@ -16,6 +16,7 @@
 #include "fleetform/formation/formation_config.hpp"
 #include "fleetform/model/robot_params.hpp"
 #include "fleetform/reference/path.hpp"
+#include "fleetform/scenario/navigation_config.hpp"
 #include "fleetform/slam/slam_config.hpp"
 #include "fleetform/world/lidar.hpp"
 #include "fleetform/world/world.hpp"
@@ -70,6 +71,8 @@ struct LeaderSpec {
   LeaderType type = LeaderType::robot;
   RobotSpec robot;  // for `virtual`, only start and path are used
   slam::SlamConfig slam;
+  /// Goals reached by planning instead of a path (docs/navigation.md); none by default.
+  std::optional<NavigationConfig> navigation;
 };
 
 using Obstacle = CircleObstacle;

@@ -33,6 +33,17 @@ struct TrackingMetrics {
   double rms_second_half_m = 0.0;  // RMS over the second half of the duration
 };
 
+/// The navigating leader (docs/navigation.md "In a scenario").
+struct NavigationMetrics {
+  int goals = 0;                  // goals listed
+  int goals_reached = 0;
+  double time_to_goal_s = -1.0;   // when the last goal was reached; NaN (null) when it was not
+  double path_length_m = 0.0;     // driven by the leader's axle
+  int replans = 0;                // plans after the first to each goal (blocked path, period)
+  double min_clearance_m = 0.0;   // least distance of the leader's body to the world
+  double map_iou = 0.0;           // learned map vs the world rasterised on it; NaN: map known
+};
+
 struct SlamMetrics {
   slam::DataAssociation association = slam::DataAssociation::known;
   double pose_rmse_m = 0.0;
@@ -81,6 +92,7 @@ struct Metrics {
   std::optional<FormationMetrics> formation;  // only with a formation
   TrackingMetrics tracking;
   std::optional<SlamMetrics> slam;  // only with a SLAM leader
+  std::optional<NavigationMetrics> navigation;  // only with a navigating leader
   ControlMetrics control;
   bool has_faults = false;  // the scenario has faults: metrics.json then lists them
   std::vector<FaultMetrics> faults;
@@ -88,6 +100,7 @@ struct Metrics {
   bool diverged = false;
   std::string divergence;  // the message, when diverged
   std::string stopped;     // the reason, when stopped by request_stop() (e.g. "interrupted")
+  std::string stuck;       // why, when a navigating leader found no path (Status::stuck)
 };
 
 /// The exact text of metrics.json (two-space indented JSON and a final newline). Values that are

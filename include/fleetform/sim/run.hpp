@@ -42,6 +42,7 @@ struct RunResult {
   Metrics metrics;
   bool diverged() const { return status == Status::diverged; }
   bool stopped() const { return status == Status::stopped; }
+  bool stuck() const { return status == Status::stuck; }
 };
 
 /// Runs the scenario and writes scenario.yaml, fleet.csv, robots.csv, metrics.json and the other

@@ -22,6 +22,7 @@
 #include "fleetform/sim/metrics.hpp"
 #include "fleetform/sim/model.hpp"
 #include "fleetform/slam/ekf_slam.hpp"
+#include "fleetform/world/occupancy_grid.hpp"
 
 namespace fleetform::sim {
 
@@ -31,6 +32,7 @@ enum class Status {
   finished,  // the scenario's duration was reached
   diverged,  // a command or a state became non-finite (or absurdly large): see stop_reason()
   stopped,   // request_stop() was called: see stop_reason()
+  stuck,     // a navigating leader found no path to its goal: see stop_reason()
 };
 
 /// The fate of one message of a leader's broadcast.
@@ -44,7 +46,8 @@ struct fleetform::EnumNames<fleetform::sim::Status> {
       std::pair{sim::Status::running, std::string_view("running")},
       std::pair{sim::Status::finished, std::string_view("finished")},
       std::pair{sim::Status::diverged, std::string_view("diverged")},
-      std::pair{sim::Status::stopped, std::string_view("stopped")}};
+      std::pair{sim::Status::stopped, std::string_view("stopped")},
+      std::pair{sim::Status::stuck, std::string_view("stuck")}};
 };
 template <>
 struct fleetform::EnumNames<fleetform::sim::MessageStatus> {
@@ -234,6 +237,13 @@ class Simulation {
   /// @pre and @throws as scan().
   std::span<const double> scan_angles(std::size_t robot) const;
   std::span<const double> scan_angles(RobotId id) const;
+  /// The navigating leader's grid (docs/navigation.md): ROS values (100 occupied, 0 free, -1
+  /// unknown), learned from its lidar (map: unknown) or the world's (known); nullptr without
+  /// navigation. Valid until the simulation advances again.
+  const world::OccupancyGrid* navigation_grid() const;
+  /// The navigating leader's current global path (cell centres, m, from where it was planned to
+  /// the goal); empty without navigation or before a plan.
+  std::span<const Vec2> planned_path() const;
   /// Formation quality at the last log tick; nullopt without a formation or before the first step.
   std::optional<FormationTick> formation_tick() const;
   /// Pose NEES of the SLAM leader at the last log tick (+inf while P is singular); NaN without

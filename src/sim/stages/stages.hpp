@@ -82,6 +82,9 @@ bool lidar(const Model&, Data&, const StageContext&);
 /// reference (sensing.cpp): the leaders' and standalone robots' path references, the virtual
 /// leaders' points, then the control points and axles the field reads.
 bool reference(const Model&, Data&, const StageContext&);
+/// navigation (navigation.cpp): the navigating leader's map, path and dynamic window give its
+/// reference (after `reference`, whose hold path it replaces). False when it is stuck.
+bool navigation(const Model&, Data&, const StageContext&);
 /// communication (communication.cpp): the neighbour grid, each group's broadcast and radio.
 bool communication(const Model&, Data&, const StageContext&);
 /// formation field (formation_field.cpp): the followers' references from the potential field.
@@ -94,6 +97,10 @@ bool control(const Model&, Data&, const StageContext&);
 // Helpers of the stages that Data's set-up and Simulation also use.
 /// One landmark scan of the SLAM leader, fused into its filter.
 void scan_landmarks(const Model& m, Data& d);
+/// The navigating leader's grid, planner and local planner, sized once (navigation.cpp).
+void setup_navigation(const Model& m, Data& d);
+/// The navigation metrics so far; nullopt without navigation (navigation.cpp).
+std::optional<NavigationMetrics> navigation_metrics(const Model& m, const Data& d);
 /// The robots that join later are out of the world until then (faults.cpp).
 void schedule_joins(const Model& m, Data& d);
 /// The lowest robot index flagged in Data::failed, or -1.

@@ -1,0 +1,116 @@
+// Runs with a navigating leader: it maps an unknown world from its lidar, re-plans when a wall it
+// had not seen blocks its path, reaches its goals without touching anything, ends `stuck` when
+// no path exists, and gives the same bytes on one and two threads.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "fleetform/scenario/scenario.hpp"
+#include "fleetform/sim/simulation.hpp"
+#include "sim_fixture.hpp"
+
+namespace fs = fleetform::scenario;
+namespace fsim = fleetform::sim;
+namespace ft = fleetform::testing;
+using fleetform::Vec2;
+
+namespace {
+
+// A wall across the straight line from the start to the goal, open at its upper end: the first
+// plan (unknown cells free) runs into it, the lidar sees it, the leader re-plans round it.
+std::string wall_world(const std::string& map, const std::string& goals) {
+  return "name: nav\n"
+         "duration: 60.0\n"
+         "leader:\n"
+         "  start: [0.0, 0.0, 0.0]\n"
+         "  lidar: {beams: 90, fov_deg: 360, range: 4.0, range_noise: 0.01, rate: 10}\n"
+         "  navigation: {goals: " + goals + ", map: " + map + ", clearance: body}\n"
+         "world:\n"
+         "  bounds: [[-2.0, -4.0], [10.0, 4.0]]\n"
+         "  obstacles:\n"
+         "    - {wall: [[4.0, -4.0], [4.0, 1.5]], thickness: 0.2}\n";
+}
+
+}  // namespace
+
+TEST(NavigationRuns, LeaderFindsItsWayRoundAWallItDidNotKnow) {
+  const fs::Scenario sc = fs::parse_scenario(wall_world("unknown", "[[8.0, 0.0]]"), "nav.yaml");
+  fsim::Simulation sim(sc);
+  sim.run();
+  EXPECT_EQ(sim.status(), fsim::Status::finished) << sim.stop_reason();
+  const fsim::Metrics m = sim.metrics();
+  ASSERT_TRUE(m.navigation);
+  EXPECT_EQ(m.navigation->goals_reached, 1);
+  EXPECT_GE(m.navigation->replans, 1);  // the straight first plan was blocked by the wall
+  EXPECT_GT(m.navigation->min_clearance_m, 0.0);
+  EXPECT_EQ(m.safety.obstacle_collisions, 0);
+  EXPECT_GT(m.navigation->path_length_m, 8.0 + 1.0);  // round the wall, not through it
+  EXPECT_GT(m.navigation->map_iou, 0.2);
+  ASSERT_NE(sim.navigation_grid(), nullptr);
+  // The leader stops at its goal: its axle is within the tolerance at the end.
+  const auto& leader = sim.robots()[0].state;
+  EXPECT_LT((Vec2(leader.x, leader.y) - Vec2(8.0, 0.0)).norm(), 0.3 + 0.05);
+}
+
+TEST(NavigationRuns, AKnownMapPlansRoundTheWallAtOnce) {
+  const fs::Scenario sc = fs::parse_scenario(wall_world("known", "[[8.0, 0.0], [0.0, 0.0]]"), "nav.yaml");
+  fsim::Simulation sim(sc);
+  sim.run();
+  const fsim::Metrics m = sim.metrics();
+  ASSERT_TRUE(m.navigation);
+  EXPECT_EQ(m.navigation->goals_reached, 2) << sim.stop_reason();
+  EXPECT_EQ(m.navigation->replans, 0);  // the map was right from the start
+  EXPECT_TRUE(std::isnan(m.navigation->map_iou));
+  EXPECT_EQ(m.safety.obstacle_collisions, 0);
+}
+
+TEST(NavigationRuns, AWalledInGoalEndsTheRunStuckWithItsFiles) {
+  std::string yaml = wall_world("known", "[[8.0, 0.0]]");
+  yaml += "    - {wall: [[4.0, 1.5], [4.0, 4.0]], thickness: 0.2}\n";  // the gap closed
+  const fs::Scenario sc = fs::parse_scenario(yaml, "stuck.yaml");
+  const auto dir = std::filesystem::temp_directory_path() / "fleetform_nav_stuck";
+  std::filesystem::remove_all(dir);
+  const ft::TestRun run = ft::run_quiet(sc, dir);
+  EXPECT_EQ(run.result.status, fsim::Status::stuck);
+  EXPECT_TRUE(run.result.stuck());
+  EXPECT_NE(run.message.find("stuck"), std::string::npos) << run.message;
+  EXPECT_NE(run.message.find("no_path"), std::string::npos) << run.message;
+  EXPECT_TRUE(run.metrics.contains("stuck"));
+  EXPECT_EQ(run.metrics["navigation"]["goals_reached"], 0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "fleet.csv"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(NavigationRuns, SameBytesOnOneAndTwoThreads) {
+  std::string yaml = wall_world("unknown", "[[8.0, 0.0]]");
+  yaml.replace(yaml.find("duration: 60.0"), 14, "duration: 12.0");
+  yaml +=
+      "followers:\n"
+      "  - start: [-1.0, 1.0, 0.0]\n"
+      "  - start: [-1.0, -1.0, 0.0]\n"
+      "formation: {spacing: 1.2, sensing_range: 3.0}\n";
+  const fs::Scenario sc = fs::parse_scenario(yaml, "nav.yaml");
+  std::string bytes[2];
+  for (int threads = 1; threads <= 2; ++threads) {
+    fsim::SimulationOptions options;
+    options.threads = threads;
+    fsim::Simulation sim(sc, options);
+    ft::ByteCapture capture;
+    sim.add_observer(capture);
+    sim.run();
+    bytes[threads - 1] = capture.bytes;
+  }
+  EXPECT_FALSE(bytes[0].empty());
+  EXPECT_EQ(bytes[0], bytes[1]);
+}
+TEST(NavigationRuns, DebugTrace) {
+  const fs::Scenario sc = fs::parse_scenario(wall_world("known", "[[8.0, 0.0], [0.0, 0.0]]"), "nav.yaml");
+  fsim::Simulation sim(sc);
+  for (int k = 0; k < 30; ++k) {
+    sim.advance_to(2.0 * (k + 1));
+    const auto& s = sim.robots()[0].state;
+    std::printf("t=%.1f x=%.2f y=%.2f th=%.2f v=%.2f w=%.2f path=%zu st=%s\n", sim.time_s(), s.x, s.y, s.theta, s.v, s.omega, sim.planned_path().size(), std::string(fleetform::to_string(sim.status())).c_str());
+  }
+}
