@@ -88,9 +88,9 @@ TEST(NavigationRuns, SameBytesOnOneAndTwoThreads) {
   yaml.replace(yaml.find("duration: 60.0"), 14, "duration: 12.0");
   yaml +=
       "followers:\n"
-      "  - start: [-1.0, 1.0, 0.0]\n"
-      "  - start: [-1.0, -1.0, 0.0]\n"
-      "formation: {spacing: 1.2, sensing_range: 3.0}\n";
+      "  - start: [-0.8, 1.3, 0.0]\n"
+      "  - start: [-0.8, -1.3, 0.0]\n"
+      "formation: {spacing: 2.6, sensing_range: 4.0}\n";
   const fs::Scenario sc = fs::parse_scenario(yaml, "nav.yaml");
   std::string bytes[2];
   for (int threads = 1; threads <= 2; ++threads) {
@@ -104,13 +104,4 @@ TEST(NavigationRuns, SameBytesOnOneAndTwoThreads) {
   }
   EXPECT_FALSE(bytes[0].empty());
   EXPECT_EQ(bytes[0], bytes[1]);
-}
-TEST(NavigationRuns, DebugTrace) {
-  const fs::Scenario sc = fs::parse_scenario(wall_world("known", "[[8.0, 0.0], [0.0, 0.0]]"), "nav.yaml");
-  fsim::Simulation sim(sc);
-  for (int k = 0; k < 30; ++k) {
-    sim.advance_to(2.0 * (k + 1));
-    const auto& s = sim.robots()[0].state;
-    std::printf("t=%.1f x=%.2f y=%.2f th=%.2f v=%.2f w=%.2f path=%zu st=%s\n", sim.time_s(), s.x, s.y, s.theta, s.v, s.omega, sim.planned_path().size(), std::string(fleetform::to_string(sim.status())).c_str());
-  }
 }

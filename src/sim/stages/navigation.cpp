@@ -16,6 +16,9 @@ namespace {
 
 constexpr double kCarrot_m = 1.0;        // how far ahead on the path the local planner aims
 constexpr double kTeammateMargin_m = 0.1;  // a beam ending this close to a robot's body: a teammate
+// The path keeps this much more than the local planner's safety radius from mapped walls: with
+// the path as close as the safety radius, every arc along it would brake into that radius.
+constexpr double kPathMargin_m = 0.25;
 constexpr double kUndecidedPeriod_s = 0.1;  // decisions without a lidar (a known map)
 
 const scenario::NavigationConfig& config(const Model& m) {
@@ -193,7 +196,7 @@ void setup_navigation(const Model& m, Data& d) {
   nav.fallback_clearance_m = std::max(0.0, body - 2.0 * cfg.grid_resolution);
   nav.preferred_clearance_m = cfg.clearance == scenario::NavigationClearance::formation
                                   ? m.groups[0].target_radius_m + body
-                                  : body + dwa.margin_m;
+                                  : body + dwa.margin_m + kPathMargin_m;
   nav.last_position = Vec2(leader.start.x, leader.start.y);
 }
 
