@@ -1,6 +1,7 @@
 // fleetform: the command-line program, one user of the library (docs/scenario.md, docs/outputs.md).
 // Exit status: 0 ok, 1 other error, 2 bad scenario or command line, 3 diverged, 4 an output file
-// could not be written, 5 a navigating leader is stuck (no path), 130 / 143 stopped by SIGINT / SIGTERM.
+// could not be written, 5 a navigating leader is stuck (no path), 130 / 143 stopped by SIGINT /
+// SIGTERM.
 //   fleetform run [SCENARIO] [-o DIR] [--seed N] [--duration S] [--quiet] [--no-figures]
 //   fleetform sweep STUDY [-o DIR] [--jobs N] [--resume] [--quiet] [--no-figures]
 //   fleetform slam LOG [-o DIR] [--association known|nearest|jcbb] [--estimate-noise] ...

@@ -1,6 +1,8 @@
 // fleetform.Simulation (a sim::Simulation stepped from Python), fleetform.run() and RunResult.
 // Stepping calls release the GIL and check for Ctrl-C every 50 ms of wall time (SignalWatch);
 // the per-log-tick rows of a run are collected in memory by the Recorder observer.
+#include "fleetform/sim/simulation.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -14,7 +16,6 @@
 #include "fleetform/scenario/document.hpp"
 #include "fleetform/sim/run.hpp"
 #include "fleetform/sim/run_folder_writer.hpp"
-#include "fleetform/sim/simulation.hpp"
 #include "session.hpp"
 #include "status.hpp"
 
@@ -131,8 +132,11 @@ class Recorder final : public sim::Observer {
     }
     if (!formation_.empty()) {
       if (const std::optional<sim::FormationTick> f = s.formation_tick()) {
-        const double row[] = {t, f->radius_error_rms_m, f->radius_error_max_m,
-                              f->spacing_error_max_m, f->min_robot_distance_m,
+        const double row[] = {t,
+                              f->radius_error_rms_m,
+                              f->radius_error_max_m,
+                              f->spacing_error_max_m,
+                              f->min_robot_distance_m,
                               f->in_formation ? 1.0 : 0.0};
         static_assert(std::size(row) == std::size(schema::kFormationColumns));
         for (std::size_t c = 0; c < std::size(row); ++c) formation_.data[c].push_back(row[c]);
@@ -141,10 +145,21 @@ class Recorder final : public sim::Observer {
     if (!slam_.empty() && leader) {
       const Vec3& e = leader->estimate;
       const Mat3& p = leader->estimate_covariance;
-      const double row[] = {t,       leader->state.x, leader->state.y, leader->state.theta,
-                            e.x(),   e.y(),           e.z(),           p(0, 0),
-                            p(0, 1), p(0, 2),         p(1, 1),         p(1, 2),
-                            p(2, 2), s.slam_nees(),   static_cast<double>(s.slam()->landmark_count())};
+      const double row[] = {t,
+                            leader->state.x,
+                            leader->state.y,
+                            leader->state.theta,
+                            e.x(),
+                            e.y(),
+                            e.z(),
+                            p(0, 0),
+                            p(0, 1),
+                            p(0, 2),
+                            p(1, 1),
+                            p(1, 2),
+                            p(2, 2),
+                            s.slam_nees(),
+                            static_cast<double>(s.slam()->landmark_count())};
       static_assert(std::size(row) == std::size(schema::kSlamColumns));
       for (std::size_t c = 0; c < std::size(row); ++c) slam_.data[c].push_back(row[c]);
     }
@@ -159,8 +174,7 @@ class Recorder final : public sim::Observer {
       if (kv.first.cast<std::string>() == kRoleAfter) {
         py::list roles;
         for (int i : role_index_) roles.append(roles_[static_cast<std::size_t>(i)]);
-        out[py::str(std::string(kRole))] =
-            py::module_::import("numpy").attr("array")(roles, "U");
+        out[py::str(std::string(kRole))] = py::module_::import("numpy").attr("array")(roles, "U");
       }
     }
     if (robots_.empty()) {  // never started
@@ -359,8 +373,8 @@ class PySimulation {
 
   py::array_t<double> states() const {
     const std::vector<sim::RobotView>& robots = sim().robots();
-    py::array_t<double> a({static_cast<py::ssize_t>(robots.size()),
-                           static_cast<py::ssize_t>(kStateFields.size())});
+    py::array_t<double> a(
+        {static_cast<py::ssize_t>(robots.size()), static_cast<py::ssize_t>(kStateFields.size())});
     auto w = a.mutable_unchecked<2>();
     for (std::size_t i = 0; i < robots.size(); ++i) {
       const sim::RobotView& r = robots[i];
@@ -388,8 +402,7 @@ class PySimulation {
     if (!filter) return py::none();
     const int n = filter->landmark_count();
     py::array_t<double> landmarks({static_cast<py::ssize_t>(n), py::ssize_t{2}});
-    py::array_t<double> covariances(
-        {static_cast<py::ssize_t>(n), py::ssize_t{2}, py::ssize_t{2}});
+    py::array_t<double> covariances({static_cast<py::ssize_t>(n), py::ssize_t{2}, py::ssize_t{2}});
     py::array_t<long long> ids(static_cast<py::ssize_t>(n));
     auto l = landmarks.mutable_unchecked<2>();
     auto c = covariances.mutable_unchecked<3>();
@@ -728,7 +741,8 @@ void bind_simulation_outputs(SimulationClass& cls) {
       .def(
           "scan_angles",
           [](const PySimulation& s, py::handle robot) {
-            const std::span<const double> a = s.sim().scan_angles(robot_index(s.sim(), robot, "scan_angles"));
+            const std::span<const double> a =
+                s.sim().scan_angles(robot_index(s.sim(), robot, "scan_angles"));
             return py::array_t<double>(static_cast<py::ssize_t>(a.size()), a.data());
           },
           py::arg("robot"),
@@ -739,8 +753,8 @@ void bind_simulation_outputs(SimulationClass& cls) {
           [](const PySimulation& s) -> py::object {
             const fleetform::world::OccupancyGrid* g = s.sim().navigation_grid();
             if (!g) return py::none();
-            py::array_t<std::int8_t> out({static_cast<py::ssize_t>(g->height),
-                                          static_cast<py::ssize_t>(g->width)});
+            py::array_t<std::int8_t> out(
+                {static_cast<py::ssize_t>(g->height), static_cast<py::ssize_t>(g->width)});
             std::copy(g->cells.begin(), g->cells.end(), out.mutable_data());
             return std::move(out);
           },
@@ -864,7 +878,8 @@ e.g. ``seed=1.7``, and ValueError for one out of range.)doc");
 
 void bind_simulation(py::module_& m) {
   py::tuple fields(kStateFields.size());
-  for (std::size_t i = 0; i < kStateFields.size(); ++i) fields[i] = py::str(std::string(kStateFields[i]));
+  for (std::size_t i = 0; i < kStateFields.size(); ++i)
+    fields[i] = py::str(std::string(kStateFields[i]));
 
   SimulationClass cls(m, "Simulation", kSimulationDoc);
   bind_simulation_stepping(cls);

@@ -15,7 +15,8 @@ void NavigationConfig::validate(ConfigErrors& errors) const {
   require(errors, std::isfinite(goal_tolerance) && goal_tolerance > 0.0, "goal_tolerance",
           "must be > 0 m");
   require(errors, !to_string(map).empty(), "map", "must be " + enum_choices<NavigationMap>());
-  require(errors, std::isfinite(grid_resolution) && grid_resolution >= 0.01 && grid_resolution <= 10.0,
+  require(errors,
+          std::isfinite(grid_resolution) && grid_resolution >= 0.01 && grid_resolution <= 10.0,
           "grid_resolution", "must be in [0.01, 10] m");
   require(errors, !to_string(planner).empty(), "planner",
           "must be " + enum_choices<NavigationPlanner>());

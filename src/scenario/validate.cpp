@@ -426,7 +426,8 @@ void validate_navigation(const Scenario& sc, ConfigErrors& errors) {
   require(errors, leader.type == LeaderType::robot, "leader.navigation",
           "a virtual leader has no body and cannot navigate");
   require(errors, nav.map != NavigationMap::unknown || leader.robot.lidar.has_value(),
-          "leader.navigation.map", "`unknown` maps the world from the leader's lidar: give leader.lidar");
+          "leader.navigation.map",
+          "`unknown` maps the world from the leader's lidar: give leader.lidar");
   require(errors, sc.squads.count == 1, "leader.navigation",
           "navigation runs one formation: squads.count must be 1");
   if (!sc.world.bounds) return;
@@ -435,7 +436,8 @@ void validate_navigation(const Scenario& sc, ConfigErrors& errors) {
     const Vec2& g = nav.goals[i];
     const bool inside =
         g.x() >= b.min.x() && g.x() <= b.max.x() && g.y() >= b.min.y() && g.y() <= b.max.y();
-    require(errors, inside, index_key("leader.navigation.goals", i), "must lie inside world.bounds");
+    require(errors, inside, index_key("leader.navigation.goals", i),
+            "must lie inside world.bounds");
   }
 }
 

@@ -14,13 +14,13 @@
 namespace fleetform::sim {
 
 struct NavigationRuntime {
-  int leader = -1;                     // robot index; -1 without navigation
+  int leader = -1;                      // robot index; -1 without navigation
   std::optional<nav::LogOddsGrid> map;  // learned (map: unknown); empty with a known map
   world::OccupancyGrid grid;            // what A* plans on: the learned map's values or the truth
   nav::PlannerWorkspace workspace;
   nav::Path path;
   std::optional<nav::DwaPlanner> dwa;
-  std::vector<double> masked_ranges;  // the leader's scan without the beams ending on robots
+  std::vector<double> masked_ranges;   // the leader's scan without the beams ending on robots
   double preferred_clearance_m = 0.0;  // formation: polygon radius + body; body: the body
   double fallback_clearance_m = 0.0;   // the body
   double used_clearance_m = 0.0;       // the clearance `path` was planned with
@@ -31,8 +31,8 @@ struct NavigationRuntime {
   // Metrics.
   int replans = 0;
   int goals_reached = 0;
-  double time_to_goal_s = -1.0;  // when the last goal was reached; -1: not yet
-  double path_length_m = 0.0;    // driven by the leader's axle while navigating
+  double time_to_goal_s = -1.0;    // when the last goal was reached; -1: not yet
+  double path_length_m = 0.0;      // driven by the leader's axle while navigating
   double min_clearance_m = 1e300;  // least scan reading of the leader (masked) while navigating
   Vec2 last_position = Vec2::Zero();
   bool stuck = false;

@@ -10,8 +10,8 @@
 #include "fleetform/io/csv_writer.hpp"
 #include "fleetform/io/files.hpp"
 #include "fleetform/sim/run.hpp"
-#include "fleetform/study/study.hpp"
 #include "fleetform/study/outputs.hpp"
+#include "fleetform/study/study.hpp"
 #include "fleetform/study/study_folder.hpp"
 
 namespace fleetform::study {

@@ -43,7 +43,7 @@ TEST(NavigationKeys, ReadWithDefaultsAndWrittenBack) {
   EXPECT_DOUBLE_EQ(nav.grid_resolution, 0.05);
   EXPECT_EQ(nav.clearance, fs::NavigationClearance::body);
   EXPECT_EQ(nav.planner, fs::NavigationPlanner::astar);  // default
-  EXPECT_EQ(nav.local, fs::NavigationLocal::dwa);         // default
+  EXPECT_EQ(nav.local, fs::NavigationLocal::dwa);        // default
   EXPECT_DOUBLE_EQ(nav.replan_period, 2.0);
   EXPECT_FALSE(sc.leader->robot.path);
   const std::string written = fs::to_yaml(sc);

@@ -26,7 +26,9 @@ std::string wall_world(const std::string& map, const std::string& goals) {
          "leader:\n"
          "  start: [0.0, 0.0, 0.0]\n"
          "  lidar: {beams: 90, fov_deg: 360, range: 4.0, range_noise: 0.01, rate: 10}\n"
-         "  navigation: {goals: " + goals + ", map: " + map + ", clearance: body}\n"
+         "  navigation: {goals: " +
+         goals + ", map: " + map +
+         ", clearance: body}\n"
          "world:\n"
          "  bounds: [[-2.0, -4.0], [10.0, 4.0]]\n"
          "  obstacles:\n"
@@ -55,7 +57,8 @@ TEST(NavigationRuns, LeaderFindsItsWayRoundAWallItDidNotKnow) {
 }
 
 TEST(NavigationRuns, AKnownMapPlansRoundTheWallAtOnce) {
-  const fs::Scenario sc = fs::parse_scenario(wall_world("known", "[[8.0, 0.0], [0.0, 0.0]]"), "nav.yaml");
+  const fs::Scenario sc =
+      fs::parse_scenario(wall_world("known", "[[8.0, 0.0], [0.0, 0.0]]"), "nav.yaml");
   fsim::Simulation sim(sc);
   sim.run();
   const fsim::Metrics m = sim.metrics();
@@ -80,6 +83,9 @@ TEST(NavigationRuns, AWalledInGoalEndsTheRunStuckWithItsFiles) {
   EXPECT_TRUE(run.metrics.contains("stuck"));
   EXPECT_EQ(run.metrics["navigation"]["goals_reached"], 0);
   EXPECT_TRUE(std::filesystem::exists(dir / "fleet.csv"));
+  // The map it knew is written even though the run ended early.
+  EXPECT_TRUE(std::filesystem::exists(dir / "map.yaml"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "map.pgm"));
   std::filesystem::remove_all(dir);
 }
 

@@ -42,6 +42,9 @@ std::filesystem::path run_everything() {
   doc.set("communication", "{latency: 0.2, rate: 10.0, loss: 0.3, timeout: 1.0}");
   doc.set("leader.lidar", "{beams: 8, range: 5.0, rate: 10.0}");
   doc.set("output.scans_every", "2");
+  // A navigating leader (map.yaml, map.pgm): the SLAM leader maps at its estimate.
+  doc.erase("leader.path");
+  doc.set("leader.navigation", "{goals: [[7.0, 0.0]], map: unknown}");
   const auto dir = ft::fresh_dir("schema-every-file");
   fsim::Simulation sim(doc.resolve());
   fsim::RunFolderWriter writer(dir);

@@ -133,8 +133,7 @@ TEST(WorldRuns, BuiltinWorldScenariosFormWithoutAnyCollision) {
     EXPECT_GT(*m.safety.min_obstacle_clearance_m, 0.0) << name;
     // The polygon fits the free space: the formation is reached and there are no collisions.
     ASSERT_TRUE(m.formation) << name;
-    EXPECT_TRUE(m.formation->time_to_formation_s)
-        << name << ": the formation never formed";
+    EXPECT_TRUE(m.formation->time_to_formation_s) << name << ": the formation never formed";
     EXPECT_EQ(m.formation->collisions, 0) << name;
   }
 }

@@ -194,9 +194,9 @@ inline constexpr std::string_view kMapImageFile = "map.pgm";
 
 /// The data files a run writes, in writing order (metrics.json, written last, is committed last).
 inline constexpr std::string_view kDataFiles[] = {
-    kScenarioFile,   kRobots.name, kFleet.name,    kNn.name,    kFormation.name, kSlam.name,
-    kLandmarks.name, kEvents.name, kMessages.name, kScans.name, kMapImageFile, kMapYamlFile,
-    kMetricsFile};
+    kScenarioFile, kRobots.name,    kFleet.name,  kNn.name,       kFormation.name,
+    kSlam.name,    kLandmarks.name, kEvents.name, kMessages.name, kScans.name,
+    kMapImageFile, kMapYamlFile,    kMetricsFile};
 
 /// The figures of plot::render_figures, each written as plots/<name>.png and .svg.
 inline constexpr std::string_view kFigures[] = {"map",      "formation_errors", "tracking_error",

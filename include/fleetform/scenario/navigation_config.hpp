@@ -51,17 +51,17 @@ struct fleetform::EnumNames<fleetform::scenario::NavigationLocal> {
 namespace fleetform::scenario {
 
 struct NavigationConfig {
-  std::vector<Vec2> goals;        // m, visited in order (at least one)
-  double goal_tolerance = 0.3;    // m, > 0: the leader's control point this close = reached
+  std::vector<Vec2> goals;      // m, visited in order (at least one)
+  double goal_tolerance = 0.3;  // m, > 0: the leader's control point this close = reached
   NavigationMap map = NavigationMap::unknown;
-  double grid_resolution = 0.1;   // m per cell, in [0.01, 10]
+  double grid_resolution = 0.1;  // m per cell, in [0.01, 10]
   NavigationPlanner planner = NavigationPlanner::astar;
   NavigationClearance clearance = NavigationClearance::formation;
   NavigationLocal local = NavigationLocal::dwa;
   /// s, > 0: re-plan at least this often even when the path stays free; 0: only when the path is
   /// blocked by newly seen cells or the goal changed.
   double replan_period = 0.0;
-  double max_speed = 0.4;         // m/s, > 0: the dynamic window's v_max
+  double max_speed = 0.4;  // m/s, > 0: the dynamic window's v_max
 
   /// Appends one error per invalid field (key = YAML key); never throws.
   void validate(ConfigErrors& errors) const;

@@ -35,13 +35,13 @@ struct TrackingMetrics {
 
 /// The navigating leader (docs/navigation.md "In a scenario").
 struct NavigationMetrics {
-  int goals = 0;                  // goals listed
+  int goals = 0;  // goals listed
   int goals_reached = 0;
-  double time_to_goal_s = -1.0;   // when the last goal was reached; NaN (null) when it was not
-  double path_length_m = 0.0;     // driven by the leader's axle
-  int replans = 0;                // plans after the first to each goal (blocked path, period)
-  double min_clearance_m = 0.0;   // least distance of the leader's body to the world
-  double map_iou = 0.0;           // learned map vs the world rasterised on it; NaN: map known
+  double time_to_goal_s = -1.0;  // when the last goal was reached; NaN (null) when it was not
+  double path_length_m = 0.0;    // driven by the leader's axle
+  int replans = 0;               // plans after the first to each goal (blocked path, period)
+  double min_clearance_m = 0.0;  // least distance of the leader's body to the world
+  double map_iou = 0.0;          // learned map vs the world rasterised on it; NaN: map known
 };
 
 struct SlamMetrics {
@@ -91,7 +91,7 @@ struct Metrics {
   double wall_time_s = 0.0;                   // wall-clock time spent stepping
   std::optional<FormationMetrics> formation;  // only with a formation
   TrackingMetrics tracking;
-  std::optional<SlamMetrics> slam;  // only with a SLAM leader
+  std::optional<SlamMetrics> slam;              // only with a SLAM leader
   std::optional<NavigationMetrics> navigation;  // only with a navigating leader
   ControlMetrics control;
   bool has_faults = false;  // the scenario has faults: metrics.json then lists them

@@ -14,7 +14,7 @@
 namespace fleetform::sim {
 namespace {
 
-constexpr double kCarrot_m = 1.0;        // how far ahead on the path the local planner aims
+constexpr double kCarrot_m = 1.0;          // how far ahead on the path the local planner aims
 constexpr double kTeammateMargin_m = 0.1;  // a beam ending this close to a robot's body: a teammate
 // The path keeps this much more than the local planner's safety radius from mapped walls: with
 // the path as close as the safety radius, every arc along it would brake into that radius.
@@ -85,7 +85,8 @@ std::size_t nearest_point(const nav::Path& path, const Vec2& p) {
 }
 
 bool inside(const world::OccupancyGrid& g, const Vec2& p) {
-  const double x = (p.x() - g.origin.x()) / g.resolution_m, y = (p.y() - g.origin.y()) / g.resolution_m;
+  const double x = (p.x() - g.origin.x()) / g.resolution_m,
+               y = (p.y() - g.origin.y()) / g.resolution_m;
   return x >= 0.0 && y >= 0.0 && x < g.width && y < g.height;
 }
 
@@ -97,8 +98,8 @@ bool replan(const Model& m, Data& d, const Vec2& from, double t_s) {
     const nav::ClearanceUsed used =
         nav::plan_with_fallback(nav.grid, from, goal, nav.preferred_clearance_m,
                                 nav.fallback_clearance_m, nav.workspace, nav.path);
-    nav.used_clearance_m =
-        used == nav::ClearanceUsed::preferred ? nav.preferred_clearance_m : nav.fallback_clearance_m;
+    nav.used_clearance_m = used == nav::ClearanceUsed::preferred ? nav.preferred_clearance_m
+                                                                 : nav.fallback_clearance_m;
   } else {
     nav.path.status = nav::PlanStatus::start_blocked;
   }
@@ -228,8 +229,8 @@ bool navigation(const Model& m, Data& d, const StageContext&) {
   const Vec2 truth(r.state.x, r.state.y);
   nav.path_length_m += (truth - nav.last_position).norm();
   nav.last_position = truth;
-  nav.min_clearance_m =
-      std::min(nav.min_clearance_m, m.world.signed_distance(truth) - m.robots[i].params.body_radius);
+  nav.min_clearance_m = std::min(nav.min_clearance_m,
+                                 m.world.signed_distance(truth) - m.robots[i].params.body_radius);
   const Vec2 position(r.estimate.x, r.estimate.y);
   while (nav.goal < cfg.goals.size() &&
          (position - cfg.goals[nav.goal]).norm() <= cfg.goal_tolerance) {
