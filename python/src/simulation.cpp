@@ -756,7 +756,7 @@ void bind_simulation_outputs(SimulationClass& cls) {
             py::array_t<std::int8_t> out(
                 {static_cast<py::ssize_t>(g->height), static_cast<py::ssize_t>(g->width)});
             std::copy(g->cells.begin(), g->cells.end(), out.mutable_data());
-            return std::move(out);
+            return py::object(out);
           },
           "The navigating leader's grid as a (rows, columns) int8 array, row 0 at the bottom: 100 "
           "occupied, 0 free, -1 unknown; None without navigation.")
