@@ -12,7 +12,7 @@ from conftest import short
 
 def test_status_is_an_enum_with_the_library_spellings():
     assert issubclass(ff.Status, enum.Enum)
-    assert [s.name for s in ff.Status] == ["running", "finished", "diverged", "stopped"]
+    assert [s.name for s in ff.Status] == ["running", "finished", "diverged", "stopped", "stuck"]
     for s in ff.Status:
         assert s.value == s.name and str(s) == s.name and f"{s}" == s.name
         assert ff.Status(s.name) is s
