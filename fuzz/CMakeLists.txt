@@ -25,6 +25,8 @@ get_filename_component(FLEETFORM_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/.. ABSOLUTE)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(PNG REQUIRED)
 
 set(fuzz_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined)
 set(fuzz_flags -g -O1 -fno-omit-frame-pointer ${fuzz_sanitizers})
@@ -32,7 +34,7 @@ set(fuzz_flags -g -O1 -fno-omit-frame-pointer ${fuzz_sanitizers})
 # The library sources, area by area as the root CMakeLists.txt builds them (every source of
 # src/<area>/), plus the embedded built-in scenarios and studies.
 set(library_sources)
-foreach(area common model reference control formation slam scenario)
+foreach(area common model reference control formation slam world scenario)
   file(GLOB_RECURSE area_sources CONFIGURE_DEPENDS ${FLEETFORM_ROOT}/src/${area}/*.cpp)
   list(APPEND library_sources ${area_sources})
 endforeach()
@@ -66,8 +68,12 @@ add_library(fleetform_fuzz_lib STATIC ${library_sources} ${builtin_scenarios_cpp
 target_include_directories(fleetform_fuzz_lib PUBLIC ${FLEETFORM_ROOT}/include
                                               PRIVATE ${FLEETFORM_ROOT}/src)
 target_compile_options(fleetform_fuzz_lib PRIVATE ${fuzz_flags} -fsanitize=fuzzer-no-link)
+# A relative world.map of a built-in scenario is read from the source tree's scenarios/.
+target_compile_definitions(fleetform_fuzz_lib
+                           PRIVATE FLEETFORM_SCENARIO_DIR="${FLEETFORM_ROOT}/scenarios")
 target_link_libraries(fleetform_fuzz_lib PUBLIC Eigen3::Eigen yaml-cpp
-                                                nlohmann_json::nlohmann_json)
+                                                nlohmann_json::nlohmann_json fmt::fmt PNG::PNG
+                                                netpbm)
 
 foreach(target fuzz_scenario fuzz_study fuzz_key_path)
   add_executable(${target} ${target}.cpp)

@@ -1,7 +1,11 @@
 // fleetform.Simulation (a sim::Simulation stepped from Python), fleetform.run() and RunResult.
 // Stepping calls release the GIL and check for Ctrl-C every 50 ms of wall time (SignalWatch);
 // the per-log-tick rows of a run are collected in memory by the Recorder observer.
+#include "fleetform/sim/simulation.hpp"
+
+#include <algorithm>
 #include <array>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <thread>
@@ -132,8 +136,11 @@ class Recorder final : public sim::Observer {
     }
     if (!formation_.empty()) {
       if (const std::optional<sim::FormationTick> f = s.formation_tick()) {
-        const double row[] = {t, f->radius_error_rms_m, f->radius_error_max_m,
-                              f->spacing_error_max_m, f->min_robot_distance_m,
+        const double row[] = {t,
+                              f->radius_error_rms_m,
+                              f->radius_error_max_m,
+                              f->spacing_error_max_m,
+                              f->min_robot_distance_m,
                               f->in_formation ? 1.0 : 0.0};
         static_assert(std::size(row) == std::size(schema::kFormationColumns));
         for (std::size_t c = 0; c < std::size(row); ++c) formation_.data[c].push_back(row[c]);
@@ -142,10 +149,21 @@ class Recorder final : public sim::Observer {
     if (!slam_.empty() && leader) {
       const Vec3& e = leader->estimate;
       const Mat3& p = leader->estimate_covariance;
-      const double row[] = {t,       leader->state.x, leader->state.y, leader->state.theta,
-                            e.x(),   e.y(),           e.z(),           p(0, 0),
-                            p(0, 1), p(0, 2),         p(1, 1),         p(1, 2),
-                            p(2, 2), s.slam_nees(),   static_cast<double>(s.slam()->landmark_count())};
+      const double row[] = {t,
+                            leader->state.x,
+                            leader->state.y,
+                            leader->state.theta,
+                            e.x(),
+                            e.y(),
+                            e.z(),
+                            p(0, 0),
+                            p(0, 1),
+                            p(0, 2),
+                            p(1, 1),
+                            p(1, 2),
+                            p(2, 2),
+                            s.slam_nees(),
+                            static_cast<double>(s.slam()->landmark_count())};
       static_assert(std::size(row) == std::size(schema::kSlamColumns));
       for (std::size_t c = 0; c < std::size(row); ++c) slam_.data[c].push_back(row[c]);
     }
@@ -160,8 +178,7 @@ class Recorder final : public sim::Observer {
       if (kv.first.cast<std::string>() == kRoleAfter) {
         py::list roles;
         for (int i : role_index_) roles.append(roles_[static_cast<std::size_t>(i)]);
-        out[py::str(std::string(kRole))] =
-            py::module_::import("numpy").attr("array")(roles, "U");
+        out[py::str(std::string(kRole))] = py::module_::import("numpy").attr("array")(roles, "U");
       }
     }
     if (robots_.empty()) {  // never started
@@ -360,8 +377,8 @@ class PySimulation {
 
   py::array_t<double> states() const {
     const std::vector<sim::RobotView>& robots = sim().robots();
-    py::array_t<double> a({static_cast<py::ssize_t>(robots.size()),
-                           static_cast<py::ssize_t>(kStateFields.size())});
+    py::array_t<double> a(
+        {static_cast<py::ssize_t>(robots.size()), static_cast<py::ssize_t>(kStateFields.size())});
     auto w = a.mutable_unchecked<2>();
     for (std::size_t i = 0; i < robots.size(); ++i) {
       const sim::RobotView& r = robots[i];
@@ -389,8 +406,7 @@ class PySimulation {
     if (!filter) return py::none();
     const int n = filter->landmark_count();
     py::array_t<double> landmarks({static_cast<py::ssize_t>(n), py::ssize_t{2}});
-    py::array_t<double> covariances(
-        {static_cast<py::ssize_t>(n), py::ssize_t{2}, py::ssize_t{2}});
+    py::array_t<double> covariances({static_cast<py::ssize_t>(n), py::ssize_t{2}, py::ssize_t{2}});
     py::array_t<long long> ids(static_cast<py::ssize_t>(n));
     auto l = landmarks.mutable_unchecked<2>();
     auto c = covariances.mutable_unchecked<3>();
@@ -476,8 +492,12 @@ class PySimulation {
     return out;
   }
 
-  const std::string& output_dir() const { return output_dir_; }
-  bool recording() const { return recorder_ != nullptr; }
+  const std::string& output_dir() const {
+    return output_dir_;
+  }
+  bool recording() const {
+    return recorder_ != nullptr;
+  }
 
  private:
   template <class F>
@@ -760,12 +780,39 @@ void bind_simulation_outputs(SimulationClass& cls) {
       .def(
           "scan_angles",
           [](const PySimulation& s, py::handle robot) {
-            const std::span<const double> a = s.sim().scan_angles(robot_index(s.sim(), robot, "scan_angles"));
+            const std::span<const double> a =
+                s.sim().scan_angles(robot_index(s.sim(), robot, "scan_angles"));
             return py::array_t<double>(static_cast<py::ssize_t>(a.size()), a.data());
           },
           py::arg("robot"),
           "The beam angles of scan() in rad relative to the robot's heading; empty without a "
           "lidar.")
+      .def(
+          "navigation_grid",
+          [](const PySimulation& s) -> py::object {
+            const fleetform::world::OccupancyGrid* g = s.sim().navigation_grid();
+            if (!g) return py::none();
+            py::array_t<std::int8_t> out(
+                {static_cast<py::ssize_t>(g->height), static_cast<py::ssize_t>(g->width)});
+            std::copy(g->cells.begin(), g->cells.end(), out.mutable_data());
+            return py::object(out);
+          },
+          "The navigating leader's grid as a (rows, columns) int8 array, row 0 at the bottom: 100 "
+          "occupied, 0 free, -1 unknown; None without navigation.")
+      .def(
+          "planned_path",
+          [](const PySimulation& s) {
+            const std::span<const fleetform::Vec2> p = s.sim().planned_path();
+            py::array_t<double> out({static_cast<py::ssize_t>(p.size()), py::ssize_t{2}});
+            double* o = out.mutable_data();
+            for (std::size_t k = 0; k < p.size(); ++k) {
+              o[2 * k] = p[k].x();
+              o[2 * k + 1] = p[k].y();
+            }
+            return out;
+          },
+          "The navigating leader's current global path as an (n, 2) array of points in m; empty "
+          "without navigation or a plan.")
       .def("formation", &PySimulation::formation,
            "Formation quality at the last log tick as a dict, or None without a formation.")
       .def_property_readonly(
@@ -870,7 +917,8 @@ e.g. ``seed=1.7``, and ValueError for one out of range.)doc");
 
 void bind_simulation(py::module_& m) {
   py::tuple fields(kStateFields.size());
-  for (std::size_t i = 0; i < kStateFields.size(); ++i) fields[i] = py::str(std::string(kStateFields[i]));
+  for (std::size_t i = 0; i < kStateFields.size(); ++i)
+    fields[i] = py::str(std::string(kStateFields[i]));
 
   SimulationClass cls(m, "Simulation", kSimulationDoc);
   bind_simulation_stepping(cls);

@@ -3,6 +3,7 @@
 #include <png.h>
 
 #include <csetjmp>
+#include <cstddef>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -46,7 +47,9 @@ bool read_netpbm(std::FILE* file, MapImage& out, std::string& error) {
     error = netpbm_message;
     return false;
   }
-  pnm_readpaminit(file, &pam, PAM_STRUCT_SIZE(tuple_type));
+  // PAM_STRUCT_SIZE(tuple_type), without the macro's member access through a null pointer
+  // (undefined behaviour that UBSan reports).
+  pnm_readpaminit(file, &pam, offsetof(struct pam, tuple_type) + sizeof(pam.tuple_type));
   if (static_cast<long long>(pam.width) * pam.height > kMaxPixels || pam.depth < 1 ||
       pam.depth > 4) {
     pm_setjmpbuf(saved);
