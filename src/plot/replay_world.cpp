@@ -10,6 +10,7 @@
 
 #include "fleetform/world/occupancy_grid.hpp"
 #include "plot/figure_kit.hpp"
+#include "plot/map_runs.hpp"
 
 namespace fleetform::plot::detail {
 
@@ -49,19 +50,10 @@ json map_json(const std::string& path) {
   } catch (const std::exception&) {
     return nullptr;
   }
+  const std::vector<OccupiedRun> occupied = occupied_runs(grid);
+  if (occupied.size() > kMaxMapRuns) return nullptr;
   json runs = json::array();
-  for (int row = 0; row < grid.height; ++row) {
-    for (int col = 0; col < grid.width;) {
-      if (grid.at(col, row) < world::kCellOccupied) {
-        ++col;
-        continue;
-      }
-      const int first = col;
-      while (col < grid.width && grid.at(col, row) >= world::kCellOccupied) ++col;
-      runs.push_back({row, first, col});
-      if (runs.size() > kMaxMapRuns) return nullptr;
-    }
-  }
+  for (const OccupiedRun& r : occupied) runs.push_back({r.row, r.first_col, r.end_col});
   return {{"origin", {grid.origin.x(), grid.origin.y(), grid.origin.z()}},
           {"res", grid.resolution_m},
           {"runs", std::move(runs)}};

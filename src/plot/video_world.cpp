@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "fleetform/world/occupancy_grid.hpp"
+#include "plot/map_runs.hpp"
 
 namespace fleetform::plot::detail {
 
@@ -17,19 +18,11 @@ VideoWorld::VideoWorld(const RunData& run) : run_(run) {
       auto to_world = [&](double u, double v) {  // map-frame metres -> world (translate, yaw)
         return Vec2(grid.origin.x() + c * u - s * v, grid.origin.y() + s * u + c * v);
       };
-      for (int row = 0; row < grid.height; ++row) {
-        for (int col = 0; col < grid.width;) {
-          if (grid.at(col, row) < world::kCellOccupied) {
-            ++col;
-            continue;
-          }
-          const int first = col;
-          while (col < grid.width && grid.at(col, row) >= world::kCellOccupied) ++col;
-          map_quads_.push_back(to_world(first * res, row * res));
-          map_quads_.push_back(to_world(col * res, row * res));
-          map_quads_.push_back(to_world(col * res, (row + 1) * res));
-          map_quads_.push_back(to_world(first * res, (row + 1) * res));
-        }
+      for (const OccupiedRun& r : occupied_runs(grid)) {
+        map_quads_.push_back(to_world(r.first_col * res, r.row * res));
+        map_quads_.push_back(to_world(r.end_col * res, r.row * res));
+        map_quads_.push_back(to_world(r.end_col * res, (r.row + 1) * res));
+        map_quads_.push_back(to_world(r.first_col * res, (r.row + 1) * res));
       }
     } catch (const std::exception&) {
       map_quads_.clear();  // the run read the map; one moved away since is not drawn

@@ -5,6 +5,7 @@
 
 #include "fleetform/common/types.hpp"
 #include "fleetform/world/occupancy_grid.hpp"
+#include "plot/map_runs.hpp"
 
 namespace fleetform::plot::detail {
 namespace {
@@ -42,23 +43,16 @@ void draw_map(Page& page, const std::string& path) {
   };
   std::vector<double> x(4), y(4);
   page.s().col0(kObstacleEdge);
-  for (int row = 0; row < grid.height; ++row) {
-    for (int col = 0; col < grid.width;) {
-      if (grid.at(col, row) < 100) {
-        ++col;
-        continue;
-      }
-      const int first = col;
-      while (col < grid.width && grid.at(col, row) >= 100) ++col;
-      const Vec2 corners[4] = {to_world(first * res, row * res), to_world(col * res, row * res),
-                               to_world(col * res, (row + 1) * res),
-                               to_world(first * res, (row + 1) * res)};
-      for (int k = 0; k < 4; ++k) {
-        x[k] = corners[k].x();
-        y[k] = corners[k].y();
-      }
-      page.s().fill(4, x.data(), y.data());
+  for (const OccupiedRun& r : occupied_runs(grid)) {
+    const Vec2 corners[4] = {to_world(r.first_col * res, r.row * res),
+                             to_world(r.end_col * res, r.row * res),
+                             to_world(r.end_col * res, (r.row + 1) * res),
+                             to_world(r.first_col * res, (r.row + 1) * res)};
+    for (int k = 0; k < 4; ++k) {
+      x[k] = corners[k].x();
+      y[k] = corners[k].y();
     }
+    page.s().fill(4, x.data(), y.data());
   }
 }
 
