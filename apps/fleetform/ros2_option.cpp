@@ -38,6 +38,16 @@ std::vector<std::string> commanded_robots(const scenario::Scenario& sc) {
   return names;
 }
 
+/// The first real robot of the scenario (`hardware: ros2`), or null.
+const scenario::RobotSpec* first_real_robot(const scenario::Scenario& sc) {
+  for (const auto* list : {&sc.followers, &sc.robots}) {
+    for (const scenario::RobotSpec& r : *list) {
+      if (r.hardware != scenario::Hardware::none) return &r;
+    }
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 void add_ros2_options(CLI::App& run, Ros2Args& args) {
@@ -72,6 +82,20 @@ Ros2Run::~Ros2Run() = default;
 bool Ros2Run::prepare(const Ros2Args& args, const scenario::Scenario& sc,
                       sim::RunOptions& options) {
   const std::vector<std::string> commanded = commanded_robots(sc);
+  // Real robots are driven through the bridge, in real time (docs/ros2.md "Real robots").
+  if (const scenario::RobotSpec* real = first_real_robot(sc)) {
+    if (!args.enabled) {
+      std::cerr << "fleetform: robot '" << real->name
+                << "' is a real robot (hardware: ros2): the run needs --ros2\n";
+      return false;
+    }
+    if (args.realtime != 1.0) {
+      std::cerr << "fleetform: --realtime " << args.realtime << ": robot '" << real->name
+                << "' is a real robot (hardware: ros2), and a run with real robots runs in "
+                   "real time: --realtime must be 1\n";
+      return false;
+    }
+  }
   if (!args.enabled) {
     for (const std::string& name : commanded) {
       std::cerr << "fleetform: warning: robot '" << name

@@ -228,6 +228,8 @@ py::dict view_dict(const sim::RobotView& r) {
   d["body_radius_m"] = r.body_radius_m;
   d["halted"] = r.halted;
   d["in_world"] = r.in_world;
+  d["hardware"] = r.hardware;
+  d["waiting"] = r.waiting;
   d["lookahead_m"] = r.lookahead_m;
   d["state"] = py::make_tuple(r.state.x, r.state.y, r.state.theta, r.state.v, r.state.omega);
   d["control_point"] = py::make_tuple(r.control_point.x(), r.control_point.y());
@@ -462,6 +464,32 @@ class PySimulation {
                       string_argument(name, "set_controller: name"), "set_controller");
   }
 
+  /// A real robot's measured state (docs/ros2.md "Real robots"): (x, y, theta, v, omega) in the
+  /// world frame, at simulated time `stamp`.
+  void set_measured_state(py::handle robot, py::handle state, py::handle stamp) {
+    if (busy_) throw std::runtime_error("set_measured_state: the simulation is being stepped");
+    const std::size_t i = robot_index(*sim_, robot, "set_measured_state");
+    const py::sequence seq = py::reinterpret_borrow<py::sequence>(state);
+    if (!PySequence_Check(state.ptr()) || py::len(seq) != 5) {
+      throw py::type_error(
+          "set_measured_state: state must be a sequence (x, y, theta, v, omega), got " +
+          describe(state));
+    }
+    fleetform::model::RobotState s;
+    s.x = real_argument(seq[0], "set_measured_state: state[0] (x)");
+    s.y = real_argument(seq[1], "set_measured_state: state[1] (y)");
+    s.theta = real_argument(seq[2], "set_measured_state: state[2] (theta)");
+    s.v = real_argument(seq[3], "set_measured_state: state[3] (v)");
+    s.omega = real_argument(seq[4], "set_measured_state: state[4] (omega)");
+    sim_->set_measured_state(sim::RobotId(i), s, real_argument(stamp, "set_measured_state: stamp"));
+  }
+
+  py::tuple hardware_command(py::handle robot) const {
+    const Vec2 c =
+        sim_->hardware_command(sim::RobotId(robot_index(*sim_, robot, "hardware_command")));
+    return py::make_tuple(c.x(), c.y());
+  }
+
   void attach_ros2(py::handle domain, py::handle realtime, py::handle network) {
     if (busy_) throw std::runtime_error("attach_ros2: the simulation is being stepped");
 #ifdef FLEETFORM_WITH_ROS2
@@ -632,6 +660,14 @@ void bind_simulation_stepping(SimulationClass& cls) {
       .def("request_stop", &PySimulation::request_stop, py::arg("reason") = "stopped",
            "Asks the simulation to stop before its next tick with status ``stopped`` and "
            "``reason``. May be called from another thread while one steps.")
+      .def("set_measured_state", &PySimulation::set_measured_state, py::arg("robot"),
+           py::arg("state"), py::arg("stamp"),
+           "Gives a real robot (``hardware: ros2``; index or name) its measured state ``(x, y, "
+           "theta, v, omega)`` in the world frame at simulated time ``stamp`` (docs/ros2.md "
+           "\"Real robots\"). ValueError for a simulated robot or a non-finite value.")
+      .def("hardware_command", &PySimulation::hardware_command, py::arg("robot"),
+           "The ``(v, omega)`` to send a real robot now: the kinematic law's command, or (0, 0) "
+           "while it waits for its first state and once it is lost.")
       .def("attach_ros2", &PySimulation::attach_ros2, py::kw_only(), py::arg("domain") = 0,
            py::arg("realtime") = 1.0, py::arg("network") = false,
            "Attaches the ROS 2 bridge (docs/ros2.md), before the first step: every robot "

@@ -107,7 +107,9 @@ FrameRenderer::FrameRenderer(const RunData& run, const VideoOptions& options)
     fault_labels_.push_back(fault_label_with_recovery(run, e, k_fault++));
     if (e.robot < 0 || static_cast<std::size_t>(e.robot) >= n) continue;
     const auto i = static_cast<std::size_t>(e.robot);
-    if (e.kind == EventKind::stop) stop_t_[i] = std::min(stop_t_[i], e.t_s);
+    // A lost real robot is drawn as a stopped one: the run treats it so.
+    if (e.kind == EventKind::stop || e.kind == EventKind::lost)
+      stop_t_[i] = std::min(stop_t_[i], e.t_s);
     if (e.kind == EventKind::remove) remove_t_[i] = std::min(remove_t_[i], e.t_s);
     if (e.kind == EventKind::join) join_t_[i] = e.t_s;
   }

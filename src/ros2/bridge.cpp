@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <iostream>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -21,6 +22,7 @@ namespace {
 constexpr const char* kWorldFrame = "world";
 constexpr int kTfDepth = 100;      // as tf2's broadcaster
 constexpr int kCommandBatch = 16;  // cmd_vel samples taken per robot per tick (the last one wins)
+constexpr int kOdomBatch = 16;     // a real robot's odom samples taken per tick (the newest wins)
 
 // Topics, readers and writers belong to the participant: deleting it deletes them.
 dds_entity_t make_topic(dds_entity_t participant, const dds_topic_descriptor_t* type,
@@ -65,6 +67,11 @@ struct RobotLink {
   dds_entity_t odom_writer = 0;
   dds_entity_t scan_writer = 0;  // made at the first scan
   dds_entity_t cmd_reader = 0;   // `control.source: ros2` only
+  // A real robot (`hardware: ros2`): its odom is read, its cmd_vel written (docs/ros2.md "Real
+  // robots"); fleetform publishes neither its odom nor its odom -> base_link.
+  dds_entity_t hw_odom_reader = 0;
+  dds_entity_t hw_cmd_writer = 0;
+  bool lost_reported = false;
   sim::RobotId id;
   // With a lidar: its schedule (a scan every lidar_ticks control ticks from t = 0), its geometry
   // and a float buffer for the message, sized once.
@@ -91,6 +98,9 @@ struct Bridge::Impl {
   void publish_clock(double t_s) const;
   void take_commands(double t_s);
   void pace(double t_s) const;
+  void send_hardware_commands(const sim::Simulation& sim, bool stop) const;
+  void take_odometry(double t_s);
+  void report_losses(const sim::Simulation& sim);
 };
 
 void Bridge::Impl::make_links(const sim::Simulation& sim) {
@@ -116,8 +126,18 @@ void Bridge::Impl::make_links(const sim::Simulation& sim) {
     link.frames.base_link = link.ros_name + "/base_link";
     link.start = Vec3(robot.start.x, robot.start.y, robot.start.theta);
     const std::string odom = "/" + link.ros_name + "/odom";
-    link.odom_writer =
-        make_writer(p, make_topic(p, &nav_msgs_msg_dds__Odometry__desc, odom), default_qos(), odom);
+    const dds_entity_t odom_topic = make_topic(p, &nav_msgs_msg_dds__Odometry__desc, odom);
+    if (robot.is_hardware()) {
+      // Best effort reads reliable and best-effort odometry alike (robot drivers publish either).
+      link.hw_odom_reader = dds_create_reader(p, odom_topic, any_writer_qos().get(), nullptr);
+      check_dds(link.hw_odom_reader, "cannot create the DDS reader of " + odom);
+      const std::string cmd = "/" + link.ros_name + "/cmd_vel";
+      // Reliable, keep last 10: rclcpp's default, which a robot base's cmd_vel subscriber has.
+      link.hw_cmd_writer = make_writer(p, make_topic(p, &geometry_msgs_msg_dds__Twist__desc, cmd),
+                                       default_qos(), cmd);
+    } else {
+      link.odom_writer = make_writer(p, odom_topic, default_qos(), odom);
+    }
     if (robot.source == scenario::ReferenceSource::ros2) {
       const std::string cmd = "/" + link.ros_name + "/cmd_vel";
       link.cmd_reader =
@@ -165,6 +185,54 @@ void Bridge::Impl::take_commands(double t_s) {
   }
 }
 
+void Bridge::Impl::send_hardware_commands(const sim::Simulation& sim, bool stop) const {
+  for (const RobotLink& link : links) {
+    if (link.hw_cmd_writer <= 0) continue;
+    const Vec2 command = stop ? Vec2::Zero() : sim.hardware_command(link.id);
+    geometry_msgs_msg_dds__Twist_ twist{};
+    twist.linear.x = command.x();
+    twist.angular.z = command.y();
+    check_io(dds_write(link.hw_cmd_writer, &twist), "cannot publish cmd_vel", link.ros_name);
+  }
+}
+
+void Bridge::Impl::take_odometry(double t_s) {
+  for (const RobotLink& link : links) {
+    if (link.hw_odom_reader <= 0) continue;
+    // A loan of the reader's own buffer (samples[0] null): the strings of the messages are
+    // Cyclone's, and the buffer is reused from tick to tick.
+    void* samples[kOdomBatch] = {};
+    dds_sample_info_t infos[kOdomBatch];
+    const dds_return_t n = dds_take(link.hw_odom_reader, samples, infos, kOdomBatch, kOdomBatch);
+    check_io(n, "cannot take odom", link.ros_name);
+    for (dds_return_t k = n - 1; k >= 0; --k) {  // the newest valid sample
+      if (!infos[k].valid_data) continue;
+      const model::RobotState state =
+          world_state(link.start, *static_cast<const nav_msgs_msg_dds__Odometry_*>(samples[k]));
+      if (!model::is_finite(state)) continue;  // ignored, as a non-finite cmd_vel is
+      simulation->set_measured_state(link.id, state, t_s);
+      break;
+    }
+    if (n > 0) dds_return_loan(link.hw_odom_reader, samples, n);
+  }
+}
+
+void Bridge::Impl::report_losses(const sim::Simulation& sim) {
+  for (const sim::FaultEvent& e : sim.fault_events()) {
+    if (e.kind != scenario::FaultKind::lost) continue;
+    for (RobotLink& link : links) {
+      if (link.id != e.robot_id || link.lost_reported) continue;
+      link.lost_reported = true;
+      const sim::RobotModel& robot = sim.model()->robots[link.index];
+      std::cerr << "fleetform: robot '" << robot.name << "' lost at t = " << e.t_s
+                << " s: no odometry on /" << link.ros_name << "/odom for more than "
+                << robot.hardware_timeout_s
+                << " s (hardware_timeout); it is sent (0, 0) and the formation re-forms without "
+                   "it\n";
+    }
+  }
+}
+
 void Bridge::Impl::pace(double t_s) const {
   if (options.realtime_factor <= 0.0) return;
   const auto due = wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -181,6 +249,15 @@ Bridge::~Bridge() = default;
 
 void Bridge::attach(sim::Simulation& simulation) {
   if (impl_->simulation) throw std::logic_error("Bridge::attach: already attached");
+  for (const sim::RobotModel& robot : simulation.model()->robots) {
+    if (robot.is_hardware() && impl_->options.realtime_factor != 1.0) {
+      throw std::invalid_argument(
+          "robot '" + robot.name +
+          "' is a real robot (hardware: ros2): a run with real robots is paced to the wall "
+          "clock, so the realtime factor must be 1 (got " +
+          std::to_string(impl_->options.realtime_factor) + ")");
+    }
+  }
   impl_->participant = make_participant(impl_->options.network);
   impl_->make_links(simulation);
   simulation.add_observer(*this);  // throws std::logic_error once stepping began
@@ -200,10 +277,11 @@ void Bridge::on_log(const sim::Simulation& simulation) {
   for (const RobotLink& link : b.links) {
     const sim::RobotView& view = views[link.index];
     if (!view.in_world) continue;
+    fill_transform(t_s, b.world_frame, link.frames.odom, link.start, b.transforms[count++]);
+    if (link.odom_writer <= 0) continue;  // a real robot publishes its own odom and base_link
     nav_msgs_msg_dds__Odometry_ odom{};
     fill_odometry(t_s, link.frames, link.start, view.state, odom);
     check_io(dds_write(link.odom_writer, &odom), "cannot publish odom", link.ros_name);
-    fill_transform(t_s, b.world_frame, link.frames.odom, link.start, b.transforms[count++]);
     fill_transform(t_s, link.frames.odom, link.frames.base_link,
                    relative_pose(link.start, Vec3(view.state.x, view.state.y, view.state.theta)),
                    b.transforms[count++]);
@@ -234,7 +312,17 @@ void Bridge::on_tick(const sim::Simulation& simulation) {
     publish_scan(link.index, static_cast<double>(done - 1) * dt_control, link.scan_view);
   }
   impl_->take_commands(t_s);
+  // Real robots: the command of this tick goes out now; the odometry that arrived by this tick's
+  // wall time is the measured state the next tick's commands start from.
+  impl_->report_losses(simulation);
+  impl_->send_hardware_commands(simulation, false);
   impl_->pace(t_s);
+  impl_->take_odometry(t_s);
+}
+
+void Bridge::on_finish(const sim::Simulation& simulation, sim::Status) {
+  // A real robot must not drive on with its last command when the run ends.
+  impl_->send_hardware_commands(simulation, true);
 }
 
 void Bridge::publish_scan(std::size_t robot, double t_s, const ScanView& scan) {

@@ -43,6 +43,28 @@ Vec3 relative_pose(const Vec3& a, const Vec3& b) {
   return Vec3(c * dx + s * dy, -s * dx + c * dy, std::remainder(b.z() - a.z(), 2.0 * kPi));
 }
 
+Vec3 compose_pose(const Vec3& a, const Vec3& b) {
+  // a_xy + R(theta_a) b_xy, theta_a + theta_b wrapped to (-pi, pi].
+  const double c = std::cos(a.z());
+  const double s = std::sin(a.z());
+  return Vec3(a.x() + c * b.x() - s * b.y(), a.y() + s * b.x() + c * b.y(),
+              std::remainder(a.z() + b.z(), 2.0 * kPi));
+}
+
+double yaw_of(const geometry_msgs_msg_dds__Quaternion_& q) {
+  if (q.x == 0.0 && q.y == 0.0 && q.z == 0.0 && q.w == 0.0) return std::nan("");
+  // The z-y-x Euler yaw of q = (x, y, z, w): atan2(2 (w z + x y), 1 - 2 (y^2 + z^2)), written
+  // homogeneous (w^2 + x^2 - y^2 - z^2 for the second argument) so that |q| does not matter.
+  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), q.w * q.w + q.x * q.x - q.y * q.y - q.z * q.z);
+}
+
+model::RobotState world_state(const Vec3& start, const nav_msgs_msg_dds__Odometry_& odom) {
+  const geometry_msgs_msg_dds__Pose_& p = odom.pose.pose;
+  const Vec3 pose = compose_pose(start, Vec3(p.position.x, p.position.y, yaw_of(p.orientation)));
+  return model::RobotState{pose.x(), pose.y(), pose.z(), odom.twist.twist.linear.x,
+                           odom.twist.twist.angular.z};
+}
+
 void fill_odometry(double t_s, const RobotFrames& frames, const Vec3& start,
                    const model::RobotState& state, nav_msgs_msg_dds__Odometry_& out) {
   set_header(t_s, frames.odom, out.header);

@@ -197,6 +197,9 @@ std::vector<RobotSpec> read_entries(YamlReader& top, const YAML::Node& root, con
     const std::string path = std::string(key) + "[" + std::to_string(i) + "]";
     YamlReader reader(list[i], path, sink);
     RobotSpec spec = read_robot_entry(reader, defaults, with_path);
+    // A real robot (docs/ros2.md "Real robots"): followers and standalone robots only.
+    reader("hardware", spec.hardware);
+    reader("hardware_timeout", spec.hardware_timeout);
     reader.finish();
     if (spec.name.empty()) spec.name = prefix + std::to_string(i + 1);
     out.push_back(std::move(spec));
@@ -464,6 +467,11 @@ void write_robot_entry(YamlWriter& w, const RobotSpec& spec, bool with_path) {
   model::RobotParams params = spec.params;
   fields(w, params);
   w("lidar", spec.lidar);  // only with a lidar
+  if (spec.hardware !=
+      Hardware::none) {  // only for real robots: other runs' files stay as they were
+    w("hardware", spec.hardware);
+    w("hardware_timeout", spec.hardware_timeout);
+  }
   out << YAML::Key << "control" << YAML::Value << YAML::BeginMap;
   w("kinematic", spec.control.kinematic);
   w("dynamic", spec.control.dynamic);

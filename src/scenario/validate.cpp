@@ -529,6 +529,7 @@ ConfigErrors validation_errors(const Scenario& sc) {
   validate_under(sc.communication, "communication", errors);
   validate_names(sc, errors);
   validate_faults(sc, errors);
+  validate_hardware(sc, errors);
   validate_sizes(sc, errors);
   validate_formation(sc, errors);
   validate_slam_landmarks(sc, errors);

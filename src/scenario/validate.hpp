@@ -35,6 +35,9 @@ std::string format_number(double value);
 /// The fault schedule's problems (validate_faults.cpp), keyed as validation_errors keys them.
 void validate_faults(const Scenario& scenario, ConfigErrors& errors);
 
+/// Real robots (`hardware: ros2`): their timeout and what they cannot be (validate_hardware.cpp).
+void validate_hardware(const Scenario& scenario, ConfigErrors& errors);
+
 /// Duplicate robot names (at the second one) and names with control characters.
 void validate_names(const Scenario& scenario, ConfigErrors& errors);
 

@@ -18,7 +18,10 @@ RobotData make_robot(const RobotModel& m) {
   r.estimate = r.state;
   r.controller_name = m.controller.type;
   if (m.path) r.path.emplace(*m.path);
-  if (m.has_body()) {
+  if (m.is_hardware()) {
+    // A real robot: its own base tracks the command; no dynamic controller runs for it.
+    r.controller_name = "hardware";
+  } else if (m.has_body()) {
     control::ControllerModel model;
     model.wheel_radius = m.params.wheel_radius;
     model.half_track = m.params.half_track;
@@ -109,7 +112,10 @@ Data::Data(const Model& m) {
   for (std::size_t g = 0; g < groups.size(); ++g) assign_group_slots(m, *this, g);
   recorder = std::make_unique<MetricsRecorder>(m, *this);
   setup_communication(m, *this);
-  fault_events.reserve(m.faults.size());
+  // Every scheduled fault and every real robot's loss may fall on one tick.
+  fault_events.reserve(m.faults.size() + static_cast<std::size_t>(std::count_if(
+                                             m.robots.begin(), m.robots.end(),
+                                             [](const RobotModel& r) { return r.is_hardware(); })));
 }
 
 Data::~Data() = default;

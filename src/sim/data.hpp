@@ -49,6 +49,11 @@ struct RobotData {
   // time it was given at (-inf: never).
   Vec2 velocity_input = Vec2::Zero();
   double velocity_input_stamp_s = -std::numeric_limits<double>::infinity();
+  // `hardware: ros2`: whether a measured state came yet (until then it waits at its start, sent
+  // (0, 0)) and the simulated time of the newest (0 before the first: the timeout runs from t = 0).
+  // Its command to send is velocity_command.
+  bool measured = false;
+  double measured_stamp_s = 0.0;
   // Followers: the reference filter (docs/design.md §4) and the slot of fixed_orientation mode.
   Vec2 virtual_point = Vec2::Zero();
   Vec2 previous_desired_velocity = Vec2::Zero();

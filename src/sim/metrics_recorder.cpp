@@ -1,5 +1,6 @@
 #include "sim/metrics_recorder.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -233,7 +234,10 @@ Metrics MetricsRecorder::metrics(double t_end, const Model& model, const Data& d
     }
     m.faults.push_back(fm);
   }
-  m.has_faults = !scenario_->faults.empty();
+  // A run with real robots lists its faults too: one may be lost (kind `lost`).
+  m.has_faults = !scenario_->faults.empty() ||
+                 std::any_of(model.robots.begin(), model.robots.end(),
+                             [](const RobotModel& r) { return r.is_hardware(); });
 
   m.tracking.rms_m = track_count_ ? std::sqrt(track_sum_sq_ / track_count_) : 0.0;
   m.tracking.final_max_m = track_final_max_;

@@ -37,6 +37,8 @@ RobotModel make_robot(const scenario::RobotSpec& spec, Role role, int group, con
   r.command_timeout_s = spec.control.command_timeout;
   if (spec.path) r.path = shifted(*spec.path, offset);
   r.lidar = spec.lidar;
+  r.hardware = spec.hardware;
+  r.hardware_timeout_s = spec.hardware_timeout;
   if (role != Role::virtual_leader) {
     r.controller_seed = Rng::derive_seed(seed, 2 * static_cast<std::uint64_t>(index));
     Rng phase_rng(Rng::derive_seed(seed, 2 * static_cast<std::uint64_t>(index) + 1));

@@ -130,6 +130,8 @@ struct Simulation::Impl {
     v.body_radius_m = world_body_radius_m(*model, data, i);
     v.halted = r.halted;
     v.in_world = r.in_world;
+    v.hardware = rm.is_hardware();
+    v.waiting = v.hardware && !r.measured && !r.halted;
     v.state = r.state;
     v.control_point = control_point(*model, data, i);
     v.desired_point = r.reference.point;
@@ -459,6 +461,43 @@ void Simulation::set_velocity_command(RobotId id, Vec2 velocity, double stamp_s)
   RobotData& r = impl_->data.robots[id.index()];
   r.velocity_input = velocity;
   r.velocity_input_stamp_s = stamp_s;
+}
+
+namespace {
+/// The real robot `id` names. @throws std::invalid_argument otherwise.
+std::size_t real_robot(const Model& m, RobotId id, const char* what) {
+  if (!id.valid() || id.index() >= m.robots.size()) {
+    throw std::invalid_argument(std::string("Simulation::") + what + ": no such robot");
+  }
+  const RobotModel& robot = m.robots[id.index()];
+  if (!robot.is_hardware()) {
+    throw std::invalid_argument(std::string("Simulation::") + what + ": robot '" + robot.name +
+                                "' is simulated (it has no `hardware: ros2`)");
+  }
+  return id.index();
+}
+}  // namespace
+
+void Simulation::set_measured_state(RobotId id, const model::RobotState& state, double stamp_s) {
+  const std::size_t i = real_robot(*impl_->model, id, "set_measured_state");
+  if (!model::is_finite(state) || !std::isfinite(stamp_s)) {
+    throw std::invalid_argument("Simulation::set_measured_state: robot '" +
+                                impl_->model->robots[i].name +
+                                "': the state and its stamp must be finite");
+  }
+  RobotData& r = impl_->data.robots[i];
+  if (r.halted || !r.in_world) return;  // lost (or stopped, removed): it stays where it was
+  r.state = state;
+  r.measured = true;
+  r.measured_stamp_s = stamp_s;
+  ++impl_->version;
+}
+
+Vec2 Simulation::hardware_command(RobotId id) const {
+  const std::size_t i = real_robot(*impl_->model, id, "hardware_command");
+  const RobotData& r = impl_->data.robots[i];
+  // Nothing for a robot that waits for its first measurement, or that is stopped, lost, removed.
+  return !r.measured || r.halted || !r.in_world ? Vec2::Zero() : r.velocity_command;
 }
 
 void Simulation::add_observer(Observer& observer) {

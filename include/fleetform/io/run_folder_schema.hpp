@@ -151,7 +151,7 @@ inline constexpr CsvFile kLandmarks{"landmarks.csv", kLandmarksColumns};
 inline constexpr Column kEventsColumns[] = {
     {"t_s", real, "s", "time the fault took effect, or the outage's start"},
     {"t_end_s", real, "s", "the outage's end (nan for a fault)"},
-    {"kind", text, "", "stop, remove, join or sensor_outage"},
+    {"kind", text, "", "stop, remove, join, lost or sensor_outage"},
     {"robot", integer, "", "the robot (the SLAM leader for an outage)"},
     {"successor", integer, "", "the follower that took over a fallen leader's path, -1 for none"},
 };
@@ -210,10 +210,12 @@ enum class EventKind {
   stop,           // the robot halted and stays an obstacle
   remove,         // the robot left the world
   join,           // the robot entered the world
+  lost,           // a real robot's odometry stopped for longer than its hardware_timeout
   sensor_outage,  // the SLAM leader's landmark sensor saw nothing over [t_s, t_end_s]
 };
 /// The spellings of events.csv's `kind`, in the order of EventKind.
-inline constexpr std::string_view kEventKinds[] = {"stop", "remove", "join", "sensor_outage"};
+inline constexpr std::string_view kEventKinds[] = {"stop", "remove", "join", "lost",
+                                                   "sensor_outage"};
 /// The spellings of robots.csv's and fleet.csv's `role` (those of sim::Role, in its order).
 inline constexpr std::string_view kRoles[] = {"robot", "leader", "virtual_leader", "follower"};
 /// The spellings of messages.csv's `status` (those of sim::MessageStatus, in its order).
@@ -241,7 +243,8 @@ struct fleetform::EnumNames<fleetform::io::run_folder::EventKind> {
       std::pair{K::stop, io::run_folder::kEventKinds[0]},
       std::pair{K::remove, io::run_folder::kEventKinds[1]},
       std::pair{K::join, io::run_folder::kEventKinds[2]},
-      std::pair{K::sensor_outage, io::run_folder::kEventKinds[3]}};
+      std::pair{K::lost, io::run_folder::kEventKinds[3]},
+      std::pair{K::sensor_outage, io::run_folder::kEventKinds[4]}};
 };
 static_assert(fleetform::io::run_folder::spelled_as<fleetform::io::run_folder::EventKind>(
     fleetform::io::run_folder::kEventKinds));

@@ -26,7 +26,10 @@ struct BridgeOptions {
 /// skipped): /<ns>/odom (nav_msgs/Odometry) and /tf (world -> <ns>/odom -> <ns>/base_link) at
 /// every log tick, /clock at every control tick; takes /<ns>/cmd_vel (geometry_msgs/Twist:
 /// linear.x, angular.z) for each robot with `control.source: ros2` at every control tick. <ns> is
-/// ros_namespace(robot name).
+/// ros_namespace(robot name). A real robot (`hardware: ros2`, docs/ros2.md "Real robots") is the
+/// other way round: its /<ns>/odom is read at every control tick (world = start ⊕ odom, given to
+/// Simulation::set_measured_state) and Simulation::hardware_command is sent on /<ns>/cmd_vel; /tf
+/// gets only its world -> <ns>/odom. A real robot's loss is reported on stderr.
 class Bridge : public sim::Observer {
  public:
   /// @throws std::invalid_argument for bad options.
@@ -38,12 +41,15 @@ class Bridge : public sim::Observer {
   /// Joins the DDS domain, makes the topics, writers and readers for `simulation`'s robots and
   /// attaches itself to it as an observer. Call once, before the simulation is stepped.
   /// @throws std::logic_error when called twice or after stepping began; std::invalid_argument
-  ///         when two robots get the same ROS namespace; std::runtime_error when DDS fails.
+  ///         when two robots get the same ROS namespace, or when the scenario has a real robot
+  ///         and the realtime factor is not 1; std::runtime_error when DDS fails.
   void attach(sim::Simulation& simulation);
 
   void on_start(const sim::Simulation& simulation) override;
   void on_log(const sim::Simulation& simulation) override;
   void on_tick(const sim::Simulation& simulation) override;
+  /// Sends (0, 0) to every real robot, so that none drives on after the run.
+  void on_finish(const sim::Simulation& simulation, sim::Status status) override;
 
   /// Publishes one lidar scan of robot `robot` (index in robots()) on /<ns>/scan with the
   /// sensor-data QoS, in frame <ns>/base_link. The simulation's lidar feeds it once it exposes its

@@ -29,6 +29,20 @@ void set_pose(double x_m, double y_m, double theta_rad, geometry_msgs_msg_dds__P
 /// b ⊖ a: the pose b seen from the frame of pose a (both (x, y, theta) in the same frame).
 Vec3 relative_pose(const Vec3& a, const Vec3& b);
 
+/// a ⊕ b: the pose b, given in the frame of pose a, in the frame a is given in (the inverse of
+/// relative_pose: compose_pose(a, relative_pose(a, b)) = b, theta wrapped to (-pi, pi]).
+Vec3 compose_pose(const Vec3& a, const Vec3& b);
+
+/// The yaw (rad, (-pi, pi]) of a ROS quaternion: its rotation about z (roll and pitch ignored;
+/// the quaternion need not be normalised). NaN for the zero quaternion.
+double yaw_of(const geometry_msgs_msg_dds__Quaternion_& q);
+
+/// A real robot's state in the world from its nav_msgs/Odometry (docs/ros2.md "Real robots"):
+/// the pose of base_link in the robot's odom frame, placed at `start` (world = start ⊕ odom), and
+/// v = twist.linear.x, omega = twist.angular.z (base_link). Non-finite fields give a non-finite
+/// state (the caller skips it).
+model::RobotState world_state(const Vec3& start, const nav_msgs_msg_dds__Odometry_& odom);
+
 /// The frame names of one robot (storage for the messages' strings).
 struct RobotFrames {
   std::string odom;       // `<ns>/odom`: the robot's odometry frame, its start pose in the world

@@ -48,6 +48,24 @@ struct fleetform::EnumNames<fleetform::scenario::ReferenceSource> {
 
 namespace fleetform::scenario {
 
+/// Whether a robot entry is simulated or a real robot (scenario key `hardware`, docs/ros2.md
+/// "Real robots").
+enum class Hardware {
+  none,  // simulated: its plant and dynamic controller run in fleetform (the default)
+  ros2,  // a real robot: its state comes from /<robot>/odom, fleetform sends it /<robot>/cmd_vel
+         // (the kinematic law's v_c); its plant and dynamic controller are not run
+};
+}  // namespace fleetform::scenario
+
+template <>
+struct fleetform::EnumNames<fleetform::scenario::Hardware> {
+  static constexpr std::array values = {
+      std::pair{scenario::Hardware::none, std::string_view("none")},
+      std::pair{scenario::Hardware::ros2, std::string_view("ros2")}};
+};
+
+namespace fleetform::scenario {
+
 /// Cascade settings of one robot: kinematic law + dynamic controller (docs/design.md §3).
 struct ControlConfig {
   control::KinematicLawConfig kinematic;
@@ -71,6 +89,11 @@ struct RobotSpec {
   std::optional<reference::PathConfig> path;  // standalone robots and the leader; followers: none
   /// A 2-D lidar on the robot (scenario key `lidar`; docs/world.md); none by default.
   std::optional<world::LidarConfig> lidar;
+  /// `hardware: ros2` (followers and standalone robots): a real robot (docs/ros2.md).
+  Hardware hardware = Hardware::none;
+  /// s: a real robot whose newest odometry is older than this (from t = 0 until its first one)
+  /// is lost: it stops, as a robot stopped by a fault. @pre > 0 (checked with hardware only).
+  double hardware_timeout = 1.0;
 };
 
 /// What leads a formation (scenario key `leader.type`).
@@ -145,6 +168,8 @@ enum class FaultKind {
   stop,    // halts where it is and stays a body the others avoid
   remove,  // leaves the world
   join,    // enters the world at its start pose (absent until then)
+  lost,    // a real robot (`hardware: ros2`) whose odometry stopped: treated as `stop`; reported
+           // by the run, never scheduled in `faults`
 };
 }  // namespace fleetform::scenario
 
@@ -153,7 +178,8 @@ struct fleetform::EnumNames<fleetform::scenario::FaultKind> {
   static constexpr std::array values = {
       std::pair{scenario::FaultKind::stop, std::string_view("stop")},
       std::pair{scenario::FaultKind::remove, std::string_view("remove")},
-      std::pair{scenario::FaultKind::join, std::string_view("join")}};
+      std::pair{scenario::FaultKind::join, std::string_view("join")},
+      std::pair{scenario::FaultKind::lost, std::string_view("lost")}};
 };
 
 namespace fleetform::scenario {

@@ -86,8 +86,14 @@ struct RobotModel {
   /// Its 2-D lidar (docs/world.md), scanning every lidar_ticks control ticks from t = 0.
   std::optional<world::LidarConfig> lidar;
   long long lidar_ticks = 1;
+  /// `hardware: ros2`: a real robot. Its state is measured (Simulation::set_measured_state), its
+  /// command is the kinematic law's v_c (Simulation::hardware_command); its plant and dynamic
+  /// controller are not run. Lost once its newest measurement is older than hardware_timeout_s.
+  scenario::Hardware hardware = scenario::Hardware::none;
+  double hardware_timeout_s = 1.0;
 
   bool has_body() const { return role != Role::virtual_leader; }
+  bool is_hardware() const { return hardware != scenario::Hardware::none; }
 };
 
 /// A formation at the start: one leader and its followers, in fleet order.

@@ -62,15 +62,17 @@ namespace fleetform::sim {
 struct RobotView {
   std::string name;
   Role role = Role::robot;
-  int group = -1;                     // index of its formation (leader and followers); -1 for none
-  std::string controller;             // dynamic controller type; "none" for a virtual leader
-  double body_radius_m = 0.0;         // 0 for a virtual leader (and a robot not in the world)
-  bool halted = false;                // stopped or removed by a fault (scenario key `faults`)
-  bool in_world = true;               // false once removed, or before it joins
-  double lookahead_m = 0.0;           // d of the control point
-  model::RobotState state;            // truth: axle-centre pose (x, y, theta) and v, omega
-  Vec2 control_point = Vec2::Zero();  // P of the true state
-  Vec2 desired_point = Vec2::Zero();  // p_d at this tick
+  int group = -1;              // index of its formation (leader and followers); -1 for none
+  std::string controller;      // dynamic controller type; "none" for a virtual leader
+  double body_radius_m = 0.0;  // 0 for a virtual leader (and a robot not in the world)
+  bool halted = false;         // stopped or removed by a fault (scenario key `faults`)
+  bool in_world = true;        // false once removed, or before it joins
+  bool hardware = false;  // a real robot (`hardware: ros2`): its state is measured, not simulated
+  bool waiting = false;   // a real robot with no measured state yet (it is shown at its start)
+  double lookahead_m = 0.0;              // d of the control point
+  model::RobotState state;               // truth: axle-centre pose (x, y, theta) and v, omega
+  Vec2 control_point = Vec2::Zero();     // P of the true state
+  Vec2 desired_point = Vec2::Zero();     // p_d at this tick
   Vec2 desired_velocity = Vec2::Zero();  // p_d'
   Vec2 torques = Vec2::Zero();           // N m, applied (saturated) (tau_R, tau_L)
   /// Weight norms of a learning controller (its weight_norms() capability), else empty.
@@ -293,6 +295,22 @@ class Simulation {
   /// @pre id names a robot of robots() whose control.source is ros2; velocity and stamp_s are
   ///      finite. @throws std::invalid_argument otherwise.
   void set_velocity_command(RobotId id, Vec2 velocity, double stamp_s);
+  /// Gives a real robot (`hardware: ros2`) its measured state: the axle-centre pose in the world
+  /// frame and its body velocities (v, omega), measured at simulated time stamp_s (normally
+  /// time_s()). It replaces the robot's state at once (views, the next tick's references and
+  /// commands; the plant does not move a real robot). A real robot waits at its start until the
+  /// first call; once its newest stamp is older than its `hardware_timeout` at a tick (from t = 0
+  /// before the first) it is lost: stopped where it was last seen, as by a `stop` fault (a
+  /// FaultEvent of kind lost), and later measurements are ignored. Not thread-safe: call it from
+  /// the stepping thread (an observer's on_tick, or between steps).
+  /// @pre id names a real robot of robots(); the state and stamp_s are finite.
+  /// @throws std::invalid_argument otherwise.
+  void set_measured_state(RobotId id, const model::RobotState& state, double stamp_s);
+  /// The command to send to a real robot now: (v in m/s, omega in rad/s), the kinematic law's
+  /// v_c at time_s() from its measured state and its reference (formation or path); (0, 0) while
+  /// it waits for its first measured state and once it is lost, stopped or removed.
+  /// @pre id names a real robot of robots(). @throws std::invalid_argument otherwise.
+  Vec2 hardware_command(RobotId id) const;
   /// Attaches an observer (not owned; it must outlive the simulation's stepping).
   /// @pre the simulation has not been stepped yet. @throws std::logic_error otherwise.
   void add_observer(Observer& observer);

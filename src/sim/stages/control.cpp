@@ -28,9 +28,8 @@ control::ControlInput control_input(const Model& m, const RobotData& r, std::siz
     // The commanded body velocity is v_c itself (held over the tick: no v_c').
     input.command.velocity = velocity_input(m.robots[i], r, t_s);
   } else {
-    input.command = control::kinematic_command(m.robots[i].kinematic,
-                                               m.robots[i].params.lookahead, r.estimate,
-                                               r.reference);
+    input.command = control::kinematic_command(m.robots[i].kinematic, m.robots[i].params.lookahead,
+                                               r.estimate, r.reference);
   }
   input.reference = r.reference;
   return input;
@@ -63,6 +62,14 @@ void control_block(const Model& m, Data& d, std::size_t block, double t_s) {
     if (r.halted || !m.robots[i].has_body()) continue;  // no torque
     control::ControlInput& input = inputs[i - first];
     input = control_input(m, r, i, t_s);
+    if (m.robots[i].is_hardware()) {
+      // A real robot is sent the kinematic law's v_c (its base tracks it; while it waits for
+      // its first odometry Simulation::hardware_command gives (0, 0) instead).
+      r.velocity_command = input.command.velocity;
+      r.torques = Vec2::Zero();
+      d.failed[i] = finite(r.velocity_command) ? 0 : 1;
+      continue;
+    }
     if (batch && r.in_nn_batch) {
       batched[i - first] = &input;
       any_batched = true;

@@ -1,6 +1,7 @@
 // The faults stage (scenario key `faults`, docs/scenario.md "Faults"): the faults due at the
 // current tick change who is in which formation, who leads it and which bodies are fixed discs.
-// Adding a fault kind: a case in apply() below (and its checks in scenario validation).
+// Adding a fault kind: a case in apply() below (and its checks in scenario validation). Real
+// robots (`hardware: ros2`) whose odometry stops are lost here too (kind `lost`).
 #include <algorithm>
 
 #include "fleetform/formation/formation_config.hpp"
@@ -115,6 +116,7 @@ void apply(const Model& m, Data& d, const ScheduledFault& f, double t_s) {
   const bool leader = role == Role::leader || role == Role::virtual_leader;
   switch (f.fault.kind) {
     case scenario::FaultKind::stop:
+    case scenario::FaultKind::lost:  // a real robot gone silent: where it was last seen
       halt(m, d, i);
       become_obstacle(m, d, i);
       break;
@@ -155,6 +157,21 @@ bool faults(const Model& m, Data& d, const StageContext&) {
   const double t_s = static_cast<double>(d.tick) * m.scenario.dt.control;
   while (d.next_fault < m.faults.size() && m.faults[d.next_fault].tick <= d.tick) {
     apply(m, d, m.faults[d.next_fault++], t_s);
+  }
+  // Real robots whose odometry has been silent for longer than their timeout (from t = 0 until
+  // the first one) are lost: stopped where they were last seen, as by a `stop` fault, so that
+  // the formation re-forms without them.
+  for (std::size_t i = 0; i < m.robots.size(); ++i) {
+    const RobotData& r = d.robots[i];
+    if (!m.robots[i].is_hardware() || r.halted || !r.in_world) continue;
+    if (t_s - r.measured_stamp_s <= m.robots[i].hardware_timeout_s) continue;
+    ScheduledFault lost;
+    lost.tick = d.tick;
+    lost.fault.robot = m.robots[i].name;
+    lost.fault.at = t_s;
+    lost.fault.kind = scenario::FaultKind::lost;
+    lost.robot = RobotId(i);
+    apply(m, d, lost, t_s);
   }
   return true;
 }

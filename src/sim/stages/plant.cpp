@@ -33,7 +33,8 @@ bool is_slam_leader(const Model& m, std::size_t i) {
 /// One robot's sub-steps: the idealised robot's exact arc or the plant's RK4 (model::rk4_step,
 /// with the shared disturbance sines: the same bits as the batch).
 void physics_scalar(const Model& m, Data& d, double t_s, std::size_t i) {
-  if (!m.robots[i].has_body()) return;
+  // A real robot moves by itself: its state is measured (Simulation::set_measured_state).
+  if (!m.robots[i].has_body() || m.robots[i].is_hardware()) return;
   RobotData& r = d.robots[i];
   const double h = m.scenario.dt.physics;
   double v_sum = 0.0, w_sum = 0.0;
@@ -75,7 +76,7 @@ void physics_batched(const Model& m, Data& d, double t_s, std::size_t first, std
   for (std::size_t i = first; i < last; ++i) {
     const RobotData& r = d.robots[i];
     lane_of[i - first] = -1;
-    if (!m.robots[i].has_body()) continue;
+    if (!m.robots[i].has_body() || m.robots[i].is_hardware()) continue;
     if (r.ideal_kinematic) {
       physics_scalar(m, d, t_s, i);
       continue;

@@ -6,9 +6,13 @@
 //   player teleop DOMAIN NS V OMEGA SECONDS       publishes /NS/cmd_vel at 20 Hz, then exits
 //   player listen DOMAIN NS COUNT TIMEOUT_S       prints COUNT samples of /NS/odom, decoded by
 //                                                 hand from the CDR bytes Cyclone received
-//   player robot DOMAIN NS SECONDS                a unicycle at 100 Hz: obeys /NS/cmd_vel
+//   player robot DOMAIN NS SECONDS [STOP_AT_S [POSE_FILE]]
+//                                                 a unicycle at 100 Hz: obeys /NS/cmd_vel
 //                                                 (stops 0.5 s after the last one), publishes
 //                                                 /NS/odom at 50 Hz (pose from its own origin)
+//                                                 until STOP_AT_S (< 0: throughout), then
+//                                                 falls silent; at the end prints its pose and
+//                                                 writes "x y theta" to POSE_FILE
 #include <dds/dds.h>
 #include <dds/ddsi/ddsi_serdata.h>
 
@@ -18,6 +22,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -146,7 +151,8 @@ int teleop(dds_entity_t participant, const std::string& ns, double v, double ome
   return 0;
 }
 
-int robot(dds_entity_t participant, const std::string& ns, double seconds) {
+int robot(dds_entity_t participant, const std::string& ns, double seconds, double stop_at_s,
+          const std::string& pose_file) {
   const std::string odom_name = "rt/" + ns + "/odom";
   const std::string cmd_name = "rt/" + ns + "/cmd_vel";
   const dds_entity_t odom_topic = dds_create_topic(participant, &nav_msgs_msg_dds__Odometry__desc,
@@ -190,8 +196,9 @@ int robot(dds_entity_t participant, const std::string& ns, double seconds) {
     }
     theta = std::remainder(theta + omega * dt, 2.0 * M_PI);
     if (tick % 2 != 0) continue;
-    nav_msgs_msg_dds__Odometry_ odom{};
     const double t = std::chrono::duration<double>(Clock::now() - start).count();
+    if (stop_at_s >= 0.0 && t >= stop_at_s) continue;  // silent from now on
+    nav_msgs_msg_dds__Odometry_ odom{};
     odom.header.stamp.sec = static_cast<std::int32_t>(t);
     odom.header.stamp.nanosec = static_cast<std::uint32_t>((t - std::floor(t)) * 1e9);
     odom.header.frame_id = const_cast<char*>(frame.c_str());
@@ -206,6 +213,12 @@ int robot(dds_entity_t participant, const std::string& ns, double seconds) {
     if (rc < 0) return fail("write", rc);
   }
   std::printf("robot %.17g %.17g %.17g\n", x, y, theta);
+  if (!pose_file.empty()) {
+    std::ofstream out(pose_file);
+    out.precision(17);
+    out << x << " " << y << " " << theta << "\n";
+    if (!out) return fail("pose file", DDS_RETCODE_ERROR);
+  }
   return 0;
 }
 
@@ -230,8 +243,9 @@ int main(int argc, char** argv) {
     rc = teleop(participant, ns, std::atof(argv[4]), std::atof(argv[5]), std::atof(argv[6]));
   } else if (mode == "listen" && argc == 6) {
     rc = listen(participant, ns, std::atoi(argv[4]), std::atof(argv[5]));
-  } else if (mode == "robot" && argc == 5) {
-    rc = robot(participant, ns, std::atof(argv[4]));
+  } else if (mode == "robot" && argc >= 5 && argc <= 7) {
+    rc = robot(participant, ns, std::atof(argv[4]), argc >= 6 ? std::atof(argv[5]) : -1.0,
+               argc >= 7 ? argv[6] : "");
   } else {
     std::fprintf(stderr, "player: bad arguments for %s\n", mode.c_str());
   }
