@@ -18,9 +18,11 @@ using fleetform::Vec2;
 namespace {
 
 /// A virtual leader holding the origin and four followers around it, every robot a kinematic
-/// (ideal) one; with `real` the followers are real robots instead.
-fs::Scenario square(bool real, double duration_s = 20.0) {
+/// (ideal) one; with `real` the followers are real robots instead. With `far`, follower2 starts
+/// far out (so that, stopped on its way in, it stays clear of the others' polygon).
+fs::Scenario square(bool real, double duration_s = 20.0, bool far = false) {
   const std::string hw = real ? ", hardware: ros2, hardware_timeout: 0.5" : "";
+  const std::string second = far ? "5.0, 3.5, -2.5" : "1.8, 0.9, 1.2";
   return fs::parse_scenario("duration: " + std::to_string(duration_s) +
                                 "\n"
                                 "control: {dynamic: {type: kinematic}}\n"
@@ -28,7 +30,7 @@ fs::Scenario square(bool real, double duration_s = 20.0) {
                                 "formation: {spacing: 2.0, sensing_range: 4.0}\n"
                                 "followers:\n"
                                 "  - {start: [1.0, -1.6, 0.3]" +
-                                hw + "}\n  - {start: [1.8, 0.9, 1.2]" + hw +
+                                hw + "}\n  - {start: [" + second + "]" + hw +
                                 "}\n  - {start: [-1.2, 1.4, 2.5]" + hw +
                                 "}\n  - {start: [-1.5, -1.2, -1.9]" + hw + "}\n",
                             "square.yaml");
@@ -132,24 +134,36 @@ TEST(Hardware, AWaitingRobotIsSentNothingAndIsLostAfterItsTimeout) {
 }
 
 TEST(Hardware, ARobotWhoseOdometryStopsIsLostAndTheOthersReform) {
-  fsim::Simulation sim(square(true, 40.0), {.threads = 1});
-  play(sim, 10.0);
-  ASSERT_TRUE(sim.formation_tick() && sim.formation_tick()->in_formation);
-  // follower2 falls silent at t = 10 s: lost at the first tick more than 0.5 s later.
+  constexpr double kEnd_s = 14.0;
+  fsim::Simulation sim(square(true, kEnd_s, /*far=*/true), {.threads = 1});
+  // follower2 falls silent at t = 1.5 s on its way in: lost at the first tick more than 0.5 s
+  // after its last measurement.
   std::vector<fsim::FaultEvent> events;
-  while (sim.time_s() < 40.0 - 1e-9 && sim.status() == fsim::Status::running) {
-    play(sim, sim.time_s() + 0.01, {"follower2"}, 10.0);
+  while (sim.time_s() < kEnd_s - 1e-9 && sim.status() == fsim::Status::running) {
+    play(sim, sim.time_s() + 0.01, {"follower2"}, 1.5);
     for (const fsim::FaultEvent& e : sim.fault_events()) events.push_back(e);
+    if (sim.time_s() < 2.0) EXPECT_FALSE(sim.robots()[2].halted) << sim.time_s();
   }
   ASSERT_EQ(events.size(), 1u);
   EXPECT_EQ(events[0].kind, fs::FaultKind::lost);
   EXPECT_EQ(sim.robots()[static_cast<std::size_t>(events[0].robot)].name, "follower2");
-  EXPECT_NEAR(events[0].t_s, 10.51, 1e-9);
-  // The three others hold the triangle around the leader, rho = L / (2 sin(pi / 3)).
+  EXPECT_NEAR(events[0].t_s, 2.01, 1e-9);
+  EXPECT_TRUE(sim.robots()[2].halted);
+  EXPECT_EQ(sim.hardware_command(*sim.find_robot("follower2")), Vec2::Zero());
+  // The three others hold the triangle around the leader, rho = L / (2 sin(pi / 3)), 120 degrees
+  // apart (not the square of four).
   const double rho = 2.0 / (2.0 * std::sin(fleetform::kPi / 3.0));
+  std::vector<double> angles;
   for (const fsim::RobotView& r : sim.robots()) {
     if (r.role != fsim::Role::follower || r.halted) continue;
-    EXPECT_NEAR(r.control_point.norm(), rho, 0.05 * rho) << r.name;
+    EXPECT_NEAR(r.control_point.norm(), rho, 0.02 * rho) << r.name;
+    angles.push_back(std::atan2(r.control_point.y(), r.control_point.x()));
+  }
+  ASSERT_EQ(angles.size(), 3u);
+  std::sort(angles.begin(), angles.end());
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double next = i + 1 < 3 ? angles[i + 1] : angles[0] + 2.0 * fleetform::kPi;
+    EXPECT_NEAR(next - angles[i], 2.0 * fleetform::kPi / 3.0, 0.05);
   }
   const fsim::Metrics m = sim.metrics();
   ASSERT_EQ(m.faults.size(), 1u);
