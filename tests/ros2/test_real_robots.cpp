@@ -22,7 +22,7 @@ using fleetform::kPi;
 
 namespace {
 
-constexpr double kDuration_s = 12.0;  // simulated = wall seconds (real time)
+constexpr double kDuration_s = 10.0;  // simulated = wall seconds (real time)
 constexpr double kSpacing_m = 2.0;
 constexpr double kLookahead_m = 0.8;  // the default d: the control point the polygon places
 
@@ -88,7 +88,7 @@ Outcome run_with_players(const std::string& tag, int domain, const Starts& start
     const std::string n = std::to_string(k + 1);
     // The players outlive the run; fleetform sends (0, 0) when it ends.
     players.push_back(std::make_unique<ft::Player>("robot " + std::to_string(domain) + " follower" +
-                                                   n + " " + std::to_string(kDuration_s + 3.0) +
+                                                   n + " " + std::to_string(kDuration_s + 1.5) +
                                                    " " + std::to_string(stop) + " " +
                                                    (dir / ("pose" + n + ".txt")).string()));
   }

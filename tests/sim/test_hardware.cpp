@@ -142,7 +142,9 @@ TEST(Hardware, ARobotWhoseOdometryStopsIsLostAndTheOthersReform) {
   while (sim.time_s() < kEnd_s - 1e-9 && sim.status() == fsim::Status::running) {
     play(sim, sim.time_s() + 0.01, {"follower2"}, 1.5);
     for (const fsim::FaultEvent& e : sim.fault_events()) events.push_back(e);
-    if (sim.time_s() < 2.0) EXPECT_FALSE(sim.robots()[2].halted) << sim.time_s();
+    if (sim.time_s() < 2.0) {
+      EXPECT_FALSE(sim.robots()[2].halted) << sim.time_s();
+    }
   }
   ASSERT_EQ(events.size(), 1u);
   EXPECT_EQ(events[0].kind, fs::FaultKind::lost);
