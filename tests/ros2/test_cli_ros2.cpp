@@ -65,3 +65,19 @@ TEST(Ros2Cli, Ros2OptionsNeedRos2AndValidValues) {
   EXPECT_EQ(run_cli("run " + file.string() + " --ros2 --ros-domain 300 -q", "domain").status, 2);
   EXPECT_EQ(run_cli("run " + file.string() + " --ros2 --realtime -1 -q", "realtime").status, 2);
 }
+
+TEST(Ros2Cli, RealRobotsNeedRos2AtRealTime) {
+  const auto dir = ft::fresh_dir("ros2-cli-real");
+  std::ofstream(dir / "real.yaml") << "duration: 0.5\nleader: {type: virtual, start: [0, 0, 0]}\n"
+                                      "followers:\n  - {start: [1, 0, 0], hardware: ros2}\n";
+  const std::string file = (dir / "real.yaml").string();
+  const Outcome without = run_cli("run " + file + " -q --no-figures", "real-no-ros2");
+  EXPECT_EQ(without.status, 2);
+  EXPECT_NE(without.err.find("robot 'follower1' is a real robot (hardware: ros2): the run needs "
+                             "--ros2"),
+            std::string::npos)
+      << without.err;
+  const Outcome fast = run_cli("run " + file + " --ros2 --realtime 0 -q --no-figures", "real-fast");
+  EXPECT_EQ(fast.status, 2);
+  EXPECT_NE(fast.err.find("--realtime must be 1"), std::string::npos) << fast.err;
+}

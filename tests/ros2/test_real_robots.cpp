@@ -14,6 +14,9 @@
 #include <vector>
 
 #include "fleetform/common/types.hpp"
+#include "fleetform/ros2/bridge.hpp"
+#include "fleetform/scenario/scenario.hpp"
+#include "fleetform/sim/simulation.hpp"
 #include "ros2/dds_test_support.hpp"
 #include "test_files.hpp"
 
@@ -149,4 +152,16 @@ TEST(Ros2RealRobots, ARobotThatFallsSilentIsLostAndTheOthersReform) {
   EXPECT_NE(events.find(",lost,2,"), std::string::npos) << events;  // robot 2: follower2
   EXPECT_NE(ft::read_file(o.run / "metrics.json").find("\"lost\""), std::string::npos);
   expect_polygon(o, {0, 2, 3});  // the triangle of the three others
+}
+
+TEST(Ros2RealRobots, TheBridgeRefusesARealRobotOutOfRealTime) {
+  fleetform::sim::Simulation sim(
+      fleetform::scenario::parse_scenario("leader: {type: virtual, start: [0, 0, 0]}\n"
+                                          "followers:\n  - {start: [1, 0, 0], hardware: ros2}\n",
+                                          "real.yaml"));
+  fleetform::ros2::BridgeOptions options;
+  options.network.domain_id = ft::test_domain(23);
+  options.realtime_factor = 0.0;
+  fleetform::ros2::Bridge bridge(options);
+  EXPECT_THROW(bridge.attach(sim), std::invalid_argument);
 }
