@@ -303,7 +303,7 @@ const EV = (function(){
   const stopT = new Array(NR).fill(Infinity), removeT = new Array(NR).fill(Infinity), joinT = new Array(NR).fill(-Infinity);
   const FC = C.faults, t0 = o => o[C.outages.t_s], t1 = o => o[C.outages.t_end_s];
   for (const e of faults) { const t = e[FC.t_s], kind = e[FC.kind], i = e[FC.robot];
-    if (kind === KIND.stop) stopT[i] = Math.min(stopT[i], t);
+    if (kind === KIND.stop || kind === KIND.lost) stopT[i] = Math.min(stopT[i], t);
     else if (kind === KIND.remove) removeT[i] = Math.min(removeT[i], t); else if (kind === KIND.join) joinT[i] = t; }
   const present = (i, t) => t >= joinT[i] - eps && t < removeT[i] - eps;
   const failed = (i, t) => t >= stopT[i] - eps;

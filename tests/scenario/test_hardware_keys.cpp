@@ -101,3 +101,10 @@ TEST(HardwareKeys, ScenariosBuiltInCodeGetTheSameChecks) {
   for (const fs::Diagnostic& d : fs::validate(sc)) found.push_back(d.key);
   EXPECT_EQ(found, (Keys{"leader.hardware", "followers[0].hardware_timeout"}));
 }
+
+TEST(HardwareKeys, TheTurtlebotExampleIsValid) {
+  const fs::Scenario sc = fs::load_scenario(FLEETFORM_SOURCE_DIR "/examples/ros2/turtlebots.yaml");
+  ASSERT_EQ(sc.followers.size(), 3u);
+  for (const fs::RobotSpec& f : sc.followers) EXPECT_EQ(f.hardware, fs::Hardware::ros2) << f.name;
+  EXPECT_EQ(sc.followers[0].name, "tb3_0");
+}
