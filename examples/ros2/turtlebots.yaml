@@ -8,13 +8,15 @@ description: "Three real TurtleBot 3 robots (hardware: ros2) around a virtual le
 duration: 300
 robot: {body_radius: 0.11, half_track: 0.08, lookahead: 0.12}   # a Burger: 0.14 x 0.18 m
 control:
-  kinematic: {type: lookahead, kp: 0.5}   # gentle: fleetform does not limit the command,
-                                          # the base clips it at its own limit (0.22 m/s)
+  kinematic: {type: lookahead, kp: 0.5}   # gentle: fleetform does not limit the command itself
+                                          # (the base clips it at its own 0.22 m/s, 2.84 rad/s)
 leader:
   type: virtual
   start: [1.5, 0.0, 1.5708]
   path: {type: circle, center: [0.0, 0.0], radius: 1.5, speed: 0.08}
-formation: {spacing: 0.8, sensing_range: 2.0, obstacle_safety_distance: 0.2}
+# max_speed caps the followers' desired points at 0.15 m/s: a simulated run of this file (hardware
+# none, dynamic kinematic) forms the triangle in 10 s, |v| <= 0.15 m/s, |omega| <= 0.44 rad/s.
+formation: {spacing: 0.8, sensing_range: 2.0, obstacle_safety_distance: 0.2, max_speed: 0.15}
 followers:
   - {name: tb3_0, start: [1.5, -0.8, 1.5708], hardware: ros2, hardware_timeout: 1.0}
   - {name: tb3_1, start: [2.2, -0.4, 1.5708], hardware: ros2, hardware_timeout: 1.0}
