@@ -14,9 +14,7 @@ namespace {
 
 static_assert(kNetLanes == simd::kLanes, "the kernel's vector types hold 8 doubles");
 using simd::load;
-using simd::splat;
 using simd::store;
-using simd::vd;
 constexpr std::size_t kL = kNetLanes;
 
 /// Everything the kernel reads and writes, as raw arrays of lanes.
@@ -27,6 +25,16 @@ struct Kernel {
   const double *x, *s, *dt, *active;
   double *f_hat, *robust;
   double* work;  // 4 * hidden lanes: pre-activation, sigma, sigma', sigma'^T W s
+
+  /// The same arrays from lane `lane0` on (each entry's lanes are consecutive).
+  Kernel from_lane(int lane0) const {
+    Kernel c = *this;
+    for (double** p : {&c.v, &c.w, &c.f_hat, &c.robust, &c.work}) *p += lane0;
+    for (const double** p : {&c.f_gain, &c.g_gain, &c.kappa, &c.kz, &c.zb, &c.s, &c.dt, &c.active})
+      *p += lane0;
+    if (c.x) c.x += lane0;
+    return c;
+  }
 };
 
 FLEETFORM_INLINE const double* at(const double* base, int entry) {
@@ -36,88 +44,98 @@ FLEETFORM_INLINE double* at(double* base, int entry) {
   return base + static_cast<std::size_t>(entry) * kL;
 }
 
+/// One step of the lanes [0, lanes_of<V>) of k's arrays.
+template <class V>
 FLEETFORM_INLINE void step_body(const Kernel& k) {
   const int n_rows = k.inputs + 1, hidden = k.hidden, outputs = k.outputs;
   double* pre = k.work;
   double* sigma = at(pre, hidden);
   double* slope = at(sigma, hidden);
   double* back = at(slope, hidden);
-  const vd one = splat(1.0), zero = splat(0.0);
+  const V one = simd::splat<V>(1.0), zero = simd::splat<V>(0.0);
   // Forward pass (TwoLayerNet::evaluate): V^T [1; x] (the bias row first), sigma and sigma'.
   for (int c = 0; c < hidden; ++c) {
-    vd acc = load(at(k.v, c));
+    V acc = load<V>(at(k.v, c));
     for (int r = 1; r < n_rows; ++r)
-      acc = acc + load(at(k.v, r * hidden + c)) * load(at(k.x, r - 1));
-    const vd sig = simd::logistic_v(acc);
+      acc = acc + load<V>(at(k.v, r * hidden + c)) * load<V>(at(k.x, r - 1));
+    const V sig = simd::logistic_v(acc);
     store(at(pre, c), acc);
     store(at(sigma, c), sig);
     store(at(slope, c), sig * (one - sig));
   }
   // f_hat = W^T [1; sigma] and ||s||.
-  vd s_sq = zero;
+  V s_sq = zero;
   for (int j = 0; j < outputs; ++j) {
-    const vd s_j = load(at(k.s, j));
+    const V s_j = load<V>(at(k.s, j));
     s_sq = s_sq + s_j * s_j;
-    vd acc = load(at(k.w, j));
+    V acc = load<V>(at(k.w, j));
     for (int i = 1; i <= hidden; ++i)
-      acc = acc + load(at(k.w, i * outputs + j)) * load(at(sigma, i - 1));
+      acc = acc + load<V>(at(k.w, i * outputs + j)) * load<V>(at(sigma, i - 1));
     store(at(k.f_hat, j), acc);
   }
-  const vd s_norm = simd::sqrt_v(s_sq);
-  const auto active = load(k.active) != zero;
-  const vd dt = load(k.dt);
-  const vd f = load(k.f_gain) * dt, g = load(k.g_gain) * dt;
-  const vd kappa = load(k.kappa);
-  const vd w_decay = one - (kappa * f) * s_norm;
-  const vd v_decay = one - (kappa * g) * s_norm;
+  const V s_norm = simd::sqrt_v(s_sq);
+  const auto active = load<V>(k.active) != zero;
+  const V dt = load<V>(k.dt);
+  const V f = load<V>(k.f_gain) * dt, g = load<V>(k.g_gain) * dt;
+  const V kappa = load<V>(k.kappa);
+  const V w_decay = one - (kappa * f) * s_norm;
+  const V v_decay = one - (kappa * g) * s_norm;
   // TwoLayerNet::update: per row i of W, (W s)_i with the old weights; the output-layer regressor
   // sigma - sigma' V^T x (1 for the bias unit); W <- W w_decay + s_j (f regressor_i). The squares
   // of the old weights go into ||Z||_F on the way.
-  vd z_sq = zero;
+  V z_sq = zero;
   for (int i = 0; i <= hidden; ++i) {
-    vd w_s = zero;
-    for (int j = 0; j < outputs; ++j) w_s = w_s + load(at(k.w, i * outputs + j)) * load(at(k.s, j));
-    vd regressor = one;
+    V w_s = zero;
+    for (int j = 0; j < outputs; ++j)
+      w_s = w_s + load<V>(at(k.w, i * outputs + j)) * load<V>(at(k.s, j));
+    V regressor = one;
     if (i > 0) {
-      const vd sl = load(at(slope, i - 1));
-      regressor = load(at(sigma, i - 1)) - sl * load(at(pre, i - 1));
+      const V sl = load<V>(at(slope, i - 1));
+      regressor = load<V>(at(sigma, i - 1)) - sl * load<V>(at(pre, i - 1));
       store(at(back, i - 1), sl * w_s);  // sigma'^T W s
     }
-    const vd step = f * regressor;
+    const V step = f * regressor;
     for (int j = 0; j < outputs; ++j) {
       double* entry = at(k.w, i * outputs + j);
-      const vd old = load(entry);
+      const V old = load<V>(entry);
       z_sq = z_sq + old * old;
-      const vd updated = old * w_decay + load(at(k.s, j)) * step;
+      const V updated = old * w_decay + load<V>(at(k.s, j)) * step;
       store(entry, active ? updated : old);
     }
   }
   // V <- V v_decay + (sigma'^T W s)_c (g x_r), x_0 = 1 (the bias unit).
   for (int r = 0; r < n_rows; ++r) {
-    const vd gx = g * (r == 0 ? one : load(at(k.x, r - 1)));
+    const V gx = g * (r == 0 ? one : load<V>(at(k.x, r - 1)));
     for (int c = 0; c < hidden; ++c) {
       double* entry = at(k.v, r * hidden + c);
-      const vd old = load(entry);
+      const V old = load<V>(entry);
       z_sq = z_sq + old * old;
-      const vd updated = old * v_decay + load(at(back, c)) * gx;
+      const V updated = old * v_decay + load<V>(at(back, c)) * gx;
       store(entry, active ? updated : old);
     }
   }
-  store(k.robust, load(k.kz) * (simd::sqrt_v(z_sq) + load(k.zb)));
+  store(k.robust, load<V>(k.kz) * (simd::sqrt_v(z_sq) + load<V>(k.zb)));
+}
+
+/// The whole batch, one register-wide chunk of lanes after the other.
+template <class V>
+FLEETFORM_INLINE void step_chunks(const Kernel& k) {
+  for (int lane0 = 0; lane0 < kNetLanes; lane0 += simd::lanes_of<V>)
+    step_body<V>(k.from_lane(lane0));
 }
 
 using StepFn = void (*)(const Kernel&);
 
 __attribute__((flatten)) void step_sse2(const Kernel& k) {
-  step_body(k);
+  step_chunks<simd::vd2>(k);
 }
 __attribute__((target("avx2"), flatten)) void step_avx2(const Kernel& k) {
-  step_body(k);
+  step_chunks<simd::vd4>(k);
 }
 // AVX-512F has FMA instructions: contraction is switched off so that the bits stay those of SSE2.
 __attribute__((target("avx512f"), optimize("fp-contract=off"), flatten)) void step_avx512(
     const Kernel& k) {
-  step_body(k);
+  step_chunks<simd::vd8>(k);
 }
 
 StepFn step_of(SimdLevel level) {
