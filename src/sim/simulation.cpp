@@ -3,7 +3,6 @@
 #include "fleetform/sim/simulation.hpp"
 
 #include <tbb/info.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <chrono>
@@ -78,7 +77,7 @@ std::shared_ptr<const Model> checked_model(std::shared_ptr<const Model> model) {
 struct Simulation::Impl {
   std::shared_ptr<const Model> model;
   SimulationOptions options;
-  std::unique_ptr<tbb::task_arena> arena;  // null when serial
+  std::unique_ptr<TickPool> pool;  // null when serial
   Data data;
   StageContext ctx;
 
@@ -99,9 +98,9 @@ struct Simulation::Impl {
 
   Impl(std::shared_ptr<const Model> compiled, SimulationOptions opts)
       : model(std::move(compiled)), options(opts), data(*model) {
-    if (options.threads > 1) arena = std::make_unique<tbb::task_arena>(options.threads);
+    if (options.threads > 1) pool = std::make_unique<TickPool>(options.threads);
     ctx.options = &options;
-    ctx.arena = arena.get();
+    ctx.pool = pool.get();
     schedule_joins(*model, data);
     if (options.batched_plant) setup_nn_batches(*model, data);
     init_views();

@@ -3,39 +3,33 @@
 // (docs/design.md "The engine"). Simulation runs them in the fixed order of its tick table
 // (src/sim/simulation.cpp); a stage returns false when the run must stop (Data::divergence says
 // why). Stages that loop over robots share them out through the StageContext.
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include <cstddef>
 
 #include "fleetform/sim/model.hpp"
 #include "fleetform/sim/simulation.hpp"
 #include "sim/data.hpp"
+#include "sim/tick_pool.hpp"
 
 namespace fleetform::sim {
 
-/// How the stages run: the options and the thread arena (null when serial).
+/// How the stages run: the options and the threads (null when serial).
 struct StageContext {
   const SimulationOptions* options = nullptr;
-  tbb::task_arena* arena = nullptr;
+  TickPool* pool = nullptr;
 
   /// The grain of a stage: its own, or the one of the options.
   std::size_t grain_or(std::size_t stage_grain) const {
     return options->grain > 0 ? static_cast<std::size_t>(options->grain) : stage_grain;
   }
-  /// Runs f(begin, end) over [0, count): in parallel chunks of at least `grain` in the arena,
+  /// Runs f(begin, end) over [0, count): in parallel chunks of `grain` on the pool's threads,
   /// or at once on this thread when serial or when there is too little work to share.
   template <class F>
   void for_ranges(std::size_t count, std::size_t grain, F&& f) const {
-    if (!arena || count <= grain) {
+    if (!pool || count <= grain) {
       if (count > 0) f(std::size_t{0}, count);
       return;
     }
-    arena->execute([&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, grain),
-                        [&](const tbb::blocked_range<std::size_t>& r) { f(r.begin(), r.end()); });
-    });
+    pool->for_ranges(count, grain, f);
   }
 };
 

@@ -1,0 +1,158 @@
+// The tick pool (tick_pool.hpp). Claims go through one 64-bit ticket (generation | next chunk),
+// so a thread that arrives late at a loop, or after it, finds nothing to claim and never runs a
+// chunk of a loop that is not the current one. All atomics are sequentially consistent: a slot of
+// jobs_ is rewritten (for generation g + 2) only after generation g + 1 was published, which
+// every successful claim of generation g precedes.
+#include "sim/tick_pool.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace fleetform::sim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr std::uint64_t kChunkMask = 0xffffffffULL;
+
+std::uint32_t generation_of(std::uint64_t ticket) {
+  return static_cast<std::uint32_t>(ticket >> 32);
+}
+
+void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+
+/// Waits until done() is true: pause first, then give the core away (another process, or the
+/// thread finishing a chunk, may need it).
+template <class Done>
+void spin_until(Done&& done) {
+  for (int i = 0; !done(); ++i) {
+    if (i < 2000) {
+      cpu_relax();
+    } else {
+      std::this_thread::yield();
+    }
+  }
+}
+
+}  // namespace
+
+TickPool::TickPool(int threads) {
+  if (threads < 2) {
+    throw std::invalid_argument("TickPool: needs at least 2 threads, got " +
+                                std::to_string(threads));
+  }
+  workers_.reserve(static_cast<std::size_t>(threads - 1));
+  for (int i = 1; i < threads; ++i) workers_.emplace_back([this] { worker_loop(); });
+}
+
+TickPool::~TickPool() {
+  // A last generation without chunks wakes every worker, which then sees stop_.
+  stop_.store(true);
+  const std::uint32_t gen = generation_of(ticket_.load()) + 1;
+  jobs_[gen & 1].chunks.store(0);
+  ticket_.store(std::uint64_t{gen} << 32);
+  ticket_.notify_all();
+  for (std::thread& t : workers_) t.join();
+}
+
+void TickPool::run(std::size_t count, std::size_t grain, ChunkFn fn, void* data) {
+  if (count == 0) return;
+  grain = std::max<std::size_t>(1, grain);
+  const std::size_t chunks = (count + grain - 1) / grain;
+  if (chunks > kChunkMask) throw std::length_error("TickPool: too many chunks");
+  const std::uint32_t gen = generation_of(ticket_.load()) + 1;
+  Job& job = jobs_[gen & 1];
+  job.fn.store(fn);
+  job.data.store(data);
+  job.count.store(count);
+  job.grain.store(grain);
+  job.chunks.store(chunks);
+  done_.store(0);
+  ticket_.store(std::uint64_t{gen} << 32);  // publish
+  if (sleepers_.load() > 0) ticket_.notify_all();
+  work_on(gen);
+  spin_until([&] { return done_.load() >= chunks; });
+  if (error_) {
+    std::exception_ptr e = std::exchange(error_, nullptr);
+    std::rethrow_exception(e);
+  }
+}
+
+std::size_t TickPool::work_on(std::uint32_t gen) {
+  const Job& job = jobs_[gen & 1];
+  std::size_t ran = 0;
+  while (true) {
+    std::uint64_t ticket = ticket_.load();
+    if (generation_of(ticket) != gen) return ran;
+    const std::size_t chunk = ticket & kChunkMask;
+    const std::size_t chunks = job.chunks.load();
+    if (chunk >= chunks) return ran;
+    const ChunkFn fn = job.fn.load();
+    void* data = job.data.load();
+    const std::size_t count = job.count.load(), grain = job.grain.load();
+    if (!ticket_.compare_exchange_weak(ticket, ticket + 1)) continue;
+    // Chunk `chunk` of generation `gen` is ours: the job's fields read above were its own.
+    const std::size_t begin = chunk * grain;
+    try {
+      fn(data, begin, std::min(count, begin + grain));
+    } catch (...) {
+      record_error(chunk);
+    }
+    done_.fetch_add(1);
+    ++ran;
+  }
+}
+
+void TickPool::record_error(std::size_t chunk) {
+  std::lock_guard<std::mutex> lock(error_mutex_);
+  if (!error_ || chunk < error_chunk_) {
+    error_ = std::current_exception();
+    error_chunk_ = chunk;
+  }
+}
+
+void TickPool::worker_loop() {
+  std::uint32_t seen = generation_of(ticket_.load());
+  Clock::time_point idle_since = Clock::now();
+  int polls = 0;
+  while (!stop_.load()) {
+    const std::uint64_t ticket = ticket_.load();
+    const std::uint32_t gen = generation_of(ticket);
+    if (gen != seen) {
+      seen = gen;
+      work_on(gen);
+      idle_since = Clock::now();
+      polls = 0;
+      continue;
+    }
+    ++polls;
+    if (polls < 256) {
+      cpu_relax();
+      continue;
+    }
+    const double idle_us =
+        std::chrono::duration<double, std::micro>(Clock::now() - idle_since).count();
+    if (idle_us < 0.1 * kSpin_us) {
+      cpu_relax();
+    } else if (idle_us < kSpin_us) {
+      std::this_thread::yield();
+    } else {
+      // Asleep until the next loop (run() notifies when it sees a sleeper; the ticket is checked
+      // again after registering, so no loop is missed).
+      sleepers_.fetch_add(1);
+      if (ticket_.load() == ticket && !stop_.load()) ticket_.wait(ticket);
+      sleepers_.fetch_sub(1);
+      idle_since = Clock::now();
+      polls = 0;
+    }
+  }
+}
+
+}  // namespace fleetform::sim

@@ -1,0 +1,80 @@
+#pragma once
+// The threads of one simulation's ticks (docs/benchmarks.md "Threads"): the calling thread and
+// threads - 1 workers share out each parallel loop of a stage in chunks, taken in any order (every
+// robot's work depends only on its index, so the outputs are the same for any thread count).
+//
+// Why not a oneTBB arena, as before: a tick has about ten parallel loops of 0.05-0.5 ms with short
+// serial parts in between, and oneTBB's workers go to sleep as soon as the arena runs dry. Waking
+// one again costs tens of microseconds on a virtual machine, and more when the machine is busy, so
+// the caller had done most of each loop before the worker arrived (on the 2-core VM the worker ran
+// a few percent of the chunks). Here a worker stays awake between the loops of a run: it spins on
+// the job counter for up to kSpin_us after its last job (pause, then yield), and only then sleeps
+// on it (std::atomic::wait). Nothing is allocated per loop.
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <type_traits>
+#include <vector>
+
+namespace fleetform::sim {
+
+class TickPool {
+ public:
+  /// How long an idle worker keeps looking for the next loop before it sleeps.
+  static constexpr double kSpin_us = 300.0;
+
+  /// @pre threads >= 2 (the caller is one of them).
+  /// @throws std::invalid_argument otherwise.
+  explicit TickPool(int threads);
+  ~TickPool();
+  TickPool(const TickPool&) = delete;
+  TickPool& operator=(const TickPool&) = delete;
+
+  int threads() const { return static_cast<int>(workers_.size()) + 1; }
+
+  /// Runs f(begin, end) over [0, count) in chunks of `grain` (the last one shorter) on every
+  /// thread of the pool, the caller included; returns when all are done. An exception of f is
+  /// rethrown here (the one of the lowest chunk that threw) once every chunk has finished.
+  /// Not re-entrant: f must not call for_ranges of the same pool.
+  template <class F>
+  void for_ranges(std::size_t count, std::size_t grain, F&& f) {
+    struct Thunk {
+      static void call(void* fn, std::size_t begin, std::size_t end) {
+        (*static_cast<std::remove_reference_t<F>*>(fn))(begin, end);
+      }
+    };
+    run(count, grain, &Thunk::call, static_cast<void*>(&f));
+  }
+
+ private:
+  using ChunkFn = void (*)(void*, std::size_t, std::size_t);
+  /// A loop: its function, range and chunk size. Two slots, the loop of generation g in slot
+  /// g % 2, read only by threads that then claim a chunk of g (see claim()).
+  struct Job {
+    std::atomic<ChunkFn> fn{nullptr};
+    std::atomic<void*> data{nullptr};
+    std::atomic<std::size_t> count{0}, grain{1}, chunks{0};
+  };
+
+  void run(std::size_t count, std::size_t grain, ChunkFn fn, void* data);
+  /// Runs chunks of generation `gen` while there are any; the number it ran.
+  std::size_t work_on(std::uint32_t gen);
+  void worker_loop();
+  void record_error(std::size_t chunk);
+
+  // ticket: generation (high 32 bits) and the next chunk to claim (low 32 bits).
+  std::atomic<std::uint64_t> ticket_{0};
+  std::atomic<std::size_t> done_{0};  // chunks of the current generation finished
+  std::atomic<int> sleepers_{0};
+  std::atomic<bool> stop_{false};
+  Job jobs_[2];
+  std::mutex error_mutex_;
+  std::exception_ptr error_;
+  std::size_t error_chunk_ = 0;
+  std::vector<std::thread> workers_;
+};
+
+}  // namespace fleetform::sim
