@@ -80,9 +80,9 @@ int interrupt_status() {
 
 /// Draws plots/ and checks every figure; an incomplete one is removed (none is left empty).
 /// @throws like plot::check_figures, or what the plotting library throws.
-void draw_study_figures(const std::filesystem::path& dir) {
+void draw_study_figures(const std::filesystem::path& dir, int jobs) {
   try {
-    plot::check_figures(plot::render_study_plots(dir));
+    plot::check_figures(plot::render_study_plots(dir, jobs));
   } catch (const std::exception&) {
     std::error_code ec;
     for (const auto& entry : std::filesystem::directory_iterator(dir / "plots", ec)) {
@@ -182,7 +182,7 @@ int command_sweep(const SweepArgs& args) {
   if (g_signal != 0) return stopped_after_runs();
   if (!args.no_figures) {
     try {
-      draw_study_figures(options.output_dir);
+      draw_study_figures(options.output_dir, options.jobs);
     } catch (const std::exception& e) {
       std::cerr << fmt::format(
           "fleetform: cannot draw the study's figures: {}; the study's files are complete in {}\n",

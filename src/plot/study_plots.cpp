@@ -15,14 +15,17 @@
 #include <iterator>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <utility>
 #include <vector>
 
 #include "plot/figure_kit.hpp"
+#include "plot/figure_processes.hpp"
 #include "plot/quoted_csv.hpp"
 
 namespace fleetform::plot {
@@ -644,7 +647,11 @@ void write_figure(const fs::path& dir, const std::string& base, const Layout& L,
 
 }  // namespace
 
-std::vector<fs::path> render_study_plots(const fs::path& study_dir) {
+std::vector<fs::path> render_study_plots(const fs::path& study_dir, int jobs) {
+  if (jobs < 0) {
+    throw std::invalid_argument("render_study_plots: jobs must be >= 0 (0 = every core), got " +
+                                std::to_string(jobs));
+  }
   const fs::path summary_path = study_dir / "summary.csv";
   const SummaryFile summary = read_summary(summary_path);
   std::vector<fs::path> written;
@@ -653,6 +660,14 @@ std::vector<fs::path> render_study_plots(const fs::path& study_dir) {
       read_results(study_dir / "results.csv", summary.params, summary_path.filename().string());
   const std::vector<ParamInfo> params = analyse_params(summary);
   const fs::path out = study_dir / "plots";
+  // Every figure's data first (cheap), then the drawing (most of the time), shared out.
+  struct Task {
+    std::string base;
+    std::optional<LineFigure> line;
+    std::optional<BoxFigure> box;
+    Layout layout;
+  };
+  std::vector<Task> tasks;
   std::set<std::string> used;
   for (const std::string& metric : summary.metrics) {
     const bool any_finite =
@@ -664,19 +679,37 @@ std::vector<fs::path> render_study_plots(const fs::path& study_dir) {
       std::string base = file_safe(metric) + "__" + file_safe(params[k].key);
       for (int dup = 2; !used.insert(base).second; ++dup)
         base = file_safe(metric) + "__" + file_safe(params[k].key) + "_" + std::to_string(dup);
+      Task task;
+      task.base = base;
       if (params[k].numeric) {
-        LineFigure f = line_figure(summary, params, k, metric);
-        const Layout L = make_layout(f.legend);
-        write_figure(
-            out, base, L, [&](Page& page) { draw_line_figure(page, f, L); }, written);
+        task.line = line_figure(summary, params, k, metric);
+        task.layout = make_layout(task.line->legend);
       } else {
-        BoxFigure f = box_figure(summary, results, params, k, metric);
-        if (f.boxes.empty()) continue;  // no ok run has a value
-        const Layout L = make_layout(f.legend);
-        write_figure(
-            out, base, L, [&](Page& page) { draw_box_figure(page, f, L); }, written);
+        task.box = box_figure(summary, results, params, k, metric);
+        if (task.box->boxes.empty()) continue;  // no ok run has a value
+        task.layout = make_layout(task.box->legend);
       }
+      tasks.push_back(std::move(task));
     }
+  }
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  draw_in_processes(tasks.size(), jobs == 0 ? static_cast<int>(cores) : jobs, [&](std::size_t i) {
+    const Task& t = tasks[i];
+    std::vector<fs::path> files;
+    write_figure(
+        out, t.base, t.layout,
+        [&](Page& page) {
+          if (t.line) {
+            draw_line_figure(page, *t.line, t.layout);
+          } else {
+            draw_box_figure(page, *t.box, t.layout);
+          }
+        },
+        files);
+  });
+  for (const Task& t : tasks) {
+    written.push_back(out / (t.base + ".png"));
+    written.push_back(out / (t.base + ".svg"));
   }
   return written;
 }

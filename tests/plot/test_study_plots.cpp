@@ -244,6 +244,32 @@ TEST(StudyPlots, SameStudyGivesIdenticalBytes) {
   }
 }
 
+TEST(StudyPlots, ProcessesDrawTheSameFilesAsOne) {
+  const fs::path one = study_dir("jobs_1"), many = study_dir("jobs_3");
+  write_study(one);
+  write_study(many);
+  const auto f1 = render_study_plots(one, 1);
+  const auto f3 = render_study_plots(many, 3);  // two forked children and this process
+  ASSERT_EQ(f1.size(), f3.size());
+  ASSERT_GT(f1.size(), 3u);  // more figures than processes: each draws several
+  for (std::size_t i = 0; i < f1.size(); ++i) {
+    EXPECT_EQ(f1[i].filename(), f3[i].filename());  // same order
+    const std::string bytes = slurp(f1[i]);
+    EXPECT_FALSE(bytes.empty());
+    EXPECT_TRUE(bytes == slurp(f3[i])) << f3[i] << " differs from " << f1[i];
+  }
+  EXPECT_THROW(render_study_plots(one, -1), std::invalid_argument);
+}
+
+TEST(StudyPlots, FiguresThatCannotBeWrittenAreAnErrorWithProcessesToo) {
+  const fs::path dir = study_dir("jobs_unwritable");
+  write_study(dir);
+  // plots/ is a file: no figure can be written, in this process or a child.
+  write_file(dir / "plots", "not a folder");
+  EXPECT_THROW(render_study_plots(dir, 2), fs::filesystem_error);
+  EXPECT_THROW(render_study_plots(dir, 1), fs::filesystem_error);
+}
+
 TEST(StudyPlots, CrlfFilesGiveTheSameFigures) {
   const fs::path a = study_dir("lf"), b = study_dir("crlf");
   write_study(a);
