@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "fleetform/plot/study_plots.hpp"
 #include "fleetform/sim/simulation.hpp"
 #include "fleetform/study/study.hpp"
 
@@ -50,6 +51,31 @@ void BM_FormationStudy(benchmark::State& state) {
   run_study_benchmark(state, kFormationStudy);
 }
 BENCHMARK(BM_FormationStudy)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// 24 runs of 20 s of paper-fig4a's formation (2 to 7 followers, 4 seeds) and the study's
+/// figures, as `fleetform sweep -j N`: the runs on N threads, then the figures on N processes.
+const char* kFigureStudy =
+    "name: bench-figures\n"
+    "scenario: paper-fig4a\n"
+    "duration: 20\n"
+    "seeds: 4\n"
+    "overrides: {followers: {count: 3, layout: cluster}, formation.spacing: 2.6}\n"
+    "parameters: {followers.count: [2, 3, 4, 5, 6, 7]}\n";
+
+void BM_StudyWithFigures(benchmark::State& state) {
+  const st::Study study = st::parse_study(kFigureStudy, "bench.yaml");
+  st::StudyOptions options;
+  options.output_dir = std::filesystem::temp_directory_path() / "fleetform-bench-study-figures";
+  options.jobs = static_cast<int>(state.range(0));
+  std::size_t figures = 0;
+  for (auto _ : state) {
+    st::run_study(study, options);
+    figures += fleetform::plot::render_study_plots(options.output_dir, options.jobs).size();
+  }
+  state.counters["files_per_study"] =
+      static_cast<double>(figures) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_StudyWithFigures)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 /// The same runs one after the other with the bare engine: the difference to BM_Study/1 per run
 /// is the study's overhead.

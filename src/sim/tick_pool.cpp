@@ -6,7 +6,7 @@
 #include "sim/tick_pool.hpp"
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -14,7 +14,12 @@
 namespace fleetform::sim {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+/// CPU time of the calling thread (s).
+double thread_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 constexpr std::uint64_t kChunkMask = 0xffffffffULL;
 
@@ -120,7 +125,7 @@ void TickPool::record_error(std::size_t chunk) {
 
 void TickPool::worker_loop() {
   std::uint32_t seen = generation_of(ticket_.load());
-  Clock::time_point idle_since = Clock::now();
+  double idle_since_s = thread_cpu_s();
   int polls = 0;
   while (!stop_.load()) {
     const std::uint64_t ticket = ticket_.load();
@@ -128,30 +133,22 @@ void TickPool::worker_loop() {
     if (gen != seen) {
       seen = gen;
       work_on(gen);
-      idle_since = Clock::now();
+      idle_since_s = thread_cpu_s();
       polls = 0;
       continue;
     }
-    ++polls;
-    if (polls < 256) {
-      cpu_relax();
-      continue;
-    }
-    const double idle_us =
-        std::chrono::duration<double, std::micro>(Clock::now() - idle_since).count();
-    if (idle_us < 0.1 * kSpin_us) {
-      cpu_relax();
-    } else if (idle_us < kSpin_us) {
-      std::this_thread::yield();
-    } else {
-      // Asleep until the next loop (run() notifies when it sees a sleeper; the ticket is checked
-      // again after registering, so no loop is missed).
-      sleepers_.fetch_add(1);
-      if (ticket_.load() == ticket && !stop_.load()) ticket_.wait(ticket);
-      sleepers_.fetch_sub(1);
-      idle_since = Clock::now();
-      polls = 0;
-    }
+    cpu_relax();
+    if (++polls < 256) continue;
+    polls = 0;
+    // The idle time is this thread's CPU time, not the wall clock's: on a busy machine a worker
+    // that was preempted for a while has not been waiting, and must not go to sleep for it.
+    if (1e6 * (thread_cpu_s() - idle_since_s) < kSpin_us) continue;
+    // Asleep until the next loop (run() notifies when it sees a sleeper; the ticket is checked
+    // again after registering, so no loop is missed).
+    sleepers_.fetch_add(1);
+    if (ticket_.load() == ticket && !stop_.load()) ticket_.wait(ticket);
+    sleepers_.fetch_sub(1);
+    idle_since_s = thread_cpu_s();
   }
 }
 

@@ -8,7 +8,7 @@
 // one again costs tens of microseconds on a virtual machine, and more when the machine is busy, so
 // the caller had done most of each loop before the worker arrived (on the 2-core VM the worker ran
 // a few percent of the chunks). Here a worker stays awake between the loops of a run: it spins on
-// the job counter for up to kSpin_us after its last job (pause, then yield), and only then sleeps
+// the job counter for up to kSpin_us of its own CPU time after its last job, and only then sleeps
 // on it (std::atomic::wait). Nothing is allocated per loop.
 #include <atomic>
 #include <cstddef>
@@ -23,7 +23,7 @@ namespace fleetform::sim {
 
 class TickPool {
  public:
-  /// How long an idle worker keeps looking for the next loop before it sleeps.
+  /// How long an idle worker keeps looking for the next loop before it sleeps (its CPU time).
   static constexpr double kSpin_us = 300.0;
 
   /// @pre threads >= 2 (the caller is one of them).
