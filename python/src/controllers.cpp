@@ -110,7 +110,7 @@ class PythonController final : public control::DynamicController {
 
   control::ControlOutput compute(const control::ControlInput& in) override {
     py::gil_scoped_acquire gil;
-    // With SimulationOptions::threads != 1 this may run on a thread of the simulation's arena:
+    // With SimulationOptions::threads != 1 this may run on a worker of the simulation's pool:
     // keep the Python thread state pybind11 made for it, instead of a new one at every call.
     thread_local bool keep_thread_state = [&gil] {
       gil.inc_ref();
