@@ -3,6 +3,7 @@
 // (planning, metrics flattening, the journal, the result files).
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <filesystem>
 #include <vector>
 
@@ -68,12 +69,19 @@ void BM_StudyWithFigures(benchmark::State& state) {
   options.output_dir = std::filesystem::temp_directory_path() / "fleetform-bench-study-figures";
   options.jobs = static_cast<int>(state.range(0));
   std::size_t figures = 0;
+  double runs_s = 0.0, figures_s = 0.0;  // wall time of the two parts
   for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
     st::run_study(study, options);
+    const auto t1 = std::chrono::steady_clock::now();
     figures += fleetform::plot::render_study_plots(options.output_dir, options.jobs).size();
+    runs_s += std::chrono::duration<double>(t1 - t0).count();
+    figures_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   }
-  state.counters["files_per_study"] =
-      static_cast<double>(figures) / static_cast<double>(state.iterations());
+  const double n = static_cast<double>(state.iterations());
+  state.counters["files_per_study"] = static_cast<double>(figures) / n;
+  state.counters["runs_s"] = runs_s / n;
+  state.counters["figures_s"] = figures_s / n;
 }
 BENCHMARK(BM_StudyWithFigures)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
