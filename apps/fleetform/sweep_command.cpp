@@ -182,7 +182,8 @@ int command_sweep(const SweepArgs& args) {
   if (g_signal != 0) return stopped_after_runs();
   if (!args.no_figures) {
     try {
-      draw_study_figures(options.output_dir, options.jobs);
+      // Under MPI the figures stay in this process: MPI libraries warn about (or break on) fork.
+      draw_study_figures(options.output_dir, under_mpi(0, nullptr) ? 1 : options.jobs);
     } catch (const std::exception& e) {
       std::cerr << fmt::format(
           "fleetform: cannot draw the study's figures: {}; the study's files are complete in {}\n",
