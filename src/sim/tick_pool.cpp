@@ -54,10 +54,19 @@ TickPool::TickPool(int threads) {
                                 std::to_string(threads));
   }
   workers_.reserve(static_cast<std::size_t>(threads - 1));
-  for (int i = 1; i < threads; ++i) workers_.emplace_back([this] { worker_loop(); });
+  try {
+    for (int i = 1; i < threads; ++i) workers_.emplace_back([this] { worker_loop(); });
+  } catch (...) {
+    stop_workers();  // the threads already started, before the error leaves the constructor
+    throw;
+  }
 }
 
 TickPool::~TickPool() {
+  stop_workers();
+}
+
+void TickPool::stop_workers() {
   // A last generation without chunks wakes every worker, which then sees stop_.
   stop_.store(true);
   const std::uint32_t gen = generation_of(ticket_.load()) + 1;

@@ -27,7 +27,7 @@ class TickPool {
   static constexpr double kSpin_us = 300.0;
 
   /// @pre threads >= 2 (the caller is one of them).
-  /// @throws std::invalid_argument otherwise.
+  /// @throws std::invalid_argument otherwise; std::system_error when a thread cannot be started.
   explicit TickPool(int threads);
   ~TickPool();
   TickPool(const TickPool&) = delete;
@@ -63,6 +63,8 @@ class TickPool {
   /// Runs chunks of generation `gen` while there are any; the number it ran.
   std::size_t work_on(std::uint32_t gen);
   void worker_loop();
+  /// Wakes every worker with a last, empty generation and joins them.
+  void stop_workers();
   void record_error(std::size_t chunk);
 
   // ticket: generation (high 32 bits) and the next chunk to claim (low 32 bits).
