@@ -146,9 +146,16 @@ void TickPool::worker_loop() {
       polls = 0;
       continue;
     }
-    cpu_relax();
-    if (++polls < 256) continue;
-    polls = 0;
+    // A short pause-spin catches the next loop of a tick within a microsecond; after it the
+    // worker yields between polls, so that on a machine with more runnable threads than cores
+    // (its own caller among them) the spinning does not take the core from the thread that has
+    // the work.
+    if (++polls < 64) {
+      cpu_relax();
+      continue;
+    }
+    std::this_thread::yield();
+    if (polls % 16 != 0) continue;
     // The idle time is this thread's CPU time, not the wall clock's: on a busy machine a worker
     // that was preempted for a while has not been waiting, and must not go to sleep for it.
     if (1e6 * (thread_cpu_s() - idle_since_s) < kSpin_us) continue;
@@ -158,6 +165,7 @@ void TickPool::worker_loop() {
     if (ticket_.load() == ticket && !stop_.load()) ticket_.wait(ticket);
     sleepers_.fetch_sub(1);
     idle_since_s = thread_cpu_s();
+    polls = 0;
   }
 }
 
