@@ -333,7 +333,7 @@ FieldTerms follower_field(const FieldContext& ctx, int self_id, const Vec2& q, c
   }
 
   const double sensing2 = cfg.sensing_range * cfg.sensing_range;
-  const double spacing = cfg.spacing;
+  const double spacing = spacing_in_force(ctx);
   ctx.grid->for_each_within(q, query_radius(ctx, q, axle, own_radius), [&](int j, const Vec2& pj) {
     if (j == self_id) return;
     const Vec2 n = measurement_noise();  // one measurement of robot j's position
@@ -435,7 +435,7 @@ double follower_potential(const FieldContext& ctx, int self_id, const Vec2& q, i
   const double sensing2 = cfg.sensing_range * cfg.sensing_range;
   ctx.grid->for_each_within(q, cfg.sensing_range, [&](int j, const Vec2& pj) {
     if (j == self_id || !pair_repulsive(ctx, j) || (pj - q).squaredNorm() > sensing2) return;
-    v += shell_potential(q, pj, cfg.spacing, cfg.repulsion_gain);
+    v += shell_potential(q, pj, spacing_in_force(ctx), cfg.repulsion_gain);
   });
   return v;
 }

@@ -61,6 +61,14 @@ void require_non_negative(ConfigErrors& errors, const char* key, double value) {
 
 }  // namespace
 
+void AdaptConfig::validate(ConfigErrors& errors) const {
+  require_positive(errors, "min_radius", min_radius);
+  require_non_negative(errors, "margin", margin);
+  require_positive(errors, "regrow_rate", regrow_rate);
+  require_non_negative(errors, "ahead", ahead);
+  require_non_negative(errors, "behind", behind);
+}
+
 void FormationConfig::validate(ConfigErrors& errors) const {
   require_positive(errors, "spacing", spacing);
   require_positive(errors, "sensing_range", sensing_range);
@@ -91,6 +99,9 @@ void FormationConfig::validate(ConfigErrors& errors) const {
   if (!std::isfinite(orientation)) {
     errors.push_back({"orientation", format("must be a finite angle in rad, got {}", orientation)});
   }
+  ConfigErrors adapt_errors;
+  adapt.validate(adapt_errors);
+  for (ConfigError& e : adapt_errors) errors.push_back({"adapt." + e.key, std::move(e.message)});
 }
 
 double target_radius(double spacing_m, int followers) {

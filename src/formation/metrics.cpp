@@ -47,6 +47,11 @@ void FormationTracker::set_target_radius(double target_radius_m) {
   count_streak_ = 0;
 }
 
+void FormationTracker::set_polygon(double target_radius_m, double spacing_m) {
+  measure_.spacing_m = spacing_m;
+  set_target_radius(target_radius_m);
+}
+
 FormationTracker::FormationTracker(double target_radius_m, double spacing_m,
                                    double tolerance_fraction) {
   measure_.target_radius_m = target_radius_m;

@@ -135,6 +135,15 @@ void fields(A& a, CommunicationConfig& c) {
   a("seed_offset", c.seed_offset);
 }
 template <class A>
+void fields(A& a, AdaptConfig& c) {
+  a("mode", c.mode);
+  a("min_radius", c.min_radius);
+  a("margin", c.margin);
+  a("regrow_rate", c.regrow_rate);
+  a("ahead", c.ahead);
+  a("behind", c.behind);
+}
+template <class A>
 void fields(A& a, FormationConfig& f) {
   a("spacing", f.spacing);
   a("sensing_range", f.sensing_range);
@@ -151,6 +160,7 @@ void fields(A& a, FormationConfig& f) {
   a("body_repulsion_gain", f.body_repulsion_gain);
   a("fixed_orientation", f.fixed_orientation);
   a("orientation", f.orientation);
+  a("adapt", f.adapt);
 }
 }  // namespace fleetform::formation
 

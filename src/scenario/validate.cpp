@@ -482,6 +482,33 @@ void validate_slam_landmarks(const Scenario& sc, ConfigErrors& errors) {
           "is smaller than the number of landmarks in the world (" + std::to_string(total) + ")");
 }
 
+/// `formation.adapt` measures the free width with the leader's lidar, and the smallest polygon
+/// must still fit the bodies (the same rule as the nominal one, at min_radius).
+void validate_adapt(const Scenario& sc, ConfigErrors& errors) {
+  const formation::AdaptConfig& adapt = sc.formation.adapt;
+  if (adapt.mode == formation::AdaptMode::off || !sc.leader) return;
+  require(errors, sc.leader->type == LeaderType::robot && sc.leader->robot.lidar.has_value(),
+          "formation.adapt.mode",
+          "the polygon adapts to the free width the leader's lidar measures: give the leader "
+          "`type: robot` and a `lidar`");
+  require(errors, sc.squads.count == 1, "formation.adapt.mode",
+          "adapting the polygon runs one formation: squads.count must be 1");
+  const int n = static_cast<int>(sc.followers.size());
+  const double nominal = formation::target_radius(sc.formation.spacing, n);
+  if (!(adapt.min_radius > 0.0) || !(nominal > 0.0) || adapt.min_radius >= nominal) return;
+  formation::FormationConfig smallest = sc.formation;
+  smallest.spacing = sc.formation.spacing * adapt.min_radius / nominal;
+  ConfigErrors geometry;
+  const double leader_body =
+      sc.leader->type == LeaderType::robot ? sc.leader->robot.params.body_radius : 0.0;
+  formation::validate_geometry(smallest, n, sc.robot.body_radius, sc.robot.lookahead, leader_body,
+                               geometry);
+  for (ConfigError& e : geometry) {
+    errors.push_back({"formation.adapt.min_radius",
+                      "the polygon shrunk to this radius does not fit the bodies: " + e.message});
+  }
+}
+
 /// The polygon at the start (the faults' polygons are checked by validate_faults).
 void validate_formation(const Scenario& sc, ConfigErrors& errors) {
   if (sc.followers.empty()) return;
@@ -496,6 +523,7 @@ void validate_formation(const Scenario& sc, ConfigErrors& errors) {
     e.key = "formation." + e.key;
     errors.push_back(std::move(e));
   }
+  validate_adapt(sc, errors);
 }
 
 }  // namespace

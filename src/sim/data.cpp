@@ -86,7 +86,10 @@ Data::Data(const Model& m) {
   const std::size_t n = m.robots.size();
   robots.reserve(n);
   for (const RobotModel& r : m.robots) robots.push_back(make_robot(r));
-  for (const GroupModel& g : m.groups) groups.push_back({g.leader, g.followers, g.target_radius_m});
+  for (const GroupModel& g : m.groups) {
+    groups.push_back(
+        {g.leader, g.followers, g.target_radius_m, g.target_radius_m, sc.formation.spacing});
+  }
   body_radii.resize(n);
   pair_repulsive.resize(n);
   for (std::size_t i = 0; i < n; ++i) refresh_membership(m, *this, i);
@@ -106,6 +109,7 @@ Data::Data(const Model& m) {
   setup_slam(m, *this);
   setup_lidars(m, *this);
   setup_navigation(m, *this);
+  setup_formation_adapt(m, *this);
   for (std::size_t g = 0; g < groups.size(); ++g) assign_group_slots(m, *this, g);
   recorder = std::make_unique<MetricsRecorder>(m, *this);
   setup_communication(m, *this);

@@ -66,7 +66,18 @@ struct RobotData {
 struct GroupData {
   int leader = -1;
   std::vector<int> followers;
-  double target_radius_m = 0.0;
+  double target_radius_m = 0.0;   // rho in force (the adapted one under `formation.adapt`)
+  double nominal_radius_m = 0.0;  // rho of the polygon with these followers, L the scenario's
+  double spacing_m = 0.0;         // L in force: the scenario's, scaled with rho when adapted
+};
+
+/// `formation.adapt` of the first group (stages/formation_adapt.cpp).
+struct AdaptRuntime {
+  std::vector<double> masked_ranges;  // the leader's scan without its teammates
+  double follower_body_m = 0.0;       // the largest body radius of the followers (m)
+  double wanted_radius_m = 0.0;       // rho* from the leader's latest scan (m)
+  double adapted_time_s = 0.0;        // time the polygon in force was below its nominal size
+  double min_radius_m = 0.0;          // the least radius in force (m)
 };
 
 /// What the followers of one group read of it, built once per tick (docs/design.md §4).
@@ -115,6 +126,7 @@ struct Data {
   std::vector<Rng> noise_rngs;
   SlamRuntime slam;
   NavigationRuntime nav;  // the navigating leader's map, path and command (stages/navigation.cpp)
+  AdaptRuntime adapt;     // the polygon's size through gaps (stages/formation_adapt.cpp)
   // Lidar scans (stages/lidar.cpp): the latest ranges, laid out by Model::scan_offset; one noise
   // stream per robot with a lidar (empty without any); the bodies the beams see, rebuilt at each
   // scan tick from body_centres / body_radii_m (reserved: no allocation).

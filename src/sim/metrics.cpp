@@ -25,6 +25,8 @@ Json formation_json(const FormationMetrics& f) {
   j["time_to_formation_s"] = number_or_null(f.time_to_formation_s);
   j["min_robot_distance_m"] = number_or_null(f.min_robot_distance_m);
   j["collisions"] = f.collisions;
+  if (f.adapted_time_s) j["adapted_time_s"] = number_or_null(f.adapted_time_s);
+  if (f.min_radius_in_force_m) j["min_radius_in_force_m"] = number_or_null(f.min_radius_in_force_m);
   return j;
 }
 

@@ -93,6 +93,10 @@ void MetricsRecorder::set_target_radius(std::size_t g, double target_radius_m) {
   if (g < trackers_.size()) trackers_[g].set_target_radius(target_radius_m);
 }
 
+void MetricsRecorder::set_polygon(std::size_t g, double target_radius_m, double spacing_m) {
+  if (g < trackers_.size()) trackers_[g].set_polygon(target_radius_m, spacing_m);
+}
+
 void MetricsRecorder::add_fault(double t_s, const scenario::Fault& fault, int group) {
   // A later fault of the same formation starts a new recovery; one outside any formation, or a
   // fault of every formation's concern (group -1), ends them all.
@@ -168,6 +172,10 @@ void MetricsRecorder::log(double t, const Model& model, const Data& data) {
       }
     }
     tick.min_robot_distance_m = contact.min_distance_m;
+    if (!data.groups.empty()) {
+      tick.target_radius_m = data.groups.front().target_radius_m;
+      tick.spacing_m = data.groups.front().spacing_m;
+    }
     last_formation_ = tick;
   }
 

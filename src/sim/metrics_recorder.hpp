@@ -30,6 +30,8 @@ class MetricsRecorder {
 
   /// The polygon of group g changed (a fault): measure against the new radius from now on.
   void set_target_radius(std::size_t g, double target_radius_m);
+  /// The polygon in force of group g changed size (formation.adapt): radius and spacing.
+  void set_polygon(std::size_t g, double target_radius_m, double spacing_m);
   /// A fault took effect at t_s in formation `group` (-1: a robot outside any formation): from
   /// now on the recovery of that formation is watched (of every formation for group -1; see
   /// FaultMetrics), so a fault in one squad is not timed by the others.

@@ -37,6 +37,7 @@ constexpr Stage kCommands[] = {
     {"lidar", stages::lidar},                      // the lidar scans due now
     {"reference", stages::reference},              // paths, virtual leaders, the field's points
     {"navigation", stages::navigation},            // the navigating leader's reference
+    {"formation adapt", stages::formation_adapt},  // the polygon in force through gaps
     {"communication", stages::communication},      // neighbour grid, broadcasts over the radio
     {"formation field", stages::formation_field},  // the followers' references
     {"control", stages::control},                  // kinematic law, controller, saturation
@@ -406,6 +407,10 @@ Metrics Simulation::metrics() const {
   Metrics m = s.data.recorder->metrics(s.t(), *s.model, s.data);
   m.wall_time_s = s.wall_time_s;
   m.navigation = navigation_metrics(*s.model, s.data);
+  if (m.formation && !s.data.adapt.masked_ranges.empty()) {
+    m.formation->adapted_time_s = s.data.adapt.adapted_time_s;
+    m.formation->min_radius_in_force_m = s.data.adapt.min_radius_m;
+  }
   if (s.status == Status::diverged) {
     m.diverged = true;
     m.divergence = s.stop_reason;

@@ -76,6 +76,9 @@ Vec2 slot_position(const Vec2& centre, double rho, double orientation_rad, int n
 struct FieldContext {
   const FormationConfig* config = nullptr;
   double target_radius_m = 0.0;          // rho = target_radius(config->spacing, group_size)
+  /// Pair-repulsion distance L in force (m): config->spacing, unless `formation.adapt` has
+  /// scaled the polygon down with rho; 0 means config->spacing.
+  double spacing_m = 0.0;
   int group_size = 0;                    // n, used for slot positions
   Vec2 centre = Vec2::Zero();            // p_c, the formation centre (leader's control point)
   Vec2 centre_velocity = Vec2::Zero();   // dp_c/dt, feed-forward
@@ -104,6 +107,12 @@ struct FieldContext {
   /// (contact is always sensed; S_r limits only the formation's pair repulsion).
   double max_lookahead_m = 0.8;
 };
+
+/// L of the pair repulsion: ctx.spacing_m when set (> 0), else ctx.config->spacing.
+/// @pre ctx.config is not null.
+inline double spacing_in_force(const FieldContext& ctx) {
+  return ctx.spacing_m > 0.0 ? ctx.spacing_m : ctx.config->spacing;
+}
 
 inline constexpr int kMaxBodyContacts = 8;
 

@@ -27,6 +27,38 @@ struct fleetform::EnumNames<fleetform::formation::ReferenceMode> {
 
 namespace fleetform::formation {
 
+/// How the polygon gets through a passage narrower than itself (docs/scenario.md "formation").
+enum class AdaptMode {
+  off,     // the polygon keeps its size; the obstacle field alone pushes the followers aside
+  shrink,  // the radius (and the spacing with it) shrinks to the free width around the leader
+};
+
+}  // namespace fleetform::formation
+
+template <>
+struct fleetform::EnumNames<fleetform::formation::AdaptMode> {
+  static constexpr std::array values = {
+      std::pair{formation::AdaptMode::off, std::string_view("off")},
+      std::pair{formation::AdaptMode::shrink, std::string_view("shrink")}};
+};
+
+namespace fleetform::formation {
+
+/// `formation.adapt`: the polygon in force follows the free width the leader's lidar measures
+/// across its heading (nav::free_width, teammates masked): rho = clamp(min(left, right) -
+/// r_follower - margin, min_radius, rho_nominal), the spacing scaled by the same factor (the
+/// polygon keeps its shape). It shrinks at once and grows back at most at regrow_rate.
+struct AdaptConfig {
+  AdaptMode mode = AdaptMode::off;
+  double min_radius = 0.6;   // m, the smallest circumradius the polygon shrinks to
+  double margin = 0.15;      // m, kept between a follower's body and the walls beside the leader
+  double regrow_rate = 0.2;  // m/s, how fast the radius returns to its nominal value
+  double ahead = 1.5;        // m, how far ahead of the leader the scan's points count
+  double behind = 1.5;       // m, ... and behind it (the rear followers are still in the gap)
+  /// Appends one error per problem (key = YAML key under `adapt`), never throws.
+  void validate(ConfigErrors& errors) const;
+};
+
 /// Field and formation parameters. Keys are the scenario YAML keys under `formation:`.
 struct FormationConfig {
   double spacing = 2.0;                   // m, polygon side L (paper eq. 13), L <= sensing_range
@@ -44,6 +76,7 @@ struct FormationConfig {
   double body_repulsion_gain = 4.0;  // 1/s, gain of the body protection field
   bool fixed_orientation = false;    // slot-assignment mode: polygon orientation fixed
   double orientation = 0.0;          // rad, world angle of slot 0 when fixed_orientation
+  AdaptConfig adapt;                 // through gaps narrower than the polygon
 
   /// Appends one error per problem (key = YAML key), never throws.
   void validate(ConfigErrors& errors) const;

@@ -66,6 +66,9 @@ class FormationTracker {
   /// The polygon changes (a robot failed or joined): later ticks are measured against the new
   /// radius, and the in-formation stretch starts afresh. @pre target_radius_m > 0.
   void set_target_radius(double target_radius_m);
+  /// The same when the polygon is scaled (formation.adapt): radius and spacing both change.
+  /// @pre target_radius_m > 0, spacing_m > 0.
+  void set_polygon(double target_radius_m, double spacing_m);
   double target_radius_m() const { return measure_.target_radius_m; }
   /// Values at the last tick (0 before any tick).
   const FormationSample& last() const { return last_; }

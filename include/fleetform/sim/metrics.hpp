@@ -25,6 +25,10 @@ struct FormationMetrics {
   /// Smallest distance between two robots' axle centres over the run; empty with fewer than two.
   std::optional<double> min_robot_distance_m;
   int collisions = 0;  // contact events between bodies
+  /// Under `formation.adapt` only (else empty, and absent from metrics.json): how long the polygon
+  /// in force was smaller than the nominal one, and the least radius it had.
+  std::optional<double> adapted_time_s;
+  std::optional<double> min_radius_in_force_m;
 };
 
 struct TrackingMetrics {

@@ -89,6 +89,10 @@ struct FormationTick {
   double spacing_error_max_m = 0.0;
   double min_robot_distance_m = 0.0;  // +inf with fewer than two bodies
   bool in_formation = false;
+  /// The first formation's polygon in force (m): rho and L, smaller than the nominal ones while
+  /// `formation.adapt` has shrunk it.
+  double target_radius_m = 0.0;
+  double spacing_m = 0.0;
 };
 
 /// A robot fault that took effect (scenario key `faults`), as Simulation::fault_events() reports

@@ -15,8 +15,12 @@ namespace {
 /// the start.
 void reform(const Model& m, Data& d, std::size_t g) {
   GroupData& group = d.groups[g];
-  group.target_radius_m = formation::target_radius(m.scenario.formation.spacing,
-                                                   static_cast<int>(group.followers.size()));
+  group.nominal_radius_m = formation::target_radius(m.scenario.formation.spacing,
+                                                    static_cast<int>(group.followers.size()));
+  // An adapted polygon keeps its scale factor (the adapt stage revises it next tick).
+  const double scale =
+      group.nominal_radius_m > 0.0 ? group.spacing_m / m.scenario.formation.spacing : 1.0;
+  group.target_radius_m = scale * group.nominal_radius_m;
   d.recorder->set_target_radius(g, group.target_radius_m);
   assign_group_slots(m, d, g);
 }

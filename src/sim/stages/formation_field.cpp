@@ -17,6 +17,7 @@ formation::FieldContext field_context(const Model& m, const Data& d, const Group
   formation::FieldContext ctx;
   ctx.config = &m.scenario.formation;
   ctx.target_radius_m = g.target_radius_m;
+  ctx.spacing_m = g.spacing_m;
   ctx.group_size = static_cast<int>(g.followers.size());
   ctx.centre_velocity = field.broadcast_velocity;
   ctx.control_points = d.control_points;

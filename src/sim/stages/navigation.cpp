@@ -15,7 +15,6 @@ namespace fleetform::sim {
 namespace {
 
 constexpr double kCarrot_m = 1.0;          // how far ahead on the path the local planner aims
-constexpr double kTeammateMargin_m = 0.1;  // a beam ending this close to a robot's body: a teammate
 // The path keeps this much more than the local planner's safety radius from mapped walls: with
 // the path as close as the safety radius, every arc along it would brake into that radius.
 constexpr double kPathMargin_m = 0.25;
@@ -43,31 +42,6 @@ std::pair<Vec2, Vec2> extent(const Model& m, std::size_t i) {
   }
   const double margin = std::max(5.0, m.robots[i].lidar ? m.robots[i].lidar->range_m : 0.0);
   return {lo - Vec2(margin, margin), hi + Vec2(margin, margin)};
-}
-
-/// The leader's scan with the beams that end on another robot's body made invalid (NaN): the
-/// leader knows its teammates' positions (the formation's relative sensing) and does not map
-/// them as walls.
-void mask_teammates(const Model& m, const Data& d, std::size_t i, NavigationRuntime& nav) {
-  const std::size_t begin = m.scan_offset[i], n = m.scan_offset[i + 1] - begin;
-  const model::RobotState& s = d.robots[i].state;
-  const double max_range = m.robots[i].lidar->range_m;
-  for (std::size_t k = 0; k < n; ++k) {
-    const double range = d.scans[begin + k];
-    nav.masked_ranges[k] = range;
-    if (!(range < max_range)) continue;
-    const double a = s.theta + m.scan_angles[begin + k];
-    const Vec2 end(s.x + range * std::cos(a), s.y + range * std::sin(a));
-    for (std::size_t j = 0; j < d.robots.size(); ++j) {
-      const double radius = world_body_radius_m(m, d, j);
-      if (j == i || radius <= 0.0) continue;
-      const model::RobotState& o = d.robots[j].state;
-      if ((end - Vec2(o.x, o.y)).norm() <= radius + kTeammateMargin_m) {
-        nav.masked_ranges[k] = std::nan("");
-        break;
-      }
-    }
-  }
 }
 
 /// Index of the path point nearest to p (the path is short next to the grid: a linear scan).
@@ -121,7 +95,7 @@ bool decide(const Model& m, Data& d, std::size_t i, double t_s) {
   std::span<const double> angles, ranges;
   double max_range = 1.0;
   if (m.robots[i].lidar) {
-    mask_teammates(m, d, i, nav);
+    mask_teammates(m, d, i, nav.masked_ranges);
     const std::size_t begin = m.scan_offset[i], n = m.scan_offset[i + 1] - begin;
     angles = std::span<const double>(m.scan_angles.data() + begin, n);
     ranges = std::span<const double>(nav.masked_ranges.data(), n);

@@ -89,6 +89,9 @@ bool navigation(const Model&, Data&, const StageContext&);
 bool communication(const Model&, Data&, const StageContext&);
 /// formation field (formation_field.cpp): the followers' references from the potential field.
 bool formation_field(const Model&, Data&, const StageContext&);
+/// formation adapt (formation_adapt.cpp): under `formation.adapt`, the polygon in force from the
+/// free width around the leader (after the lidar and the leader's reference, before the field).
+bool formation_adapt(const Model&, Data&, const StageContext&);
 /// control (control.cpp): kinematic law + dynamic controller + saturation of every moving body.
 bool control(const Model&, Data&, const StageContext&);
 
@@ -101,6 +104,12 @@ void scan_landmarks(const Model& m, Data& d);
 void setup_navigation(const Model& m, Data& d);
 /// The navigation metrics so far; nullopt without navigation (navigation.cpp).
 std::optional<NavigationMetrics> navigation_metrics(const Model& m, const Data& d);
+/// Robot i's latest scan into `out` (its beams' count), with the beams that end on another
+/// robot's body made NaN: a leader knows its teammates' positions (the formation's relative
+/// sensing) and takes them for neither walls nor gaps (teammates.cpp). @pre robot i has a lidar.
+void mask_teammates(const Model& m, const Data& d, std::size_t i, std::span<double> out);
+/// The formation's adaptation, sized once (formation_adapt.cpp).
+void setup_formation_adapt(const Model& m, Data& d);
 /// The robots that join later are out of the world until then (faults.cpp).
 void schedule_joins(const Model& m, Data& d);
 /// The velocity command (v, omega) in force at t_s for a robot with `control.source: ros2`: the

@@ -1,0 +1,34 @@
+// A leader's scan without its teammates: the beams that end on another robot's body are not
+// walls (the navigation's map) nor the edges of a gap (the formation's adaptation).
+#include <cmath>
+
+#include "sim/stages/stages.hpp"
+
+namespace fleetform::sim {
+namespace {
+constexpr double kTeammateMargin_m = 0.1;  // a beam ending this close to a robot's body: a teammate
+}  // namespace
+
+void mask_teammates(const Model& m, const Data& d, std::size_t i, std::span<double> out) {
+  const std::size_t begin = m.scan_offset[i], n = m.scan_offset[i + 1] - begin;
+  const model::RobotState& s = d.robots[i].state;
+  const double max_range = m.robots[i].lidar->range_m;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double range = d.scans[begin + k];
+    out[k] = range;
+    if (!(range < max_range)) continue;
+    const double a = s.theta + m.scan_angles[begin + k];
+    const Vec2 end(s.x + range * std::cos(a), s.y + range * std::sin(a));
+    for (std::size_t j = 0; j < d.robots.size(); ++j) {
+      const double radius = world_body_radius_m(m, d, j);
+      if (j == i || radius <= 0.0) continue;
+      const model::RobotState& o = d.robots[j].state;
+      if ((end - Vec2(o.x, o.y)).norm() <= radius + kTeammateMargin_m) {
+        out[k] = std::nan("");
+        break;
+      }
+    }
+  }
+}
+
+}  // namespace fleetform::sim

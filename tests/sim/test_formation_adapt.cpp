@@ -1,0 +1,144 @@
+// formation.adapt (shrink): a square polygon too wide for a gap between two blocks shrinks to
+// the free width the leader's lidar measures, passes without touching the blocks, and grows back
+// to its nominal size after the gap; the formation metrics measure it against the polygon in
+// force. The same run without adaptation is the control: its followers are squeezed against the
+// blocks (smaller clearance), and its metrics carry no adaptation keys.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "fleetform/formation/formation_config.hpp"
+#include "fleetform/scenario/scenario.hpp"
+#include "fleetform/sim/simulation.hpp"
+
+namespace fs = fleetform::scenario;
+namespace fsim = fleetform::sim;
+namespace ff = fleetform::formation;
+
+namespace {
+
+// Leader along y = 0 at 0.3 m/s; between x = 12 and 16 the free half-width is 1.25 m (blocks
+// from |y| = 1.25 to 3). Square, L = 2 m: rho = 1.414 m, so rho + r_f + margin = 1.76 m > 1.25:
+// the nominal polygon does not fit; shrunk, rho* = 1.25 - 0.2 - 0.15 = 0.9 m does.
+std::string gap_scenario(const std::string& adapt) {
+  return "name: gap\n"
+         "duration: 75.0\n"
+         "seed: 3\n"
+         "dt: {physics: 0.001, control: 0.01, log: 0.05}\n"
+         "robot: {half_track: 0.15, lookahead: 0.4, body_radius: 0.2}\n"
+         "control:\n"
+         "  kinematic: {type: lookahead, kp: 1.0}\n"
+         "  dynamic: {type: nn_velocity}\n"
+         "leader:\n"
+         "  type: robot\n"
+         "  start: [0.0, 0.0, 0.0]\n"
+         "  path: {type: waypoints, waypoints: [[0.8, 0.0], [22.0, 0.0]], speed: 0.3}\n"
+         "  lidar: {beams: 180, fov_deg: 360, range: 6.0, range_noise: 0.0, rate: 10}\n"
+         "followers:\n"
+         "  - start: [-1.0, -1.0, 0.0]\n"
+         "  - start: [-1.0, 1.0, 0.0]\n"
+         "  - start: [1.0, -1.0, 0.0]\n"
+         "  - start: [1.0, 1.0, 0.0]\n"
+         "formation:\n"
+         "  spacing: 2.0\n"
+         "  obstacle_safety_distance: 0.2\n" +
+         adapt +
+         "world:\n"
+         "  obstacles:\n"
+         "    - {polygon: [[12.0, 1.25], [16.0, 1.25], [16.0, 3.0], [12.0, 3.0]]}\n"
+         "    - {polygon: [[12.0, -3.0], [16.0, -3.0], [16.0, -1.25], [12.0, -1.25]]}\n";
+}
+
+const std::string kShrink = "  adapt: {mode: shrink, min_radius: 0.6, margin: 0.15}\n";
+
+}  // namespace
+
+/// What a run through the gap shows while the leader is between x = 12.5 and 15.5.
+struct GapRun {
+  double least_radius_m = 1e9;        // rho in force
+  double worst_relative_error = 0.0;  // max radius error / rho in force
+  int in_formation_ticks = 0, gap_ticks = 0;
+  fsim::Metrics metrics;
+};
+
+GapRun run_through_gap(const std::string& adapt) {
+  fsim::Simulation sim(fs::parse_scenario(gap_scenario(adapt), "gap.yaml"));
+  GapRun out;
+  while (sim.status() == fsim::Status::running) {
+    sim.step();
+    const double x = sim.robots()[0].state.x;
+    const auto tick = sim.formation_tick();
+    if (!tick || x < 12.5 || x > 15.5) continue;
+    out.least_radius_m = std::min(out.least_radius_m, tick->target_radius_m);
+    out.worst_relative_error =
+        std::max(out.worst_relative_error, tick->radius_error_max_m / tick->target_radius_m);
+    ++out.gap_ticks;
+    if (tick->in_formation) ++out.in_formation_ticks;
+  }
+  out.metrics = sim.metrics();
+  return out;
+}
+
+TEST(FormationAdapt, ShrinksThroughTheGapAndGrowsBack) {
+  const GapRun run = run_through_gap(kShrink);
+  const double nominal = ff::target_radius(2.0, 4);
+  ASSERT_GT(run.gap_ticks, 100);
+  // Inside the gap the polygon in force fits it: rho <= 1.25 - r_f - margin = 0.9 m.
+  EXPECT_LE(run.least_radius_m, 0.9 + 1e-9);
+  EXPECT_GE(run.least_radius_m, 0.6 - 1e-12);
+  const fsim::Metrics& m = run.metrics;
+  EXPECT_EQ(m.safety.obstacle_collisions, 0);
+  EXPECT_EQ(m.formation->collisions, 0);
+  ASSERT_TRUE(m.formation->adapted_time_s);
+  // The leader needs (4 m + the strip ahead and behind) / 0.3 m/s near the gap, about 23 s.
+  EXPECT_GT(*m.formation->adapted_time_s, 15.0);
+  EXPECT_LT(*m.formation->adapted_time_s, 35.0);
+  EXPECT_NEAR(*m.formation->min_radius_in_force_m, run.least_radius_m, 1e-12);
+  // Grown back after the gap, and in formation around the nominal polygon by the end.
+  EXPECT_DOUBLE_EQ(m.formation->target_radius_m, nominal);
+  EXPECT_TRUE(m.formation->time_to_formation_s);
+}
+
+TEST(FormationAdapt, TheShrunkPolygonStaysRegularInTheGapWhereTheFixedOneIsSqueezed) {
+  const GapRun shrink = run_through_gap(kShrink), fixed = run_through_gap("");
+  EXPECT_FALSE(fixed.metrics.formation->adapted_time_s);  // no key without adaptation
+  EXPECT_EQ(fixed.metrics.safety.obstacle_collisions, 0);
+  // The fixed polygon cannot be held between the blocks: its radius errors are a large part of
+  // rho; the shrunk one keeps its shape.
+  EXPECT_GT(fixed.worst_relative_error, 0.2);
+  EXPECT_LT(shrink.worst_relative_error, 0.5 * fixed.worst_relative_error);
+  EXPECT_GT(shrink.in_formation_ticks, fixed.in_formation_ticks);
+  std::printf(
+      "gap: worst radius error / rho: shrink %.3f, fixed %.3f; in formation %d vs %d of "
+      "%d ticks\n",
+      shrink.worst_relative_error, fixed.worst_relative_error, shrink.in_formation_ticks,
+      fixed.in_formation_ticks, shrink.gap_ticks);
+}
+
+TEST(FormationAdapt, ValidationNamesTheKey) {
+  auto problems = [](const std::string& yaml) {
+    try {
+      (void)fs::parse_scenario(yaml, "gap.yaml");
+    } catch (const fs::ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(problems(gap_scenario("  adapt: {mode: squeeze}\n")).find("formation.adapt.mode"),
+            std::string::npos);
+  EXPECT_NE(problems(gap_scenario("  adapt: {mode: shrink, min_radius: -1}\n"))
+                .find("formation.adapt.min_radius"),
+            std::string::npos);
+  // The shrunk square's side 0.3 * sqrt(2) = 0.42 m is less than 2 r_f + body_margin = 0.5 m.
+  EXPECT_NE(problems(gap_scenario("  adapt: {mode: shrink, min_radius: 0.3}\n"))
+                .find("formation.adapt.min_radius"),
+            std::string::npos);
+  // Without a lidar on the leader there is nothing to measure the gap with.
+  std::string no_lidar = gap_scenario(kShrink);
+  const std::string lidar_line =
+      "  lidar: {beams: 180, fov_deg: 360, range: 6.0, range_noise: 0.0, rate: 10}\n";
+  no_lidar.erase(no_lidar.find(lidar_line), lidar_line.size());
+  EXPECT_NE(problems(no_lidar).find("formation.adapt.mode"), std::string::npos);
+}
