@@ -98,8 +98,14 @@ fleetform_area(world DEPS fleetform_common yaml-cpp PNG::PNG)
 target_link_libraries(fleetform_world PRIVATE netpbm)
 target_include_directories(fleetform_world PRIVATE ${NETPBM_INCLUDE_DIR})
 fleetform_area(scenario DEPS fleetform_reference fleetform_model fleetform_control fleetform_formation fleetform_slam fleetform_world yaml-cpp)
-# A built-in scenario's relative `world.map` is read from the source tree's scenarios/.
-target_compile_definitions(fleetform_scenario PRIVATE FLEETFORM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+# A built-in scenario's relative `world.map` is read from $FLEETFORM_SCENARIO_DIR, the installed
+# data beside the program (cmake/install.cmake) or the source tree's scenarios/
+# (src/scenario/data_dirs.hpp).
+include(GNUInstallDirs)
+file(RELATIVE_PATH fleetform_scenario_dir_from_bin ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_DATADIR}/fleetform/scenarios)
+target_compile_definitions(fleetform_scenario PRIVATE FLEETFORM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
+                           FLEETFORM_SCENARIO_DIR_FROM_BIN="${fleetform_scenario_dir_from_bin}")
 file(GLOB builtin_scenario_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.yaml)
 set(builtin_scenarios_cpp ${PROJECT_BINARY_DIR}/generated/builtin_scenarios.cpp)
 add_custom_command(

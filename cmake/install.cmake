@@ -121,6 +121,11 @@ install(TARGETS ${fleetform_plot_targets}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT fleetform_development)
 install(TARGETS fleetform_cli
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT fleetform_runtime)
+# The files the built-in scenarios refer to (office-map's occupancy map): the program finds them
+# at <bin>/../share/fleetform/scenarios (src/scenario/data_dirs.hpp).
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/maps
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/fleetform/scenarios
+        COMPONENT fleetform_runtime)
 
 install(EXPORT fleetformTargets
         NAMESPACE fleetform::

@@ -2,7 +2,8 @@
 # Installs fleetform into a temporary prefix and uses it the way another project would:
 # builds examples/cpp against the installed CMake package, runs the example in an empty folder
 # and checks what it prints and that it wrote nothing; checks that the `plot` component links and
-# that the package works without PLplot; runs the installed program. Exits non-zero when any step fails.
+# that the package works without PLplot; runs the installed program, the built-in office-map
+# (whose map is installed beside the scenarios) included. Exits non-zero when any step fails.
 #
 #   scripts/test_install.sh                  # uses the Release build in build/ (configured and
 #   BUILD_DIR=build-x scripts/test_install.sh   built first if it does not exist yet)
@@ -121,5 +122,27 @@ fi
   fail "the installed fleetform program failed"
 grep -qF "paper-fig5a" "$tmp/list.out" ||
   fail "the installed fleetform program does not list the built-in scenarios"
+
+# 7. The installed program finds the files the built-in scenarios refer to (office-map's
+# occupancy map) in <prefix>/share/fleetform/scenarios, from any folder: a short run works, and
+# with the installed map broken the run fails naming that file, so it is the one read (not the
+# source tree's).
+installed_map=$prefix/share/fleetform/scenarios/maps/office.yaml
+[ -f "$installed_map" ] && [ -f "$prefix/share/fleetform/scenarios/maps/office.pgm" ] ||
+  fail "scenarios/maps/ not installed in $prefix/share/fleetform/scenarios"
+(cd "$run_dir" && "$prefix/bin/fleetform" run office-map --duration 0.5 --no-figures -q \
+  -o "$tmp/office-run") >"$tmp/office.out" 2>&1 ||
+  { cat "$tmp/office.out" >&2; fail "the installed fleetform could not run office-map"; }
+[ -f "$tmp/office-run/metrics.json" ] || fail "the installed office-map run wrote no metrics.json"
+cp "$installed_map" "$tmp/office.yaml.saved"
+echo "image: nothing.pgm" >"$installed_map"
+status=0
+(cd "$run_dir" && "$prefix/bin/fleetform" run office-map --duration 0.5 --no-figures -q \
+  -o "$tmp/office-run-2") >"$tmp/office-2.out" 2>&1 || status=$?
+cp "$tmp/office.yaml.saved" "$installed_map"
+if [ "$status" -eq 0 ] || ! grep -qF "$installed_map" "$tmp/office-2.out"; then
+  cat "$tmp/office-2.out" >&2
+  fail "the installed office-map did not read its map from $installed_map"
+fi
 
 echo "test_install: installed package, examples/cpp and the plot component OK ($build_dir)"

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "data_dirs.hpp"
 #include "fields.hpp"
 #include "fleetform/model/plant.hpp"
 #include "fleetform/scenario/yaml_archive.hpp"
@@ -205,16 +206,24 @@ std::vector<RobotSpec> read_entries(YamlReader& top, const YAML::Node& root, con
 }
 
 /// Where a relative `world.map` is read from: beside the scenario file, else (a built-in
-/// scenario, whose text has no folder) in the source tree's scenarios/.
+/// scenario, whose text has no folder) in the first of builtin_data_dirs() that holds it
+/// (data_dirs.hpp); beside the file when none does, for the error message.
 std::string resolve_map_path(const std::string& map, const std::string& scenario_file) {
   namespace fs = std::filesystem;
   if (map.empty()) return map;
   fs::path path(map);
   if (path.is_relative()) {
     const fs::path beside = fs::path(scenario_file).parent_path() / path;
-    const fs::path builtin = fs::path(FLEETFORM_SCENARIO_DIR) / path;
     std::error_code error;
-    path = !fs::exists(beside, error) && fs::exists(builtin, error) ? builtin : beside;
+    path = beside;
+    if (!fs::exists(beside, error)) {
+      for (const fs::path& dir : builtin_data_dirs()) {
+        if (fs::exists(dir / map, error)) {
+          path = dir / map;
+          break;
+        }
+      }
+    }
   }
   std::error_code error;
   const fs::path absolute = fs::absolute(path, error);

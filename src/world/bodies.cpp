@@ -131,14 +131,23 @@ void BodyIndex::raycast_fan(const RayFan& fan, std::span<const Vec2> directions,
   if (cells > static_cast<double>(mask_ + 1)) {
     for (std::size_t b = 0; b <= mask_; ++b) gather(b);
   } else {
+    // Only the cells that reach into the range's circle (a body within range overlaps one).
+    const double reach2 = range * range * (1.0 + 1e-9);
     for (std::int64_t y = y0; y <= y1; ++y) {
-      for (std::int64_t x = x0; x <= x1; ++x) gather(bucket(x, y));
+      const double cy = static_cast<double>(y) * cell_;
+      const double dy = std::max({0.0, cy - o.y(), o.y() - (cy + cell_)});
+      for (std::int64_t x = x0; x <= x1; ++x) {
+        const double cx = static_cast<double>(x) * cell_;
+        const double dx = std::max({0.0, cx - o.x(), o.x() - (cx + cell_)});
+        if (dx * dx + dy * dy <= reach2) gather(bucket(x, y));
+      }
     }
   }
   for (const std::uint32_t i : scratch.candidates) {
-    double start = 0.0, width = 0.0;
-    if (!disc_arc(o, centers_[i], radii_[i], range, start, width)) continue;
-    for_each_beam_in_arc(fan, start, width, [&](int k) {
+    BeamArc arc;
+    if (!disc_arc(o, centers_[i], radii_[i], range, arc)) continue;
+    for_each_beam_in_arc(fan, arc.start_rad, arc.width_rad, [&](int k) {
+      if (out[k] <= arc.near_m) return;  // nearer than the whole body already: nothing to change
       const double t = ray_disc(o, directions[k], centers_[i], radii_[i]);
       if (t <= range) out[k] = std::min(out[k], t);
     });

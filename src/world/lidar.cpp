@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "fleetform/common/ziggurat.hpp"
+
 namespace fleetform::world {
 
 namespace {
@@ -54,17 +56,23 @@ void scan(const World& world, const BodyIndex& bodies, const Vec3& pose, int own
   const double range = config.range_m;
   RayFan fan;
   fan.origin = pose.head<2>();
-  fan.first_angle_rad = pose.z() + beam_angle_rad(config, 0);
+  // The heading wrapped into [-pi, pi], so that the arcs (within [-2 pi, pi]) are a few steps
+  // from the first beam (for_each_beam_in_arc).
+  const double heading = wrap_angle(pose.z());
+  const double first_offset = beam_angle_rad(config, 0);
+  fan.first_angle_rad = heading + first_offset;
   fan.increment_rad = config.fov_deg * kPi / 180.0 / config.beams;
   fan.beams = config.beams;
   fan.max_range_m = range;
-  prepare_directions(fan, scratch);
+  prepare_rotated_directions(fan, heading, first_offset, scratch);
   // scratch.directions is read while the fans reuse the rest of the scratch.
   const std::span<const Vec2> directions(scratch.directions);
   world.raycast_fan(fan, directions, scratch, ranges_out);
   bodies.raycast_fan(fan, directions, own_body, scratch, ranges_out);
+  // One ziggurat draw per beam, hit or not, so the stream does not depend on the geometry.
+  const double sigma = config.range_noise_m;
   for (double& r : ranges_out) {
-    const double noise = config.range_noise_m > 0.0 ? rng.normal(0.0, config.range_noise_m) : 0.0;
+    const double noise = sigma > 0.0 ? sigma * ziggurat_normal(rng) : 0.0;
     r = r <= range ? std::clamp(r + noise, 0.0, range) : range;
   }
 }

@@ -40,8 +40,16 @@ void World::raycast_fan(const RayFan& fan, std::span<const Vec2> directions, Fan
         o.y() - range <= hi.y()) {
       const int x0 = cell_x(o.x() - range), x1 = cell_x(o.x() + range);
       const int y0 = cell_y(o.y() - range), y1 = cell_y(o.y() + range);
+      // Only the cells that reach into the range's circle: a primitive point within range lies
+      // in such a cell, and the primitive is listed in every cell its bounding box overlaps.
+      const double reach2 = range * range;
       for (int y = y0; y <= y1; ++y) {
+        const double cy = lo_.y() + y * cell_;
+        const double dy = std::max({0.0, cy - o.y(), o.y() - (cy + cell_)});
         for (int x = x0; x <= x1; ++x) {
+          const double cx = lo_.x() + x * cell_;
+          const double dx = std::max({0.0, cx - o.x(), o.x() - (cx + cell_)});
+          if (dx * dx + dy * dy > reach2 * (1.0 + 1e-9)) continue;
           for_each_in_cell(x, y, [&](std::uint32_t e) {
             const std::uint32_t kind = e & kKindMask, i = e & ~kKindMask;
             if (kind == kArea) return;
@@ -53,19 +61,23 @@ void World::raycast_fan(const RayFan& fan, std::span<const Vec2> directions, Fan
         }
       }
     }
+    // A beam whose best hit so far is nearer than every point of a primitive keeps it: skipping
+    // its exact test there changes nothing (arc.near_m is below any hit the test can compute).
     for (const std::uint32_t e : scratch.candidates) {
       const std::uint32_t i = e & ~kKindMask;
-      double start = 0.0, width = 0.0;
+      BeamArc arc;
       if ((e & kKindMask) == kDisc) {
         const Disc& c = discs_[i];
-        if (!disc_arc(o, c.center, c.radius, range, start, width)) continue;
-        for_each_beam_in_arc(fan, start, width, [&](int k) {
+        if (!disc_arc(o, c.center, c.radius, range, arc)) continue;
+        for_each_beam_in_arc(fan, arc.start_rad, arc.width_rad, [&](int k) {
+          if (out[k] <= arc.near_m) return;
           out[k] = std::min(out[k], ray_disc(o, directions[k], c.center, c.radius));
         });
       } else {
         const Segment& g = segments_[i];
-        if (!capsule_arc(o, g.a, g.b, g.radius, range, start, width)) continue;
-        for_each_beam_in_arc(fan, start, width, [&](int k) {
+        if (!capsule_arc(o, g.a, g.b, g.radius, range, arc)) continue;
+        for_each_beam_in_arc(fan, arc.start_rad, arc.width_rad, [&](int k) {
+          if (out[k] <= arc.near_m) return;
           const double t = g.radius > 0.0 ? ray_capsule(o, directions[k], g.a, g.b, g.radius)
                                           : ray_segment(o, directions[k], g.a, g.b);
           out[k] = std::min(out[k], t);

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <thread>
 #include <vector>
 
 #include "fleetform/world/lidar.hpp"
@@ -215,6 +216,54 @@ TEST(Lidar, ValidationAndPreconditions) {
   const std::vector<Vec2> centres(2, Vec2::Zero());
   const std::vector<double> radii(1, 0.5);
   EXPECT_THROW(bodies.build(centres, radii), std::invalid_argument);
+}
+
+// A fleet's scans on 1, 2 and 3 threads (robots dealt out round-robin, a scratch per thread):
+// the same bytes, as each robot draws its noise from its own stream.
+TEST(Lidar, FleetScansAreTheSameBytesForAnyThreadCount) {
+  Rng rng(31);
+  WorldConfig c = testing::random_world(rng, 120, 40.0);
+  c.bounds = Bounds{Vec2(-2, -2), Vec2(42, 42)};
+  const World world(c);
+  const int robots = 300;
+  std::vector<Vec3> poses;
+  std::vector<Vec2> centres;
+  std::vector<double> radii;
+  while (static_cast<int>(poses.size()) < robots) {
+    const Vec2 p(rng.uniform(0, 40), rng.uniform(0, 40));
+    if (world.contains(p)) continue;
+    poses.emplace_back(p.x(), p.y(), rng.uniform(-20.0, 20.0));  // any heading, not wrapped
+    centres.push_back(p);
+    radii.push_back(0.3);
+  }
+  BodyIndex bodies(4.0);
+  bodies.build(centres, radii);
+  LidarConfig cfg = noiseless(64, 360.0, 8.0);
+  cfg.range_noise_m = 0.02;
+  auto scan_all = [&](int threads) {
+    std::vector<double> ranges(static_cast<std::size_t>(robots) * cfg.beams);
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) {
+      pool.emplace_back([&, t] {
+        FanScratch scratch;
+        for (int i = t; i < robots; i += threads) {
+          Rng noise(Rng::derive_seed(5, static_cast<std::uint64_t>(i)));
+          scan(world, bodies, poses[i], i, cfg, noise,
+               std::span<double>(ranges.data() + static_cast<std::size_t>(i) * cfg.beams,
+                                 static_cast<std::size_t>(cfg.beams)),
+               scratch);
+        }
+      });
+    }
+    for (std::thread& t : pool) t.join();
+    return ranges;
+  };
+  const std::vector<double> one = scan_all(1);
+  EXPECT_EQ(scan_all(2), one);
+  EXPECT_EQ(scan_all(3), one);
+  int hits = 0;
+  for (double r : one) hits += r < 8.0;
+  EXPECT_GT(hits, robots * cfg.beams / 10);  // the scans see things
 }
 
 }  // namespace

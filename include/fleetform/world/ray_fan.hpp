@@ -18,6 +18,12 @@ struct FanScratch {
   std::vector<std::uint32_t> candidates;  // gathered primitive codes
   std::vector<std::uint32_t> stamp;       // per primitive: the epoch it was last gathered in
   std::uint32_t epoch = 0;
+  // prepare_rotated_directions' cache: the beams' unit vectors relative to the heading, for the
+  // key (first offset, increment, beams) they were computed for.
+  std::vector<Vec2> offsets;
+  double offsets_first_rad = std::nan("");
+  double offsets_increment_rad = std::nan("");
+  int offsets_beams = -1;
 
   /// Sizes the buffers for `beams` beams and `primitives` primitives (a World's or a BodyIndex's).
   void reserve(std::size_t beams, std::size_t primitives);
@@ -37,6 +43,19 @@ struct RayFan {
 /// Fills scratch.directions with the beams' unit vectors (cos, sin of each angle).
 void prepare_directions(const RayFan& fan, FanScratch& scratch);
 
+/// The same for a fan fixed to a heading (a lidar on a robot): fan.first_angle_rad is
+/// heading_rad + first_offset_rad. The unit vectors of the offsets first_offset_rad +
+/// k fan.increment_rad are computed once and kept in the scratch while the key (offset,
+/// increment, beams) stays the same, and each scan rotates them by the heading's one sine and
+/// cosine: directions within a few ulp of prepare_directions' (not bit for bit), which is far
+/// inside the margin of the arcs (kArcMargin_rad). No allocation once reserved for fan.beams.
+void prepare_rotated_directions(const RayFan& fan, double heading_rad, double first_offset_rad,
+                                FanScratch& scratch);
+
+/// Widening of every arc of disc_arc and capsule_arc on each side (rad): more than the error of
+/// the cheap angles they are computed with (fast_angle.hpp) and of the beams' angles.
+inline constexpr double kArcMargin_rad = 1e-6;
+
 /// Calls f(k) for every beam k whose angle lies in the arc [start, start + width] (rad, any
 /// start; width >= 2 pi means every beam). The arc is widened by 1e-9 rad so that a beam exactly
 /// on its edge is tested (the test itself is exact).
@@ -47,8 +66,12 @@ void for_each_beam_in_arc(const RayFan& fan, double start_rad, double width_rad,
     for (int k = 0; k < fan.beams; ++k) f(k);
     return;
   }
-  double a0 = std::fmod(start_rad - fan.first_angle_rad - 1e-9, two_pi);
-  if (a0 < 0.0) a0 += two_pi;
+  // The start relative to the first beam, in [0, 2 pi): a few steps for the angles of a scan
+  // (arcs start within [-2 pi, pi], headings are wrapped), fmod only for far-off ones.
+  double a0 = start_rad - fan.first_angle_rad - 1e-9;
+  if (!(std::abs(a0) < 8.0 * two_pi)) a0 = std::fmod(a0, two_pi);
+  while (a0 < 0.0) a0 += two_pi;
+  while (a0 >= two_pi) a0 -= two_pi;
   const double w = width_rad + 2e-9;
   int last_done = -1;
   // The arc relative to the first beam, [a0, a0 + w], and its copy one turn earlier.
@@ -62,13 +85,24 @@ void for_each_beam_in_arc(const RayFan& fan, double start_rad, double width_rad,
   }
 }
 
-/// The arc of directions from o that can meet the disc (c, r): [start, start + width]. Returns
-/// false when the disc cannot be hit within max_range (o inside is the caller's case).
-bool disc_arc(const Vec2& o, const Vec2& c, double r, double max_range_m, double& start_rad,
-              double& width_rad);
+/// Where a primitive can be met from a fan's origin: the arc of directions [start, start +
+/// width] (rad) that contains every direction meeting it, and a lower bound on the distance of
+/// its every point (below the true one by a relative 1e-6, so that a hit the exact ray test
+/// computes is never below it; <= 0 when the origin may be inside).
+struct BeamArc {
+  double start_rad = 0.0;
+  double width_rad = 0.0;
+  double near_m = 0.0;
+};
+
+/// The arc of directions from o that can meet the disc (c, r): a conservative one, containing
+/// the exact arc (the tangents' directions) and at most a few kArcMargin_rad wider. Returns false
+/// when the disc cannot be hit within max_range (o inside is the caller's case: the full circle).
+bool disc_arc(const Vec2& o, const Vec2& c, double r, double max_range_m, BeamArc& arc);
 /// The arc of directions from o that can meet the capsule around [a, b] of radius r (a segment
-/// when r = 0); false when it lies beyond max_range. @pre o outside the capsule.
+/// when r = 0), conservative as disc_arc's; false when it lies beyond max_range.
+/// @pre o outside the capsule.
 bool capsule_arc(const Vec2& o, const Vec2& a, const Vec2& b, double r, double max_range_m,
-                 double& start_rad, double& width_rad);
+                 BeamArc& arc);
 
 }  // namespace fleetform::world
