@@ -39,7 +39,7 @@ const Tables& tables() {
 
 // Uniform in (0, 1), never 0: the logarithms of the tail need it.
 double open_uniform(Rng& rng) {
-  return (static_cast<double>(rng.bits() >> 11) + 0.5) * 0x1.0p-53;
+  return (static_cast<double>(static_cast<std::int64_t>(rng.bits() >> 11)) + 0.5) * 0x1.0p-53;
 }
 
 // The tail beyond R (Marsaglia's method): x = -ln(u1) / R, accepted when -2 ln(u2) >= x^2.
@@ -61,7 +61,9 @@ double ziggurat_normal(Rng& rng) {
     // The low 8 bits pick the layer, the top 53 (independent of them) a point across it:
     // u uniform in (-1, 1).
     const int i = static_cast<int>(bits & 0xFF);
-    const double u = (static_cast<double>(bits >> 11) + 0.5) * 0x1.0p-52 - 1.0;
+    // (Converted through int64, exact below 2^53 and cheaper than an unsigned 64-bit conversion.)
+    const double u =
+        (static_cast<double>(static_cast<std::int64_t>(bits >> 11)) + 0.5) * 0x1.0p-52 - 1.0;
     const double x = u * t.x[i];
     // Inside the rectangle under the layer above: accepted at once (the common case).
     if (std::abs(x) < t.x[i + 1]) return x;

@@ -146,9 +146,10 @@ void BodyIndex::raycast_fan(const RayFan& fan, std::span<const Vec2> directions,
   for (const std::uint32_t i : scratch.candidates) {
     BeamArc arc;
     if (!disc_arc(o, centers_[i], radii_[i], range, arc)) continue;
+    const DiscRays rays(o, centers_[i], radii_[i]);  // ray_disc's terms, the same bits
     for_each_beam_in_arc(fan, arc.start_rad, arc.width_rad, [&](int k) {
       if (out[k] <= arc.near_m) return;  // nearer than the whole body already: nothing to change
-      const double t = ray_disc(o, directions[k], centers_[i], radii_[i]);
+      const double t = rays.hit(directions[k]);
       if (t <= range) out[k] = std::min(out[k], t);
     });
   }

@@ -1,6 +1,7 @@
 // World::raycast_fan: one gathering of the primitives within range, then each primitive cast
 // along the beams of the arc it covers (ray_fan.hpp).
 #include <algorithm>
+#include <optional>
 #include <stdexcept>
 
 #include "fleetform/world/world.hpp"
@@ -63,25 +64,39 @@ void World::raycast_fan(const RayFan& fan, std::span<const Vec2> directions, Fan
     }
     // A beam whose best hit so far is nearer than every point of a primitive keeps it: skipping
     // its exact test there changes nothing (arc.near_m is below any hit the test can compute).
+    // The beams' tests share the primitive's terms that do not depend on the direction
+    // (primitives.hpp: the same values as ray_disc, ray_segment, ray_capsule), computed at the
+    // first beam that needs them.
     for (const std::uint32_t e : scratch.candidates) {
       const std::uint32_t i = e & ~kKindMask;
       BeamArc arc;
       if ((e & kKindMask) == kDisc) {
         const Disc& c = discs_[i];
         if (!disc_arc(o, c.center, c.radius, range, arc)) continue;
+        std::optional<DiscRays> rays;
         for_each_beam_in_arc(fan, arc.start_rad, arc.width_rad, [&](int k) {
           if (out[k] <= arc.near_m) return;
-          out[k] = std::min(out[k], ray_disc(o, directions[k], c.center, c.radius));
+          if (!rays) rays.emplace(o, c.center, c.radius);
+          out[k] = std::min(out[k], rays->hit(directions[k]));
         });
       } else {
         const Segment& g = segments_[i];
         if (!capsule_arc(o, g.a, g.b, g.radius, range, arc)) continue;
-        for_each_beam_in_arc(fan, arc.start_rad, arc.width_rad, [&](int k) {
-          if (out[k] <= arc.near_m) return;
-          const double t = g.radius > 0.0 ? ray_capsule(o, directions[k], g.a, g.b, g.radius)
-                                          : ray_segment(o, directions[k], g.a, g.b);
-          out[k] = std::min(out[k], t);
-        });
+        if (g.radius > 0.0) {
+          std::optional<CapsuleRays> rays;
+          for_each_beam_in_arc(fan, arc.start_rad, arc.width_rad, [&](int k) {
+            if (out[k] <= arc.near_m) return;
+            if (!rays) rays.emplace(o, g.a, g.b, g.radius);
+            out[k] = std::min(out[k], rays->hit(directions[k]));
+          });
+        } else {
+          std::optional<SegmentRays> rays;
+          for_each_beam_in_arc(fan, arc.start_rad, arc.width_rad, [&](int k) {
+            if (out[k] <= arc.near_m) return;
+            if (!rays) rays.emplace(o, g.a, g.b);
+            out[k] = std::min(out[k], rays->hit(directions[k]));
+          });
+        }
       }
     }
   }
