@@ -24,6 +24,7 @@
 #include "fleetform/slam/ekf_slam.hpp"
 #include "fleetform/slam/sensors.hpp"
 #include "fleetform/world/bodies.hpp"
+#include "fleetform/world/ray_fan.hpp"
 #include "sim/navigation_runtime.hpp"
 
 namespace fleetform::sim {
@@ -137,6 +138,7 @@ struct Data {
   // scan tick from body_centres / body_radii_m (reserved: no allocation).
   std::vector<double> scans;
   std::vector<Rng> lidar_rngs;
+  std::vector<world::FanScratch> lidar_scratch;  // one per thread slot (setup_lidar_scratch)
   world::BodyIndex bodies;
   std::vector<Vec2> body_centres;
   std::vector<double> body_radii_m;

@@ -102,6 +102,7 @@ struct Simulation::Impl {
     if (options.threads > 1) pool = std::make_unique<TickPool>(options.threads);
     ctx.options = &options;
     ctx.pool = pool.get();
+    setup_lidar_scratch(*model, data, ctx);
     schedule_joins(*model, data);
     if (options.batched_plant) setup_nn_batches(*model, data);
     init_views();

@@ -46,7 +46,13 @@ void spin_until(Done&& done) {
   }
 }
 
+thread_local int t_slot = 0;  // set once on each worker, 0 elsewhere
+
 }  // namespace
+
+int TickPool::thread_slot() {
+  return t_slot;
+}
 
 TickPool::TickPool(int threads) {
   if (threads < 2) {
@@ -55,7 +61,12 @@ TickPool::TickPool(int threads) {
   }
   workers_.reserve(static_cast<std::size_t>(threads - 1));
   try {
-    for (int i = 1; i < threads; ++i) workers_.emplace_back([this] { worker_loop(); });
+    for (int i = 1; i < threads; ++i) {
+      workers_.emplace_back([this, i] {
+        t_slot = i;
+        worker_loop();
+      });
+    }
   } catch (...) {
     stop_workers();  // the threads already started, before the error leaves the constructor
     throw;

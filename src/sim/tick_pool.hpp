@@ -35,6 +35,10 @@ class TickPool {
 
   int threads() const { return static_cast<int>(workers_.size()) + 1; }
 
+  /// The calling thread's slot in the pool that runs it: 1 .. threads() - 1 on a worker, 0 on any
+  /// other thread (the caller of for_ranges). Stages index per-thread scratch with it.
+  static int thread_slot();
+
   /// Runs f(begin, end) over [0, count) in chunks of `grain` (the last one shorter) on every
   /// thread of the pool, the caller included; returns when all are done. An exception of f is
   /// rethrown here (the one of the lowest chunk that threw) once every chunk has finished.

@@ -17,6 +17,13 @@ struct StageContext {
   const SimulationOptions* options = nullptr;
   TickPool* pool = nullptr;
 
+  /// The slot of the calling thread in the pool (0 when serial): an index into per-thread
+  /// scratch that has threads() entries.
+  std::size_t thread_slot() const {
+    return pool ? static_cast<std::size_t>(TickPool::thread_slot()) : 0;
+  }
+  int threads() const { return pool ? pool->threads() : 1; }
+
   /// The grain of a stage: its own, or the one of the options.
   std::size_t grain_or(std::size_t stage_grain) const {
     return options->grain > 0 ? static_cast<std::size_t>(options->grain) : stage_grain;
@@ -102,6 +109,9 @@ std::optional<NavigationMetrics> navigation_metrics(const Model& m, const Data& 
 /// robot's body made NaN: a leader knows its teammates' positions (the formation's relative
 /// sensing) and takes them for neither walls nor gaps (teammates.cpp). @pre robot i has a lidar.
 void mask_teammates(const Model& m, const Data& d, std::size_t i, std::span<double> out);
+/// One fan scratch per thread of `ctx`, reserved for the lidars' beams and every world primitive
+/// and body, so that no scan allocates whichever thread runs it (lidar.cpp).
+void setup_lidar_scratch(const Model& m, Data& d, const StageContext& ctx);
 /// The formation's adaptation, sized once (formation_adapt.cpp).
 void setup_formation_adapt(const Model& m, Data& d);
 /// The robots that join later are out of the world until then (faults.cpp).
