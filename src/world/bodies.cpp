@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "world/fan_kernels.hpp"
+
 namespace fleetform::world {
 
 namespace {
@@ -107,10 +109,19 @@ double BodyIndex::raycast(const Vec2& o, const Vec2& d, double max_range_m, int 
 
 void BodyIndex::raycast_fan(const RayFan& fan, std::span<const Vec2> directions, int exclude,
                             FanScratch& scratch, std::span<double> out) const {
+  raycast_fan(fan, directions, exclude, scratch, out, simd_level());
+}
+
+void BodyIndex::raycast_fan(const RayFan& fan, std::span<const Vec2> directions, int exclude,
+                            FanScratch& scratch, std::span<double> out, SimdLevel level) const {
   const std::size_t beams = static_cast<std::size_t>(std::max(fan.beams, 0));
   if (directions.size() != beams || out.size() != beams || !(fan.increment_rad > 0.0)) {
     throw std::invalid_argument(
         "BodyIndex::raycast_fan: directions and out must hold one value per beam");
+  }
+  if (level != SimdLevel::scalar && !simd_supported(level)) {
+    throw std::invalid_argument("BodyIndex::raycast_fan: this CPU lacks SIMD level " +
+                                std::string(to_string(level)));
   }
   if (centers_.empty() || !(fan.max_range_m >= 0.0)) return;
   const Vec2& o = fan.origin;
@@ -142,6 +153,26 @@ void BodyIndex::raycast_fan(const RayFan& fan, std::span<const Vec2> directions,
         if (dx * dx + dy * dy <= reach2) gather(bucket(x, y));
       }
     }
+  }
+  if (level != SimdLevel::scalar) {
+    // The bodies' beams from the vectorised arcs (fan_kernels.hpp), then the same exact tests.
+    FanCandidates& dc = scratch.discs;
+    dc.ensure(centers_.size());
+    dc.clear();
+    for (const std::uint32_t i : scratch.candidates)
+      dc.push(i, centers_[i], centers_[i], radii_[i]);
+    detail::disc_beams(level, detail::make_frame(fan), dc);
+    for (std::size_t n = 0; n < dc.size; ++n) {
+      const double near = dc.near_m[n];
+      const std::uint32_t i = dc.code[n];
+      const DiscRays rays(o, centers_[i], radii_[i]);
+      for_each_candidate_beam(dc, n, [&](int k) {
+        if (out[k] <= near) return;
+        const double t = rays.hit(directions[k]);
+        if (t <= range) out[k] = std::min(out[k], t);
+      });
+    }
+    return;
   }
   for (const std::uint32_t i : scratch.candidates) {
     BeamArc arc;

@@ -46,6 +46,12 @@ double beam_angle_rad(const LidarConfig& config, int beam) {
 
 void scan(const World& world, const BodyIndex& bodies, const Vec3& pose, int own_body,
           const LidarConfig& config, Rng& rng, std::span<double> ranges_out, FanScratch& scratch) {
+  scan(world, bodies, pose, own_body, config, rng, ranges_out, scratch, simd_level());
+}
+
+void scan(const World& world, const BodyIndex& bodies, const Vec3& pose, int own_body,
+          const LidarConfig& config, Rng& rng, std::span<double> ranges_out, FanScratch& scratch,
+          SimdLevel level) {
   for (const Check& k : checks(config)) {
     if (!k.ok) throw std::invalid_argument(std::string("scan: lidar ") + k.key + ": " + k.message);
   }
@@ -67,8 +73,8 @@ void scan(const World& world, const BodyIndex& bodies, const Vec3& pose, int own
   prepare_rotated_directions(fan, heading, first_offset, scratch);
   // scratch.directions is read while the fans reuse the rest of the scratch.
   const std::span<const Vec2> directions(scratch.directions);
-  world.raycast_fan(fan, directions, scratch, ranges_out);
-  bodies.raycast_fan(fan, directions, own_body, scratch, ranges_out);
+  world.raycast_fan(fan, directions, scratch, ranges_out, level);
+  bodies.raycast_fan(fan, directions, own_body, scratch, ranges_out, level);
   // One ziggurat draw per beam, hit or not, so the stream does not depend on the geometry.
   const double sigma = config.range_noise_m;
   for (double& r : ranges_out) {

@@ -7,10 +7,22 @@
 
 namespace fleetform::world {
 
+void FanCandidates::ensure(std::size_t n) {
+  // One vector's padding: the kernels read and write whole vectors of up to 8 lanes.
+  const std::size_t padded = n + 8;
+  if (code.size() >= padded) return;
+  code.resize(padded, 0u);
+  for (std::vector<double>* v : {&ax, &ay, &bx, &by, &radius, &near_m, &first, &last, &wrap_end}) {
+    v->resize(padded, 0.0);
+  }
+}
+
 void FanScratch::reserve(std::size_t beams, std::size_t primitives) {
   directions.reserve(beams);
   offsets.reserve(beams);
   candidates.reserve(primitives);
+  discs.ensure(primitives);
+  segments.ensure(primitives);
   if (stamp.size() < primitives) stamp.resize(primitives, 0u);
 }
 

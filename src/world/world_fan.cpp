@@ -3,17 +3,28 @@
 #include <algorithm>
 #include <optional>
 #include <stdexcept>
+#include <string>
 
 #include "fleetform/world/world.hpp"
+#include "world/fan_kernels.hpp"
 
 namespace fleetform::world {
 
 void World::raycast_fan(const RayFan& fan, std::span<const Vec2> directions, FanScratch& scratch,
                         std::span<double> out) const {
+  raycast_fan(fan, directions, scratch, out, simd_level());
+}
+
+void World::raycast_fan(const RayFan& fan, std::span<const Vec2> directions, FanScratch& scratch,
+                        std::span<double> out, SimdLevel level) const {
   const std::size_t beams = static_cast<std::size_t>(std::max(fan.beams, 0));
   if (directions.size() != beams || out.size() != beams || !(fan.increment_rad > 0.0)) {
     throw std::invalid_argument(
         "World::raycast_fan: directions and out must hold one value per beam");
+  }
+  if (level != SimdLevel::scalar && !simd_supported(level)) {
+    throw std::invalid_argument("World::raycast_fan: this CPU lacks SIMD level " +
+                                std::string(to_string(level)));
   }
   const Vec2& o = fan.origin;
   const double range = fan.max_range_m;
@@ -62,46 +73,110 @@ void World::raycast_fan(const RayFan& fan, std::span<const Vec2> directions, Fan
         }
       }
     }
-    // A beam whose best hit so far is nearer than every point of a primitive keeps it: skipping
-    // its exact test there changes nothing (arc.near_m is below any hit the test can compute).
-    // The beams' tests share the primitive's terms that do not depend on the direction
-    // (primitives.hpp: the same values as ray_disc, ray_segment, ray_capsule), computed at the
-    // first beam that needs them.
-    for (const std::uint32_t e : scratch.candidates) {
-      const std::uint32_t i = e & ~kKindMask;
-      BeamArc arc;
-      if ((e & kKindMask) == kDisc) {
-        const Disc& c = discs_[i];
-        if (!disc_arc(o, c.center, c.radius, range, arc)) continue;
-        std::optional<DiscRays> rays;
-        for_each_beam_in_arc(fan, arc.start_rad, arc.width_rad, [&](int k) {
-          if (out[k] <= arc.near_m) return;
-          if (!rays) rays.emplace(o, c.center, c.radius);
-          out[k] = std::min(out[k], rays->hit(directions[k]));
-        });
-      } else {
-        const Segment& g = segments_[i];
-        if (!capsule_arc(o, g.a, g.b, g.radius, range, arc)) continue;
-        if (g.radius > 0.0) {
-          std::optional<CapsuleRays> rays;
-          for_each_beam_in_arc(fan, arc.start_rad, arc.width_rad, [&](int k) {
-            if (out[k] <= arc.near_m) return;
-            if (!rays) rays.emplace(o, g.a, g.b, g.radius);
-            out[k] = std::min(out[k], rays->hit(directions[k]));
-          });
-        } else {
-          std::optional<SegmentRays> rays;
-          for_each_beam_in_arc(fan, arc.start_rad, arc.width_rad, [&](int k) {
-            if (out[k] <= arc.near_m) return;
-            if (!rays) rays.emplace(o, g.a, g.b);
-            out[k] = std::min(out[k], rays->hit(directions[k]));
-          });
-        }
-      }
+    if (level != SimdLevel::scalar) {
+      cast_candidates(fan, directions, scratch, out, level);
+    } else {
+      cast_candidates_scalar(fan, directions, scratch, out);
     }
   }
   for (double& r : out) {
     if (!(r <= range)) r = kNoHit;
+  }
+}
+
+void World::cast_candidates(const RayFan& fan, std::span<const Vec2> directions,
+                            FanScratch& scratch, std::span<double> out, SimdLevel level) const {
+  // The candidates as structure of arrays, their beams from the vectorised arcs, then each
+  // primitive's exact kernel on those beams (the same tests and skips as the scalar loop below).
+  FanCandidates& dc = scratch.discs;
+  FanCandidates& sc = scratch.segments;
+  dc.ensure(discs_.size());
+  sc.ensure(segments_.size());
+  dc.clear();
+  sc.clear();
+  for (const std::uint32_t e : scratch.candidates) {
+    const std::uint32_t i = e & ~kKindMask;
+    if ((e & kKindMask) == kDisc) {
+      dc.push(i, discs_[i].center, discs_[i].center, discs_[i].radius);
+    } else {
+      sc.push(i, segments_[i].a, segments_[i].b, segments_[i].radius);
+    }
+  }
+  const detail::FanFrame frame = detail::make_frame(fan);
+  detail::disc_beams(level, frame, dc);
+  detail::segment_beams(level, frame, sc);
+  const Vec2& o = fan.origin;
+  for (std::size_t n = 0; n < dc.size; ++n) {
+    const double near = dc.near_m[n];
+    const Disc& c = discs_[dc.code[n]];
+    std::optional<DiscRays> rays;
+    for_each_candidate_beam(dc, n, [&](int k) {
+      if (out[k] <= near) return;
+      if (!rays) rays.emplace(o, c.center, c.radius);
+      out[k] = std::min(out[k], rays->hit(directions[k]));
+    });
+  }
+  for (std::size_t n = 0; n < sc.size; ++n) {
+    const double near = sc.near_m[n];
+    const Segment& g = segments_[sc.code[n]];
+    if (g.radius > 0.0) {
+      std::optional<CapsuleRays> rays;
+      for_each_candidate_beam(sc, n, [&](int k) {
+        if (out[k] <= near) return;
+        if (!rays) rays.emplace(o, g.a, g.b, g.radius);
+        out[k] = std::min(out[k], rays->hit(directions[k]));
+      });
+    } else {
+      std::optional<SegmentRays> rays;
+      for_each_candidate_beam(sc, n, [&](int k) {
+        if (out[k] <= near) return;
+        if (!rays) rays.emplace(o, g.a, g.b);
+        out[k] = std::min(out[k], rays->hit(directions[k]));
+      });
+    }
+  }
+}
+
+void World::cast_candidates_scalar(const RayFan& fan, std::span<const Vec2> directions,
+                                   FanScratch& scratch, std::span<double> out) const {
+  const Vec2& o = fan.origin;
+  const double range = fan.max_range_m;
+  // A beam whose best hit so far is nearer than every point of a primitive keeps it: skipping
+  // its exact test there changes nothing (arc.near_m is below any hit the test can compute).
+  // The beams' tests share the primitive's terms that do not depend on the direction
+  // (primitives.hpp: the same values as ray_disc, ray_segment, ray_capsule), computed at the
+  // first beam that needs them.
+  for (const std::uint32_t e : scratch.candidates) {
+    const std::uint32_t i = e & ~kKindMask;
+    BeamArc arc;
+    if ((e & kKindMask) == kDisc) {
+      const Disc& c = discs_[i];
+      if (!disc_arc(o, c.center, c.radius, range, arc)) continue;
+      std::optional<DiscRays> rays;
+      for_each_beam_in_arc(fan, arc.start_rad, arc.width_rad, [&](int k) {
+        if (out[k] <= arc.near_m) return;
+        if (!rays) rays.emplace(o, c.center, c.radius);
+        out[k] = std::min(out[k], rays->hit(directions[k]));
+      });
+    } else {
+      const Segment& g = segments_[i];
+      if (!capsule_arc(o, g.a, g.b, g.radius, range, arc)) continue;
+      if (g.radius > 0.0) {
+        std::optional<CapsuleRays> rays;
+        for_each_beam_in_arc(fan, arc.start_rad, arc.width_rad, [&](int k) {
+          if (out[k] <= arc.near_m) return;
+          if (!rays) rays.emplace(o, g.a, g.b, g.radius);
+          out[k] = std::min(out[k], rays->hit(directions[k]));
+        });
+      } else {
+        std::optional<SegmentRays> rays;
+        for_each_beam_in_arc(fan, arc.start_rad, arc.width_rad, [&](int k) {
+          if (out[k] <= arc.near_m) return;
+          if (!rays) rays.emplace(o, g.a, g.b);
+          out[k] = std::min(out[k], rays->hit(directions[k]));
+        });
+      }
+    }
   }
 }
 

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <vector>
 
+#include "fleetform/common/simd.hpp"
 #include "fleetform/world/bodies.hpp"
 #include "fleetform/world/fast_angle.hpp"
 #include "world_test_helpers.hpp"
@@ -43,27 +44,19 @@ double kernel_raycast(const WorldConfig& c, const Vec2& o, const Vec2& d, double
   return best <= range ? best : kNoHit;
 }
 
-RayFan random_fan(Rng& rng, const Vec2& origin) {
-  RayFan fan;
-  fan.origin = origin;
-  fan.beams = 1 + static_cast<int>(rng.uniform() * 300);
-  const double fov = rng.uniform() < 0.4 ? 2.0 * kPi : rng.uniform(0.05, 2.0 * kPi);
-  fan.first_angle_rad = rng.uniform(-4.0 * kPi, 4.0 * kPi);
-  fan.increment_rad = fov / fan.beams;
-  fan.max_range_m = rng.uniform(0.5, 12.0);
-  return fan;
-}
-
-// Checks a world fan from fan.origin against the brute force on every beam.
+// Checks a world fan from fan.origin against the brute force on every beam, at every SIMD level
+// this CPU has (scalar: the arcs one primitive at a time; the others: vectorised arcs).
 void expect_fan_exact(const WorldConfig& c, const World& world, const RayFan& fan,
                       FanScratch& scratch, const char* what, int trial) {
   prepare_directions(fan, scratch);
   const std::vector<Vec2> directions = scratch.directions;
   std::vector<double> out(static_cast<std::size_t>(fan.beams));
-  world.raycast_fan(fan, directions, scratch, out);
-  for (int k = 0; k < fan.beams; ++k) {
-    ASSERT_EQ(out[k], kernel_raycast(c, fan.origin, directions[k], fan.max_range_m))
-        << what << " trial " << trial << " beam " << k;
+  for (const SimdLevel level : supported_simd_levels()) {
+    world.raycast_fan(fan, directions, scratch, out, level);
+    for (int k = 0; k < fan.beams; ++k) {
+      ASSERT_EQ(out[k], kernel_raycast(c, fan.origin, directions[k], fan.max_range_m))
+          << what << " trial " << trial << " beam " << k << " at " << to_string(level);
+    }
   }
 }
 
@@ -111,7 +104,7 @@ TEST(FanCulling, RandomWorldsOfManySeedsEqualTheExactBruteForce) {
         origin = anchor + (reach + std::pow(10.0, rng.uniform(-6.0, 0.0))) * u;
       }
       if (world.contains(origin)) continue;
-      expect_fan_exact(c, world, random_fan(rng, origin), scratch, "random", trial);
+      expect_fan_exact(c, world, testing::random_fan(rng, origin), scratch, "random", trial);
     }
   }
 }
@@ -121,7 +114,7 @@ TEST(FanCulling, BeamsGrazingTheArcEdgesStillHit) {
   FanScratch scratch;
   int grazing_hits = 0;
   for (int trial = 0; trial < 3000; ++trial) {
-    RayFan fan = random_fan(rng, Vec2(rng.uniform(-5, 5), rng.uniform(-5, 5)));
+    RayFan fan = testing::random_fan(rng, Vec2(rng.uniform(-5, 5), rng.uniform(-5, 5)));
     prepare_directions(fan, scratch);
     const int k = static_cast<int>(rng.uniform() * fan.beams);
     const Vec2 d = scratch.directions[static_cast<std::size_t>(k)];
@@ -171,27 +164,34 @@ TEST(FanCulling, BodyFansEqualTheExactBruteForce) {
     FanScratch scratch;
     for (int trial = 0; trial < 20; ++trial) {
       const int own = static_cast<int>(rng.uniform() * 150);
-      // From a body's centre (a lidar) or from just outside another body (grazing beams).
+      // From a body's centre (a lidar), from just outside another body (grazing beams) or from
+      // inside one (every beam reads 0).
       Vec2 origin = centres[own];
-      if (trial % 2 == 1) {
+      if (trial % 5 == 4) {
+        const int other = (own + 1) % 150;
+        origin = centres[other] + rng.uniform(0.0, 0.99) * radii[other] * Vec2(0.6, 0.8);
+      } else if (trial % 2 == 1) {
         const int other = (own + 1) % 150;
         const double a = rng.uniform(-kPi, kPi);
         origin = centres[other] + (radii[other] + std::pow(10.0, rng.uniform(-6.0, -1.0))) *
                                       Vec2(std::cos(a), std::sin(a));
       }
-      const RayFan fan = random_fan(rng, origin);
+      const RayFan fan = testing::random_fan(rng, origin);
       prepare_directions(fan, scratch);
       const std::vector<Vec2> directions = scratch.directions;
-      std::vector<double> out(static_cast<std::size_t>(fan.beams), kNoHit);
-      bodies.raycast_fan(fan, directions, own, scratch, out);
-      for (int k = 0; k < fan.beams; ++k) {
-        double brute = kNoHit;
-        for (int i = 0; i < 150; ++i) {
-          if (i != own)
-            brute = std::min(brute, ray_disc(origin, directions[k], centres[i], radii[i]));
+      for (const SimdLevel level : supported_simd_levels()) {
+        std::vector<double> out(static_cast<std::size_t>(fan.beams), kNoHit);
+        bodies.raycast_fan(fan, directions, own, scratch, out, level);
+        for (int k = 0; k < fan.beams; ++k) {
+          double brute = kNoHit;
+          for (int i = 0; i < 150; ++i) {
+            if (i != own)
+              brute = std::min(brute, ray_disc(origin, directions[k], centres[i], radii[i]));
+          }
+          ASSERT_EQ(out[k], brute <= fan.max_range_m ? brute : kNoHit)
+              << "seed " << seed << " trial " << trial << " beam " << k << " at "
+              << to_string(level);
         }
-        ASSERT_EQ(out[k], brute <= fan.max_range_m ? brute : kNoHit)
-            << "seed " << seed << " trial " << trial << " beam " << k;
       }
     }
   }

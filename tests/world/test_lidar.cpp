@@ -218,8 +218,8 @@ TEST(Lidar, ValidationAndPreconditions) {
   EXPECT_THROW(bodies.build(centres, radii), std::invalid_argument);
 }
 
-// A fleet's scans on 1, 2 and 3 threads (robots dealt out round-robin, a scratch per thread):
-// the same bytes, as each robot draws its noise from its own stream.
+// A fleet's scans on 1, 2 and 3 threads at every SIMD level (robots dealt out round-robin, a
+// scratch per thread): the same bytes, as each robot draws its noise from its own stream.
 TEST(Lidar, FleetScansAreTheSameBytesForAnyThreadCount) {
   Rng rng(31);
   WorldConfig c = testing::random_world(rng, 120, 40.0);
@@ -240,7 +240,7 @@ TEST(Lidar, FleetScansAreTheSameBytesForAnyThreadCount) {
   bodies.build(centres, radii);
   LidarConfig cfg = noiseless(64, 360.0, 8.0);
   cfg.range_noise_m = 0.02;
-  auto scan_all = [&](int threads) {
+  auto scan_all = [&](int threads, SimdLevel level) {
     std::vector<double> ranges(static_cast<std::size_t>(robots) * cfg.beams);
     std::vector<std::thread> pool;
     for (int t = 0; t < threads; ++t) {
@@ -251,16 +251,20 @@ TEST(Lidar, FleetScansAreTheSameBytesForAnyThreadCount) {
           scan(world, bodies, poses[i], i, cfg, noise,
                std::span<double>(ranges.data() + static_cast<std::size_t>(i) * cfg.beams,
                                  static_cast<std::size_t>(cfg.beams)),
-               scratch);
+               scratch, level);
         }
       });
     }
     for (std::thread& t : pool) t.join();
     return ranges;
   };
-  const std::vector<double> one = scan_all(1);
-  EXPECT_EQ(scan_all(2), one);
-  EXPECT_EQ(scan_all(3), one);
+  // ... and at every SIMD level of the fans' arcs.
+  const std::vector<double> one = scan_all(1, SimdLevel::scalar);
+  for (const SimdLevel level : supported_simd_levels()) {
+    EXPECT_EQ(scan_all(1, level), one) << to_string(level);
+    EXPECT_EQ(scan_all(2, level), one) << to_string(level);
+    EXPECT_EQ(scan_all(3, level), one) << to_string(level);
+  }
   int hits = 0;
   for (double r : one) hits += r < 8.0;
   EXPECT_GT(hits, robots * cfg.beams / 10);  // the scans see things

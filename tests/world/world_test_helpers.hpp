@@ -119,4 +119,17 @@ inline double brute_raycast(const WorldConfig& c, const Vec2& o, const Vec2& d, 
   return kNoHit;
 }
 
+/// A fan of 1..300 beams over the full circle (40 %) or a random part of it, first beam at any
+/// angle in [-4 pi, 4 pi] (not wrapped), range 0.5..12 m.
+inline RayFan random_fan(Rng& rng, const Vec2& origin) {
+  RayFan fan;
+  fan.origin = origin;
+  fan.beams = 1 + static_cast<int>(rng.uniform() * 300);
+  const double fov = rng.uniform() < 0.4 ? 2.0 * kPi : rng.uniform(0.05, 2.0 * kPi);
+  fan.first_angle_rad = rng.uniform(-4.0 * kPi, 4.0 * kPi);
+  fan.increment_rad = fov / fan.beams;
+  fan.max_range_m = rng.uniform(0.5, 12.0);
+  return fan;
+}
+
 }  // namespace fleetform::world::testing

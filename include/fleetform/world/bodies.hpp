@@ -38,6 +38,10 @@ class BodyIndex {
   /// @throws std::invalid_argument otherwise.
   void raycast_fan(const RayFan& fan, std::span<const Vec2> directions, int exclude,
                    FanScratch& scratch, std::span<double> out) const;
+  /// The same at a given SIMD level (World::raycast_fan's): the same values at every level.
+  /// @throws std::invalid_argument also when this CPU lacks `level`.
+  void raycast_fan(const RayFan& fan, std::span<const Vec2> directions, int exclude,
+                   FanScratch& scratch, std::span<double> out, SimdLevel level) const;
 
  private:
   std::int64_t coord(double v) const {

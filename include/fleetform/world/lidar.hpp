@@ -40,6 +40,11 @@ double beam_angle_rad(const LidarConfig& config, int beam);
 /// @throws std::invalid_argument otherwise.
 void scan(const World& world, const BodyIndex& bodies, const Vec3& pose, int own_body,
           const LidarConfig& config, Rng& rng, std::span<double> ranges_out, FanScratch& scratch);
+/// The same with the fans at a given SIMD level (the overload above uses simd_level()): the
+/// same bytes at every level. @throws std::invalid_argument also when this CPU lacks `level`.
+void scan(const World& world, const BodyIndex& bodies, const Vec3& pose, int own_body,
+          const LidarConfig& config, Rng& rng, std::span<double> ranges_out, FanScratch& scratch,
+          SimdLevel level);
 
 /// The same with a scratch of the calling thread's own (allocated on a thread's first scan and
 /// when a larger world or fleet needs more room; never otherwise).

@@ -9,9 +9,36 @@
 #include <span>
 #include <vector>
 
+#include "fleetform/common/simd.hpp"
 #include "fleetform/common/types.hpp"
 
 namespace fleetform::world {
+
+/// The primitives a fan gathered, as structure of arrays for the vectorised arc kernels
+/// (fan_kernels.cpp): per candidate its code (the caller's number for it), its ends a and b (a
+/// disc: its centre in both) and radius; the kernels write the beams it may meet, [0, wrap_end]
+/// and [first, last] (integers held as doubles, empty when the end is below the start), and the
+/// lower bound on its distance (BeamArc::near_m). Grown by ensure() only, so a fan does not
+/// allocate once its scratch is reserved.
+struct FanCandidates {
+  std::size_t size = 0;
+  std::vector<std::uint32_t> code;
+  std::vector<double> ax, ay, bx, by, radius;
+  std::vector<double> near_m, first, last, wrap_end;
+
+  /// Room for n candidates plus the padding of one vector (zeros, never read back).
+  void ensure(std::size_t n);
+  void clear() { size = 0; }
+  void push(std::uint32_t c, const Vec2& a, const Vec2& b, double r) {
+    code[size] = c;
+    ax[size] = a.x();
+    ay[size] = a.y();
+    bx[size] = b.x();
+    by[size] = b.y();
+    radius[size] = r;
+    ++size;
+  }
+};
 
 struct FanScratch {
   std::vector<Vec2> directions;           // per beam, unit
@@ -24,6 +51,9 @@ struct FanScratch {
   double offsets_first_rad = std::nan("");
   double offsets_increment_rad = std::nan("");
   int offsets_beams = -1;
+  // The candidates of the vectorised fans (every SIMD level but scalar): discs and bodies, and
+  // segments and capsules.
+  FanCandidates discs, segments;
 
   /// Sizes the buffers for `beams` beams and `primitives` primitives (a World's or a BodyIndex's).
   void reserve(std::size_t beams, std::size_t primitives);
@@ -51,6 +81,15 @@ void prepare_directions(const RayFan& fan, FanScratch& scratch);
 /// inside the margin of the arcs (kArcMargin_rad). No allocation once reserved for fan.beams.
 void prepare_rotated_directions(const RayFan& fan, double heading_rad, double first_offset_rad,
                                 FanScratch& scratch);
+
+/// Calls f(k) for every beam k a candidate of FanCandidates may meet (after the arc kernels).
+template <class F>
+void for_each_candidate_beam(const FanCandidates& c, std::size_t i, F&& f) {
+  const int wrap_end = static_cast<int>(c.wrap_end[i]);
+  for (int k = 0; k <= wrap_end; ++k) f(k);
+  const int last = static_cast<int>(c.last[i]);
+  for (int k = static_cast<int>(c.first[i]); k <= last; ++k) f(k);
+}
 
 /// Widening of every arc of disc_arc and capsule_arc on each side (rad): more than the error of
 /// the cheap angles they are computed with (fast_angle.hpp) and of the beams' angles.

@@ -49,6 +49,12 @@ class World {
   ///      fan.increment_rad > 0. @throws std::invalid_argument otherwise.
   void raycast_fan(const RayFan& fan, std::span<const Vec2> directions, FanScratch& scratch,
                    std::span<double> out) const;
+  /// The same at a given SIMD level (the other overload uses the process's, simd_level()): the
+  /// arcs of the gathered primitives are computed for all of them at once with that level's
+  /// vectors, `scalar` one by one; the ranges are the same bits at every level.
+  /// @throws std::invalid_argument also when this CPU lacks `level`.
+  void raycast_fan(const RayFan& fan, std::span<const Vec2> directions, FanScratch& scratch,
+                   std::span<double> out, SimdLevel level) const;
 
   const WorldConfig& config() const { return config_; }
   const std::optional<GridMap>& map() const { return map_; }
@@ -79,6 +85,12 @@ class World {
     const std::size_t c = static_cast<std::size_t>(cy) * nx_ + cx;
     for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) f(cell_entries_[k]);
   }
+  // raycast_fan's beam tests of the gathered scratch.candidates, through the vectorised arcs
+  // (fan_kernels.hpp) or one primitive after another.
+  void cast_candidates(const RayFan& fan, std::span<const Vec2> directions, FanScratch& scratch,
+                       std::span<double> out, SimdLevel level) const;
+  void cast_candidates_scalar(const RayFan& fan, std::span<const Vec2> directions,
+                              FanScratch& scratch, std::span<double> out) const;
   double polygon_edge_distance(const Polygon& polygon, const Vec2& p, Vec2& point) const;
   bool inside_entry(std::uint32_t entry, const Vec2& p) const;
 
