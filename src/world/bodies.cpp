@@ -163,6 +163,7 @@ void BodyIndex::raycast_fan(const RayFan& fan, std::span<const Vec2> directions,
       dc.push(i, centers_[i], centers_[i], radii_[i]);
     detail::disc_beams(level, detail::make_frame(fan), dc);
     for (std::size_t n = 0; n < dc.size; ++n) {
+      if (dc.last[n] < dc.first[n] && dc.wrap_end[n] < 0.0) continue;  // no beam: most of them
       const double near = dc.near_m[n];
       const std::uint32_t i = dc.code[n];
       const DiscRays rays(o, centers_[i], radii_[i]);

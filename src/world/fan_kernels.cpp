@@ -35,6 +35,26 @@ FLEETFORM_INLINE V min_v(const V& a, const V& b) {
   return a < b ? a : b;
 }
 
+/// IEEE square roots of every lane (correctly rounded, as std::sqrt) in one instruction: GCC
+/// keeps simd::sqrt_v's lane-by-lane __builtin_sqrt scalar for errno, and the intrinsics refuse
+/// to inline into these templates (which have no target of their own), so the instruction is
+/// written out; each width is instantiated only in the entry point of its instruction set.
+FLEETFORM_INLINE simd::vd2 sqrt_lanes(simd::vd2 x) {
+  simd::vd2 r;
+  asm("sqrtpd %1, %0" : "=x"(r) : "x"(x));
+  return r;
+}
+FLEETFORM_INLINE simd::vd4 sqrt_lanes(simd::vd4 x) {
+  simd::vd4 r;
+  asm("vsqrtpd %1, %0" : "=x"(r) : "x"(x));
+  return r;
+}
+FLEETFORM_INLINE simd::vd8 sqrt_lanes(simd::vd8 x) {
+  simd::vd8 r;
+  asm("vsqrtpd %1, %0" : "=v"(r) : "v"(x));
+  return r;
+}
+
 /// fast_atan2 (fast_angle.hpp) lane by lane: the same polynomial and octant symmetries.
 template <class V>
 FLEETFORM_INLINE V atan2_v(const V& y, const V& x) {
@@ -124,12 +144,12 @@ FLEETFORM_INLINE void disc_body(const FanFrame& f, FanCandidates& c) {
     const V vy = simd::load<V>(c.ay.data() + i) - splat<V>(f.oy);
     const V dist2 = vx * vx + vy * vy;
     const V reach = splat<V>(f.range_m) + r;
-    const V dist = simd::sqrt_v(dist2);
+    const V dist = sqrt_lanes(dist2);
     const bits_t<V> in_reach = ~bits_of<V>(dist2 > reach * reach * splat<V>(1.0 + 1e-9)) &
                                ~bits_of<V>(dist - r > splat<V>(f.range_m));
     const bits_t<V> inside = bits_of<V>(dist <= r);
     const V half =
-        atan2_v(r, simd::sqrt_v(max_v(splat<V>(0.0), dist2 - r * r))) + splat<V>(kArcMargin_rad);
+        atan2_v(r, sqrt_lanes(max_v(splat<V>(0.0), dist2 - r * r))) + splat<V>(kArcMargin_rad);
     store_beams<V>(f, c, i, atan2_v(vy, vx) - half, half + half, inside, in_reach,
                    near_bound_v(dist, r));
   }
@@ -153,7 +173,7 @@ FLEETFORM_INLINE void segment_body(const FanFrame& f, FanCandidates& c) {
     V s = (-(vax * ex + vay * ey)) / select<V>(degenerate, one, len2);
     s = select<V>(degenerate, zero, min_v(max_v(s, zero), one));
     const V qx = vax + s * ex, qy = vay + s * ey;
-    const V gap = simd::sqrt_v(qx * qx + qy * qy);
+    const V gap = sqrt_lanes(qx * qx + qy * qy);
     const bits_t<V> in_reach = ~bits_of<V>(gap - r > splat<V>(f.range_m));
     const V sum1 = simd::abs_v(vax) + simd::abs_v(vay) + simd::abs_v(vbx) + simd::abs_v(vby);
     const bits_t<V> on = bits_of<V>(gap <= splat<V>(1e-9) * sum1);
@@ -162,11 +182,34 @@ FLEETFORM_INLINE void segment_body(const FanFrame& f, FanCandidates& c) {
     const V ang_a = atan2_v(vay, vax);
     const V start = select<V>(cross >= zero, ang_a, ang_a - between);
     const V side = select<V>(r >= gap, splat<V>(kPi),
-                             atan2_v(r, simd::sqrt_v(max_v(zero, (gap - r) * (gap + r)))));
+                             atan2_v(r, sqrt_lanes(max_v(zero, (gap - r) * (gap + r)))));
     const V widen = splat<V>(kArcMargin_rad) + select<V>(r > zero, side, zero);
     store_beams<V>(f, c, i, start - widen, between + (widen + widen), on, in_reach,
                    near_bound_v(gap, r));
   }
+}
+
+/// The outer wall's distance along every beam (World::raycast's: per axis the side the beam
+/// heads to, (side - o) / d, the nearer of the two axes), lanes of beams at once: the same
+/// divisions and the same comparisons as the scalar code, so the same bits.
+template <class V>
+FLEETFORM_INLINE void bounds_body(const BoundsFrame& f, const double* xy, double* out,
+                                  std::size_t n) {
+  const V zero = splat<V>(0.0), none = splat<V>(kNoHit);
+  std::size_t k = 0;
+  for (; k + lanes_of<V> <= n; k += lanes_of<V>) {
+    V dx, dy;
+    for (int l = 0; l < lanes_of<V>; ++l) {
+      dx[l] = xy[2 * (k + l)];
+      dy[l] = xy[2 * (k + l) + 1];
+    }
+    const V tx = select<V>(dx > zero, (splat<V>(f.max_x) - splat<V>(f.ox)) / dx,
+                           select<V>(dx < zero, (splat<V>(f.min_x) - splat<V>(f.ox)) / dx, none));
+    const V ty = select<V>(dy > zero, (splat<V>(f.max_y) - splat<V>(f.oy)) / dy,
+                           select<V>(dy < zero, (splat<V>(f.min_y) - splat<V>(f.oy)) / dy, none));
+    simd::store(out + k, select<V>(ty < tx, ty, tx));
+  }
+  for (; k < n; ++k) out[k] = bounds_distance(f, xy[2 * k], xy[2 * k + 1]);
 }
 
 // One entry point per instruction set; `flatten` inlines the whole kernel into each.
@@ -192,7 +235,33 @@ __attribute__((target("avx512f"), optimize("fp-contract=off"), flatten)) void se
   segment_body<simd::vd8>(f, c);
 }
 
+__attribute__((flatten)) void bounds_sse2(const BoundsFrame& f, const double* xy, double* out,
+                                          std::size_t n) {
+  bounds_body<simd::vd2>(f, xy, out, n);
+}
+__attribute__((target("avx2"), flatten)) void bounds_avx2(const BoundsFrame& f, const double* xy,
+                                                          double* out, std::size_t n) {
+  bounds_body<simd::vd4>(f, xy, out, n);
+}
+__attribute__((target("avx512f"), optimize("fp-contract=off"), flatten)) void bounds_avx512(
+    const BoundsFrame& f, const double* xy, double* out, std::size_t n) {
+  bounds_body<simd::vd8>(f, xy, out, n);
+}
+
 }  // namespace
+
+void bounds_beams(SimdLevel level, const BoundsFrame& frame, std::span<const Vec2> directions,
+                  std::span<double> out) {
+  const double* xy = directions.data()->data();
+  switch (level) {
+    case SimdLevel::avx512:
+      return bounds_avx512(frame, xy, out.data(), out.size());
+    case SimdLevel::avx2:
+      return bounds_avx2(frame, xy, out.data(), out.size());
+    default:
+      return bounds_sse2(frame, xy, out.data(), out.size());
+  }
+}
 
 FanFrame make_frame(const RayFan& fan) {
   const double two_pi = 2.0 * kPi;

@@ -6,7 +6,11 @@
 // contracted a * b + c, so every level gives the same bits. The beams' exact tests stay the
 // scalar kernels of primitives.hpp: an arc only decides which beams are tested, and it is
 // conservative, so the ranges are those of the scalar fan bit for bit.
+#include <algorithm>
+#include <span>
+
 #include "fleetform/common/simd.hpp"
+#include "fleetform/world/primitives.hpp"
 #include "fleetform/world/ray_fan.hpp"
 
 namespace fleetform::world::detail {
@@ -20,6 +24,27 @@ struct FanFrame {
 };
 
 FanFrame make_frame(const RayFan& fan);
+
+/// An outer wall (the rectangle [min, max]) seen from o inside it.
+struct BoundsFrame {
+  double ox = 0.0, oy = 0.0, min_x = 0.0, min_y = 0.0, max_x = 0.0, max_y = 0.0;
+};
+
+/// The distance from o to the outer wall along the unit direction (dx, dy), as World::raycast
+/// computes it: per axis the side the beam heads to, (side - o) / d; the nearer axis.
+inline double bounds_distance(const BoundsFrame& f, double dx, double dy) {
+  double best = kNoHit;
+  if (dx > 0.0) best = std::min(best, (f.max_x - f.ox) / dx);
+  if (dx < 0.0) best = std::min(best, (f.min_x - f.ox) / dx);
+  if (dy > 0.0) best = std::min(best, (f.max_y - f.oy) / dy);
+  if (dy < 0.0) best = std::min(best, (f.min_y - f.oy) / dy);
+  return best;
+}
+
+/// out[k] = bounds_distance along directions[k] for every beam, vectors of beams at once (the
+/// same bits). @pre level != SimdLevel::scalar and simd_supported(level), sizes equal.
+void bounds_beams(SimdLevel level, const BoundsFrame& frame, std::span<const Vec2> directions,
+                  std::span<double> out);
 
 /// The beams of every disc candidate (centre a, radius): empty beyond the range, every beam when
 /// the origin is inside. @pre level != SimdLevel::scalar and simd_supported(level).

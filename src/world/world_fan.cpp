@@ -32,18 +32,25 @@ void World::raycast_fan(const RayFan& fan, std::span<const Vec2> directions, Fan
     std::fill(out.begin(), out.end(), 0.0);
     return;
   }
-  for (std::size_t k = 0; k < beams; ++k) {
-    const Vec2& d = directions[k];
-    double best = kNoHit;
-    if (config_.bounds) {
-      const Bounds& b = *config_.bounds;
-      for (int a = 0; a < 2; ++a) {
-        if (d[a] > 0.0) best = std::min(best, (b.max[a] - o[a]) / d[a]);
-        if (d[a] < 0.0) best = std::min(best, (b.min[a] - o[a]) / d[a]);
+  // The outer wall first (raycast's per-axis sides: one beam after another, or lanes of beams at
+  // once, the same bits), then the map.
+  if (config_.bounds) {
+    const Bounds& b = *config_.bounds;
+    const detail::BoundsFrame frame{o.x(), o.y(), b.min.x(), b.min.y(), b.max.x(), b.max.y()};
+    if (level != SimdLevel::scalar) {
+      detail::bounds_beams(level, frame, directions, out);
+    } else {
+      for (std::size_t k = 0; k < beams; ++k) {
+        out[k] = detail::bounds_distance(frame, directions[k].x(), directions[k].y());
       }
     }
-    if (map_) best = std::min(best, map_->raycast(o, d, std::min(range, best)));
-    out[k] = best;
+  } else {
+    std::fill(out.begin(), out.end(), kNoHit);
+  }
+  if (map_) {
+    for (std::size_t k = 0; k < beams; ++k) {
+      out[k] = std::min(out[k], map_->raycast(o, directions[k], std::min(range, out[k])));
+    }
   }
   if (nx_ > 0 && range >= 0.0) {
     const std::uint32_t epoch = scratch.next_epoch(primitive_count());
@@ -107,6 +114,7 @@ void World::cast_candidates(const RayFan& fan, std::span<const Vec2> directions,
   detail::segment_beams(level, frame, sc);
   const Vec2& o = fan.origin;
   for (std::size_t n = 0; n < dc.size; ++n) {
+    if (dc.last[n] < dc.first[n] && dc.wrap_end[n] < 0.0) continue;  // no beam: most of them
     const double near = dc.near_m[n];
     const Disc& c = discs_[dc.code[n]];
     std::optional<DiscRays> rays;
@@ -117,6 +125,7 @@ void World::cast_candidates(const RayFan& fan, std::span<const Vec2> directions,
     });
   }
   for (std::size_t n = 0; n < sc.size; ++n) {
+    if (sc.last[n] < sc.first[n] && sc.wrap_end[n] < 0.0) continue;
     const double near = sc.near_m[n];
     const Segment& g = segments_[sc.code[n]];
     if (g.radius > 0.0) {
