@@ -129,12 +129,21 @@ void BodyIndex::raycast_fan(const RayFan& fan, std::span<const Vec2> directions,
   const std::uint32_t epoch = scratch.next_epoch(centers_.size());
   const std::int64_t x0 = coord(o.x() - range), x1 = coord(o.x() + range);
   const std::int64_t y0 = coord(o.y() - range), y1 = coord(o.y() + range);
+  // The vectorised arcs take the candidates as structure of arrays, written as they are found.
+  const bool vectorised = level != SimdLevel::scalar;
+  FanCandidates& dc = scratch.discs;
+  dc.ensure(centers_.size());
+  dc.clear();
   auto gather = [&](std::size_t b) {
     for (std::uint32_t k = bucket_start_[b]; k < bucket_start_[b + 1]; ++k) {
       const std::uint32_t i = entries_[k];
       if (static_cast<int>(i) == exclude || scratch.stamp[i] == epoch) continue;
       scratch.stamp[i] = epoch;
-      scratch.candidates.push_back(i);
+      if (vectorised) {
+        dc.push(i, centers_[i], centers_[i], radii_[i]);
+      } else {
+        scratch.candidates.push_back(i);
+      }
     }
   };
   // A range wider than the table: every bucket once instead of every cell of the square.
@@ -154,13 +163,8 @@ void BodyIndex::raycast_fan(const RayFan& fan, std::span<const Vec2> directions,
       }
     }
   }
-  if (level != SimdLevel::scalar) {
+  if (vectorised) {
     // The bodies' beams from the vectorised arcs (fan_kernels.hpp), then the same exact tests.
-    FanCandidates& dc = scratch.discs;
-    dc.ensure(centers_.size());
-    dc.clear();
-    for (const std::uint32_t i : scratch.candidates)
-      dc.push(i, centers_[i], centers_[i], radii_[i]);
     detail::disc_beams(level, detail::make_frame(fan), dc);
     for (std::size_t n = 0; n < dc.size; ++n) {
       if (dc.last[n] < dc.first[n] && dc.wrap_end[n] < 0.0) continue;  // no beam: most of them

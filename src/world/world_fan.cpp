@@ -54,6 +54,12 @@ void World::raycast_fan(const RayFan& fan, std::span<const Vec2> directions, Fan
   }
   if (nx_ > 0 && range >= 0.0) {
     const std::uint32_t epoch = scratch.next_epoch(primitive_count());
+    // The vectorised arcs take the candidates as structure of arrays, written as they are found.
+    const bool vectorised = level != SimdLevel::scalar;
+    scratch.discs.ensure(discs_.size());
+    scratch.segments.ensure(segments_.size());
+    scratch.discs.clear();
+    scratch.segments.clear();
     const Vec2 hi = lo_ + Vec2(nx_ * cell_, ny_ * cell_);
     if (o.x() + range >= lo_.x() && o.y() + range >= lo_.y() && o.x() - range <= hi.x() &&
         o.y() - range <= hi.y()) {
@@ -75,7 +81,13 @@ void World::raycast_fan(const RayFan& fan, std::span<const Vec2> directions, Fan
             const std::size_t id = kind == kDisc ? i : discs_.size() + i;
             if (scratch.stamp[id] == epoch) return;
             scratch.stamp[id] = epoch;
-            scratch.candidates.push_back(e);
+            if (!vectorised) {
+              scratch.candidates.push_back(e);
+            } else if (kind == kDisc) {
+              scratch.discs.push(i, discs_[i].center, discs_[i].center, discs_[i].radius);
+            } else {
+              scratch.segments.push(i, segments_[i].a, segments_[i].b, segments_[i].radius);
+            }
           });
         }
       }
@@ -93,22 +105,11 @@ void World::raycast_fan(const RayFan& fan, std::span<const Vec2> directions, Fan
 
 void World::cast_candidates(const RayFan& fan, std::span<const Vec2> directions,
                             FanScratch& scratch, std::span<double> out, SimdLevel level) const {
-  // The candidates as structure of arrays, their beams from the vectorised arcs, then each
-  // primitive's exact kernel on those beams (the same tests and skips as the scalar loop below).
+  // The candidates (gathered as structure of arrays), their beams from the vectorised arcs, then
+  // each primitive's exact kernel on those beams (the same tests and skips as the scalar loop
+  // below).
   FanCandidates& dc = scratch.discs;
   FanCandidates& sc = scratch.segments;
-  dc.ensure(discs_.size());
-  sc.ensure(segments_.size());
-  dc.clear();
-  sc.clear();
-  for (const std::uint32_t e : scratch.candidates) {
-    const std::uint32_t i = e & ~kKindMask;
-    if ((e & kKindMask) == kDisc) {
-      dc.push(i, discs_[i].center, discs_[i].center, discs_[i].radius);
-    } else {
-      sc.push(i, segments_[i].a, segments_[i].b, segments_[i].radius);
-    }
-  }
   const detail::FanFrame frame = detail::make_frame(fan);
   detail::disc_beams(level, frame, dc);
   detail::segment_beams(level, frame, sc);
