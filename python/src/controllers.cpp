@@ -107,16 +107,15 @@ class PythonController final : public control::DynamicController {
   }
 
   bool sets_velocity() const override { return sets_velocity_; }
+  // The calls hold the GIL, so the simulation's workers could not run them side by side anyway,
+  // and a worker would need a Python thread state of its own (one left behind per worker and
+  // simulation, as it was): the simulation calls this on its stepping thread, in robot order.
+  bool thread_safe() const override { return false; }
 
   control::ControlOutput compute(const control::ControlInput& in) override {
+    // On the thread that steps the simulation (thread_safe() is false), a Python thread: the
+    // GIL is taken with its own thread state, none is made for the call.
     py::gil_scoped_acquire gil;
-    // With SimulationOptions::threads != 1 this may run on a worker of the simulation's pool:
-    // keep the Python thread state pybind11 made for it, instead of a new one at every call.
-    thread_local bool keep_thread_state = [&gil] {
-      gil.inc_ref();
-      return true;
-    }();
-    (void)keep_thread_state;
     if (session_->error) return {};  // the run is stopping: hold still until it does
     try {
       return call(in);

@@ -42,6 +42,9 @@ struct RobotData {
   // Its nn_velocity controller runs as lane i % kNetLanes of Data::nn_batches[i / kNetLanes],
   // which holds the weights that learn (the controller's own network is left behind).
   bool in_nn_batch = false;
+  // Its controller is not thread-safe (DynamicController::thread_safe): the control stage runs it
+  // on the stepping thread, after the parallel pass (its index is in Data::caller_controllers).
+  bool on_caller_thread = false;
   std::optional<reference::Path> path;  // a successor gets its fallen leader's, shifted
   reference::Reference reference;       // desired motion of P at the current tick
   Vec2 torques = Vec2::Zero();          // applied (saturated) wheel torques
@@ -145,6 +148,8 @@ struct Data {
   // The batched nn_velocity controllers, one per block of control::kNetLanes consecutive robots
   // (null for a block without one); empty unless the batched kernels are in use.
   std::vector<std::unique_ptr<control::NnVelocityBatch>> nn_batches;
+  // The robots whose controller runs on the stepping thread, in robot order (set_controller).
+  std::vector<std::size_t> caller_controllers;
   // The disturbance's sines: trig[slot * substeps + s] for sub-step s of the current tick.
   std::vector<model::DisturbanceTrig> trig;
   std::size_t next_fault = 0;  // into Model::faults

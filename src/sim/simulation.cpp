@@ -38,8 +38,7 @@ constexpr Stage kCommands[] = {
     {"navigation", stages::navigation},            // the navigating leader's reference
     {"formation adapt", stages::formation_adapt},  // the polygon in force through gaps
     {"communication", stages::communication},      // neighbour grid, broadcasts over the radio
-    {"formation field", stages::formation_field},  // the followers' references
-    {"control", stages::control},                  // kinematic law, controller, saturation
+    {"field + control", stages::control},          // field references, kinematic law, controller
 };
 
 template <std::size_t N>
@@ -437,6 +436,7 @@ void Simulation::set_controller(std::size_t robot,
   r.controller = std::move(controller);
   r.controller_name = std::move(name);
   r.ideal_kinematic = r.controller->sets_velocity();
+  set_caller_thread(impl_->data, robot, !r.controller->thread_safe());
   ++impl_->version;
 }
 

@@ -1,8 +1,10 @@
-// The tick pool (tick_pool.hpp). Claims go through one 64-bit ticket (generation | next chunk),
-// so a thread that arrives late at a loop, or after it, finds nothing to claim and never runs a
-// chunk of a loop that is not the current one. All atomics are sequentially consistent: a slot of
-// jobs_ is rewritten (for generation g + 2) only after generation g + 1 was published, which
-// every successful claim of generation g precedes.
+// The tick pool (tick_pool.hpp). A loop of generation g is published by writing its job (slot
+// g % 2) and every thread's share counter (generation g | first chunk of the share), then the
+// generation in ticket_, which the workers watch. A chunk is claimed by a compare-exchange of a
+// share counter that still carries g, so a thread that arrives late at a loop, or after it,
+// claims nothing and never runs a chunk of a loop that is not the current one. All atomics are
+// sequentially consistent: a slot of jobs_ is rewritten (for generation g + 2) only after every
+// share counter was moved on to g + 1, which every successful claim of generation g precedes.
 #include "sim/tick_pool.hpp"
 
 #include <algorithm>
@@ -59,12 +61,14 @@ TickPool::TickPool(int threads) {
     throw std::invalid_argument("TickPool: needs at least 2 threads, got " +
                                 std::to_string(threads));
   }
+  threads = std::min(threads, kMaxThreads);
+  threads_ = threads;
   workers_.reserve(static_cast<std::size_t>(threads - 1));
   try {
     for (int i = 1; i < threads; ++i) {
       workers_.emplace_back([this, i] {
         t_slot = i;
-        worker_loop();
+        worker_loop(i);
       });
     }
   } catch (...) {
@@ -81,7 +85,10 @@ void TickPool::stop_workers() {
   // A last generation without chunks wakes every worker, which then sees stop_.
   stop_.store(true);
   const std::uint32_t gen = generation_of(ticket_.load()) + 1;
-  jobs_[gen & 1].chunks.store(0);
+  for (int k = 0; k < threads_; ++k) {
+    jobs_[gen & 1].end[k].store(0);
+    shares_[k].next.store(std::uint64_t{gen} << 32);
+  }
   ticket_.store(std::uint64_t{gen} << 32);
   ticket_.notify_all();
   for (std::thread& t : workers_) t.join();
@@ -98,11 +105,18 @@ void TickPool::run(std::size_t count, std::size_t grain, ChunkFn fn, void* data)
   job.data.store(data);
   job.count.store(count);
   job.grain.store(grain);
-  job.chunks.store(chunks);
+  // Thread k's share: chunks [k chunks / T, (k + 1) chunks / T), the same robots in every loop.
+  const auto threads = static_cast<std::size_t>(threads_);
+  for (std::size_t k = 0; k < threads; ++k) {
+    job.end[k].store(static_cast<std::uint32_t>((k + 1) * chunks / threads));
+  }
   done_.store(0);
+  for (std::size_t k = 0; k < threads; ++k) {
+    shares_[k].next.store((std::uint64_t{gen} << 32) | (k * chunks / threads));
+  }
   ticket_.store(std::uint64_t{gen} << 32);  // publish
   if (sleepers_.load() > 0) ticket_.notify_all();
-  work_on(gen);
+  work_on(gen, 0);
   spin_until([&] { return done_.load() >= chunks; });
   if (error_) {
     std::exception_ptr e = std::exchange(error_, nullptr);
@@ -110,19 +124,25 @@ void TickPool::run(std::size_t count, std::size_t grain, ChunkFn fn, void* data)
   }
 }
 
-std::size_t TickPool::work_on(std::uint32_t gen) {
+void TickPool::work_on(std::uint32_t gen, int slot) {
   const Job& job = jobs_[gen & 1];
+  std::size_t ran = drain(gen, job, slot);
+  for (int k = 1; k < threads_; ++k) ran += drain(gen, job, (slot + k) % threads_);
+  if (ran > 0) done_.fetch_add(ran);  // once per thread and loop, after its last chunk
+}
+
+std::size_t TickPool::drain(std::uint32_t gen, const Job& job, int share) {
+  std::atomic<std::uint64_t>& next = shares_[share].next;
   std::size_t ran = 0;
   while (true) {
-    std::uint64_t ticket = ticket_.load();
-    if (generation_of(ticket) != gen) return ran;
-    const std::size_t chunk = ticket & kChunkMask;
-    const std::size_t chunks = job.chunks.load();
-    if (chunk >= chunks) return ran;
+    std::uint64_t claim = next.load();
+    if (generation_of(claim) != gen) return ran;
+    const std::size_t chunk = claim & kChunkMask;
+    if (chunk >= job.end[share].load()) return ran;
     const ChunkFn fn = job.fn.load();
     void* data = job.data.load();
     const std::size_t count = job.count.load(), grain = job.grain.load();
-    if (!ticket_.compare_exchange_weak(ticket, ticket + 1)) continue;
+    if (!next.compare_exchange_weak(claim, claim + 1)) continue;
     // Chunk `chunk` of generation `gen` is ours: the job's fields read above were its own.
     const std::size_t begin = chunk * grain;
     try {
@@ -130,7 +150,6 @@ std::size_t TickPool::work_on(std::uint32_t gen) {
     } catch (...) {
       record_error(chunk);
     }
-    done_.fetch_add(1);
     ++ran;
   }
 }
@@ -143,7 +162,7 @@ void TickPool::record_error(std::size_t chunk) {
   }
 }
 
-void TickPool::worker_loop() {
+void TickPool::worker_loop(int slot) {
   std::uint32_t seen = generation_of(ticket_.load());
   double idle_since_s = thread_cpu_s();
   int polls = 0;
@@ -152,7 +171,7 @@ void TickPool::worker_loop() {
     const std::uint32_t gen = generation_of(ticket);
     if (gen != seen) {
       seen = gen;
-      work_on(gen);
+      work_on(gen, slot);
       idle_since_s = thread_cpu_s();
       polls = 0;
       continue;

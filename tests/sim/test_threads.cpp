@@ -8,6 +8,9 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <thread>
+#include <utility>
+#include <vector>
 
 #include "fleetform/fleetform.hpp"
 #include "fleetform/model/plant_batch.hpp"
@@ -271,6 +274,69 @@ TEST(Threads, TheFirstDivergenceReportedIsTheLowestRobotIndex) {
       EXPECT_EQ(sim.stop_reason(), first_reason);
       EXPECT_NEAR(sim.time_s(), 0.5, 1e-9);
     }
+  }
+}
+
+namespace {
+/// A controller that is not thread-safe: records which robot was computed on which thread, into
+/// a log shared by every robot's controller (unguarded: the engine must call them one at a time).
+struct CallLog {
+  std::vector<std::pair<int, std::thread::id>> calls;
+};
+class CallerThreadController final : public fc::DynamicController {
+ public:
+  CallerThreadController(int robot, CallLog& log) : robot_(robot), log_(&log) {}
+  bool thread_safe() const override { return false; }
+  fc::ControlOutput compute(const fc::ControlInput& in) override {
+    log_->calls.emplace_back(robot_, std::this_thread::get_id());
+    fc::ControlOutput out;
+    out.wheel_torques = Vec2(0.1 + 0.01 * in.command.velocity.x(), 0.1);
+    return out;
+  }
+
+ private:
+  int robot_;
+  CallLog* log_;
+};
+}  // namespace
+
+TEST(Threads, ControllersThatAreNotThreadSafeRunOnTheSteppingThreadInRobotOrder) {
+  const fs::Scenario sc = squads(30, 0.3);
+  const int robots[] = {5, 60, 149};
+  std::vector<std::vector<fsim::RobotView>> last;
+  for (int threads : {1, 2}) {
+    CallLog log;
+    fsim::Simulation sim(sc, with(threads, /*grain=*/1));
+    // Set in another order than the robots': the calls still come in robot order.
+    for (int i : {149, 5, 60}) {
+      sim.set_controller(static_cast<std::size_t>(i),
+                         std::make_unique<CallerThreadController>(i, log), "caller");
+    }
+    ASSERT_EQ(sim.run(), fsim::Status::finished);
+    ASSERT_FALSE(log.calls.empty());
+    ASSERT_EQ(log.calls.size() % 3, 0u);
+    for (std::size_t k = 0; k < log.calls.size(); ++k) {
+      EXPECT_EQ(log.calls[k].first, robots[k % 3]) << "call " << k << ", " << threads << " threads";
+      EXPECT_EQ(log.calls[k].second, std::this_thread::get_id()) << "call " << k;
+    }
+    // Replaced by a thread-safe controller, a robot leaves the stepping thread's list.
+    sim.set_controller(60, fc::make_controller(fc::dynamic_controller_config("pd"), {}, 1), "pd");
+    log.calls.clear();
+    fsim::Simulation again(sc, with(threads, 1));
+    again.set_controller(60, std::make_unique<CallerThreadController>(60, log), "caller");
+    again.set_controller(60, fc::make_controller(fc::dynamic_controller_config("pd"), {}, 1), "pd");
+    again.set_controller(5, std::make_unique<CallerThreadController>(5, log), "caller");
+    ASSERT_EQ(again.run(), fsim::Status::finished);
+    EXPECT_EQ(std::count_if(log.calls.begin(), log.calls.end(),
+                            [](const auto& c) { return c.first == 60; }),
+              0);
+    EXPECT_FALSE(log.calls.empty());
+    last.push_back(sim.robots());
+  }
+  ASSERT_EQ(last.size(), 2u);
+  for (std::size_t i = 0; i < last[0].size(); ++i) {
+    EXPECT_EQ(last[0][i].state.x, last[1][i].state.x) << "robot " << i;
+    EXPECT_EQ(last[0][i].torques.x(), last[1][i].torques.x()) << "robot " << i;
   }
 }
 

@@ -95,6 +95,12 @@ class DynamicController {
   /// it together with others; nullopt for every other controller. The network pointed to stays
   /// owned by the controller.
   virtual std::optional<NnVelocityLaw> nn_velocity_law() const { return std::nullopt; }
+  /// Capability: true (the default) when compute() may run on any of the simulation's threads,
+  /// at the same time as other robots' controllers. False for a controller that must run on the
+  /// thread that steps the simulation, one robot after another in robot order (a Python callable:
+  /// its calls hold the interpreter's lock anyway, and a worker thread would need an interpreter
+  /// thread state of its own).
+  virtual bool thread_safe() const { return true; }
 };
 
 /// Builds one controller for one robot. `params` has passed the definition's checks; `seed` is

@@ -1,10 +1,13 @@
-// The control stage: the kinematic law turns each robot's reference into a commanded body
-// velocity, its dynamic controller into wheel torques, saturated at the motors' limit
-// (docs/design.md §3). In blocks of control::kNetLanes consecutive robots, in parallel; the
-// nn_velocity controllers of a block run together in its NnVelocityBatch when the batched
-// kernels are in use (docs/benchmarks.md). A non-finite command stops the run.
+// The control stage: the followers' field references (formation_field.cpp), then the kinematic
+// law turns each robot's reference into a commanded body velocity, its dynamic controller into
+// wheel torques, saturated at the motors' limit (docs/design.md §3). In blocks of
+// control::kNetLanes consecutive robots, in parallel; the nn_velocity controllers of a block run
+// together in its NnVelocityBatch when the batched kernels are in use (docs/benchmarks.md). A
+// controller that is not thread-safe (a Python one) runs after that pass on the stepping thread.
+// A non-finite command stops the run.
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "fleetform/control/kinematic_law.hpp"
 #include "sim/stages/stages.hpp"
@@ -51,6 +54,7 @@ bool actuate(const Model& m, RobotData& r, std::size_t i, const control::Control
 /// batch.
 void control_block(const Model& m, Data& d, std::size_t block, double t_s) {
   const std::size_t first = block * kLanes, last = std::min(d.robots.size(), first + kLanes);
+  formation_field(m, d, first, last);  // the followers' references first
   control::NnVelocityBatch* batch =
       block < d.nn_batches.size() ? d.nn_batches[block].get() : nullptr;
   std::array<control::ControlInput, kLanes> inputs;
@@ -70,6 +74,7 @@ void control_block(const Model& m, Data& d, std::size_t block, double t_s) {
       d.failed[i] = finite(r.velocity_command) ? 0 : 1;
       continue;
     }
+    if (r.on_caller_thread) continue;  // after the parallel pass (control_on_caller)
     if (batch && r.in_nn_batch) {
       batched[i - first] = &input;
       any_batched = true;
@@ -88,6 +93,18 @@ void control_block(const Model& m, Data& d, std::size_t block, double t_s) {
   }
 }
 
+/// The robots whose controller is not thread-safe, one after another on this thread (the one
+/// that steps the simulation), in robot order: the same calls in the same order for any thread
+/// count.
+void control_on_caller(const Model& m, Data& d, double t_s) {
+  for (const std::size_t i : d.caller_controllers) {
+    RobotData& r = d.robots[i];
+    if (r.halted || !m.robots[i].has_body() || m.robots[i].is_hardware()) continue;
+    const control::ControlInput input = control_input(m, r, i, t_s);
+    d.failed[i] = actuate(m, r, i, input, r.controller->compute(input)) ? 0 : 1;
+  }
+}
+
 }  // namespace
 
 namespace stages {
@@ -99,6 +116,7 @@ bool control(const Model& m, Data& d, const StageContext& ctx) {
   ctx.for_ranges(blocks, grain, [&](std::size_t begin, std::size_t end) {
     for (std::size_t b = begin; b < end; ++b) control_block(m, d, b, t_s);
   });
+  control_on_caller(m, d, t_s);
   const int bad = first_failed(d);
   if (bad < 0) return true;
   d.divergence = {bad, t_s, "produced a non-finite command"};
@@ -129,6 +147,19 @@ void leave_nn_batch(Data& d, std::size_t i) {
   if (!r.in_nn_batch) return;
   d.nn_batches[i / kLanes]->clear_lane(static_cast<int>(i % kLanes));
   r.in_nn_batch = false;
+}
+
+void set_caller_thread(Data& d, std::size_t i, bool on_caller) {
+  RobotData& r = d.robots[i];
+  if (r.on_caller_thread == on_caller) return;
+  r.on_caller_thread = on_caller;
+  std::vector<std::size_t>& list = d.caller_controllers;
+  const auto at = std::lower_bound(list.begin(), list.end(), i);
+  if (on_caller) {
+    list.insert(at, i);
+  } else {
+    list.erase(at);
+  }
 }
 
 std::optional<control::WeightNorms> weight_norms(const Data& d, std::size_t i) {

@@ -1,6 +1,8 @@
-// The formation field stage: every follower's reference from the potential field and its
-// leader's feed-forward (docs/design.md §4). Reads the shared inputs of the tick (grid, points,
-// axles, group fields, halted bodies) only, so the followers run in parallel.
+// The formation field: every follower's reference from the potential field and its leader's
+// feed-forward (docs/design.md §4). Reads the shared inputs of the tick (grid, points, axles,
+// group fields, halted bodies) and the follower's own data only, and nothing the control stage
+// writes, so it runs in the control stage's parallel pass, block by block just before the
+// block's controllers (one fork and join per tick fewer, the robots' data still in the cache).
 #include "fleetform/formation/fields.hpp"
 #include "sim/stages/stages.hpp"
 
@@ -66,19 +68,12 @@ void follower_reference(const Model& m, Data& d, std::size_t f) {
 
 }  // namespace
 
-namespace stages {
-
-bool formation_field(const Model& m, Data& d, const StageContext& ctx) {
-  if (d.groups.empty()) return true;
-  ctx.for_ranges(d.robots.size(), ctx.grain_or(kControlGrain),
-                 [&](std::size_t begin, std::size_t end) {
-                   for (std::size_t i = begin; i < end; ++i) {
-                     const RobotData& r = d.robots[i];
-                     if (!r.halted && r.role == Role::follower) follower_reference(m, d, i);
-                   }
-                 });
-  return true;
+void formation_field(const Model& m, Data& d, std::size_t begin, std::size_t end) {
+  if (d.groups.empty()) return;
+  for (std::size_t i = begin; i < end; ++i) {
+    const RobotData& r = d.robots[i];
+    if (!r.halted && r.role == Role::follower) follower_reference(m, d, i);
+  }
 }
 
-}  // namespace stages
 }  // namespace fleetform::sim

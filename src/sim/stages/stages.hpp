@@ -88,12 +88,12 @@ bool reference(const Model&, Data&, const StageContext&);
 bool navigation(const Model&, Data&, const StageContext&);
 /// communication (communication.cpp): the neighbour grid, each group's broadcast and radio.
 bool communication(const Model&, Data&, const StageContext&);
-/// formation field (formation_field.cpp): the followers' references from the potential field.
-bool formation_field(const Model&, Data&, const StageContext&);
 /// formation adapt (formation_adapt.cpp): under `formation.adapt`, the polygon in force from the
 /// free width around the leader (after the lidar and the leader's reference, before the field).
 bool formation_adapt(const Model&, Data&, const StageContext&);
-/// control (control.cpp): kinematic law + dynamic controller + saturation of every moving body.
+/// formation field + control (control.cpp): per block of robots, the followers' references from
+/// the potential field (formation_field.cpp), then kinematic law + dynamic controller + saturation
+/// of every moving body.
 bool control(const Model&, Data&, const StageContext&);
 
 }  // namespace stages
@@ -128,6 +128,12 @@ reference::Reference velocity_input_reference(const RobotModel& m, const RobotDa
 void setup_nn_batches(const Model& m, Data& d);
 /// Takes robot i out of its batch (its controller is replaced).
 void leave_nn_batch(Data& d, std::size_t i);
+/// Whether robot i's controller runs on the stepping thread (Data::caller_controllers) instead
+/// of in the control stage's parallel pass (control.cpp).
+void set_caller_thread(Data& d, std::size_t i, bool on_caller);
+/// The followers' references from the potential field, robots [begin, end): reads the tick's
+/// shared inputs, writes only those robots' references (formation_field.cpp).
+void formation_field(const Model& m, Data& d, std::size_t begin, std::size_t end);
 /// The lowest robot index flagged in Data::failed, or -1.
 int first_failed(const Data& d);
 
