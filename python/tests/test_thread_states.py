@@ -37,12 +37,22 @@ def pd(t, state, command):
     return (5.0 * (command[0] - state[3]), 5.0 * (command[0] - state[3]))
 
 
-def two_thread_simulation(calls=None):
-    # grain=1 shares even four robots out over the threads.
-    sc = short("paper-fig5a", 0.5)
+ROBOTS = 20  # four squads of fleet-1000: three blocks of 8 robots for the control stage
+
+
+def small_fleet(duration):
+    sc = short("fleet-1000", duration)
     sc["control.dynamic"] = {"type": "pd"}
-    sim = ff.Simulation(sc, threads=2, grain=1)
-    for i in range(4):
+    sc["squads.count"] = 4
+    sc["squads.columns"] = 2
+    return sc
+
+
+def two_thread_simulation(calls=None):
+    # grain=1 shares even three blocks of robots out over the threads.
+    sim = ff.Simulation(small_fleet(0.3), threads=2, grain=1)
+    assert len(sim.robots()) == ROBOTS
+    for i in range(ROBOTS):
         if calls is None:
             sim.set_controller(i, pd)
         else:
@@ -74,9 +84,7 @@ def test_no_thread_state_is_left_behind_by_two_threads():
         assert sim.run() == "finished"
         del sim
     for _ in range(3):  # ff.run: the simulation is made and dropped without the GIL
-        sc = short("paper-fig5a", 0.3)
-        sc["control.dynamic"] = {"type": "pd"}
-        result = ff.run(sc, threads=2, controllers={i: pd for i in range(4)})
+        result = ff.run(small_fleet(0.2), threads=2, controllers={i: pd for i in range(ROBOTS)})
         assert result.status == "finished"
     assert thread_state_count() == before
 
@@ -89,5 +97,5 @@ def test_python_controllers_run_on_the_stepping_thread_in_robot_order():
     me = threading.get_ident()
     assert calls and all(thread == me for _, thread in calls)
     robots = [robot for robot, _ in calls]
-    ticks = len(robots) // 4
-    assert robots == [0, 1, 2, 3] * ticks
+    ticks = len(robots) // ROBOTS
+    assert ticks > 1 and robots == list(range(ROBOTS)) * ticks
