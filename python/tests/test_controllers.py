@@ -184,8 +184,9 @@ def test_the_simulation_keeps_the_callable_alive_and_releases_it():
 
 
 def test_python_controllers_on_the_simulation_threads():
-    # grain=1 shares even four robots out over the threads: the Python controllers then run on
-    # the simulation's worker threads (taking the GIL); the outputs do not depend on the thread count.
+    # grain=1 shares even small fleets out over the threads; the Python controllers run on the
+    # stepping thread whatever `threads` says (test_thread_states.py), and the outputs do not
+    # depend on the thread count.
     sc = short("paper-fig5a", 2.0)
     sc["control.dynamic"] = {"type": "pd"}
     results = []
