@@ -7,14 +7,16 @@
 // tracks it. Runs on one thread: one leader.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "fleetform/nav/map_iou.hpp"
+#include "fleetform/nav/ros_map_writer.hpp"
 #include "sim/stages/stages.hpp"
 
 namespace fleetform::sim {
 namespace {
 
-constexpr double kCarrot_m = 1.0;          // how far ahead on the path the local planner aims
+constexpr double kCarrot_m = 1.0;  // how far ahead on the path the local planner aims
 // The path keeps this much more than the local planner's safety radius from mapped walls: with
 // the path as close as the safety radius, every arc along it would brake into that radius.
 constexpr double kPathMargin_m = 0.25;
@@ -64,16 +66,64 @@ bool inside(const world::OccupancyGrid& g, const Vec2& p) {
   return x >= 0.0 && y >= 0.0 && x < g.width && y < g.height;
 }
 
+/// Whether the straight segment a-b crosses no occupied cell of g (checked every half cell).
+bool line_is_free(const world::OccupancyGrid& g, const Vec2& a, const Vec2& b) {
+  const int steps = 1 + static_cast<int>(std::ceil(2.0 * (b - a).norm() / g.resolution_m));
+  for (int k = 0; k <= steps; ++k) {
+    const Vec2 q =
+        (a + (b - a) * (static_cast<double>(k) / steps) - g.origin.head<2>()) / g.resolution_m;
+    const int x = static_cast<int>(std::floor(q.x())), y = static_cast<int>(std::floor(q.y()));
+    if (x >= 0 && y >= 0 && x < g.width && y < g.height && g.at(x, y) >= nav::kRosMapOccupiedFrom)
+      return false;
+  }
+  return true;
+}
+
+/// After plan() said start_blocked: the centre of the nearest cell left free by that inflation
+/// (nav.workspace.blocked), within the clearance + two cells of `from` and in its line of sight;
+/// ties go to the lower cell index, so the choice is the same on every run. Empty when none.
+std::optional<Vec2> escape_point(const NavigationRuntime& nav, const Vec2& from,
+                                 double clearance_m) {
+  const world::OccupancyGrid& g = nav.grid;
+  const Vec2 q = (from - g.origin.head<2>()) / g.resolution_m;
+  const int cx = static_cast<int>(std::floor(q.x())), cy = static_cast<int>(std::floor(q.y()));
+  const int reach = 2 + static_cast<int>(std::ceil(clearance_m / g.resolution_m));
+  int best_d2 = reach * reach + 1;
+  std::optional<Vec2> best;
+  for (int dy = -reach; dy <= reach; ++dy) {
+    for (int dx = -reach; dx <= reach; ++dx) {
+      const int x = cx + dx, y = cy + dy, d2 = dx * dx + dy * dy;
+      if (x < 0 || y < 0 || x >= g.width || y >= g.height || d2 >= best_d2) continue;
+      if (nav.workspace.blocked[static_cast<std::size_t>(y) * g.width + x] != 0) continue;
+      const Vec2 centre = g.origin.head<2>() + g.resolution_m * Vec2(x + 0.5, y + 0.5);
+      if (!line_is_free(g, from, centre)) continue;
+      best_d2 = d2;
+      best = centre;
+    }
+  }
+  return best;
+}
+
 /// Plans to the current goal; false (the run is stuck, d.divergence says why) without a path.
+/// When the leader stands within the preferred clearance of a mapped wall (the local planner cuts
+/// corners towards its carrot), the plan starts at the nearest cell outside that clearance: the
+/// path leads back to the preferred clearance instead of running along the wall at the body's,
+/// closer than the dynamic window's safety radius, where every forward arc is refused.
 bool replan(const Model& m, Data& d, const Vec2& from, double t_s) {
   NavigationRuntime& nav = d.nav;
   const Vec2& goal = config(m).goals[nav.goal];
   if (inside(nav.grid, from)) {
-    const nav::ClearanceUsed used =
-        nav::plan_with_fallback(nav.grid, from, goal, nav.preferred_clearance_m,
-                                nav.fallback_clearance_m, nav.workspace, nav.path);
-    nav.used_clearance_m = used == nav::ClearanceUsed::preferred ? nav.preferred_clearance_m
-                                                                 : nav.fallback_clearance_m;
+    nav::plan(nav.grid, from, goal, nav.preferred_clearance_m, nav.workspace, nav.path);
+    if (nav.path.status == nav::PlanStatus::start_blocked) {
+      if (const auto escape = escape_point(nav, from, nav.preferred_clearance_m)) {
+        nav::plan(nav.grid, *escape, goal, nav.preferred_clearance_m, nav.workspace, nav.path);
+      }
+    }
+    nav.used_clearance_m = nav.preferred_clearance_m;
+    if (nav.path.status != nav::PlanStatus::found) {
+      nav::plan(nav.grid, from, goal, nav.fallback_clearance_m, nav.workspace, nav.path);
+      nav.used_clearance_m = nav.fallback_clearance_m;
+    }
   } else {
     nav.path.status = nav::PlanStatus::start_blocked;
   }
