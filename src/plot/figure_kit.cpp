@@ -87,6 +87,8 @@ Page::Page(const std::filesystem::path& file, const char* device, int width_px, 
   }
   s.scol0(kFault, kFaultRgb[0], kFaultRgb[1], kFaultRgb[2]);
   s.scol0(kOutage, kOutageRgb[0], kOutageRgb[1], kOutageRgb[2]);
+  s.scol0(kMapUnknown, kMapUnknownRgb[0], kMapUnknownRgb[1], kMapUnknownRgb[2]);
+  s.scol0(kMapOccupied, kMapOccupiedRgb[0], kMapOccupiedRgb[1], kMapOccupiedRgb[2]);
   s.scolbg(255, 255, 255);
   s.init();
   // Character height: about 1/45 of the page width, i.e. ~8 pt when the figure is printed at a

@@ -36,9 +36,15 @@ inline constexpr int kAlpha0 = kPalette0 + kPaletteSize;
 /// the indices above keep their colours).
 inline constexpr int kFault = kAlpha0 + kPaletteSize;
 inline constexpr int kOutage = kFault + 1;
-inline constexpr int kColorCount = kOutage + 1;
+/// The learned map of a navigating leader (map.yaml of the run folder): unknown and occupied cells
+/// in two greys under the paths (free cells stay white).
+inline constexpr int kMapUnknown = kOutage + 1;
+inline constexpr int kMapOccupied = kMapUnknown + 1;
+inline constexpr int kColorCount = kMapOccupied + 1;
 inline constexpr int kFaultRgb[3] = {148, 0, 211};     // dark violet: no series colour is near
 inline constexpr int kOutageRgb[3] = {255, 236, 179};  // light amber
+inline constexpr int kMapUnknownRgb[3] = {226, 226, 226};
+inline constexpr int kMapOccupiedRgb[3] = {96, 96, 96};
 inline int translucent(int palette_index) {
   return palette_index - kPalette0 + kAlpha0;
 }

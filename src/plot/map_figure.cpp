@@ -89,7 +89,9 @@ void figure_map(Page& page, const Style& st) {
   draw_map_grid(page, w, layout);
   const double extent = std::max(w.x_max - w.x_min, w.y_max - w.y_min);
   std::vector<LegendEntry> legend;
+  if (run.learned_map) draw_learned_unknown(page, *run.learned_map, legend);
   draw_obstacles(page, run, legend);
+  if (run.learned_map) draw_learned_occupied(page, *run.learned_map, legend);
   draw_formation_snapshots(page, st, legend);
   draw_desired_paths(page, st, legend);
   draw_robot_paths(page, st);

@@ -4,10 +4,18 @@
 // appends its legend entries, so the legend lists them in drawing order.
 #include <vector>
 
+#include "fleetform/world/occupancy_grid.hpp"
 #include "plot/run_figures.hpp"
 
 namespace fleetform::plot::detail {
 
+/// The navigating leader's learned map (RunData::learned_map): its unknown cells (light grey),
+/// drawn first, under the world and the paths.
+void draw_learned_unknown(Page& page, const world::OccupancyGrid& grid,
+                          std::vector<LegendEntry>& legend);
+/// Its occupied cells (dark grey), drawn over the true obstacles and under the paths.
+void draw_learned_occupied(Page& page, const world::OccupancyGrid& grid,
+                           std::vector<LegendEntry>& legend);
 /// Obstacles as filled circles.
 void draw_obstacles(Page& page, const RunData& run, std::vector<LegendEntry>& legend);
 /// The formation polygons at the snapshot ticks; the legend entry lists their times.

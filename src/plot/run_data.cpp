@@ -305,6 +305,7 @@ RunData load_run(const fs::path& run_dir) {
   if (present(schema::kMessages.name)) run.messages = load_messages(path(schema::kMessages.name));
   if (present(schema::kScans.name)) run.scans = load_scans(path(schema::kScans.name), n);
   if (present(schema::kScenarioFile)) run.world = load_world(path(schema::kScenarioFile));
+  if (present(schema::kMapYamlFile)) run.learned_map = world::load_map(path(schema::kMapYamlFile));
   if (present(schema::kMetricsFile)) {
     std::ifstream in(path(schema::kMetricsFile));
     try {

@@ -17,6 +17,7 @@
 
 #include "fleetform/common/types.hpp"
 #include "fleetform/io/run_folder_schema.hpp"
+#include "fleetform/world/occupancy_grid.hpp"
 
 namespace fleetform::plot {
 
@@ -137,6 +138,8 @@ struct RunData {
   std::optional<MessageSeries> messages;
   std::optional<ScanSeries> scans;
   WorldGeometry world;
+  /// The navigating leader's learned grid at the end (map.yaml + map.pgm); empty without them.
+  std::optional<world::OccupancyGrid> learned_map;
   nlohmann::json metrics = nlohmann::json::object();  // empty when metrics.json is missing
 };
 

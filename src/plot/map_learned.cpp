@@ -1,0 +1,52 @@
+// The learned map of a navigating leader (map.yaml + map.pgm of the run folder, the grid at the
+// end of the run) on the map figure: unknown cells light grey under everything, occupied cells
+// dark grey over the true obstacles, free cells white, so that what the lidar mapped can be
+// compared with the world and with the paths drawn on top.
+#include <cmath>
+
+#include "fleetform/common/types.hpp"
+#include "plot/map_layers.hpp"
+#include "plot/map_runs.hpp"
+
+namespace fleetform::plot::detail {
+
+namespace {
+
+/// The runs of cells satisfying `keep` as filled rectangles of colour `color`.
+template <class Keep>
+void fill_cells(Page& page, const world::OccupancyGrid& grid, int color, Keep keep) {
+  const double c = std::cos(grid.origin.z()), s = std::sin(grid.origin.z());
+  const double res = grid.resolution_m;
+  auto to_world = [&](double u, double v) {  // map-frame metres -> world
+    return Vec2(grid.origin.x() + c * u - s * v, grid.origin.y() + s * u + c * v);
+  };
+  std::vector<double> x(4), y(4);
+  page.s().col0(color);
+  for (const OccupiedRun& r : cell_runs(grid, keep)) {
+    const Vec2 corners[4] = {to_world(r.first_col * res, r.row * res),
+                             to_world(r.end_col * res, r.row * res),
+                             to_world(r.end_col * res, (r.row + 1) * res),
+                             to_world(r.first_col * res, (r.row + 1) * res)};
+    for (int k = 0; k < 4; ++k) {
+      x[k] = corners[k].x();
+      y[k] = corners[k].y();
+    }
+    page.s().fill(4, x.data(), y.data());
+  }
+}
+
+}  // namespace
+
+void draw_learned_unknown(Page& page, const world::OccupancyGrid& grid,
+                          std::vector<LegendEntry>& legend) {
+  fill_cells(page, grid, kMapUnknown, [](std::int8_t v) { return v < 0; });
+  legend.push_back({LegendEntry::kBox, kMapUnknown, 1, 1.0, "learned map: unknown"});
+}
+
+void draw_learned_occupied(Page& page, const world::OccupancyGrid& grid,
+                           std::vector<LegendEntry>& legend) {
+  fill_cells(page, grid, kMapOccupied, [](std::int8_t v) { return v >= world::kCellOccupied; });
+  legend.push_back({LegendEntry::kBox, kMapOccupied, 1, 1.0, "learned map: occupied"});
+}
+
+}  // namespace fleetform::plot::detail
