@@ -61,3 +61,22 @@ for folder in sorted(p for p in root.iterdir() if p.is_dir()):
         if (folder / o).exists():
             lines.append(f"![{folder.name} {o[:-4]}](gallery/{folder.name}/{o})\n")
 (root.parent / "gallery.md").write_text("\n".join(lines))
+
+# Navigation: the scenarios with a navigating leader (leader.navigation).
+navigating = [(folder.name, json.loads((folder / "metrics.json").read_text()))
+              for folder in sorted(p for p in root.iterdir() if p.is_dir())]
+navigating = [(name, m) for name, m in navigating if m.get("navigation")]
+if navigating:
+    print("\n## Navigation\n")
+    print("The scenarios with a navigating leader ([navigation.md](navigation.md)): goals reached, when the "
+          "last was reached, re-plans, the leader's least clearance, the learned map's IoU, and the obstacle "
+          "collisions and least body-to-obstacle gap of every robot.\n")
+    print("| scenario | goals reached | time to goal (s) | path (m) | re-plans | leader clearance (m) | map IoU | "
+          "obstacle collisions | least obstacle gap (m) |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for name, m in navigating:
+        n, s = m["navigation"], m.get("safety") or {}
+        print(f"| {name} | {n['goals_reached']}/{n['goals']} | {fmt(n.get('time_to_goal_s'), digits=1)} | "
+              f"{fmt(n.get('path_length_m'), digits=1)} | {n['replans']} | {fmt(n.get('min_clearance_m'), digits=3)} | "
+              f"{fmt(n.get('map_iou'), digits=3)} | {s.get('obstacle_collisions', '—')} | "
+              f"{fmt(s.get('min_obstacle_clearance_m'), digits=3)} |")

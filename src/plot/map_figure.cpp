@@ -39,11 +39,12 @@ void draw_map_frame(Page& page, const RunData& run) {
              .c_str());
 }
 
-/// The legend: in rows under the map for wide worlds, else in a column right of it.
+/// The legend: in rows under the map for wide worlds (three columns, four beyond nine entries so
+/// that it keeps to the three rows the layout leaves), else in a column right of it.
 void draw_map_legend(Page& page, const MapLayout& layout, const std::vector<LegendEntry>& legend) {
   if (layout.legend_below) {
     draw_legend(page, legend, PL_POSITION_OUTSIDE | PL_POSITION_BOTTOM, 0.0, layout.legend_offset_y,
-                0.55, std::min<int>(3, static_cast<int>(legend.size())));
+                0.55, legend.size() > 9 ? 4 : std::min<int>(3, static_cast<int>(legend.size())));
     return;
   }
   // Right of the (aspect-fitted) viewport, top-aligned with it, in subpage coordinates.
@@ -97,6 +98,7 @@ void figure_map(Page& page, const Style& st) {
   draw_robot_paths(page, st);
   add_path_legend(st, legend);
   draw_slam_path(page, run, legend);
+  draw_planned_path(page, run, legend);
   draw_true_landmarks(page, run, extent, legend);
   draw_landmark_estimates(page, run, extent, legend);
   draw_poses(page, st, extent, legend);

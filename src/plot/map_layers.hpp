@@ -16,6 +16,8 @@ void draw_learned_unknown(Page& page, const world::OccupancyGrid& grid,
 /// Its occupied cells (dark grey), drawn over the true obstacles and under the paths.
 void draw_learned_occupied(Page& page, const world::OccupancyGrid& grid,
                            std::vector<LegendEntry>& legend);
+/// The navigating leader's global path at the end (RunData::planned_path), dotted.
+void draw_planned_path(Page& page, const RunData& run, std::vector<LegendEntry>& legend);
 /// Obstacles as filled circles.
 void draw_obstacles(Page& page, const RunData& run, std::vector<LegendEntry>& legend);
 /// The formation polygons at the snapshot ticks; the legend entry lists their times.

@@ -54,6 +54,7 @@ h2{font-size:13px;margin:10px 0 2px;color:#444}
 <label><input type="checkbox" id="poly" checked> formation</label>
 <label><input type="checkbox" id="sense"> sensing ranges</label>
 <label><input type="checkbox" id="slamck" checked> SLAM</label>
+<label id="learnedl" style="display:none"><input type="checkbox" id="learnedck" checked> learned map</label>
 <label id="beamsl" style="display:none">beams <select id="beams"><option value="">none</option></select></label></div>
 <div class="row" style="color:#666">wheel: zoom, drag: pan, double-click: reset</div>
 <h1>Now</h1><table id="now"></table>
@@ -115,7 +116,7 @@ function layout(){
 const sx = x => ox + scale*x, sy = y => oy - scale*y;
 
 let frame = 0, simT = NF ? D.t[0] : 0, speed = 1, lastNow = null;
-const opt = {trails:true, trailLen:150, poly:true, sense:false, slam:true, beams:''};
+const opt = {trails:true, trailLen:150, poly:true, sense:false, slam:true, learned:true, beams:''};
 
 function niceStep(span){ const raw = span/8, p = Math.pow(10, Math.floor(Math.log10(raw))), m = raw/p; return (m < 2 ? 2 : m < 5 ? 5 : 10)*p; }
 function drawGrid(){
@@ -142,6 +143,10 @@ function draw(){
   const f = frame;
 @@FF_EVENTS_REGROUP@@  ctx.setTransform(1,0,0,1,0,0); ctx.fillStyle = '#fff'; ctx.fillRect(0, 0, cv.width, cv.height);
   drawGrid();
+  const cells = (M, runs, color) => { const c = Math.cos(M.origin[2]), s = Math.sin(M.origin[2]), q = M.res;
+    ctx.save(); ctx.setTransform(scale*c, -scale*s, -scale*s, -scale*c, sx(M.origin[0]), sy(M.origin[1]));
+    ctx.fillStyle = color; for (const r of runs) ctx.fillRect(r[1]*q, r[0]*q, (r[2]-r[1])*q, q); ctx.restore(); };
+  if (D.learned && opt.learned) cells(D.learned, D.learned.unknown, '#e2e2e2');
   for (const o of D.obstacles) { ctx.beginPath(); ctx.arc(sx(o[0]), sy(o[1]), o[2]*scale, 0, 2*Math.PI);
     ctx.fillStyle = '#bebebe'; ctx.fill(); ctx.strokeStyle = '#6e6e6e'; ctx.lineWidth = dpr; ctx.stroke(); }
   for (const o of (D.shapes || [])) { ctx.beginPath(); o.p.forEach((q, k) => k ? ctx.lineTo(sx(q[0]), sy(q[1])) : ctx.moveTo(sx(q[0]), sy(q[1])));
@@ -150,6 +155,10 @@ function draw(){
   if (D.map) { const M = D.map, c = Math.cos(M.origin[2]), s = Math.sin(M.origin[2]), q = M.res;
     ctx.save(); ctx.setTransform(scale*c, -scale*s, -scale*s, -scale*c, sx(M.origin[0]), sy(M.origin[1]));
     ctx.fillStyle = '#6e6e6e'; for (const r of M.runs) ctx.fillRect(r[1]*q, r[0]*q, (r[2]-r[1])*q, q); ctx.restore(); }
+  if (D.learned && opt.learned) { cells(D.learned, D.learned.occupied, '#606060');
+    ctx.strokeStyle = '#1f77b4'; ctx.lineWidth = 1.5*dpr; ctx.setLineDash([6*dpr, 4*dpr]); ctx.beginPath();
+    (D.learned.path || []).forEach((q, k) => k ? ctx.lineTo(sx(q[0]), sy(q[1])) : ctx.moveTo(sx(q[0]), sy(q[1])));
+    ctx.stroke(); ctx.setLineDash([]); }
   ctx.strokeStyle = '#282828'; ctx.lineWidth = 1.5*dpr;
   for (const l of D.landmarks_true) cross(l[0], l[1], 5*dpr, false);
   if (opt.slam) { ctx.strokeStyle = '#c80078'; ctx.lineWidth = dpr;
@@ -248,6 +257,7 @@ $('traillen').onchange = e => { opt.trailLen = parseFloat(e.target.value); draw(
 $('poly').onchange = e => { opt.poly = e.target.checked; draw(); };
 $('sense').onchange = e => { opt.sense = e.target.checked; draw(); };
 $('slamck').onchange = e => { opt.slam = e.target.checked; draw(); };
+if (D.learned) { $('learnedl').style.display = ''; $('learnedck').onchange = e => { opt.learned = e.target.checked; draw(); }; }
 if (D.scans) { const sel = $('beams'); for (const i of Object.keys(D.scans)) { const o = document.createElement('option'); o.value = i; o.textContent = D.robots[+i] ? D.robots[+i].name : i; sel.appendChild(o); }
   $('beamsl').style.display = ''; opt.beams = sel.value = Object.keys(D.scans)[0]; sel.onchange = e => { opt.beams = e.target.value; draw(); }; }
 cv.addEventListener('wheel', e => { e.preventDefault(); const k = e.deltaY < 0 ? 1.2 : 1/1.2;

@@ -59,6 +59,29 @@ json map_json(const std::string& path) {
           {"runs", std::move(runs)}};
 }
 
+/// The runs of cells satisfying `keep` as [[row, first col, end col), ...]; null beyond
+/// kMaxMapRuns.
+template <class Keep>
+json runs_json(const world::OccupancyGrid& grid, Keep keep) {
+  const std::vector<OccupiedRun> found = cell_runs(grid, keep);
+  if (found.size() > kMaxMapRuns) return nullptr;
+  json runs = json::array();
+  for (const OccupiedRun& r : found) runs.push_back({r.row, r.first_col, r.end_col});
+  return runs;
+}
+
+/// The navigating leader's learned grid at the end: {"origin", "res", "unknown": runs,
+/// "occupied": runs} (free cells are the rest), or null when it has too many runs.
+json learned_json(const world::OccupancyGrid& grid) {
+  json unknown = runs_json(grid, [](std::int8_t v) { return v < 0; });
+  json occupied = runs_json(grid, [](std::int8_t v) { return v >= world::kCellOccupied; });
+  if (unknown.is_null() || occupied.is_null()) return nullptr;
+  return {{"origin", {grid.origin.x(), grid.origin.y(), grid.origin.z()}},
+          {"res", grid.resolution_m},
+          {"unknown", std::move(unknown)},
+          {"occupied", std::move(occupied)}};
+}
+
 /// {"<robot>": {"a": [beam angles], "t": [scan times], "r": [[ranges of a scan], ...]}, ...}.
 /// Scans are the rows of one robot with one time; every scan of a robot has the same beams (the
 /// lidar's), so the angles are stored once. Thinned evenly in time to kMaxScanValues ranges.
@@ -105,6 +128,14 @@ void add_world_layers(json& data, const RunData& run) {
   if (!run.world.polygons.empty() || !run.world.walls.empty()) data["shapes"] = shapes_json(run);
   if (!run.world.map.empty()) {
     if (json map = map_json(run.world.map); !map.is_null()) data["map"] = std::move(map);
+  }
+  if (run.learned_map) {
+    if (json learned = learned_json(*run.learned_map); !learned.is_null())
+      data["learned"] = std::move(learned);
+    json path = json::array();
+    for (const Vec2& p : run.planned_path)
+      path.push_back({round_to(p.x(), 1e-3), round_to(p.y(), 1e-3)});
+    if (data.contains("learned")) data["learned"]["path"] = std::move(path);
   }
   if (run.scans && run.scans->size() > 0) data["scans"] = scans_json(*run.scans);
 }

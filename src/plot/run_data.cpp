@@ -207,6 +207,14 @@ ScanSeries load_scans(const fs::path& file, std::size_t robots) {
   return s;
 }
 
+std::vector<Vec2> load_planned_path(const fs::path& file) {
+  CsvTable csv(file, schema::kPlannedPath);
+  const std::vector<double> x = csv.numbers("x_m"), y = csv.numbers("y_m");
+  std::vector<Vec2> path;
+  for (std::size_t r = 0; r < x.size(); ++r) path.emplace_back(x[r], y[r]);
+  return path;
+}
+
 // Reads a YAML node as a double, or NaN; malformed values name scenario.yaml and the line.
 double yaml_number(const YAML::Node& n, const char* key) {
   if (!n || n.IsNull()) return kNaN;
@@ -306,6 +314,8 @@ RunData load_run(const fs::path& run_dir) {
   if (present(schema::kScans.name)) run.scans = load_scans(path(schema::kScans.name), n);
   if (present(schema::kScenarioFile)) run.world = load_world(path(schema::kScenarioFile));
   if (present(schema::kMapYamlFile)) run.learned_map = world::load_map(path(schema::kMapYamlFile));
+  if (present(schema::kPlannedPath.name))
+    run.planned_path = load_planned_path(path(schema::kPlannedPath.name));
   if (present(schema::kMetricsFile)) {
     std::ifstream in(path(schema::kMetricsFile));
     try {

@@ -328,6 +328,9 @@ void RunFolderWriter::on_finish(const Simulation& sim, Status) {
   // The learned map, also when the run ended early (stuck, diverged, interrupted).
   if (const world::OccupancyGrid* grid = sim.navigation_grid()) {
     nav::write_ros_map(files_->dir / schema::kMapYamlFile, *grid);
+    io::CsvWriter csv(files_->dir / schema::kPlannedPath.name, schema::kPlannedPath.header());
+    for (const Vec2& p : sim.planned_path()) csv.field(p.x()).field(p.y()).end_row();
+    csv.close();
   }
   io::write_file(files_->dir / schema::kMetricsFile, sim.metrics_json());
   files_->finished = true;

@@ -63,6 +63,10 @@ const std::vector<std::string>& metric_columns() {
     m.formation->time_to_formation_s = 0.0;
     m.formation->min_robot_distance_m = 0.0;
     m.slam = sim::SlamMetrics{};
+    m.navigation = sim::NavigationMetrics{};
+    m.navigation->time_to_goal_s = 0.0;
+    m.navigation->map_iou = 0.0;
+    m.safety.min_obstacle_clearance_m = 0.0;
     std::vector<std::string> out;
     flatten(Json::parse(sim::to_json(m)), "", out);
     return out;

@@ -178,9 +178,17 @@ inline constexpr Column kScansColumns[] = {
 };
 inline constexpr CsvFile kScans{"scans.csv", kScansColumns};
 
+// planned_path.csv: the navigating leader's global path at the end of the run, from its position
+// when it was last planned to its goal (only with leader.navigation; empty when it had no path).
+inline constexpr Column kPlannedPathColumns[] = {
+    {"x_m", real, "m", "a point of the path (a grid cell's centre)"},
+    {"y_m", real, "m", "its y"},
+};
+inline constexpr CsvFile kPlannedPath{"planned_path.csv", kPlannedPathColumns};
+
 /// Every CSV file, in the order docs/outputs.md lists them.
 inline constexpr CsvFile kCsvFiles[] = {kRobots,    kFleet,  kNn,       kFormation, kSlam,
-                                        kLandmarks, kEvents, kMessages, kScans};
+                                        kLandmarks, kEvents, kMessages, kScans,     kPlannedPath};
 
 /// The files other than CSV.
 inline constexpr std::string_view kScenarioFile = "scenario.yaml";
@@ -194,9 +202,9 @@ inline constexpr std::string_view kMapImageFile = "map.pgm";
 
 /// The data files a run writes, in writing order (metrics.json, written last, is committed last).
 inline constexpr std::string_view kDataFiles[] = {
-    kScenarioFile, kRobots.name,    kFleet.name,  kNn.name,       kFormation.name,
-    kSlam.name,    kLandmarks.name, kEvents.name, kMessages.name, kScans.name,
-    kMapImageFile, kMapYamlFile,    kMetricsFile};
+    kScenarioFile, kRobots.name,    kFleet.name,       kNn.name,       kFormation.name,
+    kSlam.name,    kLandmarks.name, kEvents.name,      kMessages.name, kScans.name,
+    kMapImageFile, kMapYamlFile,    kPlannedPath.name, kMetricsFile};
 
 /// The figures of plot::render_figures, each written as plots/<name>.png and .svg.
 inline constexpr std::string_view kFigures[] = {"map",      "formation_errors", "tracking_error",

@@ -140,6 +140,8 @@ struct RunData {
   WorldGeometry world;
   /// The navigating leader's learned grid at the end (map.yaml + map.pgm); empty without them.
   std::optional<world::OccupancyGrid> learned_map;
+  /// Its global path at the end (planned_path.csv); empty without it.
+  std::vector<Vec2> planned_path;
   nlohmann::json metrics = nlohmann::json::object();  // empty when metrics.json is missing
 };
 
