@@ -79,5 +79,5 @@ TEST(NavigationBuiltins, ForestGoalIsCrossedOnEverySeed) {
 }
 
 TEST(NavigationBuiltins, SlamNavReachesEveryGoalOnEverySeed) {
-  expect_safe_and_done("slam-nav", 0.10, 1);
+  expect_safe_and_done("slam-nav", 0.08, 0);
 }
