@@ -131,6 +131,9 @@ Vec2 ring_field_lazy(const Vec2& p, const Vec2& c, double rho, double k, const T
 Vec2 attraction_target_field(const FieldContext& ctx, int self_id, const Vec2& q,
                              const Vec2& centre, int slot) {
   const FormationConfig& cfg = *ctx.config;
+  if (!ctx.path_points.empty()) {
+    return slot_field(q, ctx.path_points[static_cast<std::size_t>(self_id)], cfg.attraction_gain);
+  }
   if (slot >= 0) {
     const Vec2 s =
         slot_position(centre, ctx.target_radius_m, cfg.orientation, ctx.group_size, slot);
@@ -140,8 +143,13 @@ Vec2 attraction_target_field(const FieldContext& ctx, int self_id, const Vec2& q
                          [&] { return self_tie(self_id, 0); });
 }
 
-double attraction_target_potential(const FieldContext& ctx, const Vec2& q, int slot) {
+double attraction_target_potential(const FieldContext& ctx, int self_id, const Vec2& q,
+                                   int slot) {
   const FormationConfig& cfg = *ctx.config;
+  if (!ctx.path_points.empty()) {
+    return slot_potential(q, ctx.path_points[static_cast<std::size_t>(self_id)],
+                          cfg.attraction_gain);
+  }
   if (slot >= 0) {
     const Vec2 s =
         slot_position(ctx.centre, ctx.target_radius_m, cfg.orientation, ctx.group_size, slot);
@@ -419,7 +427,7 @@ void desired_point_velocities(const FieldContext& ctx, std::span<const int> foll
 double follower_potential(const FieldContext& ctx, int self_id, const Vec2& q, int slot) {
   require_context(ctx, "follower_potential");
   const FormationConfig& cfg = *ctx.config;
-  double v = attraction_target_potential(ctx, q, slot);
+  double v = attraction_target_potential(ctx, self_id, q, slot);
   v += shell_potential(q, ctx.centre, cfg.leader_safety_fraction * ctx.target_radius_m,
                        cfg.leader_repulsion_gain);
   for (const auto& list : {ctx.obstacles, ctx.halted_bodies}) {

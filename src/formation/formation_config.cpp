@@ -67,6 +67,8 @@ void AdaptConfig::validate(ConfigErrors& errors) const {
   require_positive(errors, "regrow_rate", regrow_rate);
   require_non_negative(errors, "ahead", ahead);
   require_non_negative(errors, "behind", behind);
+  require_positive(errors, "column_spacing", column_spacing);
+  require_non_negative(errors, "column_hold", column_hold);
 }
 
 void FormationConfig::validate(ConfigErrors& errors) const {

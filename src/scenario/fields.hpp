@@ -142,6 +142,8 @@ void fields(A& a, AdaptConfig& c) {
   a("regrow_rate", c.regrow_rate);
   a("ahead", c.ahead);
   a("behind", c.behind);
+  a("column_spacing", c.column_spacing);
+  a("column_hold", c.column_hold);
 }
 template <class A>
 void fields(A& a, FormationConfig& f) {

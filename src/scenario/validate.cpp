@@ -494,6 +494,20 @@ void validate_adapt(const Scenario& sc, ConfigErrors& errors) {
   require(errors, sc.squads.count == 1, "formation.adapt.mode",
           "adapting the polygon runs one formation: squads.count must be 1");
   const int n = static_cast<int>(sc.followers.size());
+  if (adapt.mode == formation::AdaptMode::column && adapt.column_spacing > 0.0) {
+    // In line along the leader's path the robots share (about) one heading, so the rule of the
+    // polygon applies to consecutive robots of the column: follower-follower and leader-first.
+    const double r_f = sc.robot.body_radius, margin = sc.formation.body_margin;
+    const double r_l =
+        sc.leader->type == LeaderType::robot ? sc.leader->robot.params.body_radius : 0.0;
+    const double need = std::max(n >= 2 ? 2.0 * r_f + margin : 0.0, r_f + r_l + margin);
+    if (adapt.column_spacing < need - 1e-9) {
+      errors.push_back({"formation.adapt.column_spacing",
+                        "the robots in line need column_spacing >= " + format_number(need) +
+                            " m (two bodies plus body_margin), got " +
+                            format_number(adapt.column_spacing)});
+    }
+  }
   const double nominal = formation::target_radius(sc.formation.spacing, n);
   if (!(adapt.min_radius > 0.0) || !(nominal > 0.0) || adapt.min_radius >= nominal) return;
   formation::FormationConfig smallest = sc.formation;

@@ -16,6 +16,7 @@
 #include "fleetform/formation/communication.hpp"
 #include "fleetform/formation/fields.hpp"
 #include "fleetform/formation/neighbor_grid.hpp"
+#include "fleetform/formation/path_trail.hpp"
 #include "fleetform/model/plant.hpp"
 #include "fleetform/model/plant_batch.hpp"
 #include "fleetform/reference/path.hpp"
@@ -84,6 +85,19 @@ struct AdaptRuntime {
   double wanted_radius_m = 0.0;       // rho* from the leader's latest scan (m)
   double adapted_time_s = 0.0;        // time the polygon in force was below its nominal size
   double min_radius_m = 0.0;          // the least radius in force (m)
+  // mode column: the leader's driven path (its control point), whether the followers are in
+  // line now, their order on the line (robot ids, the first right behind the leader), where each
+  // falls in line (by robot id; read by the field), and the leader's distance driven since the
+  // last scan that needed the column.
+  formation::PathTrail trail;
+  bool in_column = false;
+  std::vector<int> column_order;
+  std::vector<Vec2> path_points;
+  std::vector<Vec2> column_targets;           // by rank: scratch of PathTrail::points_behind
+  std::vector<std::pair<double, int>> ranks;  // scratch of the ordering (reserved)
+  Vec2 last_leader_point = Vec2::Zero();
+  double since_narrow_m = 0.0;
+  double column_time_s = 0.0;
 };
 
 /// What the followers of one group read of it, built once per tick (docs/design.md §4).

@@ -27,6 +27,8 @@ Json formation_json(const FormationMetrics& f) {
   j["collisions"] = f.collisions;
   if (f.adapted_time_s) j["adapted_time_s"] = number_or_null(f.adapted_time_s);
   if (f.min_radius_in_force_m) j["min_radius_in_force_m"] = number_or_null(f.min_radius_in_force_m);
+  if (f.column_time_s) j["column_time_s"] = number_or_null(f.column_time_s);
+  if (f.column_time_s) j["column_error_max_m"] = number_or_null(f.column_error_max_m);
   return j;
 }
 

@@ -177,6 +177,19 @@ void MetricsRecorder::log(double t, const Model& model, const Data& data) {
       tick.target_radius_m = data.groups.front().target_radius_m;
       tick.spacing_m = data.groups.front().spacing_m;
     }
+    if (data.adapt.in_column) {
+      // In line there is no polygon to hold: what is measured is how far each follower is from
+      // its point on the leader's driven path.
+      tick.in_column = true;
+      tick.in_formation = false;
+      for (const int f : data.groups.front().followers) {
+        const auto i = static_cast<std::size_t>(f);
+        tick.column_error_max_m =
+            std::max(tick.column_error_max_m,
+                     (control_point(model, data, i) - data.adapt.path_points[i]).norm());
+      }
+      column_error_max_m_ = std::max(column_error_max_m_.value_or(0.0), tick.column_error_max_m);
+    }
     last_formation_ = tick;
   }
 

@@ -38,6 +38,8 @@ class MetricsRecorder {
   void add_fault(double t_s, const scenario::Fault& fault, int group);
 
   const std::optional<FormationTick>& last_formation() const { return last_formation_; }
+  /// The largest FormationTick::column_error_max_m of the run; nullopt if never in line.
+  std::optional<double> column_error_max_m() const { return column_error_max_m_; }
   double last_nees() const { return last_nees_; }
 
  private:
@@ -48,6 +50,7 @@ class MetricsRecorder {
   std::vector<Vec2> scratch_points_, axles_;
   std::vector<double> body_radii_;
   std::optional<FormationTick> last_formation_;
+  std::optional<double> column_error_max_m_;
   // tracking: robots whose desired point is a genuine reference (not p_d = P)
   double track_sum_sq_ = 0.0, track_sum_sq_late_ = 0.0;
   long long track_count_ = 0, track_count_late_ = 0;

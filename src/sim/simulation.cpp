@@ -412,6 +412,10 @@ Metrics Simulation::metrics() const {
   if (m.formation && !s.data.adapt.masked_ranges.empty()) {
     m.formation->adapted_time_s = s.data.adapt.adapted_time_s;
     m.formation->min_radius_in_force_m = s.data.adapt.min_radius_m;
+    if (s.model->scenario.formation.adapt.mode == formation::AdaptMode::column) {
+      m.formation->column_time_s = s.data.adapt.column_time_s;
+      m.formation->column_error_max_m = s.data.recorder->column_error_max_m();
+    }
   }
   if (s.status == Status::diverged) {
     m.diverged = true;

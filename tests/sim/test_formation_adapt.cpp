@@ -12,10 +12,12 @@
 #include "fleetform/formation/formation_config.hpp"
 #include "fleetform/scenario/scenario.hpp"
 #include "fleetform/sim/simulation.hpp"
+#include "sim_fixture.hpp"
 
 namespace fs = fleetform::scenario;
 namespace fsim = fleetform::sim;
 namespace ff = fleetform::formation;
+namespace ft = fleetform::testing;
 
 namespace {
 
@@ -141,4 +143,133 @@ TEST(FormationAdapt, ValidationNamesTheKey) {
       "  lidar: {beams: 180, fov_deg: 360, range: 6.0, range_noise: 0.0, rate: 10}\n";
   no_lidar.erase(no_lidar.find(lidar_line), lidar_line.size());
   EXPECT_NE(problems(no_lidar).find("formation.adapt.mode"), std::string::npos);
+}
+
+// ---- mode column ---------------------------------------------------------------------------
+
+namespace {
+
+// A narrow gap: blocks from |y| = 0.6 to 3 between x = 12 and 16 (1.2 m free). The smallest
+// square (rho = 0.6 m) needs 0.6 + r_f + margin = 0.95 m beside the leader; the room is
+// 0.6 - 0.2 - 0.15 = 0.25 m, so only a line of robots (0.2 m bodies) fits.
+std::string narrow_gap_scenario(const std::string& adapt, double duration_s = 100.0) {
+  std::string yaml = gap_scenario(adapt);
+  yaml.replace(yaml.find("duration: 75.0"), 14, "duration: " + std::to_string(duration_s));
+  yaml.replace(yaml.find("[22.0, 0.0]"), 11, "[29.0, 0.0]");
+  for (std::size_t at; (at = yaml.find("1.25]")) != std::string::npos;) yaml.replace(at, 5, "0.6]");
+  return yaml;
+}
+
+const std::string kColumn =
+    "  adapt: {mode: column, min_radius: 0.6, margin: 0.15, column_spacing: 1.0}\n";
+
+/// A run through the narrow gap, tick by tick.
+struct ColumnRun {
+  int gap_ticks = 0, gap_ticks_in_column = 0, gap_ticks_in_formation = 0;
+  double column_left_s = -1.0;     // when the followers left the line after the gap
+  double back_in_formation_s = -1.0;  // the first in-formation tick after that
+  double end_x_rearmost_m = 1e9;   // x of the rearmost follower at the end
+  fsim::Metrics metrics;
+};
+
+ColumnRun run_through_narrow_gap(const std::string& adapt) {
+  fsim::Simulation sim(fs::parse_scenario(narrow_gap_scenario(adapt), "narrow.yaml"));
+  ColumnRun out;
+  bool was_in_column = false;
+  while (sim.status() == fsim::Status::running) {
+    sim.step();
+    const auto tick = sim.formation_tick();
+    if (!tick) continue;
+    const double x = sim.robots()[0].state.x;
+    if (was_in_column && !tick->in_column && out.column_left_s < 0.0) out.column_left_s = sim.time_s();
+    if (out.column_left_s >= 0.0 && out.back_in_formation_s < 0.0 && tick->in_formation)
+      out.back_in_formation_s = sim.time_s();
+    was_in_column = tick->in_column;
+    if (x < 12.5 || x > 15.5) continue;
+    ++out.gap_ticks;
+    out.gap_ticks_in_column += tick->in_column ? 1 : 0;
+    out.gap_ticks_in_formation += tick->in_formation ? 1 : 0;
+  }
+  for (std::size_t i = 1; i < sim.robots().size(); ++i)
+    out.end_x_rearmost_m = std::min(out.end_x_rearmost_m, sim.robots()[i].state.x);
+  out.metrics = sim.metrics();
+  return out;
+}
+
+}  // namespace
+
+TEST(FormationAdapt, ColumnPassesAGapOnlyALineFitsAndReformsAfterIt) {
+  const ColumnRun run = run_through_narrow_gap(kColumn);
+  const fsim::Metrics& m = run.metrics;
+  ASSERT_TRUE(m.formation && m.formation->column_time_s && m.formation->column_error_max_m);
+  std::printf("column: in column %d of %d gap ticks, column time %.2f s, left the line at %.2f s, "
+              "in formation again at %.2f s, worst column error %.3f m, clearance %.3f m\n",
+              run.gap_ticks_in_column, run.gap_ticks, *m.formation->column_time_s,
+              run.column_left_s, run.back_in_formation_s, *m.formation->column_error_max_m,
+              m.safety.min_obstacle_clearance_m.value_or(-1.0));
+  EXPECT_EQ(m.safety.obstacle_collisions, 0);
+  EXPECT_EQ(m.formation->collisions, 0);
+  ASSERT_GT(run.gap_ticks, 100);
+  EXPECT_EQ(run.gap_ticks_in_column, run.gap_ticks);  // in line all the way through
+  EXPECT_GT(*m.formation->column_time_s, 10.0);
+  EXPECT_GE(*m.formation->adapted_time_s, *m.formation->column_time_s);
+  // Everyone got through: the rearmost follower is past the gap at the end.
+  EXPECT_GT(run.end_x_rearmost_m, 17.0);
+  // Back to a regular polygon (the 5 % rule) soon after the line dissolved.
+  ASSERT_GT(run.column_left_s, 0.0);
+  ASSERT_GT(run.back_in_formation_s, 0.0);
+  EXPECT_LT(run.back_in_formation_s - run.column_left_s, 20.0);
+  EXPECT_TRUE(m.formation->time_to_formation_s);
+}
+
+TEST(FormationAdapt, ShrinkAloneDoesNotGetThroughTheNarrowGap) {
+  const ColumnRun run = run_through_narrow_gap(kShrink);
+  const fsim::Metrics& m = run.metrics;
+  std::printf("shrink in the narrow gap: obstacle collisions %d, robot collisions %d, in formation "
+              "%d of %d gap ticks, rearmost follower at x = %.2f m at the end\n",
+              m.safety.obstacle_collisions, m.formation->collisions, run.gap_ticks_in_formation,
+              run.gap_ticks, run.end_x_rearmost_m);
+  EXPECT_FALSE(m.formation->column_time_s);  // no column keys without the mode
+  EXPECT_EQ(run.gap_ticks_in_column, 0);
+  // Whatever happens to it, the polygon is not held through the gap and does not get everyone
+  // through intact.
+  EXPECT_LT(run.gap_ticks_in_formation, run.gap_ticks / 2);
+  EXPECT_TRUE(m.safety.obstacle_collisions > 0 || m.formation->collisions > 0 ||
+              run.end_x_rearmost_m < 17.0);
+}
+
+TEST(FormationAdapt, ColumnGivesTheSameRunOnOneAndTwoThreads) {
+  const fs::Scenario sc = fs::parse_scenario(narrow_gap_scenario(kColumn, 60.0), "narrow.yaml");
+  std::string bytes[2];
+  for (int threads = 1; threads <= 2; ++threads) {
+    fsim::SimulationOptions options;
+    options.threads = threads;
+    fsim::Simulation sim(sc, options);
+    ft::ByteCapture capture;
+    sim.add_observer(capture);
+    sim.run();
+    bytes[threads - 1] = capture.bytes;
+    EXPECT_GT(sim.metrics().formation->column_time_s.value_or(0.0), 0.0);
+  }
+  EXPECT_FALSE(bytes[0].empty());
+  EXPECT_EQ(bytes[0], bytes[1]);
+}
+
+TEST(FormationAdapt, ColumnValidationNamesTheKeys) {
+  auto problems = [](const std::string& yaml) {
+    try {
+      (void)fs::parse_scenario(yaml, "gap.yaml");
+    } catch (const fs::ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(problems(narrow_gap_scenario(kColumn)), "");
+  // Two 0.2 m bodies and body_margin 0.1 m need 0.5 m between robots in line.
+  EXPECT_NE(problems(narrow_gap_scenario("  adapt: {mode: column, column_spacing: 0.4}\n"))
+                .find("formation.adapt.column_spacing"),
+            std::string::npos);
+  EXPECT_NE(problems(narrow_gap_scenario("  adapt: {mode: column, column_hold: -1}\n"))
+                .find("formation.adapt.column_hold"),
+            std::string::npos);
 }

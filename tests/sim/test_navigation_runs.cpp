@@ -111,3 +111,26 @@ TEST(NavigationRuns, SameBytesOnOneAndTwoThreads) {
   EXPECT_FALSE(bytes[0].empty());
   EXPECT_EQ(bytes[0], bytes[1]);
 }
+
+// The built-in unknown-office: the navigating leader maps two rooms, finds the doorway between
+// them (narrower than the pentagon) and leads the followers through it in line; over ten seeds
+// (the lidar's range noise and the network weights change) nothing touches anything and every
+// goal is reached.
+TEST(NavigationRuns, UnknownOfficeReachesEveryGoalInColumnWithoutCollisionsOverTenSeeds) {
+  const auto builtin = fs::find_builtin("unknown-office");
+  ASSERT_TRUE(builtin);
+  fs::Scenario sc = fs::parse_scenario(builtin->yaml, "unknown-office");
+  const int goals = static_cast<int>(sc.leader->navigation->goals.size());
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    sc.seed = seed;
+    fsim::Simulation sim(sc);
+    sim.run();
+    const fsim::Metrics m = sim.metrics();
+    ASSERT_TRUE(m.navigation && m.formation);
+    EXPECT_EQ(m.navigation->goals_reached, goals) << "seed " << seed << ": " << sim.stop_reason();
+    EXPECT_EQ(m.safety.obstacle_collisions, 0) << "seed " << seed;
+    EXPECT_EQ(m.formation->collisions, 0) << "seed " << seed;
+    ASSERT_TRUE(m.formation->column_time_s);
+    EXPECT_GT(*m.formation->column_time_s, 0.0) << "seed " << seed;  // through the door in line
+  }
+}

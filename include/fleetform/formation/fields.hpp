@@ -91,6 +91,10 @@ struct FieldContext {
   /// the centre has its own leader term). Empty: every robot takes part.
   std::span<const std::uint8_t> pair_repulsive;
   const NeighborGrid* grid = nullptr;
+  /// Column mode of `formation.adapt`: by id, the point on the leader's driven path a follower
+  /// falls in line at; when non-empty it replaces the ring (or slot) attraction by the slot
+  /// spring V = 1/2 K_c |p - s_i|^2 towards path_points[id]. Empty: the polygon.
+  std::span<const Vec2> path_points;
   std::span<const CircleObstacle> obstacles;
   /// Robots stopped by a fault (docs/scenario.md "Faults"): discs repelled like `obstacles`, and
   /// in addition walked around -- inside their safety shell the part of the field that points

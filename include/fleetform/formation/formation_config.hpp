@@ -31,6 +31,7 @@ namespace fleetform::formation {
 enum class AdaptMode {
   off,     // the polygon keeps its size; the obstacle field alone pushes the followers aside
   shrink,  // the radius (and the spacing with it) shrinks to the free width around the leader
+  column,  // as shrink; where even min_radius does not fit, the followers fall in line behind
 };
 
 }  // namespace fleetform::formation
@@ -39,7 +40,8 @@ template <>
 struct fleetform::EnumNames<fleetform::formation::AdaptMode> {
   static constexpr std::array values = {
       std::pair{formation::AdaptMode::off, std::string_view("off")},
-      std::pair{formation::AdaptMode::shrink, std::string_view("shrink")}};
+      std::pair{formation::AdaptMode::shrink, std::string_view("shrink")},
+      std::pair{formation::AdaptMode::column, std::string_view("column")}};
 };
 
 namespace fleetform::formation {
@@ -48,6 +50,11 @@ namespace fleetform::formation {
 /// across its heading (nav::free_width, teammates masked): rho = clamp(min(left, right) -
 /// r_follower - margin, min_radius, rho_nominal), the spacing scaled by the same factor (the
 /// polygon keeps its shape). It shrinks at once and grows back at most at regrow_rate.
+/// mode column: when even min_radius does not fit (room < min_radius), follower k (k = 1..n, in
+/// the order of their positions along the leader's heading, the foremost first) tracks the point
+/// of the leader's driven path k * column_spacing behind it; the polygon re-forms once the leader
+/// has driven max(0, n * column_spacing - behind) + column_hold since the last scan that needed
+/// the column (then the last follower has left the narrow part too).
 struct AdaptConfig {
   AdaptMode mode = AdaptMode::off;
   double min_radius = 0.6;   // m, the smallest circumradius the polygon shrinks to
@@ -55,6 +62,8 @@ struct AdaptConfig {
   double regrow_rate = 0.2;  // m/s, how fast the radius returns to its nominal value
   double ahead = 1.5;        // m, how far ahead of the leader the scan's points count
   double behind = 1.5;       // m, ... and behind it (the rear followers are still in the gap)
+  double column_spacing = 1.0;  // m, arc length between consecutive robots of the column
+  double column_hold = 0.5;     // m, the last follower's way beyond the narrow part, see above
   /// Appends one error per problem (key = YAML key under `adapt`), never throws.
   void validate(ConfigErrors& errors) const;
 };

@@ -29,6 +29,11 @@ struct FormationMetrics {
   /// in force was smaller than the nominal one, and the least radius it had.
   std::optional<double> adapted_time_s;
   std::optional<double> min_radius_in_force_m;
+  /// Under `formation.adapt: {mode: column}` only: how long the followers were in line (s, part
+  /// of adapted_time_s), and the largest distance of a follower from its point on the leader's
+  /// path at a log tick in line (m; null if never in line).
+  std::optional<double> column_time_s;
+  std::optional<double> column_error_max_m;
 };
 
 struct TrackingMetrics {

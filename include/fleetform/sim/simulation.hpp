@@ -95,6 +95,12 @@ struct FormationTick {
   /// `formation.adapt` has shrunk it.
   double target_radius_m = 0.0;
   double spacing_m = 0.0;
+  /// `formation.adapt: {mode: column}`: the first formation's followers are in line behind the
+  /// leader. in_formation is then false (the line is no polygon: the 5 % rule is not applied),
+  /// and column_error_max_m (m) is the largest distance of a follower's control point from its
+  /// point on the leader's driven path (0 when not in column).
+  bool in_column = false;
+  double column_error_max_m = 0.0;
 };
 
 /// A robot fault that took effect (scenario key `faults`), as Simulation::fault_events() reports

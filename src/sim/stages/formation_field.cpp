@@ -45,6 +45,7 @@ void follower_reference(const Model& m, Data& d, std::size_t f) {
   // Relative sensing of the leader when it is within S_r, else its broadcast.
   const bool sees_leader = (field.true_centre - own).norm() <= config.sensing_range;
   ctx.centre = sees_leader ? field.true_centre : field.broadcast_point;
+  if (group == 0 && d.adapt.in_column) ctx.path_points = d.adapt.path_points;  // in line
   const bool virtual_mode = config.reference_mode == formation::ReferenceMode::virtual_point;
   if (virtual_mode && !r.reference_started) r.virtual_point = own;
   const Vec2 eval = virtual_mode ? r.virtual_point : own;
