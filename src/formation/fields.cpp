@@ -143,8 +143,7 @@ Vec2 attraction_target_field(const FieldContext& ctx, int self_id, const Vec2& q
                          [&] { return self_tie(self_id, 0); });
 }
 
-double attraction_target_potential(const FieldContext& ctx, int self_id, const Vec2& q,
-                                   int slot) {
+double attraction_target_potential(const FieldContext& ctx, int self_id, const Vec2& q, int slot) {
   const FormationConfig& cfg = *ctx.config;
   if (!ctx.path_points.empty()) {
     return slot_potential(q, ctx.path_points[static_cast<std::size_t>(self_id)],

@@ -12,7 +12,7 @@ using fleetform::formation::PathTrail;
 TEST(PathTrail, PointsOnAStraightPathAreAtTheArcLengthsBehind) {
   PathTrail trail(10.0, 0.1);
   for (int k = 0; k <= 100; ++k) trail.add(Vec2(0.1 * k, 0.0));  // (0, 0) .. (10, 0)
-  const Vec2 now(10.05, 0.0);                                   // between two samples
+  const Vec2 now(10.05, 0.0);                                    // between two samples
   std::vector<Vec2> out(3);
   trail.points_behind(now, 1.0, out);
   for (int k = 0; k < 3; ++k) {
@@ -48,7 +48,7 @@ TEST(PathTrail, AShortPathGivesItsOldestPointAndANewOneNothingMoved) {
 }
 
 TEST(PathTrail, TheRingKeepsTheLengthItWasSizedForAfterWrapping) {
-  PathTrail trail(2.0, 0.1);  // 22 points
+  PathTrail trail(2.0, 0.1);                                     // 22 points
   for (int k = 0; k <= 500; ++k) trail.add(Vec2(0.1 * k, 0.0));  // 50 m, wrapped many times
   std::vector<Vec2> out(2);
   trail.points_behind(Vec2(50.0, 0.0), 1.0, out);

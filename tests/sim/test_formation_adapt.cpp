@@ -166,9 +166,9 @@ const std::string kColumn =
 /// A run through the narrow gap, tick by tick.
 struct ColumnRun {
   int gap_ticks = 0, gap_ticks_in_column = 0, gap_ticks_in_formation = 0;
-  double column_left_s = -1.0;     // when the followers left the line after the gap
+  double column_left_s = -1.0;        // when the followers left the line after the gap
   double back_in_formation_s = -1.0;  // the first in-formation tick after that
-  double end_x_rearmost_m = 1e9;   // x of the rearmost follower at the end
+  double end_x_rearmost_m = 1e9;      // x of the rearmost follower at the end
   fsim::Metrics metrics;
 };
 
@@ -181,7 +181,8 @@ ColumnRun run_through_narrow_gap(const std::string& adapt) {
     const auto tick = sim.formation_tick();
     if (!tick) continue;
     const double x = sim.robots()[0].state.x;
-    if (was_in_column && !tick->in_column && out.column_left_s < 0.0) out.column_left_s = sim.time_s();
+    if (was_in_column && !tick->in_column && out.column_left_s < 0.0)
+      out.column_left_s = sim.time_s();
     if (out.column_left_s >= 0.0 && out.back_in_formation_s < 0.0 && tick->in_formation)
       out.back_in_formation_s = sim.time_s();
     was_in_column = tick->in_column;
@@ -202,11 +203,12 @@ TEST(FormationAdapt, ColumnPassesAGapOnlyALineFitsAndReformsAfterIt) {
   const ColumnRun run = run_through_narrow_gap(kColumn);
   const fsim::Metrics& m = run.metrics;
   ASSERT_TRUE(m.formation && m.formation->column_time_s && m.formation->column_error_max_m);
-  std::printf("column: in column %d of %d gap ticks, column time %.2f s, left the line at %.2f s, "
-              "in formation again at %.2f s, worst column error %.3f m, clearance %.3f m\n",
-              run.gap_ticks_in_column, run.gap_ticks, *m.formation->column_time_s,
-              run.column_left_s, run.back_in_formation_s, *m.formation->column_error_max_m,
-              m.safety.min_obstacle_clearance_m.value_or(-1.0));
+  std::printf(
+      "column: in column %d of %d gap ticks, column time %.2f s, left the line at %.2f s, "
+      "in formation again at %.2f s, worst column error %.3f m, clearance %.3f m\n",
+      run.gap_ticks_in_column, run.gap_ticks, *m.formation->column_time_s, run.column_left_s,
+      run.back_in_formation_s, *m.formation->column_error_max_m,
+      m.safety.min_obstacle_clearance_m.value_or(-1.0));
   EXPECT_EQ(m.safety.obstacle_collisions, 0);
   EXPECT_EQ(m.formation->collisions, 0);
   ASSERT_GT(run.gap_ticks, 100);
@@ -222,20 +224,25 @@ TEST(FormationAdapt, ColumnPassesAGapOnlyALineFitsAndReformsAfterIt) {
   EXPECT_TRUE(m.formation->time_to_formation_s);
 }
 
-TEST(FormationAdapt, ShrinkAloneDoesNotGetThroughTheNarrowGap) {
-  const ColumnRun run = run_through_narrow_gap(kShrink);
-  const fsim::Metrics& m = run.metrics;
-  std::printf("shrink in the narrow gap: obstacle collisions %d, robot collisions %d, in formation "
-              "%d of %d gap ticks, rearmost follower at x = %.2f m at the end\n",
-              m.safety.obstacle_collisions, m.formation->collisions, run.gap_ticks_in_formation,
-              run.gap_ticks, run.end_x_rearmost_m);
+TEST(FormationAdapt, ShrinkAloneIsNeverInFormationInTheNarrowGapAndPassesCloserToTheBlocks) {
+  // Measured (seed 3): the smallest square is pushed through by the obstacle field without a
+  // collision, but squeezed out of shape all the way (in formation at no gap tick) and closer to
+  // the blocks than the line.
+  const ColumnRun shrink = run_through_narrow_gap(kShrink),
+                  column = run_through_narrow_gap(kColumn);
+  const fsim::Metrics& m = shrink.metrics;
+  const double shrink_clearance = m.safety.min_obstacle_clearance_m.value_or(-1.0);
+  const double column_clearance = column.metrics.safety.min_obstacle_clearance_m.value_or(-1.0);
+  std::printf(
+      "shrink in the narrow gap: obstacle collisions %d, robot collisions %d, in formation "
+      "%d of %d gap ticks, clearance %.3f m (column %.3f m)\n",
+      m.safety.obstacle_collisions, m.formation->collisions, shrink.gap_ticks_in_formation,
+      shrink.gap_ticks, shrink_clearance, column_clearance);
   EXPECT_FALSE(m.formation->column_time_s);  // no column keys without the mode
-  EXPECT_EQ(run.gap_ticks_in_column, 0);
-  // Whatever happens to it, the polygon is not held through the gap and does not get everyone
-  // through intact.
-  EXPECT_LT(run.gap_ticks_in_formation, run.gap_ticks / 2);
-  EXPECT_TRUE(m.safety.obstacle_collisions > 0 || m.formation->collisions > 0 ||
-              run.end_x_rearmost_m < 17.0);
+  EXPECT_EQ(shrink.gap_ticks_in_column, 0);
+  ASSERT_GT(shrink.gap_ticks, 100);
+  EXPECT_LT(shrink.gap_ticks_in_formation, shrink.gap_ticks / 10);
+  EXPECT_LT(shrink_clearance, column_clearance);
 }
 
 TEST(FormationAdapt, ColumnGivesTheSameRunOnOneAndTwoThreads) {

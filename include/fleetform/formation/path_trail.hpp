@@ -28,7 +28,7 @@ class PathTrail {
   std::size_t size() const { return count_; }
 
  private:
-  std::vector<Vec2> points_;  // ring: newest at head_, count_ of them
+  std::vector<Vec2> points_;   // ring: newest at head_, count_ of them
   std::vector<double> arc_m_;  // arc length of each stored point from the first one ever stored
   std::size_t head_ = 0, count_ = 0;
   double step_m_ = 0.0;

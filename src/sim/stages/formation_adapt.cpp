@@ -83,8 +83,7 @@ void rank_column(Data& d, const GroupData& g, std::size_t leader) {
 /// followers is n * column_spacing behind it along the path, so it has left the narrow part
 /// after n * column_spacing - behind, plus column_hold to spare.
 double column_exit_m(const formation::AdaptConfig& cfg, std::size_t n) {
-  return std::max(0.0, static_cast<double>(n) * cfg.column_spacing - cfg.behind) +
-         cfg.column_hold;
+  return std::max(0.0, static_cast<double>(n) * cfg.column_spacing - cfg.behind) + cfg.column_hold;
 }
 
 /// Column bookkeeping of one tick; true while the followers are in line.
@@ -168,7 +167,8 @@ bool formation_adapt(const Model& m, Data& d, const StageContext&) {
   const double dt = m.scenario.dt.control;
   const double rho = g.target_radius_m;
   const double next = wanted < rho ? wanted : std::min(wanted, rho + config(m).regrow_rate * dt);
-  if (next != rho) set_polygon(d, g, next, m.scenario.formation.spacing * next / g.nominal_radius_m);
+  if (next != rho)
+    set_polygon(d, g, next, m.scenario.formation.spacing * next / g.nominal_radius_m);
   if (next < g.nominal_radius_m) d.adapt.adapted_time_s += dt;
   d.adapt.min_radius_m = std::min(d.adapt.min_radius_m, next);
   return true;
