@@ -75,7 +75,7 @@ Vec2 slot_position(const Vec2& centre, double rho, double orientation_rad, int n
 /// `control_points`. All spans are caller-owned and only read.
 struct FieldContext {
   const FormationConfig* config = nullptr;
-  double target_radius_m = 0.0;          // rho = target_radius(config->spacing, group_size)
+  double target_radius_m = 0.0;  // rho = target_radius(config->spacing, group_size)
   /// Pair-repulsion distance L in force (m): config->spacing, unless `formation.adapt` has
   /// scaled the polygon down with rho; 0 means config->spacing.
   double spacing_m = 0.0;

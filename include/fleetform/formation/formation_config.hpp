@@ -57,11 +57,11 @@ namespace fleetform::formation {
 /// the column (then the last follower has left the narrow part too).
 struct AdaptConfig {
   AdaptMode mode = AdaptMode::off;
-  double min_radius = 0.6;   // m, the smallest circumradius the polygon shrinks to
-  double margin = 0.15;      // m, kept between a follower's body and the walls beside the leader
-  double regrow_rate = 0.2;  // m/s, how fast the radius returns to its nominal value
-  double ahead = 1.5;        // m, how far ahead of the leader the scan's points count
-  double behind = 1.5;       // m, ... and behind it (the rear followers are still in the gap)
+  double min_radius = 0.6;      // m, the smallest circumradius the polygon shrinks to
+  double margin = 0.15;         // m, kept between a follower's body and the walls beside the leader
+  double regrow_rate = 0.2;     // m/s, how fast the radius returns to its nominal value
+  double ahead = 1.5;           // m, how far ahead of the leader the scan's points count
+  double behind = 1.5;          // m, ... and behind it (the rear followers are still in the gap)
   double column_spacing = 1.0;  // m, arc length between consecutive robots of the column
   double column_hold = 0.5;     // m, the last follower's way beyond the narrow part, see above
   /// Appends one error per problem (key = YAML key under `adapt`), never throws.
