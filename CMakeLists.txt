@@ -174,7 +174,8 @@ add_library(fleetform::plot ALIAS fleetform_plot)
 
 add_executable(fleetform_cli apps/fleetform/main.cpp apps/fleetform/sweep_command.cpp
                              apps/fleetform/figure_files.cpp apps/fleetform/video_command.cpp
-                             apps/fleetform/slam_command.cpp apps/fleetform/ros2_option.cpp)
+                             apps/fleetform/slam_command.cpp apps/fleetform/ros2_option.cpp
+                             apps/fleetform/set_option.cpp)
 set_target_properties(fleetform_cli PROPERTIES OUTPUT_NAME fleetform RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(fleetform_cli PRIVATE fleetform::fleetform fleetform::plot CLI11::CLI11 fmt::fmt fleetform_warnings)
 # `fleetform --version` (and fleetform.__version__, python/CMakeLists.txt) is project()'s VERSION.

@@ -2,11 +2,12 @@
 // Exit status: 0 ok, 1 other error, 2 bad scenario or command line, 3 diverged, 4 an output file
 // could not be written, 5 a navigating leader is stuck (no path), 130 / 143 stopped by SIGINT /
 // SIGTERM.
-//   fleetform run [SCENARIO] [-o DIR] [--seed N] [--duration S] [--quiet] [--no-figures]
+//   fleetform run [SCENARIO] [-o DIR] [--set KEY=VALUE]... [--seed N] [--duration S] [--quiet]
+//                 [--no-figures]
 //                 [--ros2 [--ros-domain N] [--realtime FACTOR] [--ros-network]]
 //   fleetform sweep STUDY [-o DIR] [--jobs N] [--resume] [--quiet] [--no-figures]
 //   fleetform slam LOG [-o DIR] [--association known|nearest|jcbb] [--estimate-noise] ...
-//   fleetform list [--studies] | show NAME | validate FILE
+//   fleetform list [--studies] | show NAME | validate FILE [--set KEY=VALUE]...
 //   fleetform plot DIR [--video [FILE]] [--gif [FILE]] [--fps N] [--speed X] [--video-size WxH]
 #include <fmt/format.h>
 #include <unistd.h>
@@ -24,6 +25,7 @@
 #include <iostream>
 #include <optional>
 #include <variant>
+#include <vector>
 
 #include "figure_files.hpp"
 #include "fleetform/common/simd.hpp"
@@ -38,6 +40,7 @@
 #include "fleetform/study/study.hpp"
 #include "progress.hpp"
 #include "ros2_option.hpp"
+#include "set_option.hpp"
 #include "slam_command.hpp"
 #include "sweep_command.hpp"
 #include "video_command.hpp"
@@ -185,6 +188,7 @@ struct RunArgs {
   int threads = 0;                // sim::SimulationOptions::threads: 0 = every core, 1 = serial
   std::string plant = "batched";  // sim::SimulationOptions::batched_plant: batched | scalar
   fleetform::cli::Ros2Args ros2;  // --ros2 and its options (docs/ros2.md)
+  std::vector<std::string> sets;  // --set KEY=VALUE, in order
 };
 
 int command_list(bool studies) {
@@ -215,9 +219,19 @@ int command_show(const std::string& name) {
   return kExitBadInput;
 }
 
-int command_validate(const std::string& file) {
+int command_validate(const std::string& file, const std::vector<std::string>& sets) {
   try {
-    const fs::Scenario sc = fs::load_scenario(file);
+    fs::Scenario sc;
+    if (sets.empty()) {
+      sc = fs::load_scenario(file);  // read as written: every problem at its key's own mark
+    } else {
+      fs::ScenarioDocument doc = fs::ScenarioDocument::load(file);
+      if (const auto error = fleetform::cli::apply_sets(doc, sets)) {
+        std::cerr << "fleetform: " << *error << "\n";
+        return kExitBadInput;
+      }
+      sc = doc.resolve();
+    }
     std::cout << file << ": ok (" << sc.name << ")\n";
     return 0;
   } catch (const fs::ScenarioError& e) {
@@ -244,7 +258,8 @@ std::optional<std::uint64_t> parse_seed(const std::string& text) {
   return value;
 }
 
-/// The scenario of `fleetform run` with --seed and --duration applied, or the exit status of a
+/// The scenario of `fleetform run` with --set, --seed and --duration applied (--duration after
+/// every --set), or the exit status of a
 /// bad command line or scenario (the problems printed).
 std::variant<fs::Scenario, int> run_scenario_of(const RunArgs& args) {
   std::optional<std::uint64_t> seed;
@@ -262,13 +277,19 @@ std::variant<fs::Scenario, int> run_scenario_of(const RunArgs& args) {
   }
   fs::Scenario sc;
   try {
-    if (args.duration) {
-      // Set in the document, so that what the new duration makes wrong (a fault after its end)
-      // is placed at its line in the scenario file.
+    if (args.duration || !args.sets.empty()) {
+      // Set in the document, so that what an override makes wrong (a fault after the new end) is
+      // placed at its line in the scenario file, and a bad override is named as given.
       fs::ScenarioDocument doc = fs::ScenarioDocument::load(args.scenario);
-      char text[32];
-      const auto end = std::to_chars(text, text + sizeof text, *args.duration).ptr;  // exact
-      doc.set("duration", std::string(text, end));
+      if (const auto error = fleetform::cli::apply_sets(doc, args.sets)) {
+        std::cerr << "fleetform: " << *error << "\n";
+        return kExitBadInput;
+      }
+      if (args.duration) {
+        char text[32];
+        const auto end = std::to_chars(text, text + sizeof text, *args.duration).ptr;  // exact
+        doc.set("duration", std::string(text, end), "--duration " + std::string(text, end));
+      }
       sc = doc.resolve();
     } else {
       sc = fs::load_scenario(args.scenario);
@@ -428,6 +449,7 @@ int main(int argc, char** argv) {
                   "forces an instruction set")
       ->check(CLI::IsMember({"batched", "scalar"}));
   fleetform::cli::add_ros2_options(*run, run_args.ros2);
+  fleetform::cli::add_set_option(*run, run_args.sets);
 
   fleetform::cli::SweepArgs sweep_args;
   CLI::App* sweep = app.add_subcommand(
@@ -452,6 +474,8 @@ int main(int argc, char** argv) {
   std::string validate_file;
   CLI::App* validate = app.add_subcommand("validate", "Check a scenario file, print every problem");
   validate->add_option("file", validate_file, "Scenario file or built-in name")->required();
+  std::vector<std::string> validate_sets;
+  fleetform::cli::add_set_option(*validate, validate_sets);
   std::string plot_dir;
   CLI::App* plot = app.add_subcommand(
       "plot",
@@ -482,7 +506,7 @@ int main(int argc, char** argv) {
     if (*sweep) return fleetform::cli::command_sweep(sweep_args);
     if (*slam) return fleetform::cli::command_slam(slam_args);
     if (*show) return command_show(show_name);
-    if (*validate) return command_validate(validate_file);
+    if (*validate) return command_validate(validate_file, validate_sets);
     if (*plot && fleetform::cli::video_options_without_video(video_args)) {
       std::cerr
           << "fleetform: plot: --fps, --speed, --video-size, --trail and --quiet need --video "

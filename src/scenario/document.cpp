@@ -241,6 +241,10 @@ void check_list_index(const YAML::Node& node, long long index, const std::string
 /// YAML::Node overwrites the node in the tree, which is the point here).
 void make_map(YAML::Node& current, const std::string& key, const std::string& path) {
   if (current.IsNull() || !current.IsDefined()) current = YAML::Node(YAML::NodeType::Map);
+  if (current.IsSequence()) {
+    throw KeyPathError(path, "'" + key + "' is under a list: index a list with [N] (e.g. " +
+                                 "followers[0].start)");
+  }
   if (!current.IsMap())
     throw KeyPathError(path, "'" + key + "' is under a value that is not a map");
 }
@@ -281,13 +285,39 @@ bool holds(const std::string& outer, const std::string& key) {
          (key.size() == outer.size() || key[outer.size()] == '.' || key[outer.size()] == '[');
 }
 
+/// The key path of `parts[0, count)` as split_key_path reads it ("followers[0].control").
+std::string join_key_path(const std::vector<KeyPathPart>& parts, std::size_t count) {
+  std::string out;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (parts[i].index >= 0) {
+      out += "[" + std::to_string(parts[i].index) + "]";
+    } else {
+      if (i > 0) out += ".";
+      out += parts[i].key;
+    }
+  }
+  return out;
+}
+
+/// The shortest prefix of `parts` that `root` does not hold (a key set() is about to create), or
+/// the whole path when every part exists. A problem reported at that key (an unknown key the
+/// override misspelt) is the override's, though it lies above the key path that was set.
+std::string first_created(const YAML::Node& root, const std::vector<KeyPathPart>& parts) {
+  for (std::size_t count = 1; count < parts.size(); ++count) {
+    const std::vector<KeyPathPart> prefix(parts.begin(), parts.begin() + count);
+    const YAML::Node node = find(root, prefix);
+    if (!node.IsDefined() || node.IsNull()) return join_key_path(parts, count);
+  }
+  return join_key_path(parts, parts.size());
+}
+
 /// A value given to set() that is not YAML (or is beyond the limits of load_value).
 ScenarioError override_error(const std::string& file, const std::string& path,
-                             const std::string& value, const YAML::Exception& e) {
+                             const std::string& label, const YAML::Exception& e) {
   Diagnostic d;
   d.file = file;
   d.key = path;
-  d.message = "the override " + path + "=" + value + ": ";
+  d.message = label + ": ";
   if (dynamic_cast<const YamlLimitError*>(&e)) {
     d.message += e.msg;
   } else {
@@ -299,23 +329,27 @@ ScenarioError override_error(const std::string& file, const std::string& path,
 
 }  // namespace
 
-void ScenarioDocument::set(std::string_view key_path, std::string_view yaml_value) {
+void ScenarioDocument::set(std::string_view key_path, std::string_view yaml_value,
+                           std::string_view source) {
   const std::vector<KeyPathPart> parts = split_key_path(key_path);
   const std::string path(key_path);
   const std::string text(yaml_value);
+  const std::string label =
+      source.empty() ? "the override " + path + "=" + text : std::string(source);
   YAML::Node value;
   try {
     value = load_value(text);
   } catch (const YAML::Exception& e) {
-    throw override_error(file_, path, text, e);
+    throw override_error(file_, path, label, e);
   }
+  std::string created = first_created(tree_->root, parts);
   set_at(tree_->root, parts, value, path);
   forget_overrides(path);
-  overrides_.emplace_back(path, text);
+  overrides_.push_back({path, std::move(created), label});
 }
 
 void ScenarioDocument::forget_overrides(const std::string& key_path) {
-  std::erase_if(overrides_, [&](const auto& entry) { return holds(key_path, entry.first); });
+  std::erase_if(overrides_, [&](const Override& entry) { return holds(key_path, entry.key_path); });
 }
 
 void ScenarioDocument::erase(std::string_view key_path) {
@@ -336,15 +370,20 @@ void ScenarioDocument::erase(std::string_view key_path) {
 
 Diagnostic ScenarioDocument::placed(Diagnostic d) const {
   if (d.key.empty()) return d;
-  const std::pair<std::string, std::string>* best = nullptr;
-  for (const auto& entry : overrides_) {
-    if (holds(entry.first, d.key) && (!best || entry.first.size() > best->first.size())) {
+  // The override that wrote the value at d.key: the one with the longest key path holding it
+  // (a later, more precise one wins), else one that created a key holding it.
+  const Override* best = nullptr;
+  for (const Override& entry : overrides_) {
+    if (holds(entry.key_path, d.key) && (!best || entry.key_path.size() > best->key_path.size())) {
       best = &entry;
     }
   }
+  for (const Override& entry : overrides_) {
+    if (!best && holds(entry.created, d.key)) best = &entry;
+  }
   if (best) {
     d.line = d.column = 0;
-    d.message += " (set by the override " + best->first + "=" + best->second + ")";
+    d.message += " (set by " + best->label + ")";
     return d;
   }
   // to_yaml() moved every line; the nodes read from the file keep their marks in that text.

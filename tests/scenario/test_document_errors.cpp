@@ -102,3 +102,47 @@ TEST(DocumentErrors, AKeyPathDeeperThanTheNestingLimitIsRefusedAtSet) {
   EXPECT_THROW(fs::split_key_path(path + "[0]"), fs::KeyPathError);
   EXPECT_NO_THROW(doc.to_yaml());
 }
+
+TEST(DocumentErrors, AKeyAnOverrideCreatedNamesTheOverrideNotALine) {
+  // A misspelt key on the way to the value (`robot.fricton.viscous`): the unknown key reported
+  // is `robot.fricton`, above the key path that was set, yet it is the override's.
+  fs::ScenarioDocument doc = fs::ScenarioDocument::from_yaml(kFile, "edited.yaml");
+  doc.set("robot.mass", "12");
+  doc.set("robot.fricton.viscous", "2", "--set robot.fricton.viscous=2");
+  const auto list = resolve_problems(doc);
+  ASSERT_EQ(list.size(), 1u);
+  EXPECT_EQ(list[0].line, 0);
+  EXPECT_EQ(list[0].to_string(),
+            "edited.yaml: robot.fricton: unknown key 'fricton' (did you mean 'friction'?) (set "
+            "by --set robot.fricton.viscous=2)")
+      << list[0].to_string();
+}
+
+TEST(DocumentErrors, TheSourceOfAnOverrideNamesItInEveryMessage) {
+  fs::ScenarioDocument doc = fs::ScenarioDocument::from_yaml(kFile, "edited.yaml");
+  doc.set("robot.mass", "-1", "--set robot.mass=-1");
+  const auto list = resolve_problems(doc);
+  ASSERT_EQ(list.size(), 1u);
+  EXPECT_EQ(list[0].to_string(),
+            "edited.yaml: robot.mass: must be > 0 kg (set by --set "
+            "robot.mass=-1)");
+  try {
+    doc.set("robot.mass", "[1,", "--set robot.mass=[1,");
+    FAIL() << "accepted";
+  } catch (const fs::ScenarioError& e) {
+    EXPECT_EQ(e.diagnostics().at(0).message.rfind("--set robot.mass=[1,: YAML syntax error", 0), 0u)
+        << e.diagnostics().at(0).message;
+  }
+}
+
+TEST(DocumentErrors, AKeyUnderAListSaysHowToIndexIt) {
+  fs::ScenarioDocument doc = fs::ScenarioDocument::from_yaml(kFile, "edited.yaml");
+  try {
+    doc.set("robots.0.start", "[0, 0, 0]");
+    FAIL() << "accepted";
+  } catch (const fs::KeyPathError& e) {
+    EXPECT_NE(std::string(e.what()).find("'0' is under a list: index a list with [N]"),
+              std::string::npos)
+        << e.what();
+  }
+}

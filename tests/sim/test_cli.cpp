@@ -68,6 +68,69 @@ TEST(Cli, RunWritesTheRunFolderAndHonoursSeedAndDuration) {
   EXPECT_NE(resolved.find("duration: 5.0"), std::string::npos);
 }
 
+TEST(Cli, SetOverridesAKeyOfTheScenarioBeforeItRuns) {
+  // --set writes YAML values (a list, a number) into the built-in before validation; a later
+  // --set of the same key wins, and --duration still applies after them.
+  const auto dir = ft::fresh_dir("cli-set") / "out";
+  const Outcome o = run_cli(
+      "run square --set 'leader.start=[0.5, 5, 0]' --set duration=7 --set duration=1.5 "
+      "--set formation.spacing=3 -q --no-figures -o " +
+          dir.string(),
+      "set");
+  ASSERT_EQ(o.status, 0) << o.err;
+  const std::string resolved = ft::read_file(dir / "scenario.yaml");
+  EXPECT_NE(resolved.find("duration: 1.5"), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("spacing: 3.0"), std::string::npos) << resolved;
+  std::istringstream robots(ft::read_file(dir / "robots.csv"));
+  std::string header, first, line, last;
+  std::getline(robots, header);
+  std::getline(robots, first);
+  EXPECT_EQ(first.rfind("0,0,leader,0.5,5,0,", 0), 0u) << first;  // the overridden start
+  while (std::getline(robots, line)) last = line;
+  EXPECT_EQ(last.rfind("1.5,", 0), 0u) << last;  // the overridden duration
+  const Outcome both =
+      run_cli("run square --set duration=7 --duration 0.5 -q --no-figures -o " + dir.string(),
+              "set-duration");
+  ASSERT_EQ(both.status, 0) << both.err;
+  EXPECT_NE(ft::read_file(dir / "scenario.yaml").find("duration: 0.5"), std::string::npos);
+}
+
+TEST(Cli, ABadSetIsRefusedNamingTheSetArgument) {
+  const auto dir = ft::fresh_dir("cli-set-bad");
+  const struct {
+    const char* set;
+    const char* message;
+  } cases[] = {
+      {"leader.control.source=rosX",
+       "builtin:square: leader.control.source: expected 'path' or 'ros2', got 'rosX' (set by "
+       "--set leader.control.source=rosX)"},
+      {"leader.contrl.source=ros2",
+       "builtin:square: leader.contrl: unknown key 'contrl' (did you mean 'control'?) (set by "
+       "--set leader.contrl.source=ros2)"},
+      {"robot.mass=-3", "robot.mass: must be > 0 kg (set by --set robot.mass=-3)"},
+      {"followers[9].start=[0, 0, 0]",
+       "fleetform: --set followers[9].start=[0, 0, 0]: key path 'followers[9].start': index 9 is "
+       "out of range (the list has 4 entries)"},
+      {"followers.0.start=[0, 0, 0]", "'0' is under a list: index a list with [N]"},
+      {"robot.friction.viscous.x=3", "'x' is under a value that is not a map"},
+      {"robot.mass", "fleetform: --set robot.mass: expected KEY=VALUE"},
+      {"=3", "fleetform: --set =3: expected KEY=VALUE"},
+      {"robot.mass=[1,", "robot.mass: --set robot.mass=[1,: YAML syntax error"},
+  };
+  for (const auto& c : cases) {
+    for (const std::string& command : {std::string("validate square"),
+                                       "run square -q --no-figures -o " + (dir / "run").string()}) {
+      const Outcome o = run_cli(command + " --set '" + c.set + "'", "set-bad");
+      EXPECT_EQ(o.status, 2) << command << " " << c.set;
+      EXPECT_NE(o.err.find(c.message), std::string::npos)
+          << command << " " << c.set << ": " << o.err;
+      EXPECT_EQ(o.err.find("square:1"), std::string::npos) << o.err;  // no line of the built-in
+    }
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "run"));
+  EXPECT_EQ(run_cli("validate square --set leader.control.source=ros2", "set-ok").status, 0);
+}
+
 TEST(Cli, ShowPrintsABuiltinThatValidates) {
   const Outcome o = run_cli("show square", "show");
   ASSERT_EQ(o.status, 0);

@@ -56,14 +56,17 @@ class ScenarioDocument {
   /// (`followers[3]` needs four followers). @throws KeyPathError for a malformed path, an index
   /// out of range or a path through a value that is not a map; ScenarioError when yaml_value is
   /// not YAML (or beyond the limits on aliases and nesting), naming the override.
-  void set(std::string_view key_path, std::string_view yaml_value);
+  /// `source` is how messages name the override (e.g. "--set robot.mass=-5", as a command line
+  /// wrote it); empty: "the override robot.mass=-5".
+  void set(std::string_view key_path, std::string_view yaml_value, std::string_view source = {});
   /// Removes the value at `key_path` (it returns to its default); no-op when absent.
   void erase(std::string_view key_path);
 
   /// The resolved, validated scenario. @throws ScenarioError listing every problem: one at or
-  /// under a key path that set() gave a value names that override ("(set by the override
-  /// robot.mass=-5)", without a line); any other is placed at its line and column in the text
-  /// the document was read from (the map that would hold a key the text lacks).
+  /// under a key path that set() gave a value, or under the first key that set() created on its
+  /// way (`robot.mas.x` creates `robot.mas`, which is then an unknown key), names that override
+  /// ("(set by the override robot.mass=-5)", without a line); any other is placed at its line and
+  /// column in the text the document was read from (the map that would hold a key the text lacks).
   Scenario resolve() const;
 
  private:
@@ -74,7 +77,12 @@ class ScenarioDocument {
   Diagnostic placed(Diagnostic d) const;
   std::unique_ptr<Tree> tree_;
   std::string file_ = "<text>";
-  std::vector<std::pair<std::string, std::string>> overrides_;  // (key path, value) per set()
+  struct Override {
+    std::string key_path;  // as given to set()
+    std::string created;   // the first part of key_path the document lacked before, else key_path
+    std::string label;     // how messages name it ("the override robot.mass=-5")
+  };
+  std::vector<Override> overrides_;  // one per set(), in order
 };
 
 /// Key paths longer than this many parts or characters are refused: the YAML limits allow 100
