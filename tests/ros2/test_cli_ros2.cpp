@@ -1,10 +1,15 @@
 // `fleetform run --ros2` as a user calls it (docs/ros2.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "ros2/dds_test_support.hpp"
 #include "test_files.hpp"
@@ -80,4 +85,44 @@ TEST(Ros2Cli, RealRobotsNeedRos2AtRealTime) {
   const Outcome fast = run_cli("run " + file + " --ros2 --realtime 0 -q --no-figures", "real-fast");
   EXPECT_EQ(fast.status, 2);
   EXPECT_NE(fast.err.find("--realtime must be 1"), std::string::npos) << fast.err;
+}
+
+TEST(Ros2Cli, TeleopDrivesTheLeaderOfABuiltinOverriddenOnTheCommandLine) {
+  // docs/ros2.md "Drive a robot of a built-in": `square` as shipped, its leader told by --set to
+  // take cmd_vel; a played teleop turns it at 0.5 rad/s, which its path (straight ahead for the
+  // first 30 s) never would.
+  const int domain = ft::test_domain(24);
+  const auto dir = ft::fresh_dir("ros2-cli-teleop");
+  int player_status = -1;
+  std::thread teleop([&] {
+    std::vector<std::string> lines;
+    ft::Player player("teleop " + std::to_string(domain) + " leader 0.3 0.5 3.5");
+    player_status = player.finish(lines);
+  });
+  const Outcome o = run_cli("run square --set leader.control.source=ros2 --ros2 --ros-domain " +
+                                std::to_string(domain) + " --duration 4 -q --no-figures -o " +
+                                (dir / "run").string(),
+                            "teleop");
+  teleop.join();
+  ASSERT_EQ(o.status, 0) << o.err;
+  ASSERT_EQ(player_status, 0);
+  EXPECT_EQ(o.err.find("warning"), std::string::npos) << o.err;
+  // robots.csv: t,robot,role,x,y,theta,v,omega,...; the leader is robot 0.
+  std::istringstream csv(ft::read_file(dir / "run" / "robots.csv"));
+  std::string line;
+  std::getline(csv, line);
+  double max_omega = 0.0, theta_at_3 = 0.0;
+  while (std::getline(csv, line)) {
+    std::vector<double> v;
+    std::istringstream row(line);
+    std::string cell;
+    for (int column = 0; std::getline(row, cell, ','); ++column) {
+      v.push_back(column == 2 ? 0.0 : std::stod(cell));  // column 2: the role
+    }
+    if (v.size() < 8 || v[1] != 0.0) continue;
+    if (v[0] >= 1.5 && v[0] <= 3.0) max_omega = std::max(max_omega, v[7]);
+    if (std::abs(v[0] - 3.0) < 1e-9) theta_at_3 = v[5];
+  }
+  EXPECT_NEAR(max_omega, 0.5, 0.1);
+  EXPECT_GT(theta_at_3, 0.4);  // it turned: about 0.5 rad/s for more than a second
 }
