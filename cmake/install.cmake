@@ -4,10 +4,12 @@
 #   find_package(fleetform CONFIG REQUIRED)             # or: ... REQUIRED COMPONENTS plot
 #   target_link_libraries(app PRIVATE fleetform::fleetform)   # everything but the figures
 #   target_link_libraries(app PRIVATE fleetform::plot)        # the figures (PLplot/cairo)
+#   target_link_libraries(app PRIVATE fleetform::ros2)        # the ROS 2 bridge (Cyclone DDS)
 #
-# Two export sets: fleetformTargets (the simulation library) and fleetformPlotTargets (the
-# figures). The package config loads the second one only when PLplot is found through
-# pkg-config, so users without PLplot still get fleetform::fleetform. Included at the end of
+# Three export sets: fleetformTargets (the simulation library), fleetformPlotTargets (the
+# figures) and, when the bridge was built, fleetformRos2Targets (the ROS 2 bridge). The package
+# config loads the second only when PLplot is found through pkg-config and the third only when
+# Cyclone DDS is found, so users without them still get fleetform::fleetform. Included at the end of
 # the top-level CMakeLists.txt, after every target exists.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -70,6 +72,15 @@ fleetform_closure(fleetform_plot_targets fleetform_plot_deps fleetform_plot)
 list(REMOVE_ITEM fleetform_plot_targets ${fleetform_library_targets})
 list(REMOVE_ITEM fleetform_library_targets fleetform_plot)
 list(REMOVE_ITEM fleetform_plot_deps ${fleetform_library_deps})
+# The ROS 2 bridge (fleetform::ros2, with its wire types fleetform::ros2_wire), when it is built:
+# a third export set, loaded by the package config when Cyclone DDS is found.
+set(fleetform_ros2_targets "")
+set(fleetform_ros2_deps "")
+if(TARGET fleetform_ros2)
+  fleetform_closure(fleetform_ros2_targets fleetform_ros2_deps fleetform_ros2)
+  list(REMOVE_ITEM fleetform_ros2_targets ${fleetform_library_targets})
+  list(REMOVE_ITEM fleetform_ros2_deps ${fleetform_library_deps})
+endif()
 
 # The find_dependency() calls of the package config, one per package of an imported target the
 # exported libraries link (<Package>::<name>, or yaml-cpp), with the version the top-level
@@ -104,6 +115,9 @@ list(FILTER fleetform_plot_extra_deps EXCLUDE REGEX "^PkgConfig::")
 fleetform_dependency_calls(FLEETFORM_FIND_PLOT_DEPENDENCIES "find_package" ${fleetform_plot_extra_deps})
 string(REPLACE ")\n" " QUIET)\n" FLEETFORM_FIND_PLOT_DEPENDENCIES "${FLEETFORM_FIND_PLOT_DEPENDENCIES}")
 set(FLEETFORM_PLOT_DEPENDENCY_TARGETS ${fleetform_plot_extra_deps})
+fleetform_dependency_calls(FLEETFORM_FIND_ROS2_DEPENDENCIES "find_package" ${fleetform_ros2_deps})
+string(REPLACE ")\n" " CONFIG QUIET)\n" FLEETFORM_FIND_ROS2_DEPENDENCIES "${FLEETFORM_FIND_ROS2_DEPENDENCIES}")
+set(FLEETFORM_ROS2_DEPENDENCY_TARGETS ${fleetform_ros2_deps})
 
 # The include directory of every library is its $<INSTALL_INTERFACE:...> (CMakeLists.txt).
 
@@ -119,6 +133,22 @@ install(TARGETS ${fleetform_library_targets}
 install(TARGETS ${fleetform_plot_targets}
         EXPORT fleetformPlotTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT fleetform_development)
+if(fleetform_ros2_targets)
+  install(TARGETS ${fleetform_ros2_targets}
+          EXPORT fleetformRos2Targets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT fleetform_development)
+  # The C types idlc made of ros2/idl/, which the bridge's public headers include.
+  install(DIRECTORY ${PROJECT_BINARY_DIR}/ros2/
+          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fleetform/ros2/wire
+          COMPONENT fleetform_development
+          FILES_MATCHING PATTERN "*.h"
+          PATTERN "CMakeFiles" EXCLUDE)
+  install(EXPORT fleetformRos2Targets
+          NAMESPACE fleetform::
+          FILE fleetformRos2Targets.cmake
+          DESTINATION ${fleetform_install_cmakedir}
+          COMPONENT fleetform_development)
+endif()
 install(TARGETS fleetform_cli
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT fleetform_runtime)
 # The files the built-in scenarios refer to (office-map's occupancy map): the program finds them

@@ -17,7 +17,15 @@ add_custom_command(
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds-loopback.xml ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
   COMMENT "Embedding the loopback Cyclone DDS configuration")
 
-add_library(fleetform_ros2_wire STATIC ${fleetform_loopback_c})
-target_link_libraries(fleetform_ros2_wire PRIVATE fleetform_ros2_idl PUBLIC CycloneDDS::ddsc)
-target_include_directories(fleetform_ros2_wire PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+# The generated C sources are compiled into the library itself (not linked through idlc's
+# INTERFACE target, whose sources name this build tree), so that it installs and exports as
+# fleetform::ros2_wire (cmake/install.cmake); its headers install under
+# <prefix>/include/fleetform/ros2/wire/ (geometry_msgs/msg/Twist.h, ...).
+get_target_property(fleetform_ros2_generated fleetform_ros2_idl INTERFACE_SOURCES)
+add_library(fleetform_ros2_wire STATIC ${fleetform_loopback_c} ${fleetform_ros2_generated})
+target_link_libraries(fleetform_ros2_wire PUBLIC CycloneDDS::ddsc)
+target_include_directories(fleetform_ros2_wire PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/fleetform/ros2/wire>)
+set_target_properties(fleetform_ros2_wire PROPERTIES EXPORT_NAME ros2_wire)
 set(FLEETFORM_ROS2_LOOPBACK_XML ${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds-loopback.xml PARENT_SCOPE)

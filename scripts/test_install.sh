@@ -2,7 +2,8 @@
 # Installs fleetform into a temporary prefix and uses it the way another project would:
 # builds examples/cpp against the installed CMake package, runs the example in an empty folder
 # and checks what it prints and that it wrote nothing; checks that the `plot` component links and
-# that the package works without PLplot; runs the installed program, the built-in office-map
+# that the package works without PLplot; with the ROS 2 bridge built, builds and runs a consumer
+# of fleetform::ros2; runs the installed program, the built-in office-map
 # (whose map is installed beside the scenarios) included. Exits non-zero when any step fails.
 #
 #   scripts/test_install.sh                  # uses the Release build in build/ (configured and
@@ -117,6 +118,52 @@ if PKG_CONFIG_LIBDIR=$tmp/empty-pkgconfig cmake -S "$noplot_src" -B "$tmp/noplot
   fail "without PLplot, find_package(fleetform COMPONENTS plot) should have failed"
 fi
 
+# 5b. The ROS 2 bridge, when this build has it: the `ros2` component gives fleetform::ros2, and a
+# tiny consumer that attaches the bridge to a simulation builds against the installed package
+# and steps it (one participant, on the loopback-only configuration, domain 65).
+if [ -f "$build_dir/libfleetform_ros2.a" ]; then
+  [ -f "$config_dir/fleetformRos2Targets.cmake" ] ||
+    fail "the ROS 2 bridge was built but fleetformRos2Targets.cmake is not installed"
+  ros2_src=$tmp/ros2-check
+  mkdir "$ros2_src"
+  cat >"$ros2_src/CMakeLists.txt" <<'CMAKE'
+cmake_minimum_required(VERSION 3.20)
+project(fleetform_ros2_check LANGUAGES C CXX)
+find_package(fleetform CONFIG REQUIRED COMPONENTS ros2)
+add_executable(ros2_check main.cpp)
+target_link_libraries(ros2_check PRIVATE fleetform::fleetform fleetform::ros2)
+CMAKE
+  cat >"$ros2_src/main.cpp" <<'CPP'
+#include <cstdio>
+#include "fleetform/fleetform.hpp"
+#include "fleetform/ros2/bridge.hpp"
+int main() {
+  namespace fs = fleetform::scenario;
+  fleetform::sim::Simulation sim(
+      fs::parse_scenario("robots:\n  - {name: rover, start: [0, 0, 0], path: {type: hold}}\n",
+                         "rover.yaml"),
+      {.threads = 1});
+  fleetform::ros2::BridgeOptions options;
+  options.network.domain_id = 65;
+  options.realtime_factor = 0.0;
+  fleetform::ros2::Bridge bridge(options);
+  bridge.attach(sim);
+  for (int k = 0; k < 10; ++k) sim.step();
+  std::printf("ros2 bridge ok at t = %.2f s\n", sim.time_s());
+  return 0;
+}
+CPP
+  if ! { cmake -S "$ros2_src" -B "$tmp/ros2-build" -G Ninja -DCMAKE_CXX_COMPILER="$cxx" \
+    -DCMAKE_PREFIX_PATH="$prefix" && cmake --build "$tmp/ros2-build" &&
+    CYCLONEDDS_URI="file://$root/ros2/cyclonedds-loopback.xml" "$tmp/ros2-build/ros2_check"; } \
+    >"$tmp/ros2.log" 2>&1; then
+    cat "$tmp/ros2.log" >&2
+    fail "the ros2 component did not configure, build or run"
+  fi
+  grep -qF "ros2 bridge ok at t = 0.10 s" "$tmp/ros2.log" ||
+    { cat "$tmp/ros2.log" >&2; fail "the ros2 consumer did not step the simulation"; }
+fi
+
 # 6. The installed program works from anywhere.
 (cd "$run_dir" && "$prefix/bin/fleetform" list) >"$tmp/list.out" ||
   fail "the installed fleetform program failed"
@@ -145,4 +192,4 @@ if [ "$status" -eq 0 ] || ! grep -qF "$installed_map" "$tmp/office-2.out"; then
   fail "the installed office-map did not read its map from $installed_map"
 fi
 
-echo "test_install: installed package, examples/cpp and the plot component OK ($build_dir)"
+echo "test_install: installed package, examples/cpp, the plot and (when built) ros2 components OK ($build_dir)"
