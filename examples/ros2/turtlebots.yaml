@@ -8,8 +8,8 @@ description: "Three real TurtleBot 3 robots (hardware: ros2) around a virtual le
 duration: 300
 robot: {body_radius: 0.11, half_track: 0.08, lookahead: 0.12}   # a Burger: 0.14 x 0.18 m
 control:
-  kinematic: {type: lookahead, kp: 0.5}   # gentle: fleetform does not limit the command itself
-                                          # (the base clips it at its own 0.22 m/s, 2.84 rad/s)
+  kinematic: {type: lookahead, kp: 0.5}   # gentle; every command is also kept within the
+                                          # Burger's 0.22 m/s, 2.84 rad/s (hardware_max_*)
 leader:
   type: virtual
   start: [1.5, 0.0, 1.5708]
@@ -18,6 +18,9 @@ leader:
 # none, dynamic kinematic) forms the triangle in 10 s, |v| <= 0.15 m/s, |omega| <= 0.44 rad/s.
 formation: {spacing: 0.8, sensing_range: 2.0, obstacle_safety_distance: 0.2, max_speed: 0.15}
 followers:
-  - {name: tb3_0, start: [1.5, -0.8, 1.5708], hardware: ros2, hardware_timeout: 1.0}
-  - {name: tb3_1, start: [2.2, -0.4, 1.5708], hardware: ros2, hardware_timeout: 1.0}
-  - {name: tb3_2, start: [0.8, -0.4, 1.5708], hardware: ros2, hardware_timeout: 1.0}
+  - {name: tb3_0, start: [1.5, -0.8, 1.5708], hardware: ros2, hardware_timeout: 1.0,
+     hardware_max_speed: 0.22, hardware_max_turn_rate: 2.84}
+  - {name: tb3_1, start: [2.2, -0.4, 1.5708], hardware: ros2, hardware_timeout: 1.0,
+     hardware_max_speed: 0.22, hardware_max_turn_rate: 2.84}
+  - {name: tb3_2, start: [0.8, -0.4, 1.5708], hardware: ros2, hardware_timeout: 1.0,
+     hardware_max_speed: 0.22, hardware_max_turn_rate: 2.84}

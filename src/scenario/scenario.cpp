@@ -201,6 +201,8 @@ std::vector<RobotSpec> read_entries(YamlReader& top, const YAML::Node& root, con
     // A real robot (docs/ros2.md "Real robots"): followers and standalone robots only.
     reader("hardware", spec.hardware);
     reader("hardware_timeout", spec.hardware_timeout);
+    reader("hardware_max_speed", spec.hardware_max_speed);
+    reader("hardware_max_turn_rate", spec.hardware_max_turn_rate);
     reader.finish();
     if (spec.name.empty()) spec.name = prefix + std::to_string(i + 1);
     out.push_back(std::move(spec));
@@ -480,6 +482,8 @@ void write_robot_entry(YamlWriter& w, const RobotSpec& spec, bool with_path) {
       Hardware::none) {  // only for real robots: other runs' files stay as they were
     w("hardware", spec.hardware);
     w("hardware_timeout", spec.hardware_timeout);
+    w("hardware_max_speed", spec.hardware_max_speed);  // only when set
+    w("hardware_max_turn_rate", spec.hardware_max_turn_rate);
   }
   out << YAML::Key << "control" << YAML::Value << YAML::BeginMap;
   w("kinematic", spec.control.kinematic);

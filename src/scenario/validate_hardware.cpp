@@ -4,6 +4,8 @@
 // and does not join later; `lost` is what a run reports for one, never a scheduled fault.
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <tuple>
 
 #include "validate.hpp"
 
@@ -20,6 +22,12 @@ void check_real_robot(const Scenario& sc, const RobotSpec& spec, const std::stri
   require(errors, std::isfinite(spec.hardware_timeout) && spec.hardware_timeout > 0.0,
           prefix + ".hardware_timeout",
           "must be finite and > 0 s (how long a real robot's odometry may be silent)");
+  for (const auto& [key, limit, unit] :
+       {std::tuple{".hardware_max_speed", spec.hardware_max_speed, "m/s"},
+        std::tuple{".hardware_max_turn_rate", spec.hardware_max_turn_rate, "rad/s"}}) {
+    require(errors, !limit || (std::isfinite(*limit) && *limit > 0.0), prefix + key,
+            std::string("must be finite and > 0 ") + unit + " (or absent: no limit)");
+  }
   require(errors, spec.control.source == ReferenceSource::path, prefix + ".control.source",
           "a real robot (`hardware: ros2`) gets its cmd_vel from fleetform's formation and "
           "kinematic laws; it cannot also take velocity commands from outside");

@@ -39,6 +39,8 @@ RobotModel make_robot(const scenario::RobotSpec& spec, Role role, int group, con
   r.lidar = spec.lidar;
   r.hardware = spec.hardware;
   r.hardware_timeout_s = spec.hardware_timeout;
+  if (spec.hardware_max_speed) r.hardware_max_speed_mps = *spec.hardware_max_speed;
+  if (spec.hardware_max_turn_rate) r.hardware_max_turn_rate_radps = *spec.hardware_max_turn_rate;
   if (role != Role::virtual_leader) {
     r.controller_seed = Rng::derive_seed(seed, 2 * static_cast<std::uint64_t>(index));
     Rng phase_rng(Rng::derive_seed(seed, 2 * static_cast<std::uint64_t>(index) + 1));

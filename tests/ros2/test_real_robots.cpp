@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -164,4 +165,39 @@ TEST(Ros2RealRobots, TheBridgeRefusesARealRobotOutOfRealTime) {
   options.realtime_factor = 0.0;
   fleetform::ros2::Bridge bridge(options);
   EXPECT_THROW(bridge.attach(sim), std::invalid_argument);
+}
+
+TEST(Ros2RealRobots, EveryCommandOnTheWireIsWithinTheRobotsLimit) {
+  // One played robot far from its place (4 m behind, facing away): the kinematic law asks for
+  // more than 0.1 m/s and 0.3 rad/s; what the player receives never exceeds them, and reaches
+  // them (the limit binds).
+  constexpr double kMaxSpeed = 0.1, kMaxTurnRate = 0.3;
+  const int domain = ft::test_domain(25);
+  const auto dir = ft::fresh_dir("ros2-real-limit");
+  std::ofstream(dir / "limit.yaml")
+      << "duration: 3\nleader: {type: virtual, start: [0, 0, 0]}\n"
+         "formation: {spacing: 2.0, sensing_range: 4.0}\noutput: {plots: false, replay: false}\n"
+         "followers:\n  - {start: [-4, 0, 3.0], hardware: ros2, hardware_timeout: 2.0, "
+      << "hardware_max_speed: " << kMaxSpeed << ", hardware_max_turn_rate: " << kMaxTurnRate
+      << "}\n";
+  ft::Player player("robot " + std::to_string(domain) + " follower1 4.5");
+  const std::string cmd = std::string(FLEETFORM_BINARY_DIR) + "/fleetform run " +
+                          (dir / "limit.yaml").string() + " --ros2 --ros-domain " +
+                          std::to_string(domain) + " -q --no-figures -o " + (dir / "run").string() +
+                          " 2>" + (dir / "err.txt").string();
+  const int raw = std::system(cmd.c_str());
+  ASSERT_EQ(WEXITSTATUS(raw), 0) << ft::read_file(dir / "err.txt");
+  std::vector<std::string> lines;
+  ASSERT_EQ(player.finish(lines), 0);
+  double max_v = -1.0, max_omega = -1.0;
+  for (const std::string& line : lines) {
+    if (line.rfind("max_command ", 0) == 0) {
+      std::sscanf(line.c_str(), "max_command %lf %lf", &max_v, &max_omega);
+    }
+  }
+  EXPECT_LE(max_v, kMaxSpeed + 1e-12);
+  EXPECT_LE(max_omega, kMaxTurnRate + 1e-12);
+  // The limit binds: some command was scaled down to it (in v or in omega).
+  EXPECT_GT(std::max(max_v / kMaxSpeed, max_omega / kMaxTurnRate), 1.0 - 1e-9)
+      << max_v << " " << max_omega;
 }

@@ -187,3 +187,91 @@ TEST(Hardware, TheApiRefusesSimulatedRobotsAndNonFiniteStates) {
                std::invalid_argument);
   EXPECT_THROW(real.set_measured_state(rid, {0, 0, 0, 0, 0}, INFINITY), std::invalid_argument);
 }
+
+namespace {
+/// A real robot 3 m from its place in a square around a virtual leader (so that the kinematic
+/// law asks for more than the limits below), measured once.
+fs::Scenario lone_real_robot(const std::string& limits) {
+  return fs::parse_scenario(
+      "duration: 5\ncontrol: {dynamic: {type: kinematic}}\n"
+      "leader: {type: virtual, start: [0, 0, 0]}\nformation: {spacing: 2.0}\n"
+      "followers:\n  - {start: [-3, 0.5, 2.0], hardware: ros2, hardware_timeout: 3.0" +
+          limits + "}\n",
+      "lone.yaml");
+}
+
+/// The unicycle's closed form for a constant (v, omega) over dt (independent of the chord form
+/// the simulation uses): x += v / omega (sin(theta + omega dt) - sin theta), y -= v / omega
+/// (cos(theta + omega dt) - cos theta); the straight line when omega = 0.
+fleetform::model::RobotState closed_form(fleetform::model::RobotState s, const Vec2& c, double dt) {
+  const double v = c.x(), w = c.y();
+  if (w == 0.0) {
+    s.x += v * dt * std::cos(s.theta);
+    s.y += v * dt * std::sin(s.theta);
+  } else {
+    s.x += v / w * (std::sin(s.theta + w * dt) - std::sin(s.theta));
+    s.y -= v / w * (std::cos(s.theta + w * dt) - std::cos(s.theta));
+    s.theta += w * dt;
+  }
+  return s;
+}
+}  // namespace
+
+TEST(Hardware, BetweenOdometriesTheRobotIsTheUnicycleOfTheCommandsItWasSent) {
+  // One odometry at t = 0, then silence (within the timeout): at every tick the state the next
+  // command is computed from is the measured pose moved along the exact arcs of the commands
+  // sent since, not the stale pose.
+  fsim::Simulation sim(lone_real_robot(""), {.threads = 1});
+  const fsim::RobotId id = *sim.find_robot("follower1");
+  fleetform::model::RobotState expected{-3.0, 0.5, 2.0, 0.0, 0.0};
+  sim.set_measured_state(id, expected, 0.0);
+  const double dt = sim.scenario().dt.control;
+  double moved = 0.0;
+  for (int k = 0; k < 150; ++k) {
+    // The command computed at t (from the state the robot is predicted at), sent now; the step
+    // moves the robot along it to t + dt and computes the next one.
+    const Vec2 sent = sim.hardware_command(id);
+    sim.step();
+    expected = closed_form(expected, sent, dt);
+    const fleetform::model::RobotState& s = sim.robot(id).state;
+    ASSERT_NEAR(s.x, expected.x, 1e-9) << "tick " << k;
+    ASSERT_NEAR(s.y, expected.y, 1e-9) << "tick " << k;
+    ASSERT_NEAR(s.theta, expected.theta, 1e-9) << "tick " << k;
+    EXPECT_EQ(s.v, sent.x());
+    EXPECT_EQ(s.omega, sent.y());
+    moved = std::hypot(s.x + 3.0, s.y - 0.5);
+  }
+  EXPECT_GT(moved, 0.1);                    // it drove 0.25 m: a stale pose would not have moved
+  EXPECT_TRUE(sim.fault_events().empty());  // 1.5 s of silence is within the 3 s timeout
+  // A new odometry replaces the prediction at once.
+  sim.set_measured_state(id, {-3.0, 0.5, 2.0, 0.0, 0.0}, sim.time_s());
+  EXPECT_EQ(sim.robot(id).state.x, -3.0);
+}
+
+TEST(Hardware, EveryCommandIsWithinTheLimitAlongTheSameArc) {
+  fsim::Simulation free(lone_real_robot(""), {.threads = 1});
+  fsim::Simulation limited(
+      lone_real_robot(", hardware_max_speed: 0.1, hardware_max_turn_rate: 0.3"), {.threads = 1});
+  const fsim::RobotId id = *free.find_robot("follower1");
+  free.set_measured_state(id, {-3.0, 0.5, 2.0, 0.0, 0.0}, 0.0);
+  limited.set_measured_state(id, {-3.0, 0.5, 2.0, 0.0, 0.0}, 0.0);
+  // The commands of t = 0, from the same state: the unlimited one scaled by one factor (the
+  // arc's curvature kept).
+  const Vec2 want = free.hardware_command(id), got = limited.hardware_command(id);
+  const double scale = std::min({1.0, 0.1 / std::abs(want.x()), 0.3 / std::abs(want.y())});
+  ASSERT_LT(scale, 1.0) << want.transpose();  // the law asks for more than the limit
+  EXPECT_NEAR(got.x(), scale * want.x(), 1e-12);
+  EXPECT_NEAR(got.y(), scale * want.y(), 1e-12);
+  for (int k = 0; k < 300; ++k) {
+    limited.step();
+    const Vec2 c = limited.hardware_command(id);
+    ASSERT_LE(std::abs(c.x()), 0.1 + 1e-12) << k;
+    ASSERT_LE(std::abs(c.y()), 0.3 + 1e-12) << k;
+  }
+}
+
+TEST(Hardware, ALimitMustBePositive) {
+  for (const char* bad : {", hardware_max_speed: 0", ", hardware_max_turn_rate: -1"}) {
+    EXPECT_THROW(lone_real_robot(bad), fs::ScenarioError) << bad;
+  }
+}

@@ -94,6 +94,11 @@ struct RobotSpec {
   /// s: a real robot whose newest odometry is older than this (from t = 0 until its first one)
   /// is lost: it stops, as a robot stopped by a fault. @pre > 0 (checked with hardware only).
   double hardware_timeout = 1.0;
+  /// m/s and rad/s: fleetform's own limit of the (v, omega) sent to a real robot (its base's top
+  /// speeds); a command beyond it is scaled down along its own curvature (docs/ros2.md "Real
+  /// robots"). None: no limit. @pre finite and > 0 when set (checked with hardware only).
+  std::optional<double> hardware_max_speed;
+  std::optional<double> hardware_max_turn_rate;
 };
 
 /// What leads a formation (scenario key `leader.type`).

@@ -9,6 +9,7 @@
 #include <compare>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -91,6 +92,10 @@ struct RobotModel {
   /// controller are not run. Lost once its newest measurement is older than hardware_timeout_s.
   scenario::Hardware hardware = scenario::Hardware::none;
   double hardware_timeout_s = 1.0;
+  /// The limit of the command sent to it (scenario keys hardware_max_speed / _turn_rate):
+  /// infinite when the scenario sets none.
+  double hardware_max_speed_mps = std::numeric_limits<double>::infinity();
+  double hardware_max_turn_rate_radps = std::numeric_limits<double>::infinity();
 
   bool has_body() const { return role != Role::virtual_leader; }
   bool is_hardware() const { return hardware != scenario::Hardware::none; }

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "fleetform/control/kinematic_law.hpp"
+#include "sim/stages/real_robot.hpp"
 #include "sim/stages/stages.hpp"
 
 namespace fleetform::sim {
@@ -63,9 +64,11 @@ void control_block(const Model& m, Data& d, std::size_t block, double t_s) {
     control::ControlInput& input = inputs[i - first];
     input = control_input(m, r, i, t_s);
     if (m.robots[i].is_hardware()) {
-      // A real robot is sent the kinematic law's v_c (its base tracks it; while it waits for
-      // its first odometry Simulation::hardware_command gives (0, 0) instead).
-      r.velocity_command = input.command.velocity;
+      // A real robot is sent the kinematic law's v_c within its limit (its base tracks it;
+      // while it waits for its first odometry Simulation::hardware_command gives (0, 0)).
+      r.velocity_command =
+          limited_command(input.command.velocity, m.robots[i].hardware_max_speed_mps,
+                          m.robots[i].hardware_max_turn_rate_radps);
       r.torques = Vec2::Zero();
       d.failed[i] = finite(r.velocity_command) ? 0 : 1;
       continue;

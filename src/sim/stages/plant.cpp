@@ -7,6 +7,7 @@
 
 #include "fleetform/model/plant_batch.hpp"
 #include "fleetform/slam/sensors.hpp"
+#include "sim/stages/real_robot.hpp"
 #include "sim/stages/stages.hpp"
 
 namespace fleetform::sim {
@@ -30,11 +31,30 @@ bool is_slam_leader(const Model& m, std::size_t i) {
   return m.slam_leader.valid() && m.slam_leader.index() == i;
 }
 
+/// A real robot moves by itself; its state is measured (Simulation::set_measured_state). Until
+/// the next odometry replaces it, it is predicted: its base is taken to drive the command it was
+/// just sent (the control stage's, the same one Simulation::hardware_command gives) as a
+/// unicycle, from the later of the tick's start and the measurement's stamp to the tick's end,
+/// so that the next command starts from where the robot is now rather than from the pose of a
+/// stale odometry. A measurement stamped at the tick's end (or later) is not moved. One that
+/// waits for its first odometry (sent (0, 0)), or is lost or stopped, stays where it is.
+void predict_real_robot(const Model& m, Data& d, double t_s, std::size_t i) {
+  RobotData& r = d.robots[i];
+  if (!r.measured || r.halted || !r.in_world) return;
+  const double end_s = t_s + m.scenario.dt.control;
+  const double from_s = std::max(t_s, r.measured_stamp_s);
+  if (from_s >= end_s) return;
+  r.state = unicycle_arc(r.state, r.velocity_command, end_s - from_s);
+}
+
 /// One robot's sub-steps: the idealised robot's exact arc or the plant's RK4 (model::rk4_step,
 /// with the shared disturbance sines: the same bits as the batch).
 void physics_scalar(const Model& m, Data& d, double t_s, std::size_t i) {
-  // A real robot moves by itself: its state is measured (Simulation::set_measured_state).
-  if (!m.robots[i].has_body() || m.robots[i].is_hardware()) return;
+  if (!m.robots[i].has_body()) return;
+  if (m.robots[i].is_hardware()) {
+    predict_real_robot(m, d, t_s, i);
+    return;
+  }
   RobotData& r = d.robots[i];
   const double h = m.scenario.dt.physics;
   double v_sum = 0.0, w_sum = 0.0;
@@ -76,7 +96,11 @@ void physics_batched(const Model& m, Data& d, double t_s, std::size_t first, std
   for (std::size_t i = first; i < last; ++i) {
     const RobotData& r = d.robots[i];
     lane_of[i - first] = -1;
-    if (!m.robots[i].has_body() || m.robots[i].is_hardware()) continue;
+    if (!m.robots[i].has_body()) continue;
+    if (m.robots[i].is_hardware()) {
+      predict_real_robot(m, d, t_s, i);
+      continue;
+    }
     if (r.ideal_kinematic) {
       physics_scalar(m, d, t_s, i);
       continue;

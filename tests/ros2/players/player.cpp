@@ -12,10 +12,12 @@
 //                                                 /NS/odom at 50 Hz (pose from its own origin)
 //                                                 until STOP_AT_S (< 0: throughout), then
 //                                                 falls silent; at the end prints its pose and
+//                                                 the largest |v|, |omega| it was sent, and
 //                                                 writes "x y theta" to POSE_FILE
 #include <dds/dds.h>
 #include <dds/ddsi/ddsi_serdata.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -169,6 +171,7 @@ int robot(dds_entity_t participant, const std::string& ns, double seconds, doubl
   const std::string frame = ns + "/odom";
   const std::string child = ns + "/base_link";
   double x = 0.0, y = 0.0, theta = 0.0, v = 0.0, omega = 0.0;
+  double max_v = 0.0, max_omega = 0.0;  // the largest |v|, |omega| received
   const double dt = 0.01;
   auto last_command = Clock::now() - std::chrono::hours(1);
   const auto start = Clock::now();
@@ -183,6 +186,8 @@ int robot(dds_entity_t participant, const std::string& ns, double seconds, doubl
       if (!info.valid_data) continue;
       v = cmd.linear.x;
       omega = cmd.angular.z;
+      max_v = std::max(max_v, std::fabs(v));
+      max_omega = std::max(max_omega, std::fabs(omega));
       last_command = Clock::now();
     }
     if (Clock::now() - last_command > std::chrono::milliseconds(500)) v = omega = 0.0;
@@ -213,6 +218,7 @@ int robot(dds_entity_t participant, const std::string& ns, double seconds, doubl
     if (rc < 0) return fail("write", rc);
   }
   std::printf("robot %.17g %.17g %.17g\n", x, y, theta);
+  std::printf("max_command %.17g %.17g\n", max_v, max_omega);
   if (!pose_file.empty()) {
     std::ofstream out(pose_file);
     out.precision(17);
