@@ -39,6 +39,14 @@ FLEETFORM_INLINE V min_v(const V& a, const V& b) {
 /// keeps simd::sqrt_v's lane-by-lane __builtin_sqrt scalar for errno, and the intrinsics refuse
 /// to inline into these templates (which have no target of their own), so the instruction is
 /// written out; each width is instantiated only in the entry point of its instruction set.
+/// Clang (the sanitizer build) rejects these operand sizes outside a target function and gets
+/// the lane-by-lane roots: the same bits, only slower.
+#if defined(__clang__)
+template <class V>
+FLEETFORM_INLINE V sqrt_lanes(V x) {
+  return simd::sqrt_v(x);
+}
+#else
 FLEETFORM_INLINE simd::vd2 sqrt_lanes(simd::vd2 x) {
   simd::vd2 r;
   asm("sqrtpd %1, %0" : "=x"(r) : "x"(x));
@@ -54,6 +62,7 @@ FLEETFORM_INLINE simd::vd8 sqrt_lanes(simd::vd8 x) {
   asm("vsqrtpd %1, %0" : "=v"(r) : "v"(x));
   return r;
 }
+#endif
 
 /// fast_atan2 (fast_angle.hpp) lane by lane: the same polynomial and octant symmetries.
 template <class V>
