@@ -53,7 +53,10 @@ add_library(fleetform_warnings INTERFACE)
 target_compile_options(fleetform_warnings INTERFACE -Wall -Wextra -Wpedantic
   # GCC 12 reports std::string concatenations ("a" + s) as overlapping memcpy in libstdc++'s own
   # inlined code (GCC bug 105329, a false positive); the check is off for GCC only.
-  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
+  # Clang fuses a*b + c into an FMA by default where the target has one (the AVX2/AVX-512F
+  # kernels): the levels and the recorded outputs must give the same bits, as under GCC.
+  $<$<CXX_COMPILER_ID:Clang>:-ffp-contract=off>)
 if(FLEETFORM_SANITIZE)
   target_compile_options(fleetform_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                       -fno-sanitize-recover=undefined)

@@ -6,7 +6,9 @@ cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
 if [ "${1:-}" = "--sanitize" ]; then
   shift
-  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" \
+  # Clang for the sanitizer build: it compiles ASan+UBSan about a third faster than GCC, and a
+  # second compiler's warnings come for free.
+  CC=clang CXX=clang++ cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" \
     -DFLEETFORM_SANITIZE=ON -DFLEETFORM_BUILD_BENCHMARKS=OFF >/dev/null
   dir=build-asan
 else

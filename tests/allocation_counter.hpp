@@ -7,7 +7,13 @@
 #include <new>
 
 // AddressSanitizer has its own operator new/delete; replacing them there mixes allocators.
-#if defined(__SANITIZE_ADDRESS__)
+// GCC says so with __SANITIZE_ADDRESS__, clang with __has_feature(address_sanitizer).
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define FLEETFORM_ASAN_BUILD 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(FLEETFORM_ASAN_BUILD)
 #define FLEETFORM_COUNT_ALLOCATIONS 0
 #else
 #define FLEETFORM_COUNT_ALLOCATIONS 1
