@@ -56,7 +56,9 @@ target_compile_options(fleetform_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
   # Clang fuses a*b + c into an FMA by default where the target has one (the AVX2/AVX-512F
   # kernels): the levels and the recorded outputs must give the same bits, as under GCC.
-  $<$<CXX_COMPILER_ID:Clang>:-ffp-contract=off>)
+  # The kernels' optimize("fp-contract=off") attributes are GCC's; clang has the flag for every
+  # file and ignores them (with a warning, unless told).
+  $<$<CXX_COMPILER_ID:Clang>:-ffp-contract=off> $<$<CXX_COMPILER_ID:Clang>:-Wno-unknown-attributes>)
 if(FLEETFORM_SANITIZE)
   target_compile_options(fleetform_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                       -fno-sanitize-recover=undefined)
