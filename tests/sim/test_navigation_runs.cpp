@@ -3,7 +3,9 @@
 // no path exists, and gives the same bytes on one and two threads.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -133,4 +135,47 @@ TEST(NavigationRuns, UnknownOfficeReachesEveryGoalInColumnWithoutCollisionsOverT
     ASSERT_TRUE(m.formation->column_time_s);
     EXPECT_GT(*m.formation->column_time_s, 0.0) << "seed " << seed;  // through the door in line
   }
+}
+
+// A robot that stopped on the leader's way (a `stop` fault) is not a teammate to look through:
+// the leader maps it, plans and steers round it and reaches its goal, never touching it. (Its
+// scan used to be masked for every other robot, stopped ones included: it drove into it.)
+TEST(NavigationRuns, LeaderGoesRoundARobotThatStoppedOnItsWay) {
+  const std::string yaml =
+      "name: nav-stopped\n"
+      "duration: 40.0\n"
+      "robot: {half_track: 0.15, body_radius: 0.2}\n"
+      "leader:\n"
+      "  start: [0.0, 0.0, 0.0]\n"
+      "  lidar: {beams: 90, fov_deg: 360, range: 4.0, range_noise: 0.01, rate: 10}\n"
+      "  navigation: {goals: [[8.0, 0.0]], map: unknown, clearance: body}\n"
+      "robots:\n"
+      "  - {name: blocker, start: [4.0, 0.0, 1.5708], path: {type: hold}}\n"
+      "faults:\n"
+      "  - {robot: blocker, at: 0.0, kind: stop}\n"
+      "world:\n"
+      "  bounds: [[-2.0, -4.0], [10.0, 4.0]]\n";
+  const fs::Scenario sc = fs::parse_scenario(yaml, "nav-stopped.yaml");
+  fsim::Simulation sim(sc);
+  std::size_t leader = 0, blocker = 0;
+  for (std::size_t i = 0; i < sim.robots().size(); ++i) {
+    (sim.robots()[i].name == "blocker" ? blocker : leader) = i;
+  }
+  ASSERT_NE(leader, blocker);
+  double closest_m = 1e9;
+  while (sim.status() == fsim::Status::running) {
+    sim.step();
+    const auto& l = sim.robots()[leader].state;
+    const auto& b = sim.robots()[blocker].state;
+    closest_m = std::min(closest_m, std::hypot(l.x - b.x, l.y - b.y));
+  }
+  EXPECT_EQ(sim.status(), fsim::Status::finished) << sim.stop_reason();
+  const fsim::Metrics m = sim.metrics();
+  ASSERT_TRUE(m.navigation);
+  EXPECT_EQ(m.navigation->goals_reached, 1);
+  // The blocker never moved (stopped from t = 0) and the bodies never touched.
+  EXPECT_NEAR(sim.robots()[blocker].state.x, 4.0, 1e-9);
+  EXPECT_GT(closest_m, 0.2 + 0.2);
+  std::printf("stopped robot: closest axle distance %.3f m, path %.2f m, %d re-plans\n", closest_m,
+              m.navigation->path_length_m, m.navigation->replans);
 }

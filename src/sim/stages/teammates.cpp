@@ -1,5 +1,7 @@
-// A leader's scan without its teammates: the beams that end on another robot's body are not
-// walls (the navigation's map) nor the edges of a gap (the formation's adaptation).
+// A leader's scan without its teammates: the beams that end on another moving robot's body are
+// not walls (the navigation's map) nor the edges of a gap (the formation's adaptation). A robot
+// stopped by a fault (or a lost real robot) stays in the scan: it is a fixed body in the way,
+// to be mapped and driven round like any obstacle.
 #include <cmath>
 
 #include "sim/stages/stages.hpp"
@@ -21,7 +23,7 @@ void mask_teammates(const Model& m, const Data& d, std::size_t i, std::span<doub
     const Vec2 end(s.x + range * std::cos(a), s.y + range * std::sin(a));
     for (std::size_t j = 0; j < d.robots.size(); ++j) {
       const double radius = world_body_radius_m(m, d, j);
-      if (j == i || radius <= 0.0) continue;
+      if (j == i || radius <= 0.0 || d.robots[j].halted) continue;
       const model::RobotState& o = d.robots[j].state;
       if ((end - Vec2(o.x, o.y)).norm() <= radius + kTeammateMargin_m) {
         out[k] = std::nan("");
