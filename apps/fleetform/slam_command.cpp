@@ -121,6 +121,7 @@ slam::LogRunOptions options_from(const SlamArgs& args) {
   if (args.window_scans) o.slam.jcbb.window_scans = *args.window_scans;
   if (args.match_gate_m) o.match_gate_m = *args.match_gate_m;
   if (args.merge_chi2) o.slam.jcbb.merge_chi2 = *args.merge_chi2;
+  if (args.max_pose_inflation) o.slam.jcbb.max_pose_inflation = *args.max_pose_inflation;
   ConfigErrors errors;
   o.validate(errors);
   if (!errors.empty()) {
@@ -158,6 +159,8 @@ CLI::App* add_slam_command(CLI::App& app, SlamArgs& a) {
   c->add_option("--window-scans", a.window_scans, "jcbb: scans a tentative landmark waits (20)");
   c->add_option("--merge-chi2", a.merge_chi2,
                 "jcbb: merge jointly compatible entries below this d^2 (9.21; 0 = off)");
+  c->add_option("--max-pose-inflation", a.max_pose_inflation,
+                "jcbb: largest pose covariance scale tried to explain a scan (4; 1 = off)");
   c->add_option("--match-gate", a.match_gate_m,
                 "Geometric evaluation: match distance (m, default 0.3)");
   c->add_option("--noise", a.noise_file, "YAML file of the noise keys (e.g. DIR/noise.yaml)");

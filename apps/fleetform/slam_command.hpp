@@ -27,6 +27,7 @@ struct SlamArgs {
   std::optional<int> confirmations;
   std::optional<int> window_scans;
   std::optional<double> merge_chi2;
+  std::optional<double> max_pose_inflation;
   std::optional<double> match_gate_m;
   std::string noise_file;
   std::string truth;             // CSV logs: landmark truth id,x,y

@@ -92,6 +92,7 @@ void fields(A& a, JcbbConfig& j) {
   a("max_tentative", j.max_tentative);
   a("max_nodes", j.max_nodes);
   a("merge_chi2", j.merge_chi2);
+  a("max_pose_inflation", j.max_pose_inflation);
 }
 template <class A>
 void fields(A& a, SlamConfig& s) {

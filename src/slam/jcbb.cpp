@@ -24,6 +24,7 @@ void EkfSlam::ensure_scan_capacity(int observations) {
   path_obs_.assign(um, -1);
   best_.assign(um, -1);
   assign_.assign(um, -1);
+  trial_.assign(um, -1);
   chi2_joint_.assign(um + 1, 0.0);
   for (int k = 1; k <= m; ++k) {
     chi2_joint_[static_cast<std::size_t>(k)] =
@@ -233,6 +234,7 @@ UpdateStats EkfSlam::update_jcbb(std::span<const LandmarkObservation> observatio
   const int m = static_cast<int>(observations.size());
   ensure_scan_capacity(m);
   associate_jcbb(observations, std::span<int>(assign_.data(), static_cast<std::size_t>(m)));
+  stats.inflated = inflate_to_explain(observations, best_pairs_) ? 1 : 0;
   for (int i = 0; i < m; ++i) {
     const auto ui = static_cast<std::size_t>(i);
     const int entry = assign_[ui];

@@ -123,7 +123,8 @@ void write_log_outputs(const fs::path& dir, const SlamLog& log, const LogRunResu
   slam["mean_nis"] = optional(m.mean_nis);
   slam["updates"] = {{"updated", m.totals.updated},     {"created", m.totals.created},
                      {"discarded", m.totals.discarded}, {"dropped", m.totals.dropped},
-                     {"tentative", m.totals.tentative}, {"merged", m.totals.merged}};
+                     {"tentative", m.totals.tentative}, {"merged", m.totals.merged},
+                     {"inflated", m.totals.inflated}};
   const SlamConfig& c = result.config;
   slam["noise"] = {{"odometry_noise", c.odometry_noise},
                    {"odometry_noise_floor", c.odometry_noise_floor},

@@ -36,6 +36,7 @@ void add_stats(UpdateStats& total, const UpdateStats& s) {
   total.dropped += s.dropped;
   total.tentative += s.tentative;
   total.merged += s.merged;
+  total.inflated += s.inflated;
 }
 
 /// The label-free evaluation: the geometry alone aligns and assigns the entries.

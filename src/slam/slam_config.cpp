@@ -38,6 +38,10 @@ void JcbbConfig::validate(ConfigErrors& errors) const {
   require(errors, max_nodes >= 1, "max_nodes", "must be >= 1");
   require(errors, std::isfinite(merge_chi2) && merge_chi2 >= 0.0, "merge_chi2",
           "must be >= 0 (0: no merging)");
+  require(
+      errors,
+      std::isfinite(max_pose_inflation) && max_pose_inflation >= 1.0 && max_pose_inflation <= 1e6,
+      "max_pose_inflation", "must be in [1, 1e6] (1: no inflation)");
 }
 
 void SlamConfig::validate(ConfigErrors& errors) const {

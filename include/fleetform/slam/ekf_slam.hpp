@@ -24,6 +24,7 @@ struct UpdateStats {
   int dropped = 0;    // would have been new, but the map is full (max_landmarks)
   int tentative = 0;  // jcbb: started or re-observed a tentative landmark (not in the map yet)
   int merged = 0;     // jcbb: map entries merged into a jointly compatible older one
+  int inflated = 0;   // jcbb: 1 if the pose covariance was inflated to explain the scan
 };
 
 /// One fused innovation, recorded when EkfSlam::record_innovations was given a log: the map entry,
@@ -146,6 +147,12 @@ class EkfSlam {
   /// Adds pair (obs, entry) at depth `pairs` of the incremental Cholesky factor of S_H; returns
   /// the joint d^2 with it, or +inf if S_H is not positive definite.
   double extend_joint(int obs, int entry, int pairs, double d2);
+  /// Pose inflation (pose_inflation.cpp, JcbbConfig::max_pose_inflation): after the first
+  /// associate_jcbb of the scan (its pairs in assign_, `pairs` of them), retries with the pose
+  /// covariance scaled up; returns true if an inflation was kept (P, assign_ and d2_min_ then
+  /// hold the inflated search), else restores P and assign_ (d2_min_ then holds the distances
+  /// under the largest inflation tried).
+  bool inflate_to_explain(std::span<const LandmarkObservation> observations, int pairs);
   /// Tentative stage of an unpaired detection far from every map entry.
   void handle_unpaired(const LandmarkObservation& obs, UpdateStats& stats);
 
@@ -181,6 +188,7 @@ class EkfSlam {
   std::vector<int> path_obs_;    // per depth: the observation of that pairing
   std::vector<int> best_;
   std::vector<int> assign_;
+  std::vector<int> trial_;          // pose inflation: the hypothesis under the inflated covariance
   std::vector<double> chi2_joint_;  // per pairing count k: chi2_quantile(confidence, 2k)
   Eigen::MatrixXd jc_L_;
   Eigen::VectorXd jc_y_;

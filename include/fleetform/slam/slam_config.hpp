@@ -70,6 +70,14 @@ struct JcbbConfig {
   /// with the constraint "equal", then marginalised). 0 switches merging off; the default is
   /// chi2_2(0.99).
   double merge_chi2 = 9.21;
+  /// Innovation-driven pose covariance inflation (docs/slam.md, "Pose inflation"): when a scan
+  /// leaves a detection with d^2 > new_landmark_chi2 to every entry, the pose block of P is scaled
+  /// by alpha = 2, 4, 8, ... up to this bound; the smallest alpha under which JCBB pairs more
+  /// detections, keeps the pairs it had and pairs each new one with its only candidate, is kept
+  /// (P_rr += (alpha - 1) P_rr: extra process noise, so P stays positive definite). An unpaired
+  /// detection becomes a tentative landmark only if it is farther than new_landmark_chi2 from
+  /// every entry under the largest alpha tried. 1 switches it off (>= 1).
+  double max_pose_inflation = 4.0;
 
   /// Appends one error per invalid field (key = YAML key); never throws.
   void validate(ConfigErrors& errors) const;
