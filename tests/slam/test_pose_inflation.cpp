@@ -111,7 +111,8 @@ TEST(PoseInflation, TakesTheSmallestScaleThatPairsAndEqualsTheDenseUpdate) {
   EXPECT_TRUE(f.mean().isApprox(x, 1e-12));
   EXPECT_TRUE(f.covariance().isApprox(P_post, 1e-9));
 
-  // Without inflation the same detection is not fused (the pose stays where odometry put it).
+  // Without inflation the same detection is not fused (the pose stays where odometry put it)
+  // and, far from every entry, becomes a second entry of the landmark: a duplicate.
   Vec3 truth_off;
   EkfSlam off = mapped_then_moved(1.0, marks, 0.75, &truth_off);
   const Vec3 before = off.pose();
@@ -119,6 +120,8 @@ TEST(PoseInflation, TakesTheSmallestScaleThatPairsAndEqualsTheDenseUpdate) {
   EXPECT_EQ(s_off.inflated, 0);
   EXPECT_EQ(s_off.updated, 0);
   EXPECT_EQ(off.pose(), before);
+  EXPECT_EQ(s_off.created, 1);
+  EXPECT_EQ(off.landmark_count(), 3);
 }
 
 TEST(PoseInflation, RefusesAnAmbiguousPairingAndRestoresTheCovariance) {
