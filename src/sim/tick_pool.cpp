@@ -163,7 +163,9 @@ void TickPool::record_error(std::size_t chunk) {
 }
 
 void TickPool::worker_loop(int slot) {
-  std::uint32_t seen = generation_of(ticket_.load());
+  // Generation 0 is no loop: a worker that starts after the first loop was published (the
+  // constructor returns before its threads run) still takes its share of that loop.
+  std::uint32_t seen = 0;
   double idle_since_s = thread_cpu_s();
   int polls = 0;
   while (!stop_.load()) {

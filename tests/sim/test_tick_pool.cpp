@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "../../src/sim/tick_pool.hpp"
@@ -46,6 +48,28 @@ TEST(TickPool, EveryIndexOncePerLoop) {
     }
     EXPECT_EQ(loops, 300 * 16);
     pool.for_ranges(0, 4, [](std::size_t, std::size_t) { FAIL() << "no work for an empty loop"; });
+  }
+}
+
+// The first loop right after the constructor, before the worker thread has even started: the
+// worker must still take its share of it (chunk 1 here), not only the loops published after it
+// started. The caller's chunk waits (up to 2 s) for chunk 1 to be run by another thread; a
+// worker that skipped the first loop leaves chunk 1 to the caller, after that wait.
+TEST(TickPool, AWorkerThatStartsLateJoinsTheFirstLoop) {
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    TickPool pool(2);
+    std::atomic<int> slot_of_chunk1{-1};
+    pool.for_ranges(2, 1, [&](std::size_t begin, std::size_t) {
+      if (begin == 1) {
+        slot_of_chunk1.store(TickPool::thread_slot());
+        return;
+      }
+      const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+      while (slot_of_chunk1.load() < 0 && std::chrono::steady_clock::now() < until) {
+        std::this_thread::yield();
+      }
+    });
+    ASSERT_EQ(slot_of_chunk1.load(), 1) << "attempt " << attempt;
   }
 }
 
