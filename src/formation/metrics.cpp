@@ -103,10 +103,36 @@ ContactMonitor::ContactMonitor(std::size_t robots, double max_body_radius_m)
   overlapping_.reserve(robots);
   prev_overlapping_.reserve(robots);
   by_x_.reserve(robots);
+  const std::size_t chunks = (robots + kChunkRobots - 1) / kChunkRobots;
+  chunk_best2_.reserve(chunks);
+  chunk_overlaps_.reserve(chunks);
+}
+
+double ContactMonitor::scan(std::span<const Vec2> axles, std::span<const double> radii,
+                            std::size_t begin, std::size_t end, bool collect, bool& any_overlap) {
+  const double reach = grid_.cell_size_m();
+  double best2 = std::numeric_limits<double>::infinity();
+  for (std::size_t i = begin; i < end; ++i) {
+    const double ri = radii[i];
+    if (ri <= 0.0) continue;
+    const int id = static_cast<int>(i);
+    grid_.for_each_within(axles[i], reach, [&](int j, const Vec2& aj) {
+      const double rj = radii[static_cast<std::size_t>(j)];
+      if (j <= id || rj <= 0.0) return;
+      const double d2 = (aj - axles[i]).squaredNorm();
+      best2 = std::min(best2, d2);
+      if (d2 < (ri + rj) * (ri + rj)) {
+        any_overlap = true;
+        if (collect) overlapping_.emplace_back(id, j);
+      }
+    });
+  }
+  return best2;
 }
 
 ContactMonitor::Tick ContactMonitor::add(std::span<const Vec2> axles,
-                                         std::span<const double> body_radii_m) {
+                                         std::span<const double> body_radii_m,
+                                         const RangeRunner* runner) {
   Tick tick;
   const std::size_t n = axles.size();
   if (body_radii_m.size() != n) {  // checked in every build type: a size comparison per tick
@@ -119,19 +145,26 @@ ContactMonitor::Tick ContactMonitor::add(std::span<const Vec2> axles,
   overlapping_.clear();
   // Every pair closer than the cell size c = 2 r_max is found by the grid, so if any exists the
   // minimum over those is the global minimum; overlaps (distance < r_i + r_j <= c) are among them.
-  const double reach = grid_.cell_size_m();
+  // The search runs in fixed chunks of robots, each with its own minimum (a minimum does not
+  // depend on the order it is taken in); the overlapping pairs, rare, are collected afterwards
+  // chunk by chunk in robot order, so the list is the serial search's whatever ran the chunks.
+  const std::size_t chunks = (n + kChunkRobots - 1) / kChunkRobots;
+  chunk_best2_.resize(chunks);
+  chunk_overlaps_.resize(chunks);
+  for_ranges(runner, chunks, 1, [&](std::size_t first, std::size_t last) {
+    for (std::size_t c = first; c < last; ++c) {
+      bool any = false;
+      chunk_best2_[c] = scan(axles, body_radii_m, c * kChunkRobots,
+                             std::min(n, (c + 1) * kChunkRobots), false, any);
+      chunk_overlaps_[c] = any ? 1 : 0;
+    }
+  });
   double best2 = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < n; ++i) {
-    const double ri = body_radii_m[i];
-    if (ri <= 0.0) continue;
-    const int id = static_cast<int>(i);
-    grid_.for_each_within(axles[i], reach, [&](int j, const Vec2& aj) {
-      const double rj = body_radii_m[static_cast<std::size_t>(j)];
-      if (j <= id || rj <= 0.0) return;
-      const double d2 = (aj - axles[i]).squaredNorm();
-      best2 = std::min(best2, d2);
-      if (d2 < (ri + rj) * (ri + rj)) overlapping_.emplace_back(id, j);
-    });
+  for (std::size_t c = 0; c < chunks; ++c) {
+    best2 = std::min(best2, chunk_best2_[c]);
+    if (chunk_overlaps_[c] == 0) continue;
+    bool any = false;
+    scan(axles, body_radii_m, c * kChunkRobots, std::min(n, (c + 1) * kChunkRobots), true, any);
   }
   if (std::isinf(best2)) {
     // All bodies farther apart than c: exact closest pair by an x-sorted sweep (only pairs whose

@@ -33,6 +33,15 @@ bool has_tracking_reference(const Model& m, const Data& d, std::size_t i) {
   return true;
 }
 
+/// Robots per chunk of a log tick's per-robot pass.
+constexpr std::size_t kLogGrain = 256;
+
+/// Robot i's control point now: the one the tick's sensing computed from the same state (the
+/// same bits), except for a real robot, whose state a measurement may have replaced since.
+Vec2 logged_point(const Model& m, const Data& d, std::size_t i) {
+  return m.robots[i].is_hardware() ? control_point(m, d, i) : d.control_points[i];
+}
+
 }  // namespace
 
 MetricsRecorder::MetricsRecorder(const Model& model, const Data& data)
@@ -46,6 +55,8 @@ MetricsRecorder::MetricsRecorder(const Model& model, const Data& data)
   }
   axles_.resize(n);
   body_radii_.resize(n);
+  track_e2_.resize(n);
+  tracked_.resize(n);
   for (const GroupData& g : data.groups) {
     trackers_.emplace_back(g.target_radius_m, model.scenario.formation.spacing);
   }
@@ -119,13 +130,26 @@ void MetricsRecorder::control_tick(const Model& model, const Data& data) {
   }
 }
 
-void MetricsRecorder::log(double t, const Model& model, const Data& data) {
+void MetricsRecorder::log(double t, const Model& model, const Data& data,
+                          const RangeRunner* runner) {
   const bool late = t >= 0.5 * scenario_->duration;
+  // Every robot on its own first (in parallel: a sine and cosine each), then the sums in robot
+  // order.
+  for_ranges(runner, data.robots.size(), kLogGrain, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const RobotData& r = data.robots[i];
+      tracked_[i] = has_tracking_reference(model, data, i) ? 1 : 0;
+      if (tracked_[i]) {
+        track_e2_[i] = (logged_point(model, data, i) - r.reference.point).squaredNorm();
+      }
+      axles_[i] = Vec2(r.state.x, r.state.y);
+      body_radii_[i] = world_body_radius_m(model, data, i);
+    }
+  });
   double tick_max = 0.0;
   for (std::size_t i = 0; i < data.robots.size(); ++i) {
-    const RobotData& r = data.robots[i];
-    if (has_tracking_reference(model, data, i)) {
-      const double e2 = (control_point(model, data, i) - r.reference.point).squaredNorm();
+    if (tracked_[i]) {
+      const double e2 = track_e2_[i];
       track_sum_sq_ += e2;
       ++track_count_;
       if (late) {
@@ -134,11 +158,9 @@ void MetricsRecorder::log(double t, const Model& model, const Data& data) {
       }
       tick_max = std::max(tick_max, std::sqrt(e2));
     }
-    axles_[i] = Vec2(r.state.x, r.state.y);
-    body_radii_[i] = world_body_radius_m(model, data, i);
   }
   track_final_max_ = tick_max;
-  const formation::ContactMonitor::Tick contact = contacts_->add(axles_, body_radii_);
+  const formation::ContactMonitor::Tick contact = contacts_->add(axles_, body_radii_, runner);
   check_obstacles(model, data);  // also here: no control tick sees the final state
 
   if (!data.groups.empty()) {
@@ -150,10 +172,10 @@ void MetricsRecorder::log(double t, const Model& model, const Data& data) {
       const GroupData& group = data.groups[g];
       scratch_points_.clear();
       for (int f : group.followers) {
-        scratch_points_.push_back(control_point(model, data, static_cast<std::size_t>(f)));
+        scratch_points_.push_back(logged_point(model, data, static_cast<std::size_t>(f)));
       }
       const formation::FormationSample s = trackers_[g].add(
-          t, scratch_points_, control_point(model, data, static_cast<std::size_t>(group.leader)));
+          t, scratch_points_, logged_point(model, data, static_cast<std::size_t>(group.leader)));
       sum_sq += s.radius_error_rms_m * s.radius_error_rms_m * group.followers.size();
       n += group.followers.size();
       tick.radius_error_max_m = std::max(tick.radius_error_max_m, s.radius_error_max_m);

@@ -1,12 +1,14 @@
 #pragma once
 // The "record" stage in memory: the running sums behind metrics.json, and the per-log-tick
 // formation and SLAM quality that observers (formation.csv, slam.csv) read. Writes nothing.
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <span>
 #include <utility>
 #include <vector>
 
+#include "fleetform/common/range_runner.hpp"
 #include "fleetform/formation/metrics.hpp"
 #include "fleetform/scenario/scenario.hpp"
 #include "fleetform/sim/metrics.hpp"
@@ -21,8 +23,10 @@ class MetricsRecorder {
   /// For `model` with its data at t = 0 (the formations and bodies at the start).
   MetricsRecorder(const Model& model, const Data& data);
 
-  /// One log tick at time t_s: formation, tracking and SLAM sums.
-  void log(double t_s, const Model& model, const Data& data);
+  /// One log tick at time t_s: formation, tracking and SLAM sums. The per-robot work and the
+  /// contact search run in fixed chunks on `runner` (null: serially); the sums are taken in robot
+  /// order, so the result does not depend on the runner.
+  void log(double t_s, const Model& model, const Data& data, const RangeRunner* runner = nullptr);
   /// Every control tick: torque statistics.
   void control_tick(const Model& model, const Data& data);
   /// The metrics so far, at simulated time t_end_s (wall time and divergence left to the caller).
@@ -49,6 +53,9 @@ class MetricsRecorder {
   std::unique_ptr<formation::ContactMonitor> contacts_;
   std::vector<Vec2> scratch_points_, axles_;
   std::vector<double> body_radii_;
+  // Per robot at a log tick: the squared tracking error, when it has a tracking reference.
+  std::vector<double> track_e2_;
+  std::vector<std::uint8_t> tracked_;
   std::optional<FormationTick> last_formation_;
   std::optional<double> column_error_max_m_;
   // tracking: robots whose desired point is a genuine reference (not p_d = P)

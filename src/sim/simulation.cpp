@@ -80,6 +80,7 @@ struct Simulation::Impl {
   std::unique_ptr<TickPool> pool;  // null when serial
   Data data;
   StageContext ctx;
+  ContextRunner runner{ctx};  // the threads of ctx for the metrics' per-log-tick work
 
   // Progress of the run.
   bool started = false;
@@ -168,7 +169,7 @@ struct Simulation::Impl {
   }
 
   void record_log(const Simulation& self) {
-    data.recorder->log(t(), *model, data);
+    data.recorder->log(t(), *model, data, &runner);
     for (Observer* o : observers) o->on_log(self);
   }
 

@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "fleetform/common/rng.hpp"
@@ -120,6 +123,79 @@ TEST(ContactMonitor, CountsContactEventsNotOverlappingTicks) {
   EXPECT_EQ(t.new_contacts, 1);
   EXPECT_EQ(monitor.collisions(), 2);
   EXPECT_NEAR(monitor.min_distance_m(), 0.5, 1e-15);
+}
+
+/// Runs the chunks last to first, one at a time, as a pool that schedules them in another order
+/// would.
+class ReverseRunner final : public RangeRunner {
+ public:
+  void run(std::size_t count, std::size_t grain, ChunkFn fn, void* data) const override {
+    const std::size_t chunks = (count + grain - 1) / grain;
+    for (std::size_t c = chunks; c-- > 0;) fn(data, c * grain, std::min(count, (c + 1) * grain));
+  }
+};
+
+/// Runs the chunks on two threads of its own (every other chunk).
+class TwoThreadRunner final : public RangeRunner {
+ public:
+  void run(std::size_t count, std::size_t grain, ChunkFn fn, void* data) const override {
+    const std::size_t chunks = (count + grain - 1) / grain;
+    auto half = [&](std::size_t first) {
+      for (std::size_t c = first; c < chunks; c += 2) {
+        fn(data, c * grain, std::min(count, (c + 1) * grain));
+      }
+    };
+    std::thread other(half, 1);
+    half(0);
+    other.join();
+  }
+};
+
+// The pair search in chunks (several of ContactMonitor::kChunkRobots robots) gives the serial
+// search's result for any order of the chunks and any threads: overlaps, new contacts and the
+// closest distance, over ticks with bodies moving in and out of contact; and the overlaps are the
+// brute force's.
+TEST(ContactMonitor, ChunkedSearchOnAnyRunnerIsTheSerialOne) {
+  Rng rng(5);
+  const std::size_t n = 3 * ContactMonitor::kChunkRobots + 17;
+  std::vector<Vec2> axles(n);
+  std::vector<double> radii(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    axles[i] = Vec2(rng.uniform(0.0, 30.0), rng.uniform(0.0, 30.0));
+    radii[i] = i % 7 == 0 ? 0.0 : rng.uniform(0.2, 0.5);
+  }
+  ContactMonitor serial(n, 0.5), reversed(n, 0.5), threaded(n, 0.5);
+  const ReverseRunner reverse_runner;
+  const TwoThreadRunner two_threads;
+  int overlaps_seen = 0;
+  for (int tick = 0; tick < 20; ++tick) {
+    for (Vec2& a : axles) a += Vec2(rng.uniform(-0.2, 0.2), rng.uniform(-0.2, 0.2));
+    const ContactMonitor::Tick s = serial.add(axles, radii);
+    const ContactMonitor::Tick r = reversed.add(axles, radii, &reverse_runner);
+    const ContactMonitor::Tick t = threaded.add(axles, radii, &two_threads);
+    int brute = 0;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = i + 1; j < n; ++j) {
+        if (radii[i] <= 0.0 || radii[j] <= 0.0) continue;
+        const double d = (axles[i] - axles[j]).norm();
+        best = std::min(best, d);
+        brute += d < radii[i] + radii[j] ? 1 : 0;
+      }
+    }
+    EXPECT_EQ(s.overlapping_pairs, brute);
+    EXPECT_NEAR(s.min_distance_m, best, 1e-12);
+    for (const ContactMonitor::Tick& other : {r, t}) {
+      EXPECT_EQ(other.overlapping_pairs, s.overlapping_pairs);
+      EXPECT_EQ(other.new_contacts, s.new_contacts);
+      EXPECT_EQ(other.min_distance_m, s.min_distance_m);  // bit for bit
+    }
+    overlaps_seen += s.overlapping_pairs;
+  }
+  EXPECT_GT(overlaps_seen, 20);  // the case has contacts to find
+  EXPECT_EQ(reversed.collisions(), serial.collisions());
+  EXPECT_EQ(threaded.collisions(), serial.collisions());
+  EXPECT_GT(serial.collisions(), 0);
 }
 
 TEST(ContactMonitor, RadiiOfTheWrongSizeThrowInEveryBuildType) {

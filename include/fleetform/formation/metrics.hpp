@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "fleetform/common/range_runner.hpp"
 #include "fleetform/common/types.hpp"
 #include "fleetform/formation/neighbor_grid.hpp"
 
@@ -101,8 +102,15 @@ class ContactMonitor {
   /// Axle centres (m) and body radii (m, 0 = no body) by robot. min distance counts pairs where
   /// both robots have a body (> 0); with fewer than two such robots it is +inf.
   /// @pre every radius <= max_body_radius_m (else overlaps of larger bodies may be missed).
+  /// With a `runner`, the pair search runs in its chunks (fixed runs of kChunkRobots robots,
+  /// each with its own closest distance, combined in chunk order): the same result for any
+  /// runner, or none (serial).
   /// @throws std::invalid_argument if body_radii_m.size() != axles.size().
-  Tick add(std::span<const Vec2> axles, std::span<const double> body_radii_m);
+  Tick add(std::span<const Vec2> axles, std::span<const double> body_radii_m,
+           const RangeRunner* runner = nullptr);
+
+  /// Robots per chunk of the pair search.
+  static constexpr std::size_t kChunkRobots = 128;
 
   double min_distance_m() const { return min_distance_m_; }  // over the whole run
   int collisions() const { return collisions_; }             // contact events over the run
@@ -114,6 +122,14 @@ class ContactMonitor {
   std::vector<std::pair<int, int>> overlapping_;       // sorted (i < j), this tick
   std::vector<std::pair<int, int>> prev_overlapping_;  // previous tick
   std::vector<std::pair<double, int>> by_x_;           // fallback closest-pair sweep
+  // Per chunk of the pair search: the least squared distance and whether it has overlaps.
+  std::vector<double> chunk_best2_;
+  std::vector<std::uint8_t> chunk_overlaps_;
+  /// Robots [begin, end): the least squared distance to a later robot's body within the cell
+  /// size; appends the overlapping pairs to overlapping_ when `collect`, else only says whether
+  /// there is one (through `any_overlap`).
+  double scan(std::span<const Vec2> axles, std::span<const double> radii, std::size_t begin,
+              std::size_t end, bool collect, bool& any_overlap);
   double min_distance_m_ = std::numeric_limits<double>::infinity();
   int collisions_ = 0;
   Tick last_;

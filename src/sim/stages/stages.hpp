@@ -5,6 +5,7 @@
 // why). Stages that loop over robots share them out through the StageContext.
 #include <cstddef>
 
+#include "fleetform/common/range_runner.hpp"
 #include "fleetform/sim/model.hpp"
 #include "fleetform/sim/simulation.hpp"
 #include "sim/data.hpp"
@@ -38,6 +39,20 @@ struct StageContext {
     }
     pool->for_ranges(count, grain, f);
   }
+};
+
+/// A context's threads as a RangeRunner, for the components outside the engine that have
+/// parallel work of their own (the metrics' contact search).
+class ContextRunner final : public RangeRunner {
+ public:
+  explicit ContextRunner(const StageContext& ctx) : ctx_(&ctx) {}
+  void run(std::size_t count, std::size_t grain, ChunkFn fn, void* data) const override {
+    ctx_->for_ranges(count, grain,
+                     [&](std::size_t begin, std::size_t end) { fn(data, begin, end); });
+  }
+
+ private:
+  const StageContext* ctx_;
 };
 
 using StageFn = bool (*)(const Model&, Data&, const StageContext&);
