@@ -99,6 +99,8 @@ Data::Data(const Model& m) {
   control_points.resize(n);
   axles.resize(n);
   failed.assign(n, 0);
+  torque_sq.assign(n, 0.0);
+  torque_tally.assign(n, 0);
   if (sc.formation.sensing_noise > 0.0) {
     noise_rngs.reserve(n);
     for (std::size_t i = 0; i < n; ++i) {

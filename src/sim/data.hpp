@@ -173,6 +173,12 @@ struct Data {
   // Per robot: set by the parallel stages when its state or command is not finite; read in robot
   // order, so the first divergence reported is the lowest index's.
   std::vector<std::uint8_t> failed;
+  // Per robot, what the metrics' torque sums take of the commands just computed (control stage,
+  // note_torques): |tau|^2, and 0 for a robot the sums skip, else 1 + its saturated wheels. Read
+  // in robot order on the stepping thread, from these few cache lines rather than every robot's
+  // data, which the other threads wrote.
+  std::vector<double> torque_sq;
+  std::vector<std::uint8_t> torque_tally;
   Divergence divergence;
   std::unique_ptr<MetricsRecorder> recorder;  // the running sums behind metrics.json
 

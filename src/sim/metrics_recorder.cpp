@@ -120,13 +120,13 @@ void MetricsRecorder::add_fault(double t_s, const scenario::Fault& fault, int gr
 
 void MetricsRecorder::control_tick(const Model& model, const Data& data) {
   check_obstacles(model, data);
+  // What note_torques took of each robot's torques, summed in robot order.
   for (std::size_t i = 0; i < data.robots.size(); ++i) {
-    const RobotData& r = data.robots[i];
-    if (!model.robots[i].has_body() || r.ideal_kinematic) continue;
-    torque_sum_sq_ += r.torques.squaredNorm();
+    const int tally = data.torque_tally[i];
+    if (tally == 0) continue;
+    torque_sum_sq_ += data.torque_sq[i];
     torque_count_ += 2;
-    const double limit = model.robots[i].params.max_wheel_torque * (1.0 - 1e-12);
-    saturated_count_ += (std::abs(r.torques.x()) >= limit) + (std::abs(r.torques.y()) >= limit);
+    saturated_count_ += tally - 1;
   }
 }
 

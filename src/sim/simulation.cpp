@@ -442,6 +442,7 @@ void Simulation::set_controller(std::size_t robot,
   r.controller_name = std::move(name);
   r.ideal_kinematic = r.controller->sets_velocity();
   set_caller_thread(impl_->data, robot, !r.controller->thread_safe());
+  note_torques(*impl_->model, impl_->data, robot);  // a kinematic controller leaves the sums
   ++impl_->version;
 }
 

@@ -25,6 +25,9 @@ double thread_cpu_s() {
 
 constexpr std::uint64_t kChunkMask = 0xffffffffULL;
 
+/// Polls of an idle worker with a pause each before it starts to yield.
+constexpr int kPausePolls = 64;
+
 std::uint32_t generation_of(std::uint64_t ticket) {
   return static_cast<std::uint32_t>(ticket >> 32);
 }
@@ -166,7 +169,7 @@ void TickPool::worker_loop(int slot) {
   // Generation 0 is no loop: a worker that starts after the first loop was published (the
   // constructor returns before its threads run) still takes its share of that loop.
   std::uint32_t seen = 0;
-  double idle_since_s = thread_cpu_s();
+  double idle_since_s = 0.0;
   int polls = 0;
   while (!stop_.load()) {
     const std::uint64_t ticket = ticket_.load();
@@ -174,29 +177,31 @@ void TickPool::worker_loop(int slot) {
     if (gen != seen) {
       seen = gen;
       work_on(gen, slot);
-      idle_since_s = thread_cpu_s();
       polls = 0;
       continue;
     }
-    // A short pause-spin catches the next loop of a tick within a microsecond; after it the
-    // worker yields between polls, so that on a machine with more runnable threads than cores
-    // (its own caller among them) the spinning does not take the core from the thread that has
-    // the work.
-    if (++polls < 64) {
+    // A pause-spin catches the next loop of a tick within a microsecond, without a system call
+    // (on a virtual machine a call to the kernel, the CPU clock's or sched_yield's, takes
+    // microseconds, and a loop published meanwhile waits for it: the serial parts between the
+    // loops of a tick are a few to a few tens of microseconds). After it the worker yields between
+    // polls, so that on a machine with more runnable threads than cores (its own caller among
+    // them) the spinning does not take the core from the thread that has the work.
+    if (++polls < kPausePolls) {
       cpu_relax();
       continue;
     }
+    // The idle time is this thread's CPU time, not the wall clock's, counted from the end of the
+    // pause-spin: on a busy machine a worker that was preempted for a while has not been waiting,
+    // and must not go to sleep for it.
+    if (polls == kPausePolls) idle_since_s = thread_cpu_s();
     std::this_thread::yield();
     if (polls % 16 != 0) continue;
-    // The idle time is this thread's CPU time, not the wall clock's: on a busy machine a worker
-    // that was preempted for a while has not been waiting, and must not go to sleep for it.
     if (1e6 * (thread_cpu_s() - idle_since_s) < kSpin_us) continue;
     // Asleep until the next loop (run() notifies when it sees a sleeper; the ticket is checked
     // again after registering, so no loop is missed).
     sleepers_.fetch_add(1);
     if (ticket_.load() == ticket && !stop_.load()) ticket_.wait(ticket);
     sleepers_.fetch_sub(1);
-    idle_since_s = thread_cpu_s();
     polls = 0;
   }
 }

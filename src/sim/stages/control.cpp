@@ -85,7 +85,10 @@ void control_block(const Model& m, Data& d, std::size_t block, double t_s) {
     }
     d.failed[i] = actuate(m, r, i, input, r.controller->compute(input)) ? 0 : 1;
   }
-  if (!any_batched) return;
+  if (!any_batched) {
+    for (std::size_t i = first; i < last; ++i) note_torques(m, d, i);
+    return;
+  }
   std::array<Vec2, kLanes> torques;
   batch->compute(batched, torques);
   for (std::size_t i = first; i < last; ++i) {
@@ -94,6 +97,7 @@ void control_block(const Model& m, Data& d, std::size_t block, double t_s) {
     out.wheel_torques = torques[i - first];
     d.failed[i] = actuate(m, d.robots[i], i, inputs[i - first], out) ? 0 : 1;
   }
+  for (std::size_t i = first; i < last; ++i) note_torques(m, d, i);
 }
 
 /// The robots whose controller is not thread-safe, one after another on this thread (the one
@@ -105,6 +109,7 @@ void control_on_caller(const Model& m, Data& d, double t_s) {
     if (r.halted || !m.robots[i].has_body() || m.robots[i].is_hardware()) continue;
     const control::ControlInput input = control_input(m, r, i, t_s);
     d.failed[i] = actuate(m, r, i, input, r.controller->compute(input)) ? 0 : 1;
+    note_torques(m, d, i);
   }
 }
 
@@ -127,6 +132,18 @@ bool control(const Model& m, Data& d, const StageContext& ctx) {
 }
 
 }  // namespace stages
+
+void note_torques(const Model& m, Data& d, std::size_t i) {
+  const RobotData& r = d.robots[i];
+  if (!m.robots[i].has_body() || r.ideal_kinematic) {
+    d.torque_tally[i] = 0;  // no torques of its own: not in the sums
+    return;
+  }
+  d.torque_sq[i] = r.torques.squaredNorm();
+  const double limit = m.robots[i].params.max_wheel_torque * (1.0 - 1e-12);
+  d.torque_tally[i] = static_cast<std::uint8_t>(1 + (std::abs(r.torques.x()) >= limit) +
+                                                (std::abs(r.torques.y()) >= limit));
+}
 
 void setup_nn_batches(const Model& m, Data& d) {
   const std::size_t n = d.robots.size();

@@ -65,8 +65,8 @@ struct Stage {
 
 // Robots per parallel task (at least): a task should cost tens of microseconds, so that the
 // scheduling (about a microsecond per task) stays small next to it.
-constexpr std::size_t kPrepareGrain = 256;  // estimate copy, paths, control points
-constexpr std::size_t kControlGrain = 16;   // field + controller: about 1 us per robot
+constexpr std::size_t kPrepareGrain = 64;  // estimate copy, paths, control points
+constexpr std::size_t kControlGrain = 16;  // field + controller: about 1 us per robot
 
 namespace stages {
 
@@ -149,6 +149,8 @@ void set_caller_thread(Data& d, std::size_t i, bool on_caller);
 /// The followers' references from the potential field, robots [begin, end): reads the tick's
 /// shared inputs, writes only those robots' references (formation_field.cpp).
 void formation_field(const Model& m, Data& d, std::size_t begin, std::size_t end);
+/// Robot i's entries of Data::torque_sq / torque_tally from its torques now (control.cpp).
+void note_torques(const Model& m, Data& d, std::size_t i);
 /// The lowest robot index flagged in Data::failed, or -1.
 int first_failed(const Data& d);
 
