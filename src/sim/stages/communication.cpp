@@ -23,36 +23,53 @@ void record_message(Data& d, std::size_t g, double t_s, formation::OfferResult s
   d.message_events.push_back(e);
 }
 
+/// Groups per parallel task of the broadcasts (two sines and cosines each).
+constexpr std::size_t kGroupGrain = 32;
+
+/// What group g's followers hear of their leader over an ideal radio: its own estimate of its
+/// control point and of its velocity (a virtual leader's point as it is), and its true control
+/// point for relative sensing.
+void broadcast(const Model& m, Data& d, std::size_t g) {
+  const auto leader_index = static_cast<std::size_t>(d.groups[g].leader);
+  const RobotData& leader = d.robots[leader_index];
+  GroupField& field = d.group_fields[g];
+  if (leader.role == Role::virtual_leader) {
+    field.broadcast_point = leader.reference.point;
+    field.broadcast_velocity = leader.reference.point_velocity;
+  } else {
+    const double lookahead = m.robots[leader_index].params.lookahead;
+    field.broadcast_point = model::control_point(leader.estimate, lookahead);
+    field.broadcast_velocity = model::control_point_velocity(leader.estimate, lookahead);
+  }
+  field.true_centre = d.control_points[leader_index];
+}
+
 }  // namespace
 
 namespace stages {
 
-bool communication(const Model& m, Data& d, const StageContext&) {
+bool communication(const Model& m, Data& d, const StageContext& ctx) {
   if (d.groups.empty()) return true;
   const double t_s = static_cast<double>(d.tick) * m.scenario.dt.control;
   d.grid.build(d.control_points);
+  // Each group's broadcast depends on its leader only: over an ideal radio the groups are shared
+  // out over the threads (each thread mostly gets the leaders whose state it computed); an
+  // imperfect radio's channels log their messages in group order, so those run here in order.
+  if (d.channels.empty()) {
+    ctx.for_ranges(d.groups.size(), kGroupGrain, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t g = begin; g < end; ++g) broadcast(m, d, g);
+    });
+    return true;
+  }
   for (std::size_t g = 0; g < d.groups.size(); ++g) {
-    const auto leader_index = static_cast<std::size_t>(d.groups[g].leader);
-    const RobotData& leader = d.robots[leader_index];
+    broadcast(m, d, g);
     GroupField& field = d.group_fields[g];
-    // Broadcast: the leader's own estimate of its control point and of its velocity.
-    if (leader.role == Role::virtual_leader) {
-      field.broadcast_point = leader.reference.point;
-      field.broadcast_velocity = leader.reference.point_velocity;
-    } else {
-      const double lookahead = m.robots[leader_index].params.lookahead;
-      field.broadcast_point = model::control_point(leader.estimate, lookahead);
-      field.broadcast_velocity = model::control_point_velocity(leader.estimate, lookahead);
-    }
-    field.true_centre = d.control_points[leader_index];
-    if (!d.channels.empty()) {  // the followers hear the leader over an imperfect radio
-      const formation::OfferResult sent =
-          d.channels[g].offer(t_s, field.broadcast_point, field.broadcast_velocity);
-      if (sent != formation::OfferResult::not_sent) record_message(d, g, t_s, sent);
-      const formation::LeaderBelief belief = d.channels[g].belief(t_s);
-      field.broadcast_point = belief.point;
-      field.broadcast_velocity = belief.velocity;
-    }
+    const formation::OfferResult sent =
+        d.channels[g].offer(t_s, field.broadcast_point, field.broadcast_velocity);
+    if (sent != formation::OfferResult::not_sent) record_message(d, g, t_s, sent);
+    const formation::LeaderBelief belief = d.channels[g].belief(t_s);
+    field.broadcast_point = belief.point;
+    field.broadcast_velocity = belief.velocity;
   }
   return true;
 }
