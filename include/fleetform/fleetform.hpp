@@ -4,6 +4,7 @@
 // library: #include "fleetform/plot/plot.hpp" and link fleetform::plot.
 #include "fleetform/common/config_error.hpp"
 #include "fleetform/common/named_enum.hpp"
+#include "fleetform/common/range_runner.hpp"
 #include "fleetform/common/rng.hpp"
 #include "fleetform/common/types.hpp"
 #include "fleetform/control/controller_params.hpp"
