@@ -80,6 +80,7 @@ struct Simulation::Impl {
   std::unique_ptr<TickPool> pool;  // null when serial
   Data data;
   StageContext ctx;
+  ContextRunner runner{ctx};  // the threads of ctx for the metrics' per-log-tick work
 
   // Progress of the run.
   bool started = false;
@@ -168,7 +169,7 @@ struct Simulation::Impl {
   }
 
   void record_log(const Simulation& self) {
-    data.recorder->log(t(), *model, data);
+    data.recorder->log(t(), *model, data, &runner);
     for (Observer* o : observers) o->on_log(self);
   }
 
@@ -441,6 +442,7 @@ void Simulation::set_controller(std::size_t robot,
   r.controller_name = std::move(name);
   r.ideal_kinematic = r.controller->sets_velocity();
   set_caller_thread(impl_->data, robot, !r.controller->thread_safe());
+  note_torques(*impl_->model, impl_->data, robot);  // a kinematic controller leaves the sums
   ++impl_->version;
 }
 
