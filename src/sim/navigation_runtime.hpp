@@ -19,8 +19,11 @@ struct NavigationRuntime {
   world::OccupancyGrid grid;            // what A* plans on: the learned map's values or the truth
   nav::PlannerWorkspace workspace;
   nav::Path path;
+  nav::Path narrow_path;  // the fallback's path, planned to bound the preferred one's detour
   std::optional<nav::DwaPlanner> dwa;
   std::vector<double> masked_ranges;   // the leader's scan without the beams ending on robots
+  std::vector<double> local_ranges;    // the local planner's: pinned teammates kept
+  double pinned_gap_m = 0.0;           // a teammate's body this close to the world cannot give way
   double preferred_clearance_m = 0.0;  // formation: polygon radius + body; body: the body
   double fallback_clearance_m = 0.0;   // the body
   double used_clearance_m = 0.0;       // the clearance `path` was planned with

@@ -11,6 +11,7 @@
 
 #include "fleetform/scenario/scenario.hpp"
 #include "fleetform/sim/simulation.hpp"
+#include "fleetform/study/study.hpp"
 #include "sim_fixture.hpp"
 
 namespace fs = fleetform::scenario;
@@ -178,4 +179,53 @@ TEST(NavigationRuns, LeaderGoesRoundARobotThatStoppedOnItsWay) {
   EXPECT_GT(closest_m, 0.2 + 0.2);
   std::printf("stopped robot: closest axle distance %.3f m, path %.2f m, %d re-plans\n", closest_m,
               m.navigation->path_length_m, m.navigation->replans);
+}
+
+namespace {
+
+/// The run of the built-in study `clutter` at `density` (its `description`) and `seed`.
+fs::Scenario clutter_run(const std::string& density, std::uint64_t seed) {
+  const fleetform::study::Plan plan =
+      fleetform::study::plan_study(fleetform::study::load_study("clutter"));
+  for (const fleetform::study::PlannedRun& run : plan.runs) {
+    if (plan.combinations[run.combination][0] == density && run.seed == seed) {
+      return plan.scenario(run);
+    }
+  }
+  ADD_FAILURE() << "clutter has no run at density " << density << ", seed " << seed;
+  return {};
+}
+
+}  // namespace
+
+// The leader's local planner sees the followers that cannot give way. In the clutter study's
+// forest of 20.8 obstacles per 100 m^2 (seed 3) the leader, its scan masked for every teammate,
+// turned at t = 40.4 s into a follower standing against a trunk (v = 0.01 m/s): axles 0.36 m
+// apart, bodies of 0.2 m. Kept in the local planner's scan while it is pressed against the
+// world, the follower is driven round.
+TEST(NavigationRuns, TheLeaderDrivesIntoNoFollowerInADenseForest) {
+  fs::Scenario sc = clutter_run("20.8", 3);
+  sc.duration = 45.0;
+  fsim::Simulation sim(sc);
+  sim.run();
+  const fsim::Metrics m = sim.metrics();
+  ASSERT_TRUE(m.formation);
+  EXPECT_EQ(m.formation->collisions, 0);
+  EXPECT_GT(m.formation->min_robot_distance_m, 0.4);  // two body radii
+}
+
+// The formation's wide way is worth a detour, not any: in the same forest (seed 4) the preferred
+// clearance (polygon radius + body, 0.89 m, no gap of the forest is that wide) found a way
+// through the unknown cells round the forest again and again, and the leader explored for it
+// until the 80 s ran out. Taking the fallback's path once the wide one is longer by 20 % and
+// 3 m, it crosses the forest (in 66 s).
+TEST(NavigationRuns, TheLeaderCrossesADenseForestInsteadOfExploringForAWideWay) {
+  const fs::Scenario sc = clutter_run("15.6", 4);
+  fsim::Simulation sim(sc);
+  sim.run();
+  const fsim::Metrics m = sim.metrics();
+  ASSERT_TRUE(m.navigation && m.formation);
+  EXPECT_EQ(m.navigation->goals_reached, 1) << sim.stop_reason();
+  EXPECT_EQ(m.formation->collisions, 0);
+  EXPECT_EQ(m.safety.obstacle_collisions, 0);
 }

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <utility>
 
 #include "fleetform/nav/map_iou.hpp"
 #include "fleetform/nav/ros_map_writer.hpp"
@@ -21,6 +22,12 @@ constexpr double kCarrot_m = 1.0;  // how far ahead on the path the local planne
 // the path as close as the safety radius, every arc along it would brake into that radius.
 constexpr double kPathMargin_m = 0.25;
 constexpr double kUndecidedPeriod_s = 0.1;  // decisions without a lidar (a known map)
+// The preferred (wide) path is kept unless it is longer than the fallback's by both this factor
+// and this length: 20 % of the way, and 3 m, about what going round the end of a wall at the
+// formation's clearance (0.89 m in maze) instead of the body's costs (pi * 0.8 m), so that a
+// short way left to a goal beyond a wall's end is not cut along the wall.
+constexpr double kWideDetourFactor = 1.2;
+constexpr double kWideDetour_m = 3.0;
 
 const scenario::NavigationConfig& config(const Model& m) {
   return *m.scenario.leader->navigation;
@@ -123,6 +130,17 @@ bool replan(const Model& m, Data& d, const Vec2& from, double t_s) {
     if (nav.path.status != nav::PlanStatus::found) {
       nav::plan(nav.grid, from, goal, nav.fallback_clearance_m, nav.workspace, nav.path);
       nav.used_clearance_m = nav.fallback_clearance_m;
+    } else if (nav.fallback_clearance_m < nav.preferred_clearance_m) {
+      // A wide way is worth a detour, not any detour: through unknown cells (free to the
+      // planner) the preferred clearance finds a way round a dense forest as long as some of
+      // it is unseen, and the leader goes exploring for it instead of crossing.
+      nav::plan(nav.grid, from, goal, nav.fallback_clearance_m, nav.workspace, nav.narrow_path);
+      if (nav.narrow_path.status == nav::PlanStatus::found &&
+          nav.path.cost_m > kWideDetourFactor * nav.narrow_path.cost_m &&
+          nav.path.cost_m > nav.narrow_path.cost_m + kWideDetour_m) {
+        std::swap(nav.path, nav.narrow_path);
+        nav.used_clearance_m = nav.fallback_clearance_m;
+      }
     }
   } else {
     nav.path.status = nav::PlanStatus::start_blocked;
@@ -142,13 +160,20 @@ bool decide(const Model& m, Data& d, std::size_t i, double t_s) {
   const RobotData& r = d.robots[i];
   const Vec3 pose(r.estimate.x, r.estimate.y, r.estimate.theta);
   const Vec2 position(pose.x(), pose.y());
-  std::span<const double> angles, ranges;
+  std::span<const double> angles, ranges, seen;
   double max_range = 1.0;
   if (m.robots[i].lidar) {
     mask_teammates(m, d, i, nav.masked_ranges);
     const std::size_t begin = m.scan_offset[i], n = m.scan_offset[i + 1] - begin;
     angles = std::span<const double>(m.scan_angles.data() + begin, n);
     ranges = std::span<const double>(nav.masked_ranges.data(), n);
+    // The local planner keeps the teammates that cannot give way (pressed against the world
+    // within their body margin and the planner's): the leader turning back in a dense forest
+    // drove into a follower standing against a trunk. The others are left out: they move with
+    // the formation, and seen as fixed bodies the followers holding their places on the ring
+    // beside the leader stopped it for good.
+    mask_yielding_teammates(m, d, i, nav.pinned_gap_m, nav.local_ranges);
+    seen = std::span<const double>(nav.local_ranges.data(), n);
     max_range = m.robots[i].lidar->range_m;
   }
   if (nav.map) {
@@ -179,7 +204,7 @@ bool decide(const Model& m, Data& d, std::size_t i, double t_s) {
   const Vec2 rel = carrot - position;
   const Vec2 carrot_robot(c * rel.x() + s * rel.y(), -s * rel.x() + c * rel.y());
   const nav::DwaCommand cmd =
-      nav.dwa->choose(r.estimate.v, r.estimate.omega, carrot_robot, angles, ranges, max_range);
+      nav.dwa->choose(r.estimate.v, r.estimate.omega, carrot_robot, angles, seen, max_range);
   nav.v_mps = cmd.v_mps;
   nav.omega_radps = cmd.omega_radps;
   return true;
@@ -207,13 +232,19 @@ void setup_navigation(const Model& m, Data& d) {
   const std::size_t cells = nav.grid.cells.size();
   nav.path.cells.reserve(cells);
   nav.path.points.reserve(cells);
-  if (leader.lidar) nav.masked_ranges.resize(m.scan_offset[i + 1] - m.scan_offset[i]);
+  nav.narrow_path.cells.reserve(cells);
+  nav.narrow_path.points.reserve(cells);
+  if (leader.lidar) {
+    nav.masked_ranges.resize(m.scan_offset[i + 1] - m.scan_offset[i]);
+    nav.local_ranges.resize(nav.masked_ranges.size());
+  }
   nav::DwaConfig dwa;
   dwa.v_max_mps = cfg.max_speed;
   dwa.dt_s = static_cast<double>(decision_ticks(m, i)) * m.scenario.dt.control;
   dwa.horizon_s = std::max(dwa.horizon_s, dwa.dt_s);
   dwa.body_radius_m = leader.params.body_radius;
   nav.dwa.emplace(dwa);
+  nav.pinned_gap_m = m.scenario.formation.body_margin + dwa.margin_m;
   // The fallback keeps the path two cells inside the body's reach of a mapped wall, so that the
   // leader's own cell is not blocked when the dynamic window has brought it as close as its
   // safety radius (body + margin from scan points): the local planner keeps it off the walls.

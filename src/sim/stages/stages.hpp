@@ -109,6 +109,12 @@ std::optional<NavigationMetrics> navigation_metrics(const Model& m, const Data& 
 /// robot's body made NaN: a leader knows its teammates' positions (the formation's relative
 /// sensing) and takes them for neither walls nor gaps (teammates.cpp). @pre robot i has a lidar.
 void mask_teammates(const Model& m, const Data& d, std::size_t i, std::span<double> out);
+/// The same for a local planner: a teammate whose body is within pinned_gap_m of the world is
+/// kept in the scan. Pressed against an obstacle it cannot give way (its body field pushes it
+/// off the leader and the obstacle's pushes it back), so the leader must not drive into it; a
+/// teammate in the open is left out, as it moves with the formation (teammates.cpp).
+void mask_yielding_teammates(const Model& m, const Data& d, std::size_t i, double pinned_gap_m,
+                             std::span<double> out);
 /// One fan scratch per thread of `ctx`, reserved for the lidars' beams and every world primitive
 /// and body, so that no scan allocates whichever thread runs it (lidar.cpp).
 void setup_lidar_scratch(const Model& m, Data& d, const StageContext& ctx);
