@@ -92,13 +92,21 @@ RobotSeries load_robots(const fs::path& file, std::size_t n_robots) {
 }
 
 FormationSeries load_formation(const fs::path& file) {
-  CsvTable csv(file, schema::kFormation);
+  // With formation.adapt the file has one more column, the mode (docs/outputs.md).
+  std::string header;
+  {
+    std::ifstream in(file, std::ios::binary);
+    std::getline(in, header);
+  }
+  const bool adapt = header == schema::kFormationAdapt.header();
+  CsvTable csv(file, adapt ? schema::kFormationAdapt : schema::kFormation);
   return FormationSeries{csv.numbers("t"),
                          csv.numbers("radius_error_rms_m"),
                          csv.numbers("radius_error_max_m"),
                          csv.numbers("spacing_error_max_m"),
                          csv.numbers("min_robot_distance_m"),
-                         csv.numbers("in_formation")};
+                         csv.numbers("in_formation"),
+                         adapt ? csv.strings("mode") : std::vector<std::string>{}};
 }
 
 NnSeries load_nn(const fs::path& file, std::size_t n_robots) {

@@ -176,11 +176,14 @@ void MetricsRecorder::log(double t, const Model& model, const Data& data) {
     if (!data.groups.empty()) {
       tick.target_radius_m = data.groups.front().target_radius_m;
       tick.spacing_m = data.groups.front().spacing_m;
+      if (tick.target_radius_m < data.groups.front().nominal_radius_m)
+        tick.mode = FormationMode::shrunk;
     }
     if (data.adapt.in_column) {
       // In line there is no polygon to hold: what is measured is how far each follower is from
       // its point on the leader's driven path.
       tick.in_column = true;
+      tick.mode = FormationMode::column;
       tick.in_formation = false;
       for (const int f : data.groups.front().followers) {
         const auto i = static_cast<std::size_t>(f);

@@ -30,6 +30,7 @@ namespace schema = io::run_folder;
 // the scenario are spelled as the schema lists them).
 static_assert(schema::spelled_as<Role>(schema::kRoles));
 static_assert(schema::spelled_as<MessageStatus>(schema::kMessageStatuses));
+static_assert(schema::spelled_as<FormationMode>(schema::kFormationModes));
 static_assert(schema::spelled_as<scenario::FaultKind>(schema::kEventKinds));
 constexpr std::string_view kSensorOutage =
     to_string(schema::EventKind::sensor_outage);  // the one event kind that is not a fault
@@ -107,6 +108,7 @@ struct RunFolderWriter::Files {
   std::unique_ptr<tbb::task_arena> arena;  // null when the simulation is serial
   std::vector<FaultEvent> faults;          // every fault event so far, for events.csv at the end
   long long events_tick = -1;              // the tick whose events were read last
+  bool formation_mode = false;             // formation.csv has the mode column (adapt)
   bool finished = false;
 };
 
@@ -162,7 +164,10 @@ void RunFolderWriter::on_start(const Simulation& sim) {
   bool any_group = false;
   for (const RobotView& r : robots) any_group = any_group || r.group >= 0;
   if (any_group) {
-    files_->formation = open_csv(dir, schema::kFormation);
+    // The mode column only with formation.adapt: other recordings keep their bytes.
+    files_->formation_mode = sc.formation.adapt.mode != formation::AdaptMode::off;
+    files_->formation =
+        open_csv(dir, files_->formation_mode ? schema::kFormationAdapt : schema::kFormation);
   }
   if (sim.slam()) {
     files_->slam = open_csv(dir, schema::kSlam);
@@ -275,7 +280,9 @@ void RunFolderWriter::on_log(const Simulation& sim) {
     if (const std::optional<FormationTick> f = sim.formation_tick()) {
       files_->formation->field(t).field(f->radius_error_rms_m).field(f->radius_error_max_m);
       files_->formation->field(f->spacing_error_max_m).field(f->min_robot_distance_m);
-      files_->formation->field(f->in_formation ? 1 : 0).end_row();
+      files_->formation->field(f->in_formation ? 1 : 0);
+      if (files_->formation_mode) files_->formation->field(to_string(f->mode));
+      files_->formation->end_row();
     }
   }
   if (files_->slam && slam_leader) {

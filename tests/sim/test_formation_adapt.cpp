@@ -7,6 +7,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <map>
+#include <sstream>
 #include <string>
 
 #include "fleetform/formation/formation_config.hpp"
@@ -279,4 +282,48 @@ TEST(FormationAdapt, ColumnValidationNamesTheKeys) {
   EXPECT_NE(problems(narrow_gap_scenario("  adapt: {mode: column, column_hold: -1}\n"))
                 .find("formation.adapt.column_hold"),
             std::string::npos);
+}
+
+// formation.csv gains the column `mode` with formation.adapt, and only then: the shape in force
+// at every log tick. In the narrow gap with mode column the rows in line add up to the metrics'
+// column_time_s (to a log period at the entry and at the exit), and the polygon before the gap
+// is `polygon`, then `shrunk` (the shrinking polygon on the way in, the regrowing one after the
+// line). Without adapt the header is the plain one.
+TEST(FormationAdapt, FormationCsvHasTheModeInForceOnlyWithAdapt) {
+  const fs::Scenario sc = fs::parse_scenario(narrow_gap_scenario(kColumn, 60.0), "narrow.yaml");
+  const std::filesystem::path dir = ft::fresh_dir("adapt_mode");
+  const ft::TestRun run = ft::run_quiet(sc, dir);
+  std::istringstream csv(ft::read_file(dir / "formation.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line,
+            "t,radius_error_rms_m,radius_error_max_m,spacing_error_max_m,min_robot_distance_m,"
+            "in_formation,mode");
+  std::map<std::string, int> rows;
+  std::string first, last_mode;
+  int changes = 0;
+  while (std::getline(csv, line)) {
+    const std::string mode = line.substr(line.rfind(',') + 1);
+    if (first.empty()) first = mode;
+    if (!last_mode.empty() && mode != last_mode) ++changes;
+    last_mode = mode;
+    ++rows[mode];
+  }
+  EXPECT_EQ(first, "polygon");
+  EXPECT_GT(rows["shrunk"], 0);
+  EXPECT_EQ(rows.size(), 3u);  // polygon, shrunk, column and nothing else
+  EXPECT_GE(changes, 3);       // polygon -> ... -> column -> shrunk at least
+  const double column_s = run.metrics["formation"]["column_time_s"].get<double>();
+  EXPECT_NEAR(rows["column"] * sc.dt.log, column_s, 2.0 * sc.dt.log);
+
+  fs::Scenario plain = sc;
+  plain.formation.adapt.mode = ff::AdaptMode::off;
+  plain.duration = 1.0;
+  const std::filesystem::path plain_dir = ft::fresh_dir("adapt_mode_off");
+  ft::run_quiet(plain, plain_dir);
+  std::istringstream plain_csv(ft::read_file(plain_dir / "formation.csv"));
+  std::getline(plain_csv, line);
+  EXPECT_EQ(line,
+            "t,radius_error_rms_m,radius_error_max_m,spacing_error_max_m,min_robot_distance_m,"
+            "in_formation");
 }

@@ -113,6 +113,17 @@ inline constexpr Column kFormationColumns[] = {
     {"in_formation", flag, "", "1 when every radius and spacing error is within tolerance"},
 };
 inline constexpr CsvFile kFormation{"formation.csv", kFormationColumns};
+// formation.csv of a scenario with formation.adapt: the same columns and the shape in force.
+inline constexpr std::string_view kFormationModes[] = {"polygon", "shrunk", "column"};
+inline constexpr auto kFormationAdaptColumns = [] {
+  std::array<Column, std::size(kFormationColumns) + 1> all{};
+  for (std::size_t c = 0; c < std::size(kFormationColumns); ++c) all[c] = kFormationColumns[c];
+  all.back() = {"mode", text, "",
+                "the first formation's shape in force: polygon, shrunk (a smaller polygon) or "
+                "column (in line on the leader's path)"};
+  return all;
+}();
+inline constexpr CsvFile kFormationAdapt{"formation.csv", kFormationAdaptColumns};
 
 // slam.csv: one row per log tick (only with SLAM).
 inline constexpr Column kSlamColumns[] = {

@@ -52,6 +52,8 @@ struct RobotSeries {
 struct FormationSeries {
   std::vector<double> t, radius_error_rms_m, radius_error_max_m, spacing_error_max_m,
       min_robot_distance_m, in_formation;
+  /// The shape in force (polygon, shrunk, column) of a run with formation.adapt; else empty.
+  std::vector<std::string> mode;
 };
 
 /// nn.csv, kept as rows (one per NN-controlled robot per tick).

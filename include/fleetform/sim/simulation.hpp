@@ -38,6 +38,13 @@ enum class Status {
 /// The fate of one message of a leader's broadcast.
 enum class MessageStatus { delivered, lost };
 
+/// The first formation's shape in force under `formation.adapt` (formation.csv's `mode`).
+enum class FormationMode {
+  polygon,  // the nominal polygon
+  shrunk,   // a smaller polygon of the same shape (the free width beside the leader is short)
+  column,   // the followers in line on the leader's driven path
+};
+
 }  // namespace fleetform::sim
 
 template <>
@@ -54,6 +61,13 @@ struct fleetform::EnumNames<fleetform::sim::MessageStatus> {
   static constexpr std::array values = {
       std::pair{sim::MessageStatus::delivered, std::string_view("delivered")},
       std::pair{sim::MessageStatus::lost, std::string_view("lost")}};
+};
+template <>
+struct fleetform::EnumNames<fleetform::sim::FormationMode> {
+  static constexpr std::array values = {
+      std::pair{sim::FormationMode::polygon, std::string_view("polygon")},
+      std::pair{sim::FormationMode::shrunk, std::string_view("shrunk")},
+      std::pair{sim::FormationMode::column, std::string_view("column")}};
 };
 
 namespace fleetform::sim {
@@ -101,6 +115,9 @@ struct FormationTick {
   /// point on the leader's driven path (0 when not in column).
   bool in_column = false;
   double column_error_max_m = 0.0;
+  /// column when in_column, shrunk while the polygon in force is smaller than the nominal one,
+  /// else polygon (always polygon without `formation.adapt`).
+  FormationMode mode = FormationMode::polygon;
 };
 
 /// A robot fault that took effect (scenario key `faults`), as Simulation::fault_events() reports
