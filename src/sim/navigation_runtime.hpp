@@ -25,7 +25,8 @@ struct NavigationRuntime {
   std::vector<double> local_ranges;    // the local planner's: pinned teammates kept
   double pinned_gap_m = 0.0;           // a teammate's body this close to the world cannot give way
   double preferred_clearance_m = 0.0;  // formation: polygon radius + body; body: the body
-  double fallback_clearance_m = 0.0;   // the body
+  double drivable_clearance_m = 0.0;   // the local planner's safety radius + two cells
+  double fallback_clearance_m = 0.0;   // the body less two cells
   double used_clearance_m = 0.0;       // the clearance `path` was planned with
   std::size_t goal = 0;                // the goal being driven to (== goals.size(): all reached)
   std::size_t planned_goal = static_cast<std::size_t>(-1);  // the goal `path` leads to

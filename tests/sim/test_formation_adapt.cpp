@@ -249,7 +249,7 @@ TEST(FormationAdapt, ShrinkAloneIsNeverInFormationInTheNarrowGapAndPassesCloserT
 }
 
 TEST(FormationAdapt, ColumnGivesTheSameRunOnOneAndTwoThreads) {
-  const fs::Scenario sc = fs::parse_scenario(narrow_gap_scenario(kColumn, 60.0), "narrow.yaml");
+  const fs::Scenario sc = fs::parse_scenario(narrow_gap_scenario(kColumn), "narrow.yaml");
   std::string bytes[2];
   for (int threads = 1; threads <= 2; ++threads) {
     fsim::SimulationOptions options;
@@ -286,11 +286,11 @@ TEST(FormationAdapt, ColumnValidationNamesTheKeys) {
 
 // formation.csv gains the column `mode` with formation.adapt, and only then: the shape in force
 // at every log tick. In the narrow gap with mode column the rows in line add up to the metrics'
-// column_time_s (to a log period at the entry and at the exit), and the polygon before the gap
-// is `polygon`, then `shrunk` (the shrinking polygon on the way in, the regrowing one after the
-// line). Without adapt the header is the plain one.
+// column_time_s (to a log period at the entry and at the exit), and the modes follow the run:
+// `polygon` before the gap, `column` through it, `shrunk` while the polygon regrows from
+// min_radius after the line, `polygon` again. Without adapt the header is the plain one.
 TEST(FormationAdapt, FormationCsvHasTheModeInForceOnlyWithAdapt) {
-  const fs::Scenario sc = fs::parse_scenario(narrow_gap_scenario(kColumn, 60.0), "narrow.yaml");
+  const fs::Scenario sc = fs::parse_scenario(narrow_gap_scenario(kColumn), "narrow.yaml");
   const std::filesystem::path dir = ft::fresh_dir("adapt_mode");
   const ft::TestRun run = ft::run_quiet(sc, dir);
   std::istringstream csv(ft::read_file(dir / "formation.csv"));
@@ -312,7 +312,7 @@ TEST(FormationAdapt, FormationCsvHasTheModeInForceOnlyWithAdapt) {
   EXPECT_EQ(first, "polygon");
   EXPECT_GT(rows["shrunk"], 0);
   EXPECT_EQ(rows.size(), 3u);  // polygon, shrunk, column and nothing else
-  EXPECT_GE(changes, 3);       // polygon -> ... -> column -> shrunk at least
+  EXPECT_GE(changes, 3);       // polygon -> column -> shrunk -> polygon
   const double column_s = run.metrics["formation"]["column_time_s"].get<double>();
   EXPECT_NEAR(rows["column"] * sc.dt.log, column_s, 2.0 * sc.dt.log);
 

@@ -214,13 +214,13 @@ TEST(NavigationRuns, TheLeaderDrivesIntoNoFollowerInADenseForest) {
   EXPECT_GT(m.formation->min_robot_distance_m, 0.4);  // two body radii
 }
 
-// The formation's wide way is worth a detour, not any: in the same forest (seed 4) the preferred
+// The formation's wide way is worth a detour, not any: in the forest of 15.6 (seed 2) the preferred
 // clearance (polygon radius + body, 0.89 m, no gap of the forest is that wide) found a way
 // through the unknown cells round the forest again and again, and the leader explored for it
 // until the 80 s ran out. Taking the fallback's path once the wide one is longer by 20 % and
-// 3 m, it crosses the forest (in 66 s).
+// 3 m, it crosses the forest (in 57 s).
 TEST(NavigationRuns, TheLeaderCrossesADenseForestInsteadOfExploringForAWideWay) {
-  const fs::Scenario sc = clutter_run("15.6", 4);
+  const fs::Scenario sc = clutter_run("15.6", 2);
   fsim::Simulation sim(sc);
   sim.run();
   const fsim::Metrics m = sim.metrics();

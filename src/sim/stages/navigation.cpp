@@ -116,31 +116,46 @@ std::optional<Vec2> escape_point(const NavigationRuntime& nav, const Vec2& from,
 /// corners towards its carrot), the plan starts at the nearest cell outside that clearance: the
 /// path leads back to the preferred clearance instead of running along the wall at the body's,
 /// closer than the dynamic window's safety radius, where every forward arc is refused.
+/// Plans from `from` with `clearance_m` into `out`; a start within that clearance of a mapped
+/// wall plans from the nearest cell outside it (escape_point) instead.
+void plan_escaping(NavigationRuntime& nav, const Vec2& from, const Vec2& goal, double clearance_m,
+                   nav::Path& out) {
+  nav::plan(nav.grid, from, goal, clearance_m, nav.workspace, out);
+  if (out.status != nav::PlanStatus::start_blocked) return;
+  if (const auto escape = escape_point(nav, from, clearance_m)) {
+    nav::plan(nav.grid, *escape, goal, clearance_m, nav.workspace, out);
+  }
+}
+
 bool replan(const Model& m, Data& d, const Vec2& from, double t_s) {
   NavigationRuntime& nav = d.nav;
   const Vec2& goal = config(m).goals[nav.goal];
   if (inside(nav.grid, from)) {
-    nav::plan(nav.grid, from, goal, nav.preferred_clearance_m, nav.workspace, nav.path);
-    if (nav.path.status == nav::PlanStatus::start_blocked) {
-      if (const auto escape = escape_point(nav, from, nav.preferred_clearance_m)) {
-        nav::plan(nav.grid, *escape, goal, nav.preferred_clearance_m, nav.workspace, nav.path);
-      }
-    }
+    plan_escaping(nav, from, goal, nav.preferred_clearance_m, nav.path);
     nav.used_clearance_m = nav.preferred_clearance_m;
-    if (nav.path.status != nav::PlanStatus::found) {
-      nav::plan(nav.grid, from, goal, nav.fallback_clearance_m, nav.workspace, nav.path);
-      nav.used_clearance_m = nav.fallback_clearance_m;
-    } else if (nav.fallback_clearance_m < nav.preferred_clearance_m) {
-      // A wide way is worth a detour, not any detour: through unknown cells (free to the
-      // planner) the preferred clearance finds a way round a dense forest as long as some of
-      // it is unseen, and the leader goes exploring for it instead of crossing.
-      nav::plan(nav.grid, from, goal, nav.fallback_clearance_m, nav.workspace, nav.narrow_path);
-      if (nav.narrow_path.status == nav::PlanStatus::found &&
-          nav.path.cost_m > kWideDetourFactor * nav.narrow_path.cost_m &&
-          nav.path.cost_m > nav.narrow_path.cost_m + kWideDetour_m) {
-        std::swap(nav.path, nav.narrow_path);
-        nav.used_clearance_m = nav.fallback_clearance_m;
-      }
+    // The narrow way: first at the drivable clearance (beyond the local planner's safety radius,
+    // so that it does not refuse every arc along the path), then at the fallback's.
+    double narrow_m = nav.drivable_clearance_m;
+    if (narrow_m < nav.preferred_clearance_m) {
+      plan_escaping(nav, from, goal, narrow_m, nav.narrow_path);
+    } else {
+      nav.narrow_path.status = nav::PlanStatus::no_path;
+    }
+    if (nav.narrow_path.status != nav::PlanStatus::found) {
+      narrow_m = nav.fallback_clearance_m;
+      nav::plan(nav.grid, from, goal, narrow_m, nav.workspace, nav.narrow_path);
+    }
+    // A wide way is worth a detour, not any detour: through unknown cells (free to the planner)
+    // the preferred clearance finds a way round a dense forest as long as some of it is unseen,
+    // and the leader goes exploring for it instead of crossing.
+    const bool wide = nav.path.status == nav::PlanStatus::found;
+    if (nav.narrow_path.status == nav::PlanStatus::found &&
+        (!wide || (nav.path.cost_m > kWideDetourFactor * nav.narrow_path.cost_m &&
+                   nav.path.cost_m > nav.narrow_path.cost_m + kWideDetour_m))) {
+      std::swap(nav.path, nav.narrow_path);
+      nav.used_clearance_m = narrow_m;
+    } else if (!wide) {
+      std::swap(nav.path, nav.narrow_path);  // the fallback's status: the run is stuck
     }
   } else {
     nav.path.status = nav::PlanStatus::start_blocked;
@@ -245,6 +260,7 @@ void setup_navigation(const Model& m, Data& d) {
   dwa.body_radius_m = leader.params.body_radius;
   nav.dwa.emplace(dwa);
   nav.pinned_gap_m = m.scenario.formation.body_margin + dwa.margin_m;
+  nav.drivable_clearance_m = leader.params.body_radius + dwa.margin_m + 2.0 * cfg.grid_resolution;
   // The fallback keeps the path two cells inside the body's reach of a mapped wall, so that the
   // leader's own cell is not blocked when the dynamic window has brought it as close as its
   // safety radius (body + margin from scan points): the local planner keeps it off the walls.
