@@ -7,6 +7,7 @@
 #include "fleetform/common/types.hpp"
 #include "plot/map_layers.hpp"
 #include "plot/map_runs.hpp"
+#include "plot/world_drawing.hpp"
 
 namespace fleetform::plot::detail {
 
@@ -15,24 +16,8 @@ namespace {
 /// The runs of cells satisfying `keep` as filled rectangles of colour `color`.
 template <class Keep>
 void fill_cells(Page& page, const world::OccupancyGrid& grid, int color, Keep keep) {
-  const double c = std::cos(grid.origin.z()), s = std::sin(grid.origin.z());
-  const double res = grid.resolution_m;
-  auto to_world = [&](double u, double v) {  // map-frame metres -> world
-    return Vec2(grid.origin.x() + c * u - s * v, grid.origin.y() + s * u + c * v);
-  };
-  std::vector<double> x(4), y(4);
   page.s().col0(color);
-  for (const OccupiedRun& r : cell_runs(grid, keep)) {
-    const Vec2 corners[4] = {to_world(r.first_col * res, r.row * res),
-                             to_world(r.end_col * res, r.row * res),
-                             to_world(r.end_col * res, (r.row + 1) * res),
-                             to_world(r.first_col * res, (r.row + 1) * res)};
-    for (int k = 0; k < 4; ++k) {
-      x[k] = corners[k].x();
-      y[k] = corners[k].y();
-    }
-    page.s().fill(4, x.data(), y.data());
-  }
+  fill_cell_runs(page, grid, cell_runs(grid, keep));
 }
 
 }  // namespace

@@ -36,14 +36,21 @@ void draw_map(Page& page, const std::string& path) {
   } catch (const std::exception&) {
     return;
   }
+  page.s().col0(kObstacleEdge);
+  fill_cell_runs(page, grid, occupied_runs(grid));
+}
+
+}  // namespace
+
+void fill_cell_runs(Page& page, const world::OccupancyGrid& grid,
+                    std::span<const OccupiedRun> runs) {
   const double c = std::cos(grid.origin.z()), s = std::sin(grid.origin.z());
   const double res = grid.resolution_m;
   auto to_world = [&](double u, double v) {  // map-frame metres -> world
     return Vec2(grid.origin.x() + c * u - s * v, grid.origin.y() + s * u + c * v);
   };
-  std::vector<double> x(4), y(4);
-  page.s().col0(kObstacleEdge);
-  for (const OccupiedRun& r : occupied_runs(grid)) {
+  double x[4], y[4];
+  for (const OccupiedRun& r : runs) {
     const Vec2 corners[4] = {to_world(r.first_col * res, r.row * res),
                              to_world(r.end_col * res, r.row * res),
                              to_world(r.end_col * res, (r.row + 1) * res),
@@ -52,11 +59,9 @@ void draw_map(Page& page, const std::string& path) {
       x[k] = corners[k].x();
       y[k] = corners[k].y();
     }
-    page.s().fill(4, x.data(), y.data());
+    page.s().fill(4, x, y);
   }
 }
-
-}  // namespace
 
 void draw_world_shapes(Page& page, const RunData& run, std::vector<LegendEntry>& legend) {
   const WorldGeometry& w = run.world;
