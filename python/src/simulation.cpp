@@ -457,6 +457,24 @@ class PySimulation {
     return d;
   }
 
+  /// formation.adapt's state at the last log tick (docs/python.md), None without it.
+  py::object adaptation() const {
+    if (sim().scenario().formation.adapt.mode == fleetform::formation::AdaptMode::off)
+      return py::none();
+    const std::optional<sim::FormationTick> f = sim().formation_tick();
+    if (!f) return py::none();
+    const std::optional<sim::FormationMetrics> m = sim().metrics().formation;
+    py::dict d;
+    d["mode"] = std::string(to_string(f->mode));
+    d["in_column"] = f->in_column;
+    d["radius_m"] = f->target_radius_m;
+    d["spacing_m"] = f->spacing_m;
+    d["column_error_max_m"] = f->column_error_max_m;
+    d["column_time_s"] = m && m->column_time_s ? *m->column_time_s : 0.0;
+    d["adapted_time_s"] = m && m->adapted_time_s ? *m->adapted_time_s : 0.0;
+    return d;
+  }
+
   void set_controller(py::handle robot, py::object fn, py::handle kind, py::handle name) {
     if (busy_) throw std::runtime_error("set_controller: the simulation is being stepped");
     attach_controller(*sim_, session_, robot, std::move(fn),
@@ -851,6 +869,10 @@ void bind_simulation_outputs(SimulationClass& cls) {
           "without navigation or a plan.")
       .def("formation", &PySimulation::formation,
            "Formation quality at the last log tick as a dict, or None without a formation.")
+      .def("adaptation", &PySimulation::adaptation,
+           "formation.adapt at the last log tick as a dict: mode (polygon, shrunk or column), "
+           "in_column, radius_m and spacing_m (the polygon in force), column_error_max_m (now), "
+           "column_time_s and adapted_time_s (so far); None without formation.adapt.")
       .def_property_readonly(
           "slam_nees", [](const PySimulation& s) { return s.sim().slam_nees(); },
           "Pose NEES of the SLAM leader at the last log tick (NaN without "

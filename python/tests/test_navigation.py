@@ -40,3 +40,36 @@ def test_walled_in_goal_is_stuck():
 
 def test_no_navigation_no_grid():
     assert ff.Simulation(ff.Scenario.from_yaml("name: n\nleader: {start: [0, 0, 0]}\n")).navigation_grid() is None
+
+
+def test_adaptation_state_through_the_doorway_in_line():
+    # unknown-office: the pentagon (rho = 1.02 m) passes the 1.4 m doorway in line.
+    sim = ff.Simulation(ff.Scenario.load("unknown-office"))
+    assert sim.adaptation() is None  # nothing logged yet
+    sim.step()
+    assert sim.adaptation()["mode"] == "polygon"
+    seen, worst_error = set(), 0.0
+    while sim.status == ff.Status.running and sim.time < 45.0:
+        for _ in range(5):  # one log tick (0.05 s)
+            sim.step()
+        a = sim.adaptation()
+        seen.add(a["mode"])
+        assert a["in_column"] == (a["mode"] == "column")
+        if a["in_column"]:
+            worst_error = max(worst_error, a["column_error_max_m"])
+        else:
+            assert a["column_error_max_m"] == 0.0
+        if a["mode"] == "polygon":
+            assert abs(a["radius_m"] - 1.02) < 0.01
+    assert "column" in seen
+    a = sim.adaptation()
+    metrics = sim.metrics()["formation"]
+    assert a["column_time_s"] == metrics["column_time_s"] > 0.0
+    assert a["adapted_time_s"] == metrics["adapted_time_s"] >= a["column_time_s"]
+    assert 0.0 < worst_error <= metrics["column_error_max_m"]
+
+
+def test_no_adaptation_state_without_adapt():
+    sim = ff.Simulation(ff.Scenario.from_yaml(WALL % "1.5"))
+    sim.step()
+    assert sim.adaptation() is None
