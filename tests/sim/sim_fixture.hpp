@@ -3,6 +3,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -79,6 +80,20 @@ inline std::string final_bytes(const sim::Simulation& sim) {
   sim::Metrics m = sim.metrics();
   m.wall_time_s = 0.0;
   return sim::to_json(m) + sim.stop_reason();
+}
+
+/// What ByteCapture records of a whole run of `sc` on `threads` threads; `after` (if given)
+/// sees the finished simulation. Tests compare the bytes of 1 and 2 threads.
+inline std::string run_bytes(const scenario::Scenario& sc, int threads,
+                             const std::function<void(const sim::Simulation&)>& after = {}) {
+  sim::SimulationOptions options;
+  options.threads = threads;
+  sim::Simulation sim(sc, options);
+  ByteCapture capture;
+  sim.add_observer(capture);
+  sim.run();
+  if (after) after(sim);
+  return capture.bytes;
 }
 
 inline bool sanitizer_build() {

@@ -58,6 +58,16 @@ std::string gap_scenario(const std::string& adapt) {
 
 const std::string kShrink = "  adapt: {mode: shrink, min_radius: 0.6, margin: 0.15}\n";
 
+/// The validation message of a scenario, empty when it is valid.
+std::string problems(const std::string& yaml) {
+  try {
+    (void)fs::parse_scenario(yaml, "gap.yaml");
+  } catch (const fs::ScenarioError& e) {
+    return std::string(e.what());
+  }
+  return std::string();
+}
+
 }  // namespace
 
 /// What a run through the gap shows while the leader is between x = 12.5 and 15.5.
@@ -123,14 +133,6 @@ TEST(FormationAdapt, TheShrunkPolygonStaysRegularInTheGapWhereTheFixedOneIsSquee
 }
 
 TEST(FormationAdapt, ValidationNamesTheKey) {
-  auto problems = [](const std::string& yaml) {
-    try {
-      (void)fs::parse_scenario(yaml, "gap.yaml");
-    } catch (const fs::ScenarioError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
   EXPECT_NE(problems(gap_scenario("  adapt: {mode: squeeze}\n")).find("formation.adapt.mode"),
             std::string::npos);
   EXPECT_NE(problems(gap_scenario("  adapt: {mode: shrink, min_radius: -1}\n"))
@@ -250,30 +252,15 @@ TEST(FormationAdapt, ShrinkAloneIsNeverInFormationInTheNarrowGapAndPassesCloserT
 
 TEST(FormationAdapt, ColumnGivesTheSameRunOnOneAndTwoThreads) {
   const fs::Scenario sc = fs::parse_scenario(narrow_gap_scenario(kColumn), "narrow.yaml");
-  std::string bytes[2];
-  for (int threads = 1; threads <= 2; ++threads) {
-    fsim::SimulationOptions options;
-    options.threads = threads;
-    fsim::Simulation sim(sc, options);
-    ft::ByteCapture capture;
-    sim.add_observer(capture);
-    sim.run();
-    bytes[threads - 1] = capture.bytes;
+  const auto in_line = [](const fsim::Simulation& sim) {
     EXPECT_GT(sim.metrics().formation->column_time_s.value_or(0.0), 0.0);
-  }
-  EXPECT_FALSE(bytes[0].empty());
-  EXPECT_EQ(bytes[0], bytes[1]);
+  };
+  const std::string one = ft::run_bytes(sc, 1, in_line), two = ft::run_bytes(sc, 2, in_line);
+  EXPECT_FALSE(one.empty());
+  EXPECT_EQ(one, two);
 }
 
 TEST(FormationAdapt, ColumnValidationNamesTheKeys) {
-  auto problems = [](const std::string& yaml) {
-    try {
-      (void)fs::parse_scenario(yaml, "gap.yaml");
-    } catch (const fs::ScenarioError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
   EXPECT_EQ(problems(narrow_gap_scenario(kColumn)), "");
   // Two 0.2 m bodies and body_margin 0.1 m need 0.5 m between robots in line.
   EXPECT_NE(problems(narrow_gap_scenario("  adapt: {mode: column, column_spacing: 0.4}\n"))

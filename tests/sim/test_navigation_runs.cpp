@@ -101,18 +101,9 @@ TEST(NavigationRuns, SameBytesOnOneAndTwoThreads) {
       "  - start: [-0.8, -1.3, 0.0]\n"
       "formation: {spacing: 2.6, sensing_range: 4.0}\n";
   const fs::Scenario sc = fs::parse_scenario(yaml, "nav.yaml");
-  std::string bytes[2];
-  for (int threads = 1; threads <= 2; ++threads) {
-    fsim::SimulationOptions options;
-    options.threads = threads;
-    fsim::Simulation sim(sc, options);
-    ft::ByteCapture capture;
-    sim.add_observer(capture);
-    sim.run();
-    bytes[threads - 1] = capture.bytes;
-  }
-  EXPECT_FALSE(bytes[0].empty());
-  EXPECT_EQ(bytes[0], bytes[1]);
+  const std::string one = ft::run_bytes(sc, 1), two = ft::run_bytes(sc, 2);
+  EXPECT_FALSE(one.empty());
+  EXPECT_EQ(one, two);
 }
 
 // The built-in unknown-office: the navigating leader maps two rooms, finds the doorway between
