@@ -22,6 +22,7 @@ struct NavigationRuntime {
   nav::Path narrow_path;  // the fallback's path, planned to bound the preferred one's detour
   std::optional<nav::DwaPlanner> dwa;
   std::vector<double> masked_ranges;   // the leader's scan without the beams ending on robots
+  long long masked_tick = -1;          // the tick masked_ranges was made at (-1: never)
   std::vector<double> local_ranges;    // the local planner's: pinned teammates kept
   double pinned_gap_m = 0.0;           // a teammate's body this close to the world cannot give way
   double preferred_clearance_m = 0.0;  // formation: polygon radius + body; body: the body

@@ -43,8 +43,14 @@ bool active(const Model& m, const Data& d) {
 /// w - r_follower - margin from the leader's latest scan: the radius the polygon may have.
 double room_beside_leader(const Model& m, Data& d, std::size_t leader) {
   const formation::AdaptConfig& cfg = config(m);
-  std::span<double> masked(d.adapt.masked_ranges);
-  mask_teammates(m, d, leader, masked);
+  // A navigating leader's stage has masked this tick's scan already (it runs first): the same
+  // robots at the same states give the same beams, so that scan serves here too.
+  std::span<const double> masked(d.adapt.masked_ranges);
+  if (d.nav.leader == static_cast<int>(leader) && d.nav.masked_tick == d.tick) {
+    masked = d.nav.masked_ranges;
+  } else {
+    mask_teammates(m, d, leader, d.adapt.masked_ranges);
+  }
   const std::size_t begin = m.scan_offset[leader];
   const std::span<const double> angles(m.scan_angles.data() + begin, masked.size());
   const nav::FreeWidth w =

@@ -179,6 +179,7 @@ bool decide(const Model& m, Data& d, std::size_t i, double t_s) {
   double max_range = 1.0;
   if (m.robots[i].lidar) {
     mask_teammates(m, d, i, nav.masked_ranges);
+    nav.masked_tick = d.tick;  // the formation's adaptation reads it too (formation_adapt.cpp)
     const std::size_t begin = m.scan_offset[i], n = m.scan_offset[i + 1] - begin;
     angles = std::span<const double>(m.scan_angles.data() + begin, n);
     ranges = std::span<const double>(nav.masked_ranges.data(), n);
