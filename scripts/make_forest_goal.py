@@ -9,7 +9,8 @@ generated once and committed (run again to regenerate).
 """
 import math
 import pathlib
-import random
+
+import forest_obstacles
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 X_RANGE = (3.0, 19.0)  # m: the forest, between the start (0, 0) and the goal (22, 0)
@@ -22,27 +23,11 @@ AREA_M2 = (X_RANGE[1] - X_RANGE[0]) * (Y_RANGE[1] - Y_RANGE[0])
 
 def forest(count: int, seed: int, gap: float = MIN_GAP) -> list[str]:
     """`count` obstacles placed at random, `gap` apart; every third one a rock."""
-    rng = random.Random(seed)
-    placed, lines = [], []
-    tries = 0
-    while len(placed) < count and tries < 100000:
-        tries += 1
-        r = rng.uniform(*RADIUS)
-        x, y = rng.uniform(*X_RANGE), rng.uniform(*Y_RANGE)
-        if any(math.hypot(x - cx, y - cy) - r < cr for cx, cy, cr in KEEP_CLEAR):
-            continue
-        if any(math.hypot(x - px, y - py) - r - pr < gap for px, py, pr in placed):
-            continue
-        placed.append((x, y, r))
-        if len(placed) % 3 == 0:
-            n = rng.randint(4, 7)
-            start = rng.uniform(0, 2 * math.pi)
-            pts = [(x + r * math.cos(start + 2 * math.pi * k / n), y + r * math.sin(start + 2 * math.pi * k / n)) for k in range(n)]
-            lines.append("{polygon: [" + ", ".join(f"[{px:.3f}, {py:.3f}]" for px, py in pts) + "]}")
-        else:
-            lines.append(f"{{center: [{x:.3f}, {y:.3f}], radius: {r:.3f}}}")
-    if len(placed) < count:
-        raise SystemExit(f"only {len(placed)} of {count} obstacles fit")
+    lines, placed = forest_obstacles.forest(
+        count, seed, gap, RADIUS, X_RANGE, Y_RANGE,
+        lambda x, y, r: any(math.hypot(x - cx, y - cy) - r < cr for cx, cy, cr in KEEP_CLEAR))
+    if placed < count:
+        raise SystemExit(f"only {placed} of {count} obstacles fit")
     return lines
 
 
