@@ -7,6 +7,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <map>
+#include <sstream>
 #include <string>
 
 #include "fleetform/formation/formation_config.hpp"
@@ -54,6 +57,16 @@ std::string gap_scenario(const std::string& adapt) {
 }
 
 const std::string kShrink = "  adapt: {mode: shrink, min_radius: 0.6, margin: 0.15}\n";
+
+/// The validation message of a scenario, empty when it is valid.
+std::string problems(const std::string& yaml) {
+  try {
+    (void)fs::parse_scenario(yaml, "gap.yaml");
+  } catch (const fs::ScenarioError& e) {
+    return std::string(e.what());
+  }
+  return std::string();
+}
 
 }  // namespace
 
@@ -120,14 +133,6 @@ TEST(FormationAdapt, TheShrunkPolygonStaysRegularInTheGapWhereTheFixedOneIsSquee
 }
 
 TEST(FormationAdapt, ValidationNamesTheKey) {
-  auto problems = [](const std::string& yaml) {
-    try {
-      (void)fs::parse_scenario(yaml, "gap.yaml");
-    } catch (const fs::ScenarioError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
   EXPECT_NE(problems(gap_scenario("  adapt: {mode: squeeze}\n")).find("formation.adapt.mode"),
             std::string::npos);
   EXPECT_NE(problems(gap_scenario("  adapt: {mode: shrink, min_radius: -1}\n"))
@@ -246,31 +251,16 @@ TEST(FormationAdapt, ShrinkAloneIsNeverInFormationInTheNarrowGapAndPassesCloserT
 }
 
 TEST(FormationAdapt, ColumnGivesTheSameRunOnOneAndTwoThreads) {
-  const fs::Scenario sc = fs::parse_scenario(narrow_gap_scenario(kColumn, 60.0), "narrow.yaml");
-  std::string bytes[2];
-  for (int threads = 1; threads <= 2; ++threads) {
-    fsim::SimulationOptions options;
-    options.threads = threads;
-    fsim::Simulation sim(sc, options);
-    ft::ByteCapture capture;
-    sim.add_observer(capture);
-    sim.run();
-    bytes[threads - 1] = capture.bytes;
+  const fs::Scenario sc = fs::parse_scenario(narrow_gap_scenario(kColumn), "narrow.yaml");
+  const auto in_line = [](const fsim::Simulation& sim) {
     EXPECT_GT(sim.metrics().formation->column_time_s.value_or(0.0), 0.0);
-  }
-  EXPECT_FALSE(bytes[0].empty());
-  EXPECT_EQ(bytes[0], bytes[1]);
+  };
+  const std::string one = ft::run_bytes(sc, 1, in_line), two = ft::run_bytes(sc, 2, in_line);
+  EXPECT_FALSE(one.empty());
+  EXPECT_EQ(one, two);
 }
 
 TEST(FormationAdapt, ColumnValidationNamesTheKeys) {
-  auto problems = [](const std::string& yaml) {
-    try {
-      (void)fs::parse_scenario(yaml, "gap.yaml");
-    } catch (const fs::ScenarioError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
   EXPECT_EQ(problems(narrow_gap_scenario(kColumn)), "");
   // Two 0.2 m bodies and body_margin 0.1 m need 0.5 m between robots in line.
   EXPECT_NE(problems(narrow_gap_scenario("  adapt: {mode: column, column_spacing: 0.4}\n"))
@@ -279,4 +269,48 @@ TEST(FormationAdapt, ColumnValidationNamesTheKeys) {
   EXPECT_NE(problems(narrow_gap_scenario("  adapt: {mode: column, column_hold: -1}\n"))
                 .find("formation.adapt.column_hold"),
             std::string::npos);
+}
+
+// formation.csv gains the column `mode` with formation.adapt, and only then: the shape in force
+// at every log tick. In the narrow gap with mode column the rows in line add up to the metrics'
+// column_time_s (to a log period at the entry and at the exit), and the modes follow the run:
+// `polygon` before the gap, `column` through it, `shrunk` while the polygon regrows from
+// min_radius after the line, `polygon` again. Without adapt the header is the plain one.
+TEST(FormationAdapt, FormationCsvHasTheModeInForceOnlyWithAdapt) {
+  const fs::Scenario sc = fs::parse_scenario(narrow_gap_scenario(kColumn), "narrow.yaml");
+  const std::filesystem::path dir = ft::fresh_dir("adapt_mode");
+  const ft::TestRun run = ft::run_quiet(sc, dir);
+  std::istringstream csv(ft::read_file(dir / "formation.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line,
+            "t,radius_error_rms_m,radius_error_max_m,spacing_error_max_m,min_robot_distance_m,"
+            "in_formation,mode");
+  std::map<std::string, int> rows;
+  std::string first, last_mode;
+  int changes = 0;
+  while (std::getline(csv, line)) {
+    const std::string mode = line.substr(line.rfind(',') + 1);
+    if (first.empty()) first = mode;
+    if (!last_mode.empty() && mode != last_mode) ++changes;
+    last_mode = mode;
+    ++rows[mode];
+  }
+  EXPECT_EQ(first, "polygon");
+  EXPECT_GT(rows["shrunk"], 0);
+  EXPECT_EQ(rows.size(), 3u);  // polygon, shrunk, column and nothing else
+  EXPECT_GE(changes, 3);       // polygon -> column -> shrunk -> polygon
+  const double column_s = run.metrics["formation"]["column_time_s"].get<double>();
+  EXPECT_NEAR(rows["column"] * sc.dt.log, column_s, 2.0 * sc.dt.log);
+
+  fs::Scenario plain = sc;
+  plain.formation.adapt.mode = ff::AdaptMode::off;
+  plain.duration = 1.0;
+  const std::filesystem::path plain_dir = ft::fresh_dir("adapt_mode_off");
+  ft::run_quiet(plain, plain_dir);
+  std::istringstream plain_csv(ft::read_file(plain_dir / "formation.csv"));
+  std::getline(plain_csv, line);
+  EXPECT_EQ(line,
+            "t,radius_error_rms_m,radius_error_max_m,spacing_error_max_m,min_robot_distance_m,"
+            "in_formation");
 }
