@@ -138,6 +138,13 @@ function cross(x, y, h, diag){ const X0 = sx(x), Y0 = sy(y); ctx.beginPath();
   ctx.stroke(); }
 function ctrl(f, i){ const k = f*NR+i, d = D.robots[i].d; return [X[k] + d*Math.cos(TH[k]), Y[k] + d*Math.sin(TH[k])]; }
 
+// The learned map as it was at frame f: the last snapshot at or before its time (the first before
+// any), the map at the end on the last frame or without snapshots.
+function learnedAt(f){ const H = D.learned.history;
+  if (!H || !H.t.length || !NF || f >= NF-1) return D.learned;
+  const t = D.t[f]; let j = 0;
+  for (let lo = 0, hi = H.t.length-1; lo <= hi;) { const m = (lo+hi) >> 1; if (H.t[m] <= t + 1e-9) { j = m; lo = m+1; } else hi = m-1; }
+  return {unknown: H.unknown[j], occupied: H.occupied[j]}; }
 function draw(){
   layout();
   const f = frame;
@@ -146,7 +153,8 @@ function draw(){
   const cells = (M, runs, color) => { const c = Math.cos(M.origin[2]), s = Math.sin(M.origin[2]), q = M.res;
     ctx.save(); ctx.setTransform(scale*c, -scale*s, -scale*s, -scale*c, sx(M.origin[0]), sy(M.origin[1]));
     ctx.fillStyle = color; for (const r of runs) ctx.fillRect(r[1]*q, r[0]*q, (r[2]-r[1])*q, q); ctx.restore(); };
-  if (D.learned && opt.learned) cells(D.learned, D.learned.unknown, '#e2e2e2');
+  const LM = D.learned && opt.learned ? learnedAt(f) : null;
+  if (LM) cells(D.learned, LM.unknown, '#e2e2e2');
   for (const o of D.obstacles) { ctx.beginPath(); ctx.arc(sx(o[0]), sy(o[1]), o[2]*scale, 0, 2*Math.PI);
     ctx.fillStyle = '#bebebe'; ctx.fill(); ctx.strokeStyle = '#6e6e6e'; ctx.lineWidth = dpr; ctx.stroke(); }
   for (const o of (D.shapes || [])) { ctx.beginPath(); o.p.forEach((q, k) => k ? ctx.lineTo(sx(q[0]), sy(q[1])) : ctx.moveTo(sx(q[0]), sy(q[1])));
@@ -155,7 +163,7 @@ function draw(){
   if (D.map) { const M = D.map, c = Math.cos(M.origin[2]), s = Math.sin(M.origin[2]), q = M.res;
     ctx.save(); ctx.setTransform(scale*c, -scale*s, -scale*s, -scale*c, sx(M.origin[0]), sy(M.origin[1]));
     ctx.fillStyle = '#6e6e6e'; for (const r of M.runs) ctx.fillRect(r[1]*q, r[0]*q, (r[2]-r[1])*q, q); ctx.restore(); }
-  if (D.learned && opt.learned) { cells(D.learned, D.learned.occupied, '#606060');
+  if (LM) { cells(D.learned, LM.occupied, '#606060');
     ctx.strokeStyle = '#1f77b4'; ctx.lineWidth = 1.5*dpr; ctx.setLineDash([6*dpr, 4*dpr]); ctx.beginPath();
     (D.learned.path || []).forEach((q, k) => k ? ctx.lineTo(sx(q[0]), sy(q[1])) : ctx.moveTo(sx(q[0]), sy(q[1])));
     ctx.stroke(); ctx.setLineDash([]); }

@@ -18,8 +18,9 @@ using nlohmann::json;
 
 namespace {
 
-constexpr std::size_t kMaxMapRuns = 200000;     // occupied runs kept; a larger map is not drawn
-constexpr std::size_t kMaxScanValues = 400000;  // ranges kept over all robots (scans thinned)
+constexpr std::size_t kMaxMapRuns = 200000;      // occupied runs kept; a larger map is not drawn
+constexpr std::size_t kMaxScanValues = 400000;   // ranges kept over all robots (scans thinned)
+constexpr std::size_t kMaxHistoryRuns = 200000;  // learned-map snapshot runs kept in all
 
 double round_to(double v, double step) {
   return std::isfinite(v) ? std::round(v / step) * step : v;
@@ -82,6 +83,36 @@ json learned_json(const world::OccupancyGrid& grid) {
           {"occupied", std::move(occupied)}};
 }
 
+/// The learned grid's snapshots of learned_map_history.csv: {"t": [times], "unknown": [runs of a
+/// snapshot, ...], "occupied": [...]}, in time order. Thinned to every k-th snapshot (the first
+/// kept) with the least k that keeps at most kMaxHistoryRuns runs in all.
+json history_json(const MapHistory& h) {
+  std::vector<std::size_t> first;  // the first row of every snapshot, then h.size()
+  for (std::size_t r = 0; r < h.size(); ++r) {
+    if (r == 0 || h.t[r] != h.t[r - 1]) first.push_back(r);
+  }
+  const std::size_t snapshots = first.size();
+  first.push_back(h.size());
+  auto kept_runs = [&](std::size_t stride) {
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < snapshots; k += stride) n += first[k + 1] - first[k];
+    return n;
+  };
+  std::size_t stride = std::max<std::size_t>(1, (h.size() + kMaxHistoryRuns - 1) / kMaxHistoryRuns);
+  while (stride < snapshots && kept_runs(stride) > kMaxHistoryRuns) ++stride;
+  json t = json::array(), unknown = json::array(), occupied = json::array();
+  for (std::size_t k = 0; k < snapshots; k += stride) {
+    json u = json::array(), o = json::array();
+    for (std::size_t r = first[k]; r < first[k + 1]; ++r) {
+      (h.occupied[r] ? o : u).push_back({h.row[r], h.first_col[r], h.end_col[r]});
+    }
+    t.push_back(round_to(h.t[first[k]], 1e-3));
+    unknown.push_back(std::move(u));
+    occupied.push_back(std::move(o));
+  }
+  return {{"t", std::move(t)}, {"unknown", std::move(unknown)}, {"occupied", std::move(occupied)}};
+}
+
 /// {"<robot>": {"a": [beam angles], "t": [scan times], "r": [[ranges of a scan], ...]}, ...}.
 /// Scans are the rows of one robot with one time; every scan of a robot has the same beams (the
 /// lidar's), so the angles are stored once. Thinned evenly in time to kMaxScanValues ranges.
@@ -136,6 +167,8 @@ void add_world_layers(json& data, const RunData& run) {
     for (const Vec2& p : run.planned_path)
       path.push_back({round_to(p.x(), 1e-3), round_to(p.y(), 1e-3)});
     if (data.contains("learned")) data["learned"]["path"] = std::move(path);
+    if (data.contains("learned") && run.learned_map_history && run.learned_map_history->size() > 0)
+      data["learned"]["history"] = history_json(*run.learned_map_history);
   }
   if (run.scans && run.scans->size() > 0) data["scans"] = scans_json(*run.scans);
 }

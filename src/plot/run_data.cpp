@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <stdexcept>
 
 #include "plot/csv.hpp"
@@ -215,6 +216,35 @@ ScanSeries load_scans(const fs::path& file, std::size_t robots) {
   return s;
 }
 
+/// learned_map_history.csv; `grid` (map.yaml's, when present) bounds the rows and columns.
+MapHistory load_map_history(const fs::path& file, const world::OccupancyGrid* grid) {
+  CsvTable csv(file, schema::kLearnedMapHistory);
+  MapHistory h{csv.numbers("t_s"),
+               csv.integers("row"),
+               csv.integers("first_col"),
+               csv.integers("end_col"),
+               {}};
+  const auto& state = csv.strings("state");
+  h.occupied.resize(csv.rows());
+  constexpr std::string_view kOccupied = schema::kMapCellStates[1];
+  for (std::size_t r = 0; r < csv.rows(); ++r) {
+    if (!one_of(state[r], schema::kMapCellStates))
+      throw std::runtime_error(fmt::format("{}: unknown state '{}'", csv.where(r), state[r]));
+    h.occupied[r] = state[r] == kOccupied ? 1 : 0;
+    if (!std::isfinite(h.t[r]) || (r > 0 && h.t[r] < h.t[r - 1]))
+      throw std::runtime_error(
+          fmt::format("{}: time {} is not finite or goes backwards", csv.where(r), h.t[r]));
+    const int width = grid ? grid->width : std::numeric_limits<int>::max();
+    const int height = grid ? grid->height : std::numeric_limits<int>::max();
+    if (h.row[r] < 0 || h.row[r] >= height || h.first_col[r] < 0 ||
+        h.end_col[r] <= h.first_col[r] || h.end_col[r] > width)
+      throw std::runtime_error(
+          fmt::format("{}: cells [{}, {}) of row {} are not a run of map.yaml's {} x {} grid",
+                      csv.where(r), h.first_col[r], h.end_col[r], h.row[r], width, height));
+  }
+  return h;
+}
+
 std::vector<Vec2> load_planned_path(const fs::path& file) {
   CsvTable csv(file, schema::kPlannedPath);
   const std::vector<double> x = csv.numbers("x_m"), y = csv.numbers("y_m");
@@ -322,6 +352,9 @@ RunData load_run(const fs::path& run_dir) {
   if (present(schema::kScans.name)) run.scans = load_scans(path(schema::kScans.name), n);
   if (present(schema::kScenarioFile)) run.world = load_world(path(schema::kScenarioFile));
   if (present(schema::kMapYamlFile)) run.learned_map = world::load_map(path(schema::kMapYamlFile));
+  if (present(schema::kLearnedMapHistory.name))
+    run.learned_map_history = load_map_history(path(schema::kLearnedMapHistory.name),
+                                               run.learned_map ? &*run.learned_map : nullptr);
   if (present(schema::kPlannedPath.name))
     run.planned_path = load_planned_path(path(schema::kPlannedPath.name));
   if (present(schema::kMetricsFile)) {

@@ -42,7 +42,7 @@ void validate_hardware(const Scenario& scenario, ConfigErrors& errors);
 void validate_names(const Scenario& scenario, ConfigErrors& errors);
 
 /// The world's polygons, walls, bounds and map, starts and landmarks outside every obstacle, the
-/// lidars and output.scans_every (validate_world.cpp).
+/// lidars, output.scans_every and output.map_every (validate_world.cpp).
 void validate_geometry(const Scenario& scenario, ConfigErrors& errors);
 
 /// Every problem of the scenario, keyed by its full key path ("followers[1].mass").

@@ -18,6 +18,7 @@
 #include "fleetform/io/staged_folder.hpp"
 #include "fleetform/nav/ros_map_writer.hpp"
 #include "fleetform/slam/map_match.hpp"
+#include "learned_map_history.hpp"
 
 namespace fleetform::sim {
 namespace {
@@ -102,7 +103,8 @@ struct RunFolderWriter::Files {
   std::unique_ptr<io::StagedFolder> staged;
   std::filesystem::path dir;  // the staging folder
   std::unique_ptr<io::CsvWriter> robots, nn, formation, slam, messages;
-  std::unique_ptr<io::CsvWriter> scans;  // with output.scans_every only
+  std::unique_ptr<io::CsvWriter> scans;            // with output.scans_every only
+  std::unique_ptr<LearnedMapHistory> map_history;  // the learned grid as it grows
   // Per chunk of kRowChunk robots: its rows of the current log tick (kept: no allocation).
   std::vector<io::CsvRows> robot_rows, nn_rows;
   std::unique_ptr<tbb::task_arena> arena;  // null when the simulation is serial
@@ -179,6 +181,7 @@ void RunFolderWriter::on_start(const Simulation& sim) {
   if (sc.output.scans_every) {
     files_->scans = open_csv(dir, schema::kScans);
   }
+  files_->map_history = std::make_unique<LearnedMapHistory>(dir, sim);
   read_events(sim);  // the events of t = 0
 }
 
@@ -276,6 +279,7 @@ void RunFolderWriter::on_log(const Simulation& sim) {
       }
     }
   }
+  files_->map_history->on_log(sim);
   if (files_->formation) {
     if (const std::optional<FormationTick> f = sim.formation_tick()) {
       files_->formation->field(t).field(f->radius_error_rms_m).field(f->radius_error_max_m);
@@ -305,6 +309,7 @@ void RunFolderWriter::on_finish(const Simulation& sim, Status) {
                            files_->slam.get(), files_->messages.get(), files_->scans.get()}) {
     if (w) w->close();
   }
+  files_->map_history->close();
   write_events(sim);
   if (const slam::EkfSlam* filter = sim.slam()) {
     // One row per true landmark (with its map entry) and one per extra entry.

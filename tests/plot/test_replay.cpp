@@ -518,3 +518,106 @@ TEST(Replay, AScanOfARobotThatIsNotInTheFleetIsRefusedWithItsLine) {
     EXPECT_NE(std::string(e.what()).find("robot 99"), std::string::npos) << e.what();
   }
 }
+
+namespace {
+
+/// The synthetic run of a navigating leader whose 20 x 10 cell learned map (0.5 m cells, origin
+/// (-1, -2)) grows: at t = 0 every cell is unknown; at t = 5 s the left half is known (free, its
+/// bottom row occupied); at the end (map.yaml) every cell is known, the bottom row occupied.
+fs::path run_with_growing_map(const std::string& name) {
+  const fs::path dir = temp_dir(name);
+  test::write_synthetic_run(dir, {});
+  std::ofstream pgm(dir / "map.pgm", std::ios::binary);
+  pgm << "P5\n20 10\n255\n";
+  for (int image_row = 0; image_row < 10; ++image_row) {  // image row 9 is grid row 0
+    for (int c = 0; c < 20; ++c) pgm.put(static_cast<char>(image_row == 9 ? 0 : 254));
+  }
+  pgm.close();
+  std::ofstream(dir / "map.yaml") << "image: map.pgm\nresolution: 0.5\norigin: [-1.0, -2.0, 0.0]\n"
+                                     "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n"
+                                     "mode: trinary\n";
+  std::ofstream h(dir / "learned_map_history.csv");
+  h << "t_s,row,first_col,end_col,state\n";
+  for (int row = 0; row < 10; ++row) h << "0," << row << ",0,20,unknown\n";
+  h << "5,0,0,10,occupied\n5,0,10,20,unknown\n";
+  for (int row = 1; row < 10; ++row) h << "5," << row << ",10,20,unknown\n";
+  return dir;
+}
+
+}  // namespace
+
+TEST(Replay, CarriesTheLearnedMapsSnapshotsInTimeOrder) {
+  const fs::path dir = run_with_growing_map("learned-history");
+  write_replay(dir);
+  const nlohmann::json d = embedded_data(slurp(dir / "replay.html"));
+  ASSERT_TRUE(d.contains("learned"));
+  const nlohmann::json& h = d["learned"]["history"];
+  EXPECT_EQ(h["t"], nlohmann::json::parse("[0.0, 5.0]"));
+  ASSERT_EQ(h["unknown"].size(), 2u);
+  EXPECT_EQ(h["unknown"][0].size(), 10u);
+  EXPECT_EQ(h["unknown"][0][3], nlohmann::json::parse("[3, 0, 20]"));
+  EXPECT_TRUE(h["occupied"][0].empty());
+  EXPECT_EQ(h["occupied"][1], nlohmann::json::parse("[[0, 0, 10]]"));
+  EXPECT_EQ(h["unknown"][1][0], nlohmann::json::parse("[0, 10, 20]"));
+  // The map at the end is still there, for the last frame.
+  EXPECT_TRUE(d["learned"]["unknown"].empty());
+  EXPECT_EQ(d["learned"]["occupied"], nlohmann::json::parse("[[0, 0, 20]]"));
+  // An old run folder without the history replays with the final map only.
+  fs::remove(dir / "learned_map_history.csv");
+  write_replay(dir);
+  const nlohmann::json old = embedded_data(slurp(dir / "replay.html"));
+  ASSERT_TRUE(old.contains("learned"));
+  EXPECT_FALSE(old["learned"].contains("history"));
+}
+
+TEST(Replay, ALongLearnedMapHistoryIsThinnedToABoundedNumberOfRuns) {
+  const fs::path dir = run_with_growing_map("learned-history-long");
+  std::ofstream h(dir / "learned_map_history.csv");  // 2,500 snapshots of 100 runs: 250,000 runs
+  h << "t_s,row,first_col,end_col,state\n";
+  for (int k = 0; k < 2500; ++k) {
+    for (int row = 0; row < 10; ++row) {
+      for (int c = 0; c < 20; c += 2)
+        h << k * 0.004 << "," << row << "," << c << "," << c + 1 << ",unknown\n";
+    }
+  }
+  h.close();
+  write_replay(dir);
+  const nlohmann::json d = embedded_data(slurp(dir / "replay.html"));
+  const nlohmann::json& t = d["learned"]["history"]["t"];
+  std::size_t runs = 0;
+  for (const auto& s : d["learned"]["history"]["unknown"]) runs += s.size();
+  EXPECT_LE(runs, 200000u);
+  EXPECT_GE(t.size(), 1000u);  // every other snapshot kept
+  EXPECT_EQ(t[0].get<double>(), 0.0);
+  for (std::size_t k = 1; k < t.size(); ++k) EXPECT_LT(t[k - 1].get<double>(), t[k].get<double>());
+}
+
+TEST(Replay, TheLearnedMapGrowsWithTheSliderInHeadlessChromium) {
+  ASSERT_TRUE(fs::exists(kChromium))
+      << kChromium << " is missing: install Debian's chromium (scripts/setup)";
+  const fs::path dir = run_with_growing_map("chromium-learned");
+  write_replay(dir);
+  const std::string url = "file://" + (dir / "replay.html").string();
+  struct Counts {
+    long unknown = 0, occupied = 0;
+  };
+  auto shot_at = [&](const std::string& frame) {
+    const fs::path shot = dir / ("shot-" + frame + ".png");
+    chromium(dir, "--virtual-time-budget=5000 --window-size=1280,800 --screenshot=" + shot.string(),
+             url + "#frame=" + frame);
+    std::string why;
+    const auto img = test::decode_png(shot, why);
+    EXPECT_TRUE(img.ok) << why;
+    return Counts{img.count(226, 226, 226, 1), img.count(96, 96, 96, 1)};
+  };
+  const Counts start = shot_at("0"), middle = shot_at("150"), end = shot_at("last");
+  // t = 0: all unknown; t = 7.5 s: the 5 s snapshot, half unknown, the left bottom row
+  // occupied; the last frame: the map at the end, nothing unknown, the whole bottom row occupied.
+  EXPECT_GT(start.unknown, 5000);
+  EXPECT_LT(start.occupied, 50);
+  EXPECT_GT(middle.unknown, start.unknown / 3);
+  EXPECT_LT(middle.unknown, 2 * start.unknown / 3);
+  EXPECT_GT(middle.occupied, 300);
+  EXPECT_LT(end.unknown, 50);
+  EXPECT_GT(end.occupied, middle.occupied * 3 / 2);
+}

@@ -165,3 +165,24 @@ TEST(WorldKeys, MapPathIsRelativeToTheScenarioFile) {
   // Written back absolute: the run folder's scenario.yaml reads from anywhere.
   EXPECT_EQ(fs::parse_scenario(fs::to_yaml(sc), "elsewhere.yaml").world.map, sc.world.map);
 }
+
+TEST(WorldKeys, MapEveryMustBeFiniteAndNotNegative) {
+  for (const char* bad : {"-0.5", ".nan", ".inf"}) {
+    SCOPED_TRACE(bad);
+    const std::string yaml = kBase + "output: {map_every: " + bad + "}\n";
+    const auto list = fs::check_scenario(yaml, "dir/w.yaml");
+    const fs::Diagnostic* d = find_key(list, "output.map_every");
+    ASSERT_NE(d, nullptr) << all(list);
+    EXPECT_EQ(d->line, 5) << all(list);
+    EXPECT_EQ(d->file, "dir/w.yaml");
+  }
+  for (const char* good : {"0", "0.25", "2"}) {
+    const std::string yaml = kBase + "output: {map_every: " + good + "}\n";
+    EXPECT_EQ(find_key(fs::check_scenario(yaml, "dir/w.yaml"), "output.map_every"), nullptr)
+        << good;
+  }
+  // The default (1 s) is written back with the scenario.
+  const fs::Scenario sc = fs::parse_scenario(kBase, "w.yaml");
+  EXPECT_EQ(sc.output.map_every_s, 1.0);
+  EXPECT_NE(fs::to_yaml(sc).find("map_every: 1"), std::string::npos);
+}

@@ -42,7 +42,8 @@ std::filesystem::path run_everything() {
   doc.set("communication", "{latency: 0.2, rate: 10.0, loss: 0.3, timeout: 1.0}");
   doc.set("leader.lidar", "{beams: 8, range: 5.0, rate: 10.0}");
   doc.set("output.scans_every", "2");
-  // A navigating leader (map.yaml, map.pgm): the SLAM leader maps at its estimate.
+  // A navigating leader (map.yaml, map.pgm, learned_map_history.csv): the SLAM leader maps at
+  // its estimate.
   doc.erase("leader.path");
   doc.set("leader.navigation", "{goals: [[7.0, 0.0]], map: unknown}");
   const auto dir = ft::fresh_dir("schema-every-file");
@@ -62,6 +63,7 @@ std::set<std::string> words_of(const schema::Column& c) {
   if (c.name == "role") add(schema::kRoles);
   if (c.name == "kind") add(schema::kEventKinds);
   if (c.name == "status") add(schema::kMessageStatuses);
+  if (c.name == "state") add(schema::kMapCellStates);
   return words;
 }
 

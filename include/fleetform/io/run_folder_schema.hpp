@@ -189,6 +189,20 @@ inline constexpr Column kScansColumns[] = {
 };
 inline constexpr CsvFile kScans{"scans.csv", kScansColumns};
 
+// learned_map_history.csv: snapshots of a navigating leader's learned grid (leader.navigation
+// with map: unknown) at the first log tick of every output.map_every seconds, written only when
+// the grid changed since the last snapshot. A snapshot is its runs of unknown and of occupied
+// cells, row by row (rows from the bottom, as in map.yaml); every other cell is free. Cell
+// (col, row) is that of map.yaml's grid (same origin, resolution and size).
+inline constexpr Column kLearnedMapHistoryColumns[] = {
+    {"t_s", real, "s", "time of the snapshot"},
+    {"row", integer, "", "the grid row, 0 = the bottom one"},
+    {"first_col", integer, "", "the run's first column"},
+    {"end_col", integer, "", "one past the run's last column"},
+    {"state", text, "", "unknown or occupied"},
+};
+inline constexpr CsvFile kLearnedMapHistory{"learned_map_history.csv", kLearnedMapHistoryColumns};
+
 // planned_path.csv: the navigating leader's global path at the end of the run, from its position
 // when it was last planned to its goal (only with leader.navigation; empty when it had no path).
 inline constexpr Column kPlannedPathColumns[] = {
@@ -198,8 +212,9 @@ inline constexpr Column kPlannedPathColumns[] = {
 inline constexpr CsvFile kPlannedPath{"planned_path.csv", kPlannedPathColumns};
 
 /// Every CSV file, in the order docs/outputs.md lists them.
-inline constexpr CsvFile kCsvFiles[] = {kRobots,    kFleet,  kNn,       kFormation, kSlam,
-                                        kLandmarks, kEvents, kMessages, kScans,     kPlannedPath};
+inline constexpr CsvFile kCsvFiles[] = {
+    kRobots,   kFleet, kNn,          kFormation,        kSlam, kLandmarks, kEvents,
+    kMessages, kScans, kPlannedPath, kLearnedMapHistory};
 
 /// The files other than CSV.
 inline constexpr std::string_view kScenarioFile = "scenario.yaml";
@@ -212,10 +227,14 @@ inline constexpr std::string_view kMapYamlFile = "map.yaml";
 inline constexpr std::string_view kMapImageFile = "map.pgm";
 
 /// The data files a run writes, in writing order (metrics.json, written last, is committed last).
-inline constexpr std::string_view kDataFiles[] = {
-    kScenarioFile, kRobots.name,    kFleet.name,       kNn.name,       kFormation.name,
-    kSlam.name,    kLandmarks.name, kEvents.name,      kMessages.name, kScans.name,
-    kMapImageFile, kMapYamlFile,    kPlannedPath.name, kMetricsFile};
+inline constexpr std::string_view kDataFiles[] = {kScenarioFile,     kRobots.name,
+                                                  kFleet.name,       kNn.name,
+                                                  kFormation.name,   kSlam.name,
+                                                  kLandmarks.name,   kEvents.name,
+                                                  kMessages.name,    kScans.name,
+                                                  kMapImageFile,     kMapYamlFile,
+                                                  kPlannedPath.name, kLearnedMapHistory.name,
+                                                  kMetricsFile};
 
 /// The figures of plot::render_figures, each written as plots/<name>.png and .svg.
 inline constexpr std::string_view kFigures[] = {"map",      "formation_errors", "tracking_error",
@@ -239,6 +258,8 @@ inline constexpr std::string_view kEventKinds[] = {"stop", "remove", "join", "lo
 inline constexpr std::string_view kRoles[] = {"robot", "leader", "virtual_leader", "follower"};
 /// The spellings of messages.csv's `status` (those of sim::MessageStatus, in its order).
 inline constexpr std::string_view kMessageStatuses[] = {"delivered", "lost"};
+/// The spellings of learned_map_history.csv's `state` (free cells have no rows).
+inline constexpr std::string_view kMapCellStates[] = {"unknown", "occupied"};
 
 /// True when the values of the named enum E are spelled as names[0], names[1], ... in order:
 /// ties an enum of another area (sim::Role, scenario::FaultKind) to the schema at compile time.

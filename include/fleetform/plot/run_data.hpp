@@ -107,6 +107,15 @@ struct ScanSeries {
   std::size_t size() const { return t.size(); }
 };
 
+/// learned_map_history.csv: the learned grid's snapshots as runs of unknown or occupied cells, one
+/// entry per row of the file, in its order (time, then grid row, then column).
+struct MapHistory {
+  std::vector<double> t;
+  std::vector<int> row, first_col, end_col;  // cells [first_col, end_col) of the grid row
+  std::vector<std::uint8_t> occupied;        // 1: occupied, 0: unknown
+  std::size_t size() const { return t.size(); }
+};
+
 using Obstacle = CircleObstacle;  // the library's one obstacle type
 
 /// World geometry from scenario.yaml (docs/outputs.md, last paragraph).
@@ -142,6 +151,8 @@ struct RunData {
   WorldGeometry world;
   /// The navigating leader's learned grid at the end (map.yaml + map.pgm); empty without them.
   std::optional<world::OccupancyGrid> learned_map;
+  /// Its snapshots during the run (learned_map_history.csv); empty without the file.
+  std::optional<MapHistory> learned_map_history;
   /// Its global path at the end (planned_path.csv); empty without it.
   std::vector<Vec2> planned_path;
   nlohmann::json metrics = nlohmann::json::object();  // empty when metrics.json is missing

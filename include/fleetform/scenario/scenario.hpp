@@ -166,6 +166,9 @@ struct OutputOptions {
   int nn_every = 1;      // nn.csv likewise (>= 1)
   /// scans.csv (the lidar scans) at every k-th log tick (>= 1); no scans.csv when not given.
   std::optional<int> scans_every = std::nullopt;
+  /// learned_map_history.csv (a navigating leader's learned grid as it grows): a snapshot at the
+  /// first log tick of every map_every_s seconds when the grid changed (finite, >= 0; 0: none).
+  double map_every_s = 1.0;
 };
 
 /// What happens to a robot at a fault (scenario key `faults[i].kind`).

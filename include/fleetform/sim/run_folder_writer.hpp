@@ -1,8 +1,10 @@
 #pragma once
 // The observer that writes a run folder (docs/outputs.md): scenario.yaml and fleet.csv at the
 // start, robots.csv, nn.csv, formation.csv and slam.csv rows at every log tick, messages.csv rows
-// at every control tick that sent one (non-ideal radio only), landmarks.csv, events.csv (faults
-// and sensor outages, only when there are any) and metrics.json at the end. Attach it to any
+// at every control tick that sent one (non-ideal radio only), learned_map_history.csv snapshots
+// of a navigating leader's learned grid (every output.map_every_s, when it changed),
+// landmarks.csv, events.csv (faults and sensor outages, only when there are any) and metrics.json
+// at the end. Attach it to any
 // Simulation to get the files `fleetform run` writes.
 //
 // The files are written into a staging folder next to dir() (io::StagedFolder) and moved into
