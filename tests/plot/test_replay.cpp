@@ -612,12 +612,16 @@ TEST(Replay, TheLearnedMapGrowsWithTheSliderInHeadlessChromium) {
   };
   const Counts start = shot_at("0"), middle = shot_at("150"), end = shot_at("last");
   // t = 0: all unknown; t = 7.5 s: the 5 s snapshot, half unknown, the left bottom row
-  // occupied; the last frame: the map at the end, nothing unknown, the whole bottom row occupied.
+  // occupied; the last frame: the map at the end, nothing unknown, the whole bottom row occupied
+  // (the page has a few pixels of these greys elsewhere: text, edges).
+  SCOPED_TRACE(testing::Message() << "unknown " << start.unknown << " " << middle.unknown << " "
+                                  << end.unknown << ", occupied " << start.occupied << " "
+                                  << middle.occupied << " " << end.occupied);
   EXPECT_GT(start.unknown, 5000);
-  EXPECT_LT(start.occupied, 50);
+  EXPECT_LT(start.occupied, end.occupied / 20);  // other greys of the page aside: none
   EXPECT_GT(middle.unknown, start.unknown / 3);
   EXPECT_LT(middle.unknown, 2 * start.unknown / 3);
   EXPECT_GT(middle.occupied, 300);
-  EXPECT_LT(end.unknown, 50);
+  EXPECT_LT(end.unknown, start.unknown / 100);
   EXPECT_GT(end.occupied, middle.occupied * 3 / 2);
 }
