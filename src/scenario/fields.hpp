@@ -218,6 +218,6 @@ void fields(A& a, OutputOptions& o) {
   a("robots_every", o.robots_every);
   a("nn_every", o.nn_every);
   a("scans_every", o.scans_every);  // optional: written only when given
-  a("map_every", o.map_every_s);
+  a("map_every", o.map_every_s);  // optional likewise (1 s when not given)
 }
 }  // namespace fleetform::scenario

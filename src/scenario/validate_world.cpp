@@ -123,7 +123,8 @@ void validate_geometry(const Scenario& sc, ConfigErrors& errors) {
   if (sc.output.scans_every && *sc.output.scans_every < 1) {
     errors.push_back({"output.scans_every", "must be >= 1 (1: scans.csv at every log tick)"});
   }
-  if (!std::isfinite(sc.output.map_every_s) || sc.output.map_every_s < 0.0) {
+  if (sc.output.map_every_s &&
+      (!std::isfinite(*sc.output.map_every_s) || *sc.output.map_every_s < 0.0)) {
     errors.push_back(
         {"output.map_every", "must be finite and >= 0 (s between learned-map snapshots; 0: none)"});
   }

@@ -31,8 +31,8 @@ LearnedMapHistory::LearnedMapHistory(const std::filesystem::path& dir, const Sim
   const bool learns = sc.leader && sc.leader->navigation &&
                       sc.leader->navigation->map == scenario::NavigationMap::unknown;
   const world::OccupancyGrid* grid = sim.navigation_grid();
-  if (!learns || grid == nullptr || !(sc.output.map_every_s > 0.0)) return;
-  every_s_ = sc.output.map_every_s;
+  every_s_ = sc.output.map_every_or_default_s();
+  if (!learns || grid == nullptr || !(every_s_ > 0.0)) return;
   written_.assign(grid->cells.size(), kNone);
   csv_ = std::make_unique<io::CsvWriter>(dir / schema::kLearnedMapHistory.name,
                                          schema::kLearnedMapHistory.header());

@@ -14,8 +14,9 @@ namespace fleetform::sim {
 class LearnedMapHistory {
  public:
   /// Opens the file in `dir` when the scenario's leader learns its map (leader.navigation with
-  /// map: unknown) and output.map_every_s > 0; otherwise active() is false and nothing is written.
-  /// Sizes its buffers once here. @throws io::WriteError when the file cannot be created.
+  /// map: unknown) and output.map_every (1 s when not given) is > 0; otherwise active() is false
+  /// and nothing is written. Sizes its buffers once here. @throws io::WriteError when the file
+  /// cannot be created.
   LearnedMapHistory(const std::filesystem::path& dir, const Simulation& sim);
   bool active() const { return csv_ != nullptr; }
 

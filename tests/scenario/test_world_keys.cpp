@@ -181,8 +181,12 @@ TEST(WorldKeys, MapEveryMustBeFiniteAndNotNegative) {
     EXPECT_EQ(find_key(fs::check_scenario(yaml, "dir/w.yaml"), "output.map_every"), nullptr)
         << good;
   }
-  // The default (1 s) is written back with the scenario.
+  // Not given: 1 s, and not written back; given: written back.
   const fs::Scenario sc = fs::parse_scenario(kBase, "w.yaml");
-  EXPECT_EQ(sc.output.map_every_s, 1.0);
-  EXPECT_NE(fs::to_yaml(sc).find("map_every: 1"), std::string::npos);
+  EXPECT_EQ(sc.output.map_every_or_default_s(), 1.0);
+  EXPECT_EQ(fs::to_yaml(sc).find("map_every"), std::string::npos);
+  const fs::Scenario set = fs::parse_scenario(kBase + "output: {map_every: 2.5}\n", "w.yaml");
+  EXPECT_EQ(set.output.map_every_or_default_s(), 2.5);
+  const fs::Scenario again = fs::parse_scenario(fs::to_yaml(set), "again.yaml");
+  EXPECT_EQ(again.output.map_every_s, 2.5);
 }

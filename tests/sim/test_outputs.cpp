@@ -252,10 +252,14 @@ TEST(Outputs, AFailureBeforeTheSwapLeavesTheEarlierResults) {
 }
 
 TEST(Outputs, RunFolderFilesAreTheNamesDocumented) {
-  const std::set<std::string> expected = {
-      "scenario.yaml", "robots.csv",    "fleet.csv",        "nn.csv",       "formation.csv",
-      "slam.csv",      "landmarks.csv", "events.csv",       "messages.csv", "scans.csv",
-      "map.yaml",      "map.pgm",       "planned_path.csv", "metrics.json", "replay.html"};
+  const std::set<std::string> expected = {"scenario.yaml",    "robots.csv",
+                                          "fleet.csv",        "nn.csv",
+                                          "formation.csv",    "slam.csv",
+                                          "landmarks.csv",    "events.csv",
+                                          "messages.csv",     "scans.csv",
+                                          "map.yaml",         "map.pgm",
+                                          "planned_path.csv", "learned_map_history.csv",
+                                          "metrics.json",     "replay.html"};
   std::set<std::string> names;
   for (const fsys::path& p : fsim::run_folder_files()) names.insert(p.string());
   for (const std::string& e : expected) EXPECT_TRUE(names.count(e)) << e;

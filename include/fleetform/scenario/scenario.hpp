@@ -167,8 +167,12 @@ struct OutputOptions {
   /// scans.csv (the lidar scans) at every k-th log tick (>= 1); no scans.csv when not given.
   std::optional<int> scans_every = std::nullopt;
   /// learned_map_history.csv (a navigating leader's learned grid as it grows): a snapshot at the
-  /// first log tick of every map_every_s seconds when the grid changed (finite, >= 0; 0: none).
-  double map_every_s = 1.0;
+  /// first log tick of every map_every_s seconds when the grid changed (finite, >= 0; 0: none);
+  /// kDefaultMapEvery_s when not given (not given: not written back, so scenario.yaml files of
+  /// runs that do not set it keep their bytes).
+  std::optional<double> map_every_s = std::nullopt;
+  static constexpr double kDefaultMapEvery_s = 1.0;
+  double map_every_or_default_s() const { return map_every_s.value_or(kDefaultMapEvery_s); }
 };
 
 /// What happens to a robot at a fault (scenario key `faults[i].kind`).
