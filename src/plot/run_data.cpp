@@ -20,9 +20,14 @@ using detail::CsvTable;
 
 namespace {
 
+/// `word`, the value of column `what` in row r, when it is one of `words`; else an error naming
+/// the file and line.
 template <std::size_t N>
-bool one_of(std::string_view word, const std::string_view (&words)[N]) {
-  return std::find(std::begin(words), std::end(words), word) != std::end(words);
+std::string_view known_word(const CsvTable& csv, std::size_t r, const std::string& word,
+                            std::string_view what, const std::string_view (&words)[N]) {
+  if (std::find(std::begin(words), std::end(words), word) == std::end(words))
+    throw std::runtime_error(fmt::format("{}: unknown {} '{}'", csv.where(r), what, word));
+  return word;
 }
 
 std::vector<RobotInfo> load_fleet(const fs::path& file) {
@@ -40,8 +45,7 @@ std::vector<RobotInfo> load_fleet(const fs::path& file) {
     if (index[r] != static_cast<int>(r))
       throw std::runtime_error(
           fmt::format("{}: robot index {} where {} was expected", csv.where(r), index[r], r));
-    if (!one_of(role[r], schema::kRoles))
-      throw std::runtime_error(fmt::format("{}: unknown role '{}'", csv.where(r), role[r]));
+    (void)known_word(csv, r, role[r], "role", schema::kRoles);
     fleet[r] = RobotInfo{index[r], name[r], role[r], group[r], body[r], look[r], ctrl[r]};
   }
   if (fleet.empty()) throw std::runtime_error(fmt::format("{}:2: no robots", csv.file_name()));
@@ -195,9 +199,7 @@ MessageSeries load_messages(const fs::path& file) {
   const auto& status = csv.strings("status");
   m.lost.resize(csv.rows());
   for (std::size_t r = 0; r < csv.rows(); ++r) {
-    if (!one_of(status[r], schema::kMessageStatuses))
-      throw std::runtime_error(fmt::format("{}: unknown status '{}'", csv.where(r), status[r]));
-    m.lost[r] = status[r] == kLost ? 1 : 0;
+    m.lost[r] = known_word(csv, r, status[r], "status", schema::kMessageStatuses) == kLost ? 1 : 0;
   }
   return m;
 }
@@ -228,9 +230,7 @@ MapHistory load_map_history(const fs::path& file, const world::OccupancyGrid* gr
   h.occupied.resize(csv.rows());
   constexpr std::string_view kOccupied = schema::kMapCellStates[1];
   for (std::size_t r = 0; r < csv.rows(); ++r) {
-    if (!one_of(state[r], schema::kMapCellStates))
-      throw std::runtime_error(fmt::format("{}: unknown state '{}'", csv.where(r), state[r]));
-    h.occupied[r] = state[r] == kOccupied ? 1 : 0;
+    h.occupied[r] = known_word(csv, r, state[r], "state", schema::kMapCellStates) == kOccupied;
     if (!std::isfinite(h.t[r]) || (r > 0 && h.t[r] < h.t[r - 1]))
       throw std::runtime_error(
           fmt::format("{}: time {} is not finite or goes backwards", csv.where(r), h.t[r]));
