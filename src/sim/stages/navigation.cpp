@@ -111,11 +111,6 @@ std::optional<Vec2> escape_point(const NavigationRuntime& nav, const Vec2& from,
   return best;
 }
 
-/// Plans to the current goal; false (the run is stuck, d.divergence says why) without a path.
-/// When the leader stands within the preferred clearance of a mapped wall (the local planner cuts
-/// corners towards its carrot), the plan starts at the nearest cell outside that clearance: the
-/// path leads back to the preferred clearance instead of running along the wall at the body's,
-/// closer than the dynamic window's safety radius, where every forward arc is refused.
 /// Plans from `from` with `clearance_m` into `out`; a start within that clearance of a mapped
 /// wall plans from the nearest cell outside it (escape_point) instead.
 void plan_escaping(NavigationRuntime& nav, const Vec2& from, const Vec2& goal, double clearance_m,
@@ -127,6 +122,13 @@ void plan_escaping(NavigationRuntime& nav, const Vec2& from, const Vec2& goal, d
   }
 }
 
+/// Plans to the current goal; false (the run is stuck, d.divergence says why) without a path.
+/// When the leader stands within the preferred clearance of a mapped wall (the local planner cuts
+/// corners towards its carrot), the plan starts at the nearest cell outside that clearance: the
+/// path leads back to the preferred clearance instead of running along the wall at the body's,
+/// closer than the dynamic window's safety radius, where every forward arc is refused. A narrow
+/// path (the drivable clearance, else the fallback's) replaces the preferred one when there is
+/// none or when it is a long detour (kWideDetourFactor, kWideDetour_m).
 bool replan(const Model& m, Data& d, const Vec2& from, double t_s) {
   NavigationRuntime& nav = d.nav;
   const Vec2& goal = config(m).goals[nav.goal];
